@@ -3,8 +3,8 @@
 //! structural unit (and any alternative structural unit built on this crate) use the same
 //! names, units, defaults and value layout.
 
-use crate::{Naca4, Planform, Wing};
-use fmi_export::{IntegerRef, Kind, RealRef, TableBuilder, UnitError, UnitInfo, Values};
+use crate::{Planform, Section, Wing};
+use fmi_export::{Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Values};
 
 /// Handles of the `wing.*` geometry parameters.
 #[derive(Debug, Clone)]
@@ -14,11 +14,11 @@ pub struct WingParams {
     pub taper: RealRef,
     pub sweep_le_deg: RealRef,
     pub dihedral_deg: RealRef,
-    pub naca: IntegerRef,
+    pub section: StringRef,
 }
 
 impl WingParams {
-    /// Declares the six parameters with the reference-wing defaults (DESIGN.md section 4).
+    /// Declares the six parameters with the baseline-wing defaults (DESIGN.md section 4).
     pub fn declare(t: &mut TableBuilder) -> Self {
         let p = Planform::default();
         WingParams {
@@ -27,7 +27,12 @@ impl WingParams {
             taper: t.real("wing.taper", Kind::PARAMETER, Some(p.taper), "1", "Taper ratio c_t / c_r"),
             sweep_le_deg: t.real("wing.sweep_le_deg", Kind::PARAMETER, Some(p.sweep_le_deg), "deg", "Leading-edge sweep"),
             dihedral_deg: t.real("wing.dihedral_deg", Kind::PARAMETER, Some(p.dihedral_deg), "deg", "Dihedral"),
-            naca: t.integer("wing.naca", Kind::PARAMETER, Some(2417), "NACA 4-digit section code, e.g. 2417"),
+            section: t.string(
+                "wing.section",
+                Kind::PARAMETER,
+                Some(&Section::default().name()),
+                "Wing section: a NACA 4-digit code (`NACA 2417`) or `LS(1)-0417` (NASA TN D-7428 coordinates)",
+            ),
         }
     }
 
@@ -40,10 +45,10 @@ impl WingParams {
             sweep_le_deg: v.get(self.sweep_le_deg),
             dihedral_deg: v.get(self.dihedral_deg),
         };
-        let code = v.get_int(self.naca);
-        let airfoil = Naca4::from_code(code).map_err(|e| UnitError::Parameter {
-            name: "wing.naca".into(),
-            value: code.to_string(),
+        let name = v.get_str(self.section);
+        let airfoil = Section::parse(name).map_err(|e| UnitError::Parameter {
+            name: "wing.section".into(),
+            value: name.to_string(),
             reason: e.to_string(),
         })?;
         let wing = Wing { planform, airfoil };

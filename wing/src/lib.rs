@@ -1,7 +1,7 @@
 //! Wing geometry shared by the aerodynamic and the structural unit (DESIGN.md sections 3-4).
 //!
-//! One source for the planform, the NACA 4-digit section, the vortex-lattice grid and the
-//! load points, so that both units agree on where every load acts.
+//! One source for the planform, the section (NACA 4-digit or tabulated), the vortex-lattice
+//! grid and the load points, so that both units agree on where every load acts.
 //!
 //! Frame (DESIGN.md section 3): x aft (streamwise), y along the half span from the symmetry
 //! plane (root at y = 0, tip at y = b/2), z up; SI units.
@@ -9,12 +9,16 @@
 pub mod airfoil;
 pub mod lattice;
 pub mod planform;
+pub mod section;
+pub mod tabulated;
 #[cfg(feature = "fmi")]
 pub mod fmi;
 
 pub use airfoil::Naca4;
 pub use lattice::{panel_var, Lattice};
 pub use planform::Planform;
+pub use section::Section;
+pub use tabulated::TabulatedSection;
 
 use thiserror::Error;
 
@@ -23,24 +27,21 @@ use thiserror::Error;
 pub enum GeometryError {
     #[error("wing parameter `{name}` = {value} is not physical: {why}")]
     Parameter { name: &'static str, value: f64, why: &'static str },
-    #[error("`wing.naca` = {0:?} is not a NACA 4-digit code (four digits, thickness > 0, e.g. 2417)")]
+    #[error("`{0}` is not a NACA 4-digit code (four digits, thickness > 0, e.g. 2417)")]
     Naca(String),
+    #[error("`wing.section` = {0:?} is not a known section: give a NACA 4-digit code (`NACA 2417`) or `LS(1)-0417`")]
+    Section(String),
     #[error("lattice size {nc} x {ns} is not allowed: both counts must be at least 1")]
     Lattice { nc: usize, ns: usize },
 }
 
 /// The whole wing: planform and section.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Wing {
+    /// The planform (`wing.semi_span`, ...).
     pub planform: Planform,
-    pub airfoil: Naca4,
-}
-
-impl Default for Wing {
-    /// The Lift-Plus-Cruise reference wing of DESIGN.md section 4.
-    fn default() -> Self {
-        Wing { planform: Planform::default(), airfoil: Naca4::parse("2417").expect("valid code") }
-    }
+    /// The section (`wing.section`); the default is the baseline case's NACA 2417.
+    pub airfoil: Section,
 }
 
 impl Wing {
