@@ -13,12 +13,45 @@ pub enum GustProfile {
     Step,
 }
 
-/// The gust: profile, length, peak and onset (FMI parameters `gust_length`, `gust_peak`,
-/// `gust_onset`).
+/// How the peak velocity Vp scales the 1-cos profile (FMI parameter `gust_convention`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GustConvention {
+    /// The paper's equation (its section 2.2): Vg = ½ Vp (1 − cos(·)), whose largest value
+    /// is Vp (`gust_convention = "paper"`).
+    #[default]
+    Paper,
+    /// The companion script's form: Vg = Vp (1 − cos(·)), whose largest value is 2 Vp
+    /// (`gust_convention = "script"`).
+    Script,
+}
+
+impl GustConvention {
+    /// Reads the FMI parameter value `paper` or `script`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim() {
+            "paper" => Some(GustConvention::Paper),
+            "script" => Some(GustConvention::Script),
+            _ => None,
+        }
+    }
+
+    /// Amplitude of the cosine term per unit Vp: ½ (paper) or 1 (script) [-].
+    pub fn amplitude(self) -> f64 {
+        match self {
+            GustConvention::Paper => 0.5,
+            GustConvention::Script => 1.0,
+        }
+    }
+}
+
+/// The gust: profile, convention, length, peak and onset (FMI parameters `gust_convention`,
+/// `gust_length`, `gust_peak`, `gust_onset`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GustConfig {
     /// Profile.
     pub profile: GustProfile,
+    /// Amplitude convention of the 1-cos profile.
+    pub convention: GustConvention,
     /// Gust length l_g [m] (the full wavelength of the 1-cos; unused by [`GustProfile::Step`]).
     pub length: f64,
     /// Peak vertical velocity Vp [m/s], positive up.
@@ -30,7 +63,7 @@ pub struct GustConfig {
 impl Default for GustConfig {
     /// The nominal gust of DESIGN.md section 4: 1-cos, l_g = 6 m, Vp = 10 m/s, T0 = 0.05 s.
     fn default() -> Self {
-        GustConfig { profile: GustProfile::OneMinusCosine, length: 6.0, peak: 10.0, onset: 0.05 }
+        GustConfig { profile: GustProfile::OneMinusCosine, convention: GustConvention::Paper, length: 6.0, peak: 10.0, onset: 0.05 }
     }
 }
 
@@ -62,6 +95,12 @@ pub struct AeroConfig {
     pub alpha_deg: f64,
     /// Air density ρ [kg/m³].
     pub rho: f64,
+    /// Speed V_q [m/s] whose dynamic pressure ½ ρ V_q² turns the lattice's pressure
+    /// coefficients into loads; `None` uses V_inf (the physical convention). With `Some(V_q)`
+    /// every load is the V_inf solution scaled by (V_q / V_inf)², the companion script's
+    /// convention of a pressure coefficient applied at the cruise speed (FMI parameter
+    /// `dynamic_pressure_speed`, 0 meaning V_inf).
+    pub dynamic_pressure_speed: Option<f64>,
     /// The gust (length: tangent lane 1, peak: tangent lane 2).
     pub gust: GustConfig,
     /// Internal time step Δt [s]; one wake row of length V_inf Δt is shed per step.
@@ -91,6 +130,7 @@ impl AeroConfig {
             v_inf: 50.0,
             alpha_deg: 0.0,
             rho: 1.225,
+            dynamic_pressure_speed: None,
             gust: GustConfig::default(),
             dt: 0.005,
             wake_rows: 200,
@@ -110,6 +150,11 @@ impl AeroConfig {
         }
         if !(self.rho.is_finite() && self.rho > 0.0) {
             return bad("rho", self.rho, "must be finite and > 0 kg/m3");
+        }
+        if let Some(vq) = self.dynamic_pressure_speed {
+            if !(vq.is_finite() && vq > 0.0) {
+                return bad("dynamic_pressure_speed", vq, "must be finite and > 0 m/s (0 in the FMU means V_inf)");
+            }
         }
         if !(self.gust.length.is_finite() && self.gust.length > 0.0) {
             return bad("gust_length", self.gust.length, "must be finite and > 0 m");

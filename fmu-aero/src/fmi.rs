@@ -1,15 +1,15 @@
 //! The FMI 2.0 Co-Simulation adapter of the aerodynamic unit: a thin layer that maps the
 //! variable table (DESIGN.md section 3) onto [`AeroConfig`] and [`AeroSolver`].
 //!
-//! Parameters: `V_inf`, `alpha_deg`, `rho`, `gust_length`, `gust_peak`, `gust_onset`, the
-//! `wing.*` geometry, `time_step` (internal step), `wake_rows`, `tangents`. Outputs: the panel
+//! Parameters: `V_inf`, `alpha_deg`, `rho`, `dynamic_pressure_speed`, `gust_convention`,
+//! `gust_length`, `gust_peak`, `gust_onset`, the `wing.*` geometry, `time_step` (internal step), `wake_rows`, `tangents`. Outputs: the panel
 //! loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N] on the 6 x 24 load grid, `lift`, `CL`,
 //! `root_bending_moment`, `gust_velocity` (at the root leading edge) and, with
 //! `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1: V_inf,
 //! 2: gust_length, 3: gust_peak), each the derivative per unit change of that parameter.
 
-use crate::{AeroConfig, AeroError, AeroSolver, GustConfig, GustProfile, Loads, Start};
-use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, TableBuilder, Unit, UnitError, Values};
+use crate::{AeroConfig, AeroError, AeroSolver, GustConfig, GustConvention, GustProfile, Loads, Start};
+use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, Values};
 use wing::fmi::{tangent_prefix, PanelVars, WingParams, LOAD_GRID, TANGENT_PARAMETERS, unit_info};
 
 /// Scalar outputs of one set of loads.
@@ -50,6 +50,8 @@ pub struct Vars {
     v_inf: RealRef,
     alpha_deg: RealRef,
     rho: RealRef,
+    dynamic_pressure_speed: RealRef,
+    gust_convention: StringRef,
     gust_length: RealRef,
     gust_peak: RealRef,
     gust_onset: RealRef,
@@ -143,6 +145,19 @@ impl Unit for AeroUnit {
         let v_inf = t.real("V_inf", p, Some(r.v_inf), "m/s", "Free-stream speed (tangent channel 1)");
         let alpha_deg = t.real("alpha_deg", p, Some(r.alpha_deg), "deg", "Angle of attack of the free stream");
         let rho = t.real("rho", p, Some(r.rho), "kg/m3", "Air density");
+        let dynamic_pressure_speed = t.real(
+            "dynamic_pressure_speed",
+            p,
+            Some(0.0),
+            "m/s",
+            "Speed V_q whose dynamic pressure 1/2 rho V_q^2 turns the pressure coefficients into loads (loads scaled by (V_q/V_inf)^2); 0 = V_inf",
+        );
+        let gust_convention = t.string(
+            "gust_convention",
+            p,
+            Some("paper"),
+            "1-cos gust amplitude: 'paper' Vg = 1/2 Vp (1 - cos) (peak Vp), 'script' Vg = Vp (1 - cos) (peak 2 Vp)",
+        );
         let gust_length = t.real("gust_length", p, Some(r.gust.length), "m", "Length l_g of the 1-cos gust (tangent channel 2)");
         let gust_peak = t.real("gust_peak", p, Some(r.gust.peak), "m/s", "Peak vertical velocity Vp of the gust, positive up (tangent channel 3)");
         let gust_onset = t.real("gust_onset", p, Some(r.gust.onset), "s", "Time T0 at which the gust front reaches the root leading edge");
@@ -161,7 +176,7 @@ impl Unit for AeroUnit {
         let tangent = (0..3)
             .map(|k| LoadVars::declare(&mut t, &tangent_prefix(k), &format!("d/d{} (per unit of it) of the ", TANGENT_PARAMETERS[k])))
             .collect();
-        let vars = Vars { v_inf, alpha_deg, rho, gust_length, gust_peak, gust_onset, wing, time_step, wake_rows, refine, tangents, loads, gust_velocity, tangent };
+        let vars = Vars { v_inf, alpha_deg, rho, dynamic_pressure_speed, gust_convention, gust_length, gust_peak, gust_onset, wing, time_step, wake_rows, refine, tangents, loads, gust_velocity, tangent };
         let info = unit_info("GustAero", "gust_aero", "Unsteady vortex-lattice wing (Katz & Plotkin ring vortices, frozen wake, symmetry plane) in a convected 1-cos gust; per-panel loads on the 6 x 24 grid");
         Description::new(info, t.finish(), vars)
     }
@@ -177,6 +192,13 @@ impl Unit for AeroUnit {
             return Err(UnitError::Parameter { name: "lattice.refine".into(), value: refine.to_string(), reason: format!("must be 1 to {MAX_REFINE}") });
         }
         let r = refine as usize;
+        let convention = values.get_str(v.gust_convention);
+        let convention = GustConvention::parse(convention).ok_or_else(|| UnitError::Parameter {
+            name: "gust_convention".into(),
+            value: convention.into(),
+            reason: "must be 'paper' (1/2 Vp (1 - cos)) or 'script' (Vp (1 - cos))".into(),
+        })?;
+        let vq = values.get(v.dynamic_pressure_speed);
         let cfg = AeroConfig {
             wing: v.wing.read(values)?,
             nc: r * nc,
@@ -184,8 +206,10 @@ impl Unit for AeroUnit {
             v_inf: values.get(v.v_inf),
             alpha_deg: values.get(v.alpha_deg),
             rho: values.get(v.rho),
+            dynamic_pressure_speed: (vq != 0.0).then_some(vq),
             gust: GustConfig {
                 profile: GustProfile::OneMinusCosine,
+                convention,
                 length: values.get(v.gust_length),
                 peak: values.get(v.gust_peak),
                 onset: values.get(v.gust_onset),

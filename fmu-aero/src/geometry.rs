@@ -168,7 +168,7 @@ mod tests {
     fn flat_rectangular_lattice() {
         let w = wing::Wing {
             planform: wing::Planform { semi_span: 2.0, root_chord: 1.0, taper: 1.0, sweep_le_deg: 0.0, dihedral_deg: 0.0 },
-            airfoil: wing::Naca4::parse("0012").unwrap(),
+            airfoil: wing::Section::parse("NACA 0012").unwrap(),
         };
         let l = VortexLattice::new(&w, 4, 6).unwrap();
         // Ring rows at the panel quarter chords, last one a quarter panel behind the TE.

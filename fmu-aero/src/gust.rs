@@ -6,14 +6,15 @@
 //! time, Vg(t − (x − x_LE,root)/V_inf). Both profiles are written in terms of the distance
 //! the gust front has travelled past the point, ξ = (t − T0) V_inf − (x − x_LE,root) [m]:
 //!
-//! * 1-cos: w = ½ Vp (1 − cos(2π ξ / l_g)) for 0 < ξ < l_g, else 0;
+//! * 1-cos: w = a Vp (1 − cos(2π ξ / l_g)) for 0 < ξ < l_g, else 0, with a = ½ in the
+//!   paper's convention and a = 1 in its companion script's ([`GustConvention`]);
 //! * step:  w = Vp for ξ > 0, else 0.
 //!
 //! The functions are generic over [`Real`] so that their derivatives with respect to
 //! V_inf, l_g and Vp follow by forward-mode differentiation. The 1-cos profile and its first
 //! derivative vanish at both ends of the window, so the window limits need no tangent.
 
-use crate::config::{GustConfig, GustProfile};
+use crate::config::{GustConfig, GustConvention, GustProfile};
 use crate::dual::{Dual3, Real, LANE_GUST_LENGTH, LANE_GUST_PEAK, LANE_V_INF};
 
 /// Gust parameters on scalar type `S` (plain values, or seeded dual numbers).
@@ -21,6 +22,8 @@ use crate::dual::{Dual3, Real, LANE_GUST_LENGTH, LANE_GUST_PEAK, LANE_V_INF};
 pub struct Gust<S> {
     /// Profile.
     pub profile: GustProfile,
+    /// Amplitude convention of the 1-cos profile.
+    pub convention: GustConvention,
     /// Free-stream speed V_inf [m/s] (convection speed of the gust).
     pub v_inf: S,
     /// Gust length l_g [m].
@@ -36,7 +39,7 @@ pub struct Gust<S> {
 impl Gust<f64> {
     /// Plain-valued gust.
     pub fn new(g: &GustConfig, v_inf: f64, x_le_root: f64) -> Self {
-        Gust { profile: g.profile, v_inf, length: g.length, peak: g.peak, onset: g.onset, x_le_root }
+        Gust { profile: g.profile, convention: g.convention, v_inf, length: g.length, peak: g.peak, onset: g.onset, x_le_root }
     }
 }
 
@@ -46,6 +49,7 @@ impl Gust<Dual3> {
     pub fn seeded(g: &GustConfig, v_inf: f64, x_le_root: f64) -> Self {
         Gust {
             profile: g.profile,
+            convention: g.convention,
             v_inf: Dual3::variable(v_inf, LANE_V_INF),
             length: Dual3::variable(g.length, LANE_GUST_LENGTH),
             peak: Dual3::variable(g.peak, LANE_GUST_PEAK),
@@ -66,7 +70,8 @@ impl<S: Real> Gust<S> {
                 let ph = phase.value();
                 if ph > 0.0 && ph < 1.0 {
                     let c = (phase * (2.0 * std::f64::consts::PI)).cos();
-                    self.peak * 0.5 - self.peak * c * 0.5
+                    let a = self.convention.amplitude();
+                    self.peak * a - self.peak * c * a
                 } else {
                     S::cst(0.0)
                 }
@@ -95,6 +100,23 @@ mod tests {
         assert_eq!(g.velocity(0.0, 0.04), 0.0);
         assert_eq!(g.velocity(0.0, 0.05 + 6.0 / 50.0 + 1e-9), 0.0);
         assert!((g.velocity(1.0, 0.07 + 0.02) - g.velocity(0.0, 0.07)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_convention_sets_the_peak_to_vp_or_twice_vp() {
+        // Peak of Vg at the middle of the window: Vp for ½ Vp (1 − cos), 2 Vp for Vp (1 − cos);
+        // the cosine term's amplitude is Vp/2 or Vp.
+        for (convention, peak) in [(GustConvention::Paper, 10.0), (GustConvention::Script, 20.0)] {
+            let cfg = GustConfig { convention, ..GustConfig::default() };
+            let g = Gust::new(&cfg, 50.0, 0.0);
+            let samples: Vec<f64> = (0..=12_000).map(|k| g.velocity(0.0, 0.05 + k as f64 * 1e-5)).collect();
+            let max = samples.iter().cloned().fold(0.0, f64::max);
+            assert!((max - peak).abs() < 1e-12, "{convention:?}: max {max}");
+            assert_eq!(convention.amplitude() * cfg.peak, peak / 2.0);
+            assert!(samples.iter().all(|v| *v >= 0.0));
+        }
+        assert_eq!(GustConvention::parse("script"), Some(GustConvention::Script));
+        assert_eq!(GustConvention::parse("half"), None);
     }
 
     #[test]

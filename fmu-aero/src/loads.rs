@@ -12,8 +12,12 @@
 //! prescribed wake is left out of Q: for a planar wake it has no tangential component in
 //! the wake plane, and keeping it out keeps the loads linear in the circulations.
 //!
-//! Panel force [N] (wing frame): F_ij = Δp ΔS n_ij. Totals: lift ⟂ free stream
-//! L = Σ (F_z cos α − F_x sin α) [N]; CL = L / (½ ρ V_inf² S/2) on the half-wing area [-];
+//! Panel force [N] (wing frame): F_ij = s Δp ΔS n_ij, with s = (V_q / V_inf)² when the
+//! pressure coefficients are turned into loads at the dynamic pressure of another speed V_q
+//! (the companion script's convention, [`crate::AeroConfig::dynamic_pressure_speed`]), else
+//! s = 1. Totals: lift ⟂ free stream L = Σ (F_z cos α − F_x sin α) [N];
+//! CL = L / (½ ρ V_q² S/2) on the half-wing area [-] (V_q = V_inf by default), so CL is the
+//! lattice's own lift coefficient whatever the convention;
 //! root bending moment about the x axis at y = 0, M_x = Σ (y F_z − z F_y) at the load points
 //! [N·m] (positive when the half wing lifts).
 
@@ -54,6 +58,8 @@ pub struct FlowState<'a, S> {
     pub rho: f64,
     /// Free-stream speed V_inf [m/s].
     pub v_inf: S,
+    /// Speed V_q whose dynamic pressure the loads are scaled to [m/s] (V_inf by default).
+    pub q_speed: S,
     /// Free-stream direction d [-].
     pub dir: [f64; 3],
     /// Internal time step Δt [s] of the backward difference ∂Γ/∂t.
@@ -80,6 +86,7 @@ pub struct Totals<S> {
 pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put: impl FnMut(usize, [S; 3])) -> Totals<S> {
     let (nc, ns) = (lat.nc, lat.ns);
     let d = st.dir;
+    let scale = (st.q_speed / st.v_inf) * (st.q_speed / st.v_inf);
     let (mut lift, mut rbm) = (S::cst(0.0), S::cst(0.0));
     for i in 0..nc {
         for j in 0..ns {
@@ -93,7 +100,7 @@ pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put:
             let qc = q[0] * tc[0] + q[1] * tc[1] + q[2] * tc[2];
             let qs = q[0] * ts[0] + q[1] * ts[1] + q[2] * ts[2];
             let dp = (qc * (g - g_front) / lat.chord_len[k] + qs * (g - g_root) / lat.span_len[k] + (g - st.gamma_prev[k]) / st.dt) * st.rho;
-            let f = dp * lat.area[k];
+            let f = dp * scale * lat.area[k];
             let n = lat.normals[k];
             let force = [f * n[0], f * n[1], f * n[2]];
             let lp = lat.load_points[k];
@@ -102,6 +109,6 @@ pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put:
             put(k, force);
         }
     }
-    let q_dyn = st.v_inf * st.v_inf * (0.5 * st.rho * lat.half_area);
+    let q_dyn = st.q_speed * st.q_speed * (0.5 * st.rho * lat.half_area);
     Totals { lift, cl: lift / q_dyn, root_bending_moment: rbm }
 }

@@ -452,7 +452,8 @@ impl AeroSolver {
                 prev[p] = self.gamma_init[(p, 0)] + self.rhs[p];
                 gust[p] = self.gust.velocity(self.lat.collocation[p][0], t);
             }
-            let st = FlowState { rho: self.cfg.rho, v_inf: self.cfg.v_inf, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
+            let q_speed = self.cfg.dynamic_pressure_speed.unwrap_or(self.cfg.v_inf);
+            let st = FlowState { rho: self.cfg.rho, v_inf: self.cfg.v_inf, q_speed, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
             let loads = &mut self.loads;
             let tot = panel_loads(&self.lat, &st, |k, f| {
                 loads.fx[k] = f[0];
@@ -479,7 +480,9 @@ impl AeroSolver {
                 gust[p] = self.gust_seeded.velocity(self.lat.collocation[p][0], t);
             }
             let v = Dual3::variable(self.cfg.v_inf, crate::dual::LANE_V_INF);
-            let st = FlowState { rho: self.cfg.rho, v_inf: v, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
+            // V_q is a constant when given (no V_inf derivative), else V_inf itself.
+            let q_speed = self.cfg.dynamic_pressure_speed.map(<Dual3 as crate::dual::Real>::cst).unwrap_or(v);
+            let st = FlowState { rho: self.cfg.rho, v_inf: v, q_speed, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
             let (loads, tans) = (&mut self.loads, &mut self.tangent_loads);
             let tot = panel_loads(&self.lat, &st, |k, f| {
                 loads.fx[k] = f[0].v;

@@ -112,7 +112,7 @@ fn optimised_marching_equals_the_literal_scheme() {
                 assert_eq!(s.steps(), step);
                 let t = step as f64 * cfg.dt;
                 let w: Vec<f64> = (0..lat.panel_count()).map(|p| gust.velocity(lat.collocation[p][0], t)).collect();
-                let st = FlowState { rho: cfg.rho, v_inf: cfg.v_inf, dir: cfg.stream_direction(), dt: cfg.dt, gamma: &hist[step], gamma_prev: &hist[step - 1], gust: &w };
+                let st = FlowState { rho: cfg.rho, v_inf: cfg.v_inf, q_speed: cfg.v_inf, dir: cfg.stream_direction(), dt: cfg.dt, gamma: &hist[step], gamma_prev: &hist[step - 1], gust: &w };
                 let mut fz = vec![0.0; lat.panel_count()];
                 let tot = panel_loads(&lat, &st, |k, f| fz[k] = f[2]);
                 for k in 0..fz.len() {

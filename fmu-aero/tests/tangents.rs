@@ -2,7 +2,7 @@
 //! section 5: exact derivatives of the discrete solver with respect to V_inf, gust length
 //! and gust peak).
 
-use fmu_aero::{AeroConfig, AeroSolver, Loads, Start};
+use fmu_aero::{AeroConfig, AeroSolver, GustConvention, Loads, Start};
 
 /// A small tapered, cambered wing at 3° in the nominal gust; wake shorter than the run.
 fn small(start: Start) -> AeroConfig {
@@ -27,8 +27,9 @@ fn run(cfg: &AeroConfig) -> (Vec<Vec<f64>>, Vec<[Vec<f64>; 3]>) {
     (v, d)
 }
 
-fn check(start: Start) {
+fn check(start: Start, tweak: impl Fn(&mut AeroConfig)) {
     let mut cfg = small(start);
+    tweak(&mut cfg);
     cfg.tangents = true;
     let (v_ad, d_ad) = run(&cfg);
     let mut plain = cfg.clone();
@@ -80,12 +81,22 @@ fn check(start: Start) {
 
 #[test]
 fn tangents_match_central_differences_steady_start() {
-    check(Start::SteadyWake);
+    check(Start::SteadyWake, |_| {});
 }
 
 #[test]
 fn tangents_match_central_differences_impulsive_start() {
-    check(Start::Impulsive);
+    check(Start::Impulsive, |_| {});
+}
+
+/// The companion script's conventions: loads at the dynamic pressure of a fixed cruise speed
+/// (so d/dV_inf also differentiates the factor (V_q/V_inf)²) and the full-amplitude gust.
+#[test]
+fn tangents_match_central_differences_with_the_script_conventions() {
+    check(Start::SteadyWake, |c| {
+        c.dynamic_pressure_speed = Some(61.25);
+        c.gust.convention = GustConvention::Script;
+    });
 }
 
 #[test]

@@ -45,7 +45,7 @@ fn kussner_sharp_edged_gust() {
     let k = lift_slope(flat_rectangular(AR), NC, NS);
     let mut cfg = base(flat_rectangular(AR), NC, NS);
     let w0 = 0.01;
-    cfg.gust = GustConfig { profile: GustProfile::Step, length: 1.0, peak: w0, onset: 0.0 };
+    cfg.gust = GustConfig { profile: GustProfile::Step, length: 1.0, peak: w0, onset: 0.0, ..GustConfig::default() };
     cfg.wake_rows = 170; // covers the run (160 steps)
     let cl_ss = k * w0 / cfg.v_inf;
     let h = cl_history(cfg.clone(), cfg.dt, 10.0);
@@ -64,7 +64,7 @@ fn gust_peak(lg: f64, nc: usize) -> f64 {
     let k = lift_slope(flat_rectangular(AR), nc, NS);
     let mut cfg = base(flat_rectangular(AR), nc, NS);
     let w0 = 0.01;
-    cfg.gust = GustConfig { profile: GustProfile::OneMinusCosine, length: lg, peak: w0, onset: 0.0 };
+    cfg.gust = GustConfig { profile: GustProfile::OneMinusCosine, length: lg, peak: w0, onset: 0.0, ..GustConfig::default() };
     // The peak comes before the gust has fully passed (s < 2 L_g / c).
     let t_end = 0.8 * lg + 1.5;
     cfg.wake_rows = (t_end / cfg.dt).ceil() as usize + 2;

@@ -8,7 +8,7 @@ use fmu_aero::{AeroConfig, AeroSolver, GustConfig, GustProfile, Start};
 pub fn flat_rectangular(ar: f64) -> wing::Wing {
     wing::Wing {
         planform: wing::Planform { semi_span: 0.5 * ar, root_chord: 1.0, taper: 1.0, sweep_le_deg: 0.0, dihedral_deg: 0.0 },
-        airfoil: wing::Naca4::parse("0012").expect("code"),
+        airfoil: wing::Section::parse("NACA 0012").expect("code"),
     }
 }
 
@@ -21,7 +21,8 @@ pub fn base(wing: wing::Wing, nc: usize, ns: usize) -> AeroConfig {
         v_inf: 1.0,
         alpha_deg: 0.0,
         rho: 1.0,
-        gust: GustConfig { profile: GustProfile::OneMinusCosine, length: 1.0, peak: 0.0, onset: 0.0 },
+        dynamic_pressure_speed: None,
+        gust: GustConfig { profile: GustProfile::OneMinusCosine, length: 1.0, peak: 0.0, onset: 0.0, ..GustConfig::default() },
         dt: 1.0 / nc as f64,
         wake_rows: 1,
         start: Start::SteadyWake,
