@@ -89,7 +89,7 @@ enum Command {
         #[arg(long)]
         quiet: bool,
         /// Print this quantity of interest after the run: REDUCTION:comp.var[=NAME] with
-        /// REDUCTION max, min, mean or last (repeatable; adds to the system file's
+        /// REDUCTION max, min, mean, step_average or last (repeatable; adds to the system file's
         /// `org.gust-uq.master` annotation, e.g. max:struct.tip_dz=max_tip_displacement).
         #[arg(long = "qoi", value_name = "SPEC")]
         qoi: Vec<String>,

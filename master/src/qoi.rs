@@ -17,17 +17,25 @@ pub enum Reduction {
     Min,
     /// (1/N) Σ_k x(t_k) over the N communication points, t_0 included.
     Mean,
+    /// Σ_k x(t_k) / (N − 1): every communication point t_0 … t_(N−1) summed, divided by the
+    /// number of steps N − 1 (the companion script's average strain energy, which counts its
+    /// zero start and divides by the step count). Equals `mean` × N/(N − 1).
+    StepAverage,
     /// x at the last communication point.
     Last,
 }
 
 impl Reduction {
-    /// Parses `max`, `min`, `mean` or `last`.
+    /// Every reduction's name, as [`Reduction::parse`] reads them.
+    pub const NAMES: &'static str = "max, min, mean, step_average or last";
+
+    /// Parses `max`, `min`, `mean`, `step_average` or `last`.
     pub fn parse(s: &str) -> Option<Self> {
         Some(match s {
             "max" => Reduction::Max,
             "min" => Reduction::Min,
             "mean" => Reduction::Mean,
+            "step_average" => Reduction::StepAverage,
             "last" => Reduction::Last,
             _ => return None,
         })
@@ -39,6 +47,7 @@ impl Reduction {
             Reduction::Max => "max",
             Reduction::Min => "min",
             Reduction::Mean => "mean",
+            Reduction::StepAverage => "step_average",
             Reduction::Last => "last",
         }
     }
@@ -62,8 +71,21 @@ impl Reduction {
             Reduction::Max => pick(|a, b| a > b),
             Reduction::Min => pick(|a, b| a < b),
             Reduction::Mean => (h.iter().sum::<f64>() / h.len() as f64, None),
+            Reduction::StepAverage => (h.iter().sum::<f64>() / (h.len() - 1).max(1) as f64, None),
             Reduction::Last => (h[h.len() - 1], Some(h.len() - 1)),
         })
+    }
+
+    /// The derivative of the reduced value from the history `d` of the variable's tangent,
+    /// `at` being the index [`Reduction::apply`] returned: the tangent at that point for
+    /// max, min and last (the arg-max does not move under a small perturbation), the same
+    /// average of the tangents for mean and step_average. `None` for an empty history.
+    pub fn tangent(self, d: &[f64], at: Option<usize>) -> Option<f64> {
+        match (self, at) {
+            (Reduction::Mean | Reduction::StepAverage, _) => self.apply(d).map(|(v, _)| v),
+            (_, Some(k)) => d.get(k).copied(),
+            (_, None) => None,
+        }
     }
 }
 
@@ -85,7 +107,7 @@ impl QoiDef {
             None => (text, None),
         };
         let (r, var) = spec.split_once(':').ok_or_else(|| format!("--qoi {text:?}: expected REDUCTION:component.variable (e.g. max:struct.tip_dz)"))?;
-        let reduction = Reduction::parse(r).ok_or_else(|| format!("--qoi {text:?}: reduction {r:?} is not max, min, mean or last"))?;
+        let reduction = Reduction::parse(r).ok_or_else(|| format!("--qoi {text:?}: reduction {r:?} is not {}", Reduction::NAMES))?;
         Ok(QoiDef { name: name.map(str::to_string).unwrap_or_else(|| format!("{r}({var})")), reduction, variable: var.to_string() })
     }
 
@@ -119,7 +141,12 @@ mod tests {
         assert_eq!(Reduction::Min.apply(&h), Some((0.5, Some(4))));
         assert_eq!(Reduction::Mean.apply(&h), Some((1.9, None)));
         assert_eq!(Reduction::Last.apply(&h), Some((0.5, Some(4))));
+        assert_eq!(Reduction::StepAverage.apply(&h), Some((9.5 / 4.0, None)));
         assert_eq!(Reduction::Max.apply(&[]), None);
+        let d = [0.1, 0.2, 0.3, 0.4, 0.5];
+        assert_eq!(Reduction::Max.tangent(&d, Some(1)), Some(0.2));
+        assert_eq!(Reduction::StepAverage.tangent(&d, None), Some(1.5 / 4.0));
+        assert_eq!(Reduction::Mean.tangent(&d, None), Some(0.3));
     }
 
     #[test]

@@ -4,8 +4,9 @@
 //!
 //! Gradients come from the units' tangent channels: a second system file connects them and
 //! switches them on, and each QoI names, per input, the output that carries its tangent. The
-//! gradient of `max:v` is the tangent at the arg-max communication point; of `mean:v` the
-//! mean of the tangents; of `min:v` the tangent at the arg-min; of `last:v` the last one.
+//! gradient of `max:v` is the tangent at the arg-max communication point; of `mean:v` (and
+//! `step_average:v`) the same average of the tangents; of `min:v` the tangent at the
+//! arg-min; of `last:v` the last one ([`Reduction::tangent`]).
 //!
 //! The system files and every FMU are loaded once; each run instantiates afresh, so the
 //! model is safe to evaluate from many threads.
@@ -162,10 +163,7 @@ impl CosimModel {
                     .iter()
                     .map(|t| {
                         let d = column(t)?;
-                        Ok(match at {
-                            Some(k) => d[k],
-                            None => d.iter().sum::<f64>() / d.len() as f64,
-                        })
+                        q.reduction.tangent(d, at).ok_or_else(|| fail(format!("`{t}` has no sample at the QoI's point")))
                     })
                     .collect::<Result<Vec<f64>, ModelError>>()?;
                 gradients.push(g);

@@ -108,7 +108,7 @@ fn read_outputs_annotation(cx: &Ctx<'_>, el: &Element, exp: &mut Experiment) -> 
                 match d.name.as_str() {
                     "Qoi" => {
                         let r = need("reduction")?;
-                        let reduction = crate::qoi::Reduction::parse(r).ok_or_else(|| cx.invalid(d, "reduction", r, "max, min, mean or last"))?;
+                        let reduction = crate::qoi::Reduction::parse(r).ok_or_else(|| cx.invalid(d, "reduction", r, crate::qoi::Reduction::NAMES))?;
                         exp.qois.push(crate::qoi::QoiDef { name: need("name")?.to_string(), reduction, variable: need("variable")?.to_string() });
                     }
                     "Figure" => {
