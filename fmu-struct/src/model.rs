@@ -24,9 +24,11 @@
 //!   d(½uᵀKu) = uᵀK du, d(½vᵀMv) = vᵀM dv.
 
 mod energy;
+mod gravity;
 mod prepared;
 
 pub use energy::{Energies, EnergyForms};
+pub use gravity::{Gravity, ModalConstant, PointWeight, LPC_BOOMS};
 pub use prepared::{clear_cache, factorisation_count, prepare, Engine, Prepared, RootMoment, CACHE_CAPACITY};
 
 use crate::error::StructError;
@@ -195,6 +197,8 @@ pub struct StructConfig {
     pub vtk_dir: Option<PathBuf>,
     /// Lumped instead of consistent mass (`lumped_mass`).
     pub lumped_mass: bool,
+    /// Gravity loads (`gravity`, `booms.*`); off by default.
+    pub gravity: Gravity,
 }
 
 impl Default for StructConfig {
@@ -214,6 +218,7 @@ impl Default for StructConfig {
             tangent_channels: 0,
             vtk_dir: None,
             lumped_mass: false,
+            gravity: Gravity::default(),
         }
     }
 }
@@ -242,6 +247,9 @@ impl StructConfig {
         if self.tangent_channels > MAX_TANGENT_CHANNELS {
             return bad("tangent_channels", self.tangent_channels as f64, "must be 0 to 3");
         }
+        if let Err((name, value, why)) = self.gravity.validate(self.wing.planform.semi_span) {
+            return bad(name, value, why);
+        }
         if let SolverKind::Modal { modes } = self.solver {
             if !(1..=500).contains(&modes) {
                 return bad("modes", modes as f64, "must be 1 to 500");
@@ -261,13 +269,14 @@ impl StructConfig {
         };
         let mut k: Vec<u64> = [p.semi_span, p.root_chord, p.taper, p.sweep_le_deg, p.dihedral_deg]
             .iter()
-            .chain(&[self.wing.airfoil.m, self.wing.airfoil.p, self.wing.airfoil.t])
             .chain(&[b.front_spar, b.rear_spar, b.skin_thickness, b.spar_thickness, b.rib_thickness])
             .chain(&[b.material.e, b.material.nu, b.material.rho, self.dt, self.rayleigh_alpha, self.rayleigh_beta])
             .map(|x| x.to_bits())
             .collect();
+        k.extend(self.wing.airfoil.fingerprint());
         k.extend([b.ribs, b.chord_cells, b.height_cells, b.bay_cells, b.refine, self.nc, self.ns].map(|n| n as u64));
         k.extend([self.lumped_mass as u64, modes]);
+        k.extend(self.gravity.key());
         k
     }
 }
@@ -458,6 +467,9 @@ impl StructModel {
         let map = &self.prep.load_map;
         if let Engine::Full(_) = self.prep.engine {
             map.spread(&self.f_lp, &mut self.f_full);
+            if let Some(fc) = &self.prep.gravity_load {
+                self.f_full.iter_mut().zip(fc).for_each(|(f, c)| *f += c);
+            }
             for k in 0..tangents.len() {
                 map.spread(&self.df_lp[k], &mut self.df_full[k]);
             }
@@ -490,16 +502,17 @@ impl StructModel {
                 }
                 State::Full { states }
             }
-            Engine::Modal { basis, integrator, .. } => {
-                let mut one = |f: &[f64]| {
+            Engine::Modal { basis, integrator, constant, .. } => {
+                let mut one = |f: &[f64], c: Option<&ModalConstant>| {
                     basis.modal_force(f, &mut self.p);
+                    add_constant(&mut self.p, c);
                     match start {
                         Start::StaticEquilibrium => integrator.static_equilibrium(&self.p),
                         Start::Rest => integrator.at_rest(&self.p),
                     }
                 };
-                let phys = one(&self.f_lp);
-                let tan = self.df_lp.clone().iter().map(|df| one(df)).collect();
+                let phys = one(&self.f_lp, constant.as_ref());
+                let tan = self.df_lp.clone().iter().map(|df| one(df, None)).collect();
                 State::Modal { phys, tan }
             }
         };
@@ -529,8 +542,9 @@ impl StructModel {
                 }
                 nm.step_batch(states, &loads[..1 + self.df_full.len()])?;
             }
-            (Engine::Modal { basis, integrator, .. }, State::Modal { phys, tan }) => {
+            (Engine::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
                 basis.modal_force(&self.f_lp, &mut self.p);
+                add_constant(&mut self.p, constant.as_ref());
                 integrator.step(phys, &self.p);
                 for (s, df) in tan.iter_mut().zip(&self.df_lp) {
                     basis.modal_force(df, &mut self.p);
@@ -576,7 +590,7 @@ impl StructModel {
                     series.write(out.time, &wb.mesh, &phys.u)?;
                 }
             }
-            (Engine::Modal { basis, rbm_q, rbm_v, rbm_a, rbm_f, .. }, State::Modal { phys, tan }) => {
+            (Engine::Modal { basis, rbm_q, rbm_v, rbm_a, rbm_f, constant, .. }, State::Modal { phys, tan }) => {
                 let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
                 let rbm =
                     |s: &ModalState, f: &[f64]| dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f);
@@ -585,6 +599,15 @@ impl StructModel {
                 out.strain_energy = basis.strain_energy(&phys.q, &self.f_lp, &self.w);
                 out.kinetic_energy = 0.5 * dot(&phys.v, &phys.v);
                 out.root_bending_moment = rbm(phys, &self.f_lp);
+                if let Some(c) = constant {
+                    // With the constant load f_c: w = R_G F + w_c, tip += t_c, and
+                    // ½ (GF + f_c)ᵀ R (GF + f_c) = ½ Fᵀ R_G F + Fᵀ w_c + ½ e_c
+                    // (gravity module docs); the tangents need only the total w.
+                    out.strain_energy += dot(&self.f_lp, &c.w) + 0.5 * c.energy;
+                    self.w.iter_mut().zip(&c.w).for_each(|(w, wc)| *w += wc);
+                    out.tip_dz += c.tip;
+                    out.root_bending_moment += c.root_moment;
+                }
                 basis.load_point_displacements(&phys.q, &self.w, &mut self.u_lp);
                 for (k, s) in tan.iter().enumerate() {
                     let df = &self.df_lp[k];
@@ -610,6 +633,13 @@ impl StructModel {
             out.uz[p] = self.u_lp[3 * p + 2];
         }
         Ok(())
+    }
+}
+
+/// Adds the modal force of the constant load, if any, to `p`.
+fn add_constant(p: &mut [f64], c: Option<&ModalConstant>) {
+    if let Some(c) = c {
+        p.iter_mut().zip(&c.p).for_each(|(p, pc)| *p += pc);
     }
 }
 

@@ -11,7 +11,7 @@
 //!
 //! At chord fraction ξ and span y the section height is interpolated linearly between the
 //! lower and the upper skin, z/c = z_l(ξ) + (z_u(ξ) − z_l(ξ)) k/nz, with z_u, z_l the NACA
-//! 4-digit skin heights (thickness applied vertically, [`wing::Naca4::upper_z`]), and mapped
+//! section's skin heights (thickness applied vertically, [`wing::Section::upper_z`]), and mapped
 //! to the wing frame by [`wing::Wing::surface_point`].
 //!
 //! Cell orientation (counter-clockwise about the outward normal of the closed box): upper skin

@@ -187,7 +187,7 @@ pub fn wing_ssv() -> String {
             ("wing.taper", "Real", format!("{:?}", p.taper)),
             ("wing.sweep_le_deg", "Real", format!("{:?}", p.sweep_le_deg)),
             ("wing.dihedral_deg", "Real", format!("{:?}", p.dihedral_deg)),
-            ("wing.naca", "Integer", "2417".into()),
+            ("wing.section", "String", wing::Section::default().name()),
         ],
     )
 }

@@ -2,6 +2,7 @@
 //! and the process-wide cache that shares it between models of the same structure.
 
 use super::energy::EnergyForms;
+use super::gravity::ModalConstant;
 use super::{ModelError, SolverKind, StructConfig};
 use crate::assembly::{assemble, sparse_matvec, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
 use crate::error::StructError;
@@ -35,6 +36,8 @@ pub enum Engine {
         rbm_a: Vec<f64>,
         /// Coefficients of F [m]: Gᵀρ (loads taken directly by the supports) − Gᵀ R Kρ.
         rbm_f: Vec<f64>,
+        /// The gravity load projected onto the modes, if gravity is on.
+        constant: Option<ModalConstant>,
     },
 }
 
@@ -73,6 +76,8 @@ pub struct Prepared {
     pub energy_forms: EnergyForms,
     /// Total structural mass 1ₓᵀ M 1ₓ [kg].
     pub mass: f64,
+    /// The constant gravity load f_c [N] (full length), if gravity is on.
+    pub gravity_load: Option<Vec<f64>>,
     /// M_ff factorisation for the consistent rest start, made on first use.
     mass_factor: OnceLock<Result<SparseCholesky, StructError>>,
     /// Rayleigh (α, β).
@@ -170,6 +175,7 @@ impl Prepared {
             f_row: sparse_row(&rho, |d| !free(d)),
         };
         let (alpha, beta) = (cfg.rayleigh_alpha, cfg.rayleigh_beta);
+        let gravity_load = if cfg.gravity.is_on() { Some(cfg.gravity.nodal_forces(&cfg.wing, &wing_box, &assembled)?) } else { None };
         let engine = match cfg.solver {
             SolverKind::Full => Engine::Full(counted(Newmark::new(&assembled, &dofs, cfg.dt, alpha, beta))?),
             SolverKind::Modal { modes } => {
@@ -183,7 +189,11 @@ impl Prepared {
                     k_free[d] = 0.0;
                     m_free[d] = 0.0;
                 }
-                let basis = counted(ModalBasis::new(&assembled, &dofs, &statics, &load_map, m, &[tip, k_free]))?;
+                let basis = counted(ModalBasis::new(&assembled, &dofs, &statics, &load_map, m, &[tip.clone(), k_free.clone()]))?;
+                let constant = gravity_load
+                    .as_ref()
+                    .map(|f| ModalConstant::new(f, &basis, &statics, &load_map, &tip, &rho, &k_free))
+                    .transpose()?;
                 let integrator = ModalNewmark::new(&basis.omega, cfg.dt, alpha, beta);
                 let on_m: Vec<f64> =
                     basis.shapes.iter().map(|phi| m_free.iter().zip(phi).map(|(a, b)| a * b).sum()).collect();
@@ -194,7 +204,7 @@ impl Prepared {
                 let mut rho_g = vec![0.0; 3 * load_map.n_points];
                 load_map.gather(&rho, &mut rho_g);
                 let rbm_f = rho_g.iter().zip(k_f).map(|(r, k)| r - k).collect();
-                Engine::Modal { basis, integrator, rbm_q, rbm_v, rbm_a, rbm_f }
+                Engine::Modal { basis, integrator, rbm_q, rbm_v, rbm_a, rbm_f, constant }
             }
         };
         let energy_forms = EnergyForms::new(&assembled);
@@ -209,6 +219,7 @@ impl Prepared {
             root_moment,
             energy_forms,
             mass,
+            gravity_load,
             mass_factor: OnceLock::new(),
             rayleigh: (alpha, beta),
         })
