@@ -30,6 +30,8 @@ use crate::eigen::lowest_modes;
 use crate::error::StructError;
 use crate::loadmap::LoadMap;
 use crate::solver::StaticSolver;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 
 /// Number of load-point columns solved together when forming K⁻¹G.
 const BATCH: usize = 48;
@@ -139,35 +141,31 @@ impl ModalBasis {
         Ok(ModalBasis { m, n_f, omega, shapes, phi_g, r_g, functionals: projected })
     }
 
+    /// Φ_Gᵀ as a column-major m × 3 n_lp matrix (the row-major Φ_G read column by column).
+    fn phi_g_t(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.phi_g, self.m, self.n_f)
+    }
+
     /// Modal forces p = Φ_Gᵀ F [√kg·m/s²] of the load-point forces `f_lp` (3 n_lp) into `p`.
     pub fn modal_force(&self, f_lp: &[f64], p: &mut [f64]) {
-        p.iter_mut().for_each(|v| *v = 0.0);
-        for (c, &fc) in f_lp.iter().enumerate() {
-            if fc != 0.0 {
-                let row = &self.phi_g[c * self.m..(c + 1) * self.m];
-                p.iter_mut().zip(row).for_each(|(pi, r)| *pi += r * fc);
-            }
-        }
+        let f = MatRef::from_column_major_slice(f_lp, self.n_f, 1);
+        matmul(MatMut::from_column_major_slice_mut(p, self.m, 1), Accum::Replace, self.phi_g_t(), f, 1.0, Par::Seq);
     }
 
     /// Static-correction displacements of the load points w = R_G F [m] into `w`.
     pub fn residual(&self, f_lp: &[f64], w: &mut [f64]) {
         let n = self.n_f;
-        w.iter_mut().for_each(|v| *v = 0.0);
-        // R_G is symmetric: accumulate column by column (contiguous rows of the row-major R_G).
-        for (c, &fc) in f_lp.iter().enumerate() {
-            if fc != 0.0 {
-                let row = &self.r_g[c * n..(c + 1) * n];
-                w.iter_mut().zip(row).for_each(|(wi, r)| *wi += r * fc);
-            }
-        }
+        // R_G is symmetric, so its row-major storage read column-major is R_G itself.
+        let r = MatRef::from_column_major_slice(&self.r_g, n, n);
+        let f = MatRef::from_column_major_slice(f_lp, n, 1);
+        matmul(MatMut::from_column_major_slice_mut(w, n, 1), Accum::Replace, r, f, 1.0, Par::Seq);
     }
 
     /// Load-point displacements u_lp = Φ_G q + w [m] (w from [`ModalBasis::residual`]).
     pub fn load_point_displacements(&self, q: &[f64], w: &[f64], u_lp: &mut [f64]) {
-        for (c, out) in u_lp.iter_mut().enumerate() {
-            *out = w[c] + dot(&self.phi_g[c * self.m..(c + 1) * self.m], q);
-        }
+        u_lp.copy_from_slice(w);
+        let q = MatRef::from_column_major_slice(q, self.m, 1);
+        matmul(MatMut::from_column_major_slice_mut(u_lp, self.n_f, 1), Accum::Add, self.phi_g_t().transpose(), q, 1.0, Par::Seq);
     }
 
     /// Strain energy U = ½ qᵀΩ²q + ½ Fᵀw [J] with w = R_G F (module docs).
