@@ -20,17 +20,37 @@ fn minimum(v: &[f64]) -> f64 {
 }
 
 fn main() {
-    let reps: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let reps: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
     println!("coupled run, reference size, median of {reps} runs (ms); structure prepared once per process\n");
-    println!("{:<26} {:>12} {:>12} {:>10}", "model", "in-process", "FMI/master", "ratio");
+    println!(
+        "{:<26} {:>12} {:>12} {:>10}",
+        "model", "in-process", "FMI/master", "ratio"
+    );
     // (median, minimum) of the FMI runs without tangents, full and modal; on a shared machine
     // the minima are the steadier measure of the cost of tangents.
     let mut no_tangents = [(0.0, 0.0); 2];
     let mut summary = Vec::new();
-    for (label, modes, tangents) in [("full", 0, false), ("modal (20 modes)", 20, false), ("full + tangents", 0, true), ("modal + tangents", 20, true)] {
-        let opts = CaseOptions { modes, tangents, ..CaseOptions::default() };
-        let file = if tangents { "system_gradients.ssd" } else { "system.ssd" };
-        let case = CoSimCase::load(&system_file(file), &opts).expect("packaged units: run `cargo run --release -p master -- package` first");
+    for (label, modes, tangents) in [
+        ("full", 0, false),
+        ("modal (20 modes)", 20, false),
+        ("full + tangents", 0, true),
+        ("modal + tangents", 20, true),
+    ] {
+        let opts = CaseOptions {
+            modes,
+            tangents,
+            ..CaseOptions::default()
+        };
+        let file = if tangents {
+            "system_gradients.ssd"
+        } else {
+            "system.ssd"
+        };
+        let case = CoSimCase::load(&system_file(file), &opts)
+            .expect("packaged units: run `cargo run --release -p master -- package` first");
         let plan = case.plan().unwrap();
         // Warm both caches (the structure is prepared once per process and per library).
         run_in_process(FlightPoint::NOMINAL, &opts).unwrap();

@@ -18,13 +18,22 @@ fn run(nc: usize, ns: usize, dt_aero: f64, refine: usize) -> (f64, f64, usize) {
     a.dt = dt_aero;
     a.wake_rows = (1.0 / dt_aero).round() as usize;
     let mut aero = AeroSolver::new(a).unwrap();
-    let mut s = StructConfig { nc, ns, ..StructConfig::default() };
+    let mut s = StructConfig {
+        nc,
+        ns,
+        ..StructConfig::default()
+    };
     s.wing_box.refine = refine;
     let mut st = StructModel::new(s).unwrap();
     let cells = st.prepared().wing_box.mesh.quads.len();
-    let pl = |l: &fmu_aero::Loads| PanelLoads { fx: l.fx.clone(), fy: l.fy.clone(), fz: l.fz.clone() };
+    let pl = |l: &fmu_aero::Loads| PanelLoads {
+        fx: l.fx.clone(),
+        fy: l.fy.clone(),
+        fz: l.fz.clone(),
+    };
     st.initialize(&pl(aero.loads()), &[]).unwrap();
-    let (mut max_tip, mut se_sum, mut n) = (st.outputs().tip_dz, st.outputs().strain_energy, 1usize);
+    let (mut max_tip, mut se_sum, mut n) =
+        (st.outputs().tip_dz, st.outputs().strain_energy, 1usize);
     for _ in 0..100 {
         aero.advance(0.01).unwrap();
         st.step(&pl(aero.loads()), &[]).unwrap();
@@ -38,13 +47,19 @@ fn run(nc: usize, ns: usize, dt_aero: f64, refine: usize) -> (f64, f64, usize) {
 fn main() {
     println!("nominal point V 50 m/s, l_g 6 m, Vp 10 m/s; 1 s at 0.01 s; full model\n");
     println!("wing-box mesh (lattice 6 x 24):");
-    println!("{:>8} {:>8} {:>16} {:>18}", "refine", "cells", "max tip_dz [m]", "mean SE [J]");
+    println!(
+        "{:>8} {:>8} {:>16} {:>18}",
+        "refine", "cells", "max tip_dz [m]", "mean SE [J]"
+    );
     for r in [1, 2] {
         let (m, s, c) = run(6, 24, 0.005, r);
         println!("{r:>8} {c:>8} {m:>16.6} {s:>18.4}");
     }
     println!("\nlattice (reference mesh):");
-    println!("{:>8} {:>10} {:>16} {:>18}", "nc x ns", "dt [s]", "max tip_dz [m]", "mean SE [J]");
+    println!(
+        "{:>8} {:>10} {:>16} {:>18}",
+        "nc x ns", "dt [s]", "max tip_dz [m]", "mean SE [J]"
+    );
     for (nc, ns, dt) in [(4, 16, 0.01), (6, 24, 0.005), (12, 48, 0.0025)] {
         let (m, s, _) = run(nc, ns, dt, 1);
         println!("{:>8} {dt:>10} {m:>16.6} {s:>18.4}", format!("{nc}x{ns}"));

@@ -15,24 +15,50 @@ pub struct CoSimCase {
     record: Vec<String>,
 }
 
-const SCALARS: [&str; 5] = ["aero.gust_velocity", "aero.lift", "struct.tip_dz", "struct.strain_energy", "struct.kinetic_energy"];
+const SCALARS: [&str; 5] = [
+    "aero.gust_velocity",
+    "aero.lift",
+    "struct.tip_dz",
+    "struct.strain_energy",
+    "struct.kinetic_energy",
+];
 
 impl CoSimCase {
     /// Loads `system_file` (e.g. `examples/lpc_gust/system.ssd`, or `system_gradients.ssd`
     /// for tangents) for runs with `opts`.
     pub fn load(system_file: &Path, opts: &CaseOptions) -> Result<Self, CaseError> {
         let system = System::load(system_file).map_err(|e| CaseError::Master(e.to_string()))?;
-        let mut texts = vec![format!("struct.time_step={}", opts.step), format!("struct.modes={}", opts.modes), format!("struct.mesh.refine={}", opts.mesh_refine)];
+        let mut texts = opts.setup.settings();
+        texts.extend([
+            format!("struct.time_step={}", opts.step),
+            format!("struct.modes={}", opts.modes),
+            format!("struct.mesh.refine={}", opts.mesh_refine),
+            format!("aero.lattice.refine={}", opts.lattice_refine),
+        ]);
         if let Some((c, h, b)) = opts.mesh_cells {
-            texts.extend([format!("struct.mesh.chord_cells={c}"), format!("struct.mesh.height_cells={h}"), format!("struct.mesh.bay_cells={b}")]);
+            texts.extend([
+                format!("struct.mesh.chord_cells={c}"),
+                format!("struct.mesh.height_cells={h}"),
+                format!("struct.mesh.bay_cells={b}"),
+            ]);
         }
         if let Some((dt, rows)) = opts.aero_step {
-            texts.extend([format!("aero.time_step={dt}"), format!("aero.wake_rows={rows}")]);
+            texts.extend([
+                format!("aero.time_step={dt}"),
+                format!("aero.wake_rows={rows}"),
+            ]);
         }
         if opts.tangents {
-            texts.extend(["aero.tangents=true".to_string(), "struct.tangents=true".to_string()]);
+            texts.extend([
+                "aero.tangents=true".to_string(),
+                "struct.tangents=true".to_string(),
+            ]);
         }
-        let settings = texts.iter().map(|t| system.parse_setting(t)).collect::<Result<Vec<_>, _>>().map_err(|e| CaseError::Master(e.to_string()))?;
+        let settings = texts
+            .iter()
+            .map(|t| system.parse_setting(t))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| CaseError::Master(e.to_string()))?;
         let mut record: Vec<String> = SCALARS.iter().map(|s| s.to_string()).collect();
         if opts.tangents {
             for k in 1..=3 {
@@ -40,7 +66,12 @@ impl CoSimCase {
                 record.push(format!("struct.tangent[{k}].strain_energy"));
             }
         }
-        Ok(CoSimCase { system, opts: opts.clone(), settings, record })
+        Ok(CoSimCase {
+            system,
+            opts: opts.clone(),
+            settings,
+            record,
+        })
     }
 
     /// The loaded system.
@@ -62,19 +93,31 @@ impl CoSimCase {
 
     /// Settings of a flight point.
     pub fn point_settings(&self, point: FlightPoint) -> Result<Vec<Setting>, CaseError> {
-        [("V_inf", point.v_inf), ("gust_length", point.gust_length), ("gust_peak", point.gust_peak)]
-            .iter()
-            .map(|(n, v)| self.system.parse_setting(&format!("aero.{n}={v:?}")))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| CaseError::Master(e.to_string()))
+        [
+            ("V_inf", point.v_inf),
+            ("gust_length", point.gust_length),
+            ("gust_peak", point.gust_peak),
+        ]
+        .iter()
+        .map(|(n, v)| self.system.parse_setting(&format!("aero.{n}={v:?}")))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CaseError::Master(e.to_string()))
     }
 
     /// Runs `point` through the master with a ready `plan`.
-    pub fn run_with_plan(&self, plan: &Plan<'_>, point: FlightPoint) -> Result<CaseResult, CaseError> {
+    pub fn run_with_plan(
+        &self,
+        plan: &Plan<'_>,
+        point: FlightPoint,
+    ) -> Result<CaseResult, CaseError> {
         let extra = self.point_settings(point)?;
-        let (t, _stats) = plan.run_with(&extra, &mut |_, _| {}).map_err(|e| CaseError::Master(e.to_string()))?;
+        let (t, _stats) = plan
+            .run_with(&extra, &mut |_, _| {})
+            .map_err(|e| CaseError::Master(e.to_string()))?;
         let col = |n: &str| -> Result<Vec<f64>, CaseError> {
-            t.real(n).map(<[f64]>::to_vec).ok_or_else(|| CaseError::Master(format!("{n} was not recorded")))
+            t.real(n)
+                .map(<[f64]>::to_vec)
+                .ok_or_else(|| CaseError::Master(format!("{n} was not recorded")))
         };
         let mut traj = Trajectories {
             time: t.time.clone(),
@@ -86,13 +129,24 @@ impl CoSimCase {
             ..Trajectories::default()
         };
         if self.opts.tangents {
-            let tip: Vec<Vec<f64>> = (1..=3).map(|k| col(&format!("struct.tangent[{k}].tip_dz"))).collect::<Result<_, _>>()?;
-            let se: Vec<Vec<f64>> = (1..=3).map(|k| col(&format!("struct.tangent[{k}].strain_energy"))).collect::<Result<_, _>>()?;
-            traj.tip_dz_tangent = (0..traj.time.len()).map(|i| [tip[0][i], tip[1][i], tip[2][i]]).collect();
-            traj.strain_energy_tangent = (0..traj.time.len()).map(|i| [se[0][i], se[1][i], se[2][i]]).collect();
+            let tip: Vec<Vec<f64>> = (1..=3)
+                .map(|k| col(&format!("struct.tangent[{k}].tip_dz")))
+                .collect::<Result<_, _>>()?;
+            let se: Vec<Vec<f64>> = (1..=3)
+                .map(|k| col(&format!("struct.tangent[{k}].strain_energy")))
+                .collect::<Result<_, _>>()?;
+            traj.tip_dz_tangent = (0..traj.time.len())
+                .map(|i| [tip[0][i], tip[1][i], tip[2][i]])
+                .collect();
+            traj.strain_energy_tangent = (0..traj.time.len())
+                .map(|i| [se[0][i], se[1][i], se[2][i]])
+                .collect();
         }
-        let qois = traj.qois();
-        Ok(CaseResult { trajectories: traj, qois })
+        let qois = traj.qois(self.opts.setup.averaging);
+        Ok(CaseResult {
+            trajectories: traj,
+            qois,
+        })
     }
 
     /// Runs `point` through the master.

@@ -4,11 +4,25 @@
 
 use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Trajectories};
 use fmu_aero::{AeroConfig, AeroSolver, Loads};
-use fmu_struct::model::{PanelLoads, SolverKind, StructConfig, StructModel};
+use fmu_struct::model::{
+    Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, LPC_BOOMS,
+};
+
+fn section(opts: &CaseOptions) -> Result<wing::Section, CaseError> {
+    wing::Section::parse(&opts.setup.section).map_err(|e| CaseError::Options(e.to_string()))
+}
 
 /// The aerodynamic configuration of `point` under `opts`.
-pub fn aero_config(point: FlightPoint, opts: &CaseOptions) -> AeroConfig {
+pub fn aero_config(point: FlightPoint, opts: &CaseOptions) -> Result<AeroConfig, CaseError> {
     let mut cfg = AeroConfig::reference();
+    let s = &opts.setup;
+    cfg.wing.airfoil = section(opts)?;
+    cfg.alpha_deg = s.alpha_deg;
+    cfg.gust.onset = s.gust_onset;
+    cfg.gust.convention = s.gust_convention;
+    cfg.dynamic_pressure_speed = s.dynamic_pressure_speed;
+    cfg.nc *= opts.lattice_refine;
+    cfg.ns *= opts.lattice_refine;
     cfg.v_inf = point.v_inf;
     cfg.gust.length = point.gust_length;
     cfg.gust.peak = point.gust_peak;
@@ -17,37 +31,82 @@ pub fn aero_config(point: FlightPoint, opts: &CaseOptions) -> AeroConfig {
         cfg.dt = dt;
         cfg.wake_rows = rows;
     }
-    cfg
+    Ok(cfg)
 }
 
 /// The structural configuration under `opts`.
-pub fn struct_config(opts: &CaseOptions) -> StructConfig {
-    let mut cfg = StructConfig { dt: opts.step, tangent_channels: if opts.tangents { 3 } else { 0 }, ..StructConfig::default() };
-    cfg.solver = if opts.modes == 0 { SolverKind::Full } else { SolverKind::Modal { modes: opts.modes } };
+pub fn struct_config(opts: &CaseOptions) -> Result<StructConfig, CaseError> {
+    let mut cfg = StructConfig {
+        dt: opts.step,
+        tangent_channels: if opts.tangents { 3 } else { 0 },
+        ..StructConfig::default()
+    };
+    let s = &opts.setup;
+    cfg.wing.airfoil = section(opts)?;
+    cfg.start = if s.start_at_rest {
+        Start::Rest
+    } else {
+        Start::StaticEquilibrium
+    };
+    cfg.wing_box.rib_thickness = s.rib_thickness;
+    cfg.gravity = Gravity {
+        g: s.gravity,
+        points: LPC_BOOMS.to_vec(),
+    };
+    cfg.solver = if opts.modes == 0 {
+        SolverKind::Full
+    } else {
+        SolverKind::Modal { modes: opts.modes }
+    };
     cfg.wing_box.refine = opts.mesh_refine;
     if let Some((c, h, b)) = opts.mesh_cells {
         cfg.wing_box.chord_cells = c;
         cfg.wing_box.height_cells = h;
         cfg.wing_box.bay_cells = b;
     }
-    cfg
+    Ok(cfg)
 }
 
-fn panel_loads(l: &Loads) -> PanelLoads {
-    PanelLoads { fx: l.fx.clone(), fy: l.fy.clone(), fz: l.fz.clone() }
+/// The loads of the aerodynamic solver on the load grid (summed onto it from a refined
+/// lattice, as the aerodynamic unit does).
+fn panel_loads(l: &Loads, refine: usize) -> PanelLoads {
+    if refine == 1 {
+        return PanelLoads {
+            fx: l.fx.clone(),
+            fy: l.fy.clone(),
+            fz: l.fz.clone(),
+        };
+    }
+    let (nc, ns) = wing::fmi::LOAD_GRID;
+    let mut c = Loads::default();
+    fmu_aero::fmi::coarsen(l, refine, nc, ns, &mut c);
+    PanelLoads {
+        fx: c.fx,
+        fy: c.fy,
+        fz: c.fz,
+    }
 }
 
 /// Runs the coupled case for `point` with both solvers in-process.
 pub fn run_in_process(point: FlightPoint, opts: &CaseOptions) -> Result<CaseResult, CaseError> {
     let steps = (opts.stop_time / opts.step).round();
     if !(steps >= 1.0 && (steps * opts.step - opts.stop_time).abs() < 1e-9 * opts.stop_time) {
-        return Err(CaseError::Options(format!("stop time {} s is not a whole number of steps {} s", opts.stop_time, opts.step)));
+        return Err(CaseError::Options(format!(
+            "stop time {} s is not a whole number of steps {} s",
+            opts.stop_time, opts.step
+        )));
     }
-    let mut aero = AeroSolver::new(aero_config(point, opts))?;
-    let mut structure = StructModel::new(struct_config(opts))?;
+    let mut aero = AeroSolver::new(aero_config(point, opts)?)?;
+    let mut structure = StructModel::new(struct_config(opts)?)?;
     let ntan = if opts.tangents { 3 } else { 0 };
-    let tangent_loads = |a: &AeroSolver| -> Vec<PanelLoads> { (0..ntan).filter_map(|k| a.tangent(k)).map(panel_loads).collect() };
-    structure.initialize(&panel_loads(aero.loads()), &tangent_loads(&aero))?;
+    let r = opts.lattice_refine;
+    let tangent_loads = |a: &AeroSolver| -> Vec<PanelLoads> {
+        (0..ntan)
+            .filter_map(|k| a.tangent(k))
+            .map(|l| panel_loads(l, r))
+            .collect()
+    };
+    structure.initialize(&panel_loads(aero.loads(), r), &tangent_loads(&aero))?;
     let mut traj = Trajectories::default();
     let mut record = |a: &AeroSolver, s: &StructModel, t: f64| {
         let o = s.outputs();
@@ -58,19 +117,27 @@ pub fn run_in_process(point: FlightPoint, opts: &CaseOptions) -> Result<CaseResu
         traj.tip_dz.push(o.tip_dz);
         traj.strain_energy.push(o.strain_energy);
         traj.kinetic_energy.push(o.kinetic_energy);
-        let work: f64 = (0..l.fz.len()).map(|p| l.fx[p] * o.ux[p] + l.fy[p] * o.uy[p] + l.fz[p] * o.uz[p]).sum();
+        let g = panel_loads(l, r);
+        let work: f64 = (0..g.fz.len())
+            .map(|p| g.fx[p] * o.ux[p] + g.fy[p] * o.uy[p] + g.fz[p] * o.uz[p])
+            .sum();
         traj.load_work.push(work);
         if ntan > 0 {
-            traj.tip_dz_tangent.push([0, 1, 2].map(|k| o.tangents[k].tip_dz));
-            traj.strain_energy_tangent.push([0, 1, 2].map(|k| o.tangents[k].strain_energy));
+            traj.tip_dz_tangent
+                .push([0, 1, 2].map(|k| o.tangents[k].tip_dz));
+            traj.strain_energy_tangent
+                .push([0, 1, 2].map(|k| o.tangents[k].strain_energy));
         }
     };
     record(&aero, &structure, 0.0);
     for k in 1..=steps as usize {
         aero.advance(opts.step)?;
-        structure.step(&panel_loads(aero.loads()), &tangent_loads(&aero))?;
+        structure.step(&panel_loads(aero.loads(), r), &tangent_loads(&aero))?;
         record(&aero, &structure, k as f64 * opts.step);
     }
-    let qois = traj.qois();
-    Ok(CaseResult { trajectories: traj, qois })
+    let qois = traj.qois(opts.setup.averaging);
+    Ok(CaseResult {
+        trajectories: traj,
+        qois,
+    })
 }

@@ -14,11 +14,13 @@
 pub mod cosim;
 pub mod inprocess;
 pub mod qoi;
+pub mod setup;
 pub mod system;
 
 pub use cosim::CoSimCase;
 pub use inprocess::run_in_process;
 pub use qoi::{Qois, Trajectories};
+pub use setup::{Averaging, Setup};
 
 /// The uncertain inputs of the study (DESIGN.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,7 +35,11 @@ pub struct FlightPoint {
 
 impl FlightPoint {
     /// The nominal point: V_inf 50 m/s, l_g 6 m, Vp 10 m/s.
-    pub const NOMINAL: FlightPoint = FlightPoint { v_inf: 50.0, gust_length: 6.0, gust_peak: 10.0 };
+    pub const NOMINAL: FlightPoint = FlightPoint {
+        v_inf: 50.0,
+        gust_length: 6.0,
+        gust_peak: 10.0,
+    };
 
     /// As the vector (V_inf, l_g, Vp) the UQ layer uses.
     pub fn to_array(self) -> [f64; 3] {
@@ -59,11 +65,26 @@ pub struct CaseOptions {
     pub mesh_cells: Option<(usize, usize, usize)>,
     /// Aerodynamic internal step [s] and wake rows; `None` keeps the reference values.
     pub aero_step: Option<(f64, usize)>,
+    /// Lattice refinement r of the aerodynamic unit: a (6r) x (24r) lattice whose forces are
+    /// summed onto the 6 x 24 load grid (`aero.lattice.refine`; 1: the reference lattice).
+    pub lattice_refine: usize,
+    /// The physical setup (baseline or paper case, or a rung between them).
+    pub setup: Setup,
 }
 
 impl Default for CaseOptions {
     fn default() -> Self {
-        CaseOptions { stop_time: 1.0, step: 0.01, modes: 0, tangents: false, mesh_refine: 1, mesh_cells: None, aero_step: None }
+        CaseOptions {
+            stop_time: 1.0,
+            step: 0.01,
+            modes: 0,
+            tangents: false,
+            mesh_refine: 1,
+            mesh_cells: None,
+            aero_step: None,
+            lattice_refine: 1,
+            setup: Setup::baseline(),
+        }
     }
 }
 

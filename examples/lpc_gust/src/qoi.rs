@@ -1,6 +1,8 @@
 //! Trajectories at the communication points and the study's quantities of interest
 //! (DESIGN.md section 4): maximum tip displacement and average strain energy, and their
-//! gradients (the tangent at the arg-max step; the mean of the tangents).
+//! gradients (the tangent at the arg-max step; the same average of the tangents).
+
+use crate::setup::Averaging;
 
 /// Histories at the communication points t_k = k Δt.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -31,26 +33,31 @@ pub struct Trajectories {
 pub struct Qois {
     /// max_k tip_dz(t_k) [m].
     pub max_tip_dz: f64,
-    /// mean_k strain_energy(t_k) [J].
-    pub mean_strain_energy: f64,
+    /// Average of strain_energy(t_k) [J] ([`Averaging`]).
+    pub avg_strain_energy: f64,
     /// Communication point of the maximum [s].
     pub time_of_max: f64,
     /// Gradient of `max_tip_dz`: the tangent at the arg-max step.
     pub max_tip_dz_gradient: Option<[f64; 3]>,
-    /// Gradient of `mean_strain_energy`: the mean of the tangents.
-    pub mean_strain_energy_gradient: Option<[f64; 3]>,
+    /// Gradient of `avg_strain_energy`: the same average of the tangents.
+    pub avg_strain_energy_gradient: Option<[f64; 3]>,
 }
 
 impl Trajectories {
-    /// Reduces the histories to the QoIs (first maximum on ties).
-    pub fn qois(&self) -> Qois {
+    /// Reduces the histories to the QoIs (first maximum on ties), averaging the strain
+    /// energy as `averaging` says.
+    pub fn qois(&self, averaging: Averaging) -> Qois {
         let mut arg = 0;
         for (k, &v) in self.tip_dz.iter().enumerate() {
             if v > self.tip_dz[arg] {
                 arg = k;
             }
         }
-        let n = self.strain_energy.len().max(1) as f64;
+        let points = self.strain_energy.len().max(1);
+        let n = match averaging {
+            Averaging::Mean => points,
+            Averaging::StepAverage => (points - 1).max(1),
+        } as f64;
         let mean = self.strain_energy.iter().sum::<f64>() / n;
         let has_tangents = !self.tip_dz_tangent.is_empty();
         let mean_tangent = has_tangents.then(|| {
@@ -64,10 +71,10 @@ impl Trajectories {
         });
         Qois {
             max_tip_dz: self.tip_dz.get(arg).copied().unwrap_or(f64::NAN),
-            mean_strain_energy: mean,
+            avg_strain_energy: mean,
             time_of_max: self.time.get(arg).copied().unwrap_or(f64::NAN),
             max_tip_dz_gradient: has_tangents.then(|| self.tip_dz_tangent[arg]),
-            mean_strain_energy_gradient: mean_tangent,
+            avg_strain_energy_gradient: mean_tangent,
         }
     }
 }

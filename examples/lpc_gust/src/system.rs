@@ -1,13 +1,20 @@
 //! The SSP 1.0 system files of the case (SSP 1.0 standard, sections 5.3-5.4), generated here
 //! so that the 432 load connections (and 1728 with tangents) are written without a typo, and
-//! checked in so that users can read and edit them: `system.ssd` (loads only),
-//! `system_gradients.ssd` (loads and the three tangent channels, tangents on in both units),
-//! `wing.ssv` (the geometry, bound to both units: set in one place) and `flight.ssv` (the
-//! flight and gust of the nominal point, bound to the aerodynamic unit); `system_beam*.ssd`
-//! are the same with the box-beam unit, one line apart.
+//! checked in so that users can read and edit them. Two cases, each in its own folder:
 //!
-//! To swap the structural unit, change the `source` of the component `struct` (one line).
+//! - the baseline (`examples/lpc_gust/`): `system.ssd` (loads only), `system_gradients.ssd`
+//!   (loads and the three tangent channels, tangents on in both units), `wing.ssv` (the
+//!   geometry, bound to both units: set in one place) and `flight.ssv` (flight and gust of
+//!   the nominal point, bound to the aerodynamic unit);
+//! - the paper case (`examples/lpc_gust/paper/`, [`Setup::paper`]): the same files with its
+//!   setup, plus `structure.ssv` (start at rest, rib thickness) bound to the structural unit,
+//!   and the strain energy averaged as the companion script does.
+//!
+//! `system_beam*.ssd` are the same with the box-beam unit, one line apart: to swap the
+//! structural unit, change the `source` of the component `struct` (one line).
 
+use crate::setup::Setup;
+use fmu_aero::GustConvention;
 use wing::fmi::{tangent_prefix, LOAD_GRID};
 use wing::panel_var;
 
@@ -30,8 +37,58 @@ impl Variant {
     }
 }
 
-/// Where the packaged units are, relative to this folder.
+/// Where the packaged units are, relative to the baseline's folder.
 pub const FMU_DIR: &str = "../../target/fmu";
+
+/// A case: a folder of system files for one [`Setup`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Folder relative to `examples/lpc_gust` (`""` for the baseline).
+    pub folder: &'static str,
+    /// SSD system name.
+    pub name: &'static str,
+    /// Its setup.
+    pub setup: Setup,
+}
+
+impl Case {
+    /// The baseline case in `examples/lpc_gust/`.
+    pub fn baseline() -> Self {
+        Case {
+            folder: "",
+            name: "lpc_gust",
+            setup: Setup::baseline(),
+        }
+    }
+
+    /// The paper case in `examples/lpc_gust/paper/`.
+    pub fn paper() -> Self {
+        Case {
+            folder: "paper",
+            name: "lpc_gust_paper",
+            setup: Setup::paper(),
+        }
+    }
+
+    /// Where the packaged units are, relative to the case's folder.
+    fn fmu_dir(&self) -> String {
+        if self.folder.is_empty() {
+            FMU_DIR.to_string()
+        } else {
+            format!("../{FMU_DIR}")
+        }
+    }
+
+    /// Whether the structural unit gets a parameter file of its own (the paper case).
+    fn has_structure_ssv(&self) -> bool {
+        !self.folder.is_empty()
+    }
+
+    /// The case's system file `file_name` (e.g. `system.ssd`).
+    pub fn file(&self, file_name: &str) -> std::path::PathBuf {
+        folder().join(self.folder).join(file_name)
+    }
+}
 
 fn load_names(variant: Variant) -> Vec<String> {
     let (nc, ns) = LOAD_GRID;
@@ -54,7 +111,12 @@ fn load_names(variant: Variant) -> Vec<String> {
 
 /// The outputs of the structural interface (DESIGN.md section 3) with their units.
 fn struct_outputs(variant: Variant) -> Vec<(String, &'static str)> {
-    let scalars = [("tip_dz", "m"), ("strain_energy", "J"), ("kinetic_energy", "J"), ("root_bending_moment", "N.m")];
+    let scalars = [
+        ("tip_dz", "m"),
+        ("strain_energy", "J"),
+        ("kinetic_energy", "J"),
+        ("root_bending_moment", "N.m"),
+    ];
     let mut out: Vec<(String, &str)> = scalars.iter().map(|(n, u)| (n.to_string(), *u)).collect();
     out.push(("mass".into(), "kg"));
     let (nc, ns) = LOAD_GRID;
@@ -67,43 +129,52 @@ fn struct_outputs(variant: Variant) -> Vec<(String, &'static str)> {
     }
     if variant == Variant::Gradients {
         for k in 0..3 {
-            out.extend(scalars.iter().map(|(n, u)| (format!("{}{n}", tangent_prefix(k)), *u)));
+            out.extend(
+                scalars
+                    .iter()
+                    .map(|(n, u)| (format!("{}{n}", tangent_prefix(k)), *u)),
+            );
         }
     }
     out
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('"', "&quot;")
 }
 
 /// The structural units this case ships with: the MITC4 shell wing box (the reference) and
 /// the box beam (`fmu-beam`), by model identifier.
 pub const STRUCTURAL_UNITS: [&str; 2] = ["gust_struct", "gust_beam"];
 
-/// The text of the `.ssd` file of `variant` with the shell unit.
-pub fn ssd(variant: Variant) -> String {
-    ssd_with(variant, STRUCTURAL_UNITS[0])
-}
-
-/// The text of the `.ssd` file of `variant` with the structural unit `unit` (a model
-/// identifier; the files differ in the one `source` line).
-pub fn ssd_with(variant: Variant, unit: &str) -> String {
+/// The text of the `.ssd` file of `variant` of `case` with the structural unit `unit` (a
+/// model identifier; the shell and beam files differ in the one `source` line).
+pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
     let names = load_names(variant);
+    let fmu_dir = case.fmu_dir();
     let mut s = String::new();
-    s.push_str(r#"<?xml version="1.0" encoding="UTF-8"?>
+    s.push_str(&format!(r#"<?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated by `cargo run -p lpc-gust --example write_system`; edit the generator
      (examples/lpc_gust/src/system.rs) or this file by hand. -->
-<ssd:SystemStructureDescription version="1.0" name="lpc_gust"
+<ssd:SystemStructureDescription version="1.0" name="{name}"
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
     xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
-  <ssd:System name="lpc_gust" description="Lift-Plus-Cruise half wing in a 1-cos gust: vortex-lattice loads to the wing box, one-way, every 0.01 s">
+  <ssd:System name="{name}" description="Lift-Plus-Cruise half wing in a 1-cos gust: vortex-lattice loads to the wing box, one-way, every 0.01 s">
     <ssd:Elements>
-"#);
-    let component = |s: &mut String, name: &str, fmu: &str, kind: &str, bindings: &[&str], outputs: &[(String, &str)]| {
-        s.push_str(&format!("      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\"\n"));
-        s.push_str(&format!("          source=\"{FMU_DIR}/{fmu}.fmu\">\n"));
+"#, name = case.name));
+    let component = |s: &mut String,
+                     name: &str,
+                     fmu: &str,
+                     kind: &str,
+                     bindings: &[&str],
+                     outputs: &[(String, &str)]| {
+        s.push_str(&format!(
+            "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\"\n"
+        ));
+        s.push_str(&format!("          source=\"{fmu_dir}/{fmu}.fmu\">\n"));
         s.push_str("        <ssd:Connectors>\n");
         for n in &names {
             s.push_str(&format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real unit=\"N\"/></ssd:Connector>\n", escape(n)));
@@ -113,7 +184,9 @@ pub fn ssd_with(variant: Variant, unit: &str) -> String {
         }
         s.push_str("        </ssd:Connectors>\n        <ssd:ParameterBindings>\n");
         for b in bindings {
-            s.push_str(&format!("          <ssd:ParameterBinding source=\"{b}\"/>\n"));
+            s.push_str(&format!(
+                "          <ssd:ParameterBinding source=\"{b}\"/>\n"
+            ));
         }
         if variant == Variant::Gradients {
             s.push_str("          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
@@ -123,32 +196,54 @@ pub fn ssd_with(variant: Variant, unit: &str) -> String {
         }
         s.push_str("        </ssd:ParameterBindings>\n      </ssd:Component>\n");
     };
-    let aero_out = [("gust_velocity".to_string(), "m/s"), ("lift".to_string(), "N")];
-    component(&mut s, "aero", "gust_aero", "output", &["wing.ssv", "flight.ssv"], &aero_out);
+    let aero_out = [
+        ("gust_velocity".to_string(), "m/s"),
+        ("lift".to_string(), "N"),
+    ];
+    component(
+        &mut s,
+        "aero",
+        "gust_aero",
+        "output",
+        &["wing.ssv", "flight.ssv"],
+        &aero_out,
+    );
     // The structural unit: change this component's source to swap it (e.g. gust_beam.fmu).
     // Its connectors are the structural interface (STRUCTURAL_INTERFACE.md), which the
     // master checks against whatever unit the source names.
-    component(&mut s, "struct", unit, "input", &["wing.ssv"], &struct_outputs(variant));
+    let struct_bindings: &[&str] = if case.has_structure_ssv() {
+        &["wing.ssv", "structure.ssv"]
+    } else {
+        &["wing.ssv"]
+    };
+    component(
+        &mut s,
+        "struct",
+        unit,
+        "input",
+        struct_bindings,
+        &struct_outputs(variant),
+    );
     s.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
     for n in &names {
         let n = escape(n);
         s.push_str(&format!("      <ssd:Connection startElement=\"aero\" startConnector=\"{n}\" endElement=\"struct\" endConnector=\"{n}\"/>\n"));
     }
-    s.push_str(r#"    </ssd:Connections>
+    s.push_str(&format!(r#"    </ssd:Connections>
   </ssd:System>
   <ssd:DefaultExperiment startTime="0.0" stopTime="1.0">
     <ssd:Annotations>
       <ssc:Annotation type="org.gust-uq.master">
         <FixedStepMaster stepSize="0.01"/>
         <Qoi name="max_tip_displacement" reduction="max" variable="struct.tip_dz"/>
-        <Qoi name="avg_strain_energy" reduction="mean" variable="struct.strain_energy"/>
+        <Qoi name="avg_strain_energy" reduction="{avg}" variable="struct.strain_energy"/>
         <Figure name="gust_response" title="Lift-Plus-Cruise wing in a 1-cos gust: gust at the root leading edge, tip displacement, strain energy"
             variables="aero.gust_velocity struct.tip_dz struct.strain_energy"/>
       </ssc:Annotation>
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
-"#);
+"#, avg = case.setup.averaging.reduction()));
     s
 }
 
@@ -158,10 +253,14 @@ fn ssv(name: &str, params: &[(&str, &str, String)]) -> String {
     );
     for (n, ty, v) in params {
         let unit = match *ty {
-            "Real" => params_unit(n).map(|u| format!(" unit=\"{u}\"")).unwrap_or_default(),
+            "Real" => params_unit(n)
+                .map(|u| format!(" unit=\"{u}\""))
+                .unwrap_or_default(),
             _ => String::new(),
         };
-        s.push_str(&format!("    <ssv:Parameter name=\"{n}\"><ssv:{ty} value=\"{v}\"{unit}/></ssv:Parameter>\n"));
+        s.push_str(&format!(
+            "    <ssv:Parameter name=\"{n}\"><ssv:{ty} value=\"{v}\"{unit}/></ssv:Parameter>\n"
+        ));
     }
     s.push_str("  </ssv:Parameters>\n</ssv:ParameterSet>\n");
     s
@@ -169,15 +268,17 @@ fn ssv(name: &str, params: &[(&str, &str, String)]) -> String {
 
 fn params_unit(name: &str) -> Option<&'static str> {
     Some(match name {
-        "wing.semi_span" | "wing.root_chord" | "gust_length" => "m",
-        "V_inf" | "gust_peak" => "m/s",
+        "wing.semi_span" | "wing.root_chord" | "gust_length" | "box.rib_thickness" => "m",
+        "V_inf" | "gust_peak" | "dynamic_pressure_speed" => "m/s",
         "gust_onset" => "s",
+        "alpha_deg" => "deg",
+        "gravity" => "m/s2",
         _ => return None,
     })
 }
 
-/// `wing.ssv`: the reference geometry (DESIGN.md section 4), bound to both units.
-pub fn wing_ssv() -> String {
+/// `wing.ssv`: the geometry of `case` (DESIGN.md section 4), bound to both units.
+pub fn wing_ssv(case: &Case) -> String {
     let p = wing::Planform::default();
     ssv(
         "wing",
@@ -187,35 +288,101 @@ pub fn wing_ssv() -> String {
             ("wing.taper", "Real", format!("{:?}", p.taper)),
             ("wing.sweep_le_deg", "Real", format!("{:?}", p.sweep_le_deg)),
             ("wing.dihedral_deg", "Real", format!("{:?}", p.dihedral_deg)),
-            ("wing.section", "String", wing::Section::default().name()),
+            (
+                "wing.section",
+                "String",
+                wing::Section::parse(&case.setup.section)
+                    .map(|s| s.name())
+                    .unwrap_or_else(|_| case.setup.section.clone()),
+            ),
         ],
     )
 }
 
-/// `flight.ssv`: the nominal flight point and gust (DESIGN.md section 4).
-pub fn flight_ssv() -> String {
+/// `flight.ssv`: the nominal flight point and gust of `case` (DESIGN.md section 4), and
+/// for the paper case its aerodynamic conventions.
+pub fn flight_ssv(case: &Case) -> String {
     let n = crate::FlightPoint::NOMINAL;
-    ssv(
-        "flight",
-        &[
-            ("V_inf", "Real", format!("{:?}", n.v_inf)),
-            ("gust_length", "Real", format!("{:?}", n.gust_length)),
-            ("gust_peak", "Real", format!("{:?}", n.gust_peak)),
-            ("gust_onset", "Real", "0.05".into()),
-        ],
-    )
+    let s = &case.setup;
+    let mut params = vec![
+        ("V_inf", "Real", format!("{:?}", n.v_inf)),
+        ("gust_length", "Real", format!("{:?}", n.gust_length)),
+        ("gust_peak", "Real", format!("{:?}", n.gust_peak)),
+        ("gust_onset", "Real", format!("{:?}", s.gust_onset)),
+    ];
+    if case.has_structure_ssv() {
+        let convention = match s.gust_convention {
+            GustConvention::Paper => "paper",
+            GustConvention::Script => "script",
+        };
+        params.extend([
+            ("alpha_deg", "Real", format!("{:?}", s.alpha_deg)),
+            (
+                "dynamic_pressure_speed",
+                "Real",
+                format!("{:?}", s.dynamic_pressure_speed.unwrap_or(0.0)),
+            ),
+            ("gust_convention", "String", convention.to_string()),
+        ]);
+    }
+    ssv("flight", &params)
 }
 
-/// Every file of the folder with its text.
-pub fn files() -> Vec<(&'static str, String)> {
-    vec![
-        (Variant::Loads.file_name(), ssd(Variant::Loads)),
-        (Variant::Gradients.file_name(), ssd(Variant::Gradients)),
-        ("system_beam.ssd", ssd_with(Variant::Loads, STRUCTURAL_UNITS[1])),
-        ("system_beam_gradients.ssd", ssd_with(Variant::Gradients, STRUCTURAL_UNITS[1])),
-        ("wing.ssv", wing_ssv()),
-        ("flight.ssv", flight_ssv()),
-    ]
+/// `structure.ssv`: the structural setup of the paper case, bound to the structural unit.
+pub fn structure_ssv(case: &Case) -> String {
+    let s = &case.setup;
+    let mut params = vec![
+        ("start_at_rest", "Boolean", s.start_at_rest.to_string()),
+        (
+            "box.rib_thickness",
+            "Real",
+            format!("{:?}", s.rib_thickness),
+        ),
+    ];
+    if s.gravity != 0.0 {
+        params.push(("gravity", "Real", format!("{:?}", s.gravity)));
+    }
+    ssv("structure", &params)
+}
+
+/// Every file of `case` with its text, by path relative to `examples/lpc_gust`.
+pub fn case_files(case: &Case) -> Vec<(String, String)> {
+    let path = |f: &str| {
+        if case.folder.is_empty() {
+            f.to_string()
+        } else {
+            format!("{}/{f}", case.folder)
+        }
+    };
+    let [shell, beam] = STRUCTURAL_UNITS;
+    let mut v = vec![
+        (
+            path(Variant::Loads.file_name()),
+            ssd(case, Variant::Loads, shell),
+        ),
+        (
+            path(Variant::Gradients.file_name()),
+            ssd(case, Variant::Gradients, shell),
+        ),
+        (path("system_beam.ssd"), ssd(case, Variant::Loads, beam)),
+        (
+            path("system_beam_gradients.ssd"),
+            ssd(case, Variant::Gradients, beam),
+        ),
+        (path("wing.ssv"), wing_ssv(case)),
+        (path("flight.ssv"), flight_ssv(case)),
+    ];
+    if case.has_structure_ssv() {
+        v.push((path("structure.ssv"), structure_ssv(case)));
+    }
+    v
+}
+
+/// Every generated file of both cases.
+pub fn files() -> Vec<(String, String)> {
+    let mut v = case_files(&Case::baseline());
+    v.extend(case_files(&Case::paper()));
+    v
 }
 
 /// This folder.

@@ -14,7 +14,12 @@ const RUNS: usize = 1000;
 const THREADS: usize = 4;
 
 fn small() -> CaseOptions {
-    CaseOptions { stop_time: 0.1, mesh_cells: Some((2, 1, 1)), aero_step: Some((0.01, 10)), ..CaseOptions::default() }
+    CaseOptions {
+        stop_time: 0.1,
+        mesh_cells: Some((2, 1, 1)),
+        aero_step: Some((0.01, 10)),
+        ..CaseOptions::default()
+    }
 }
 
 /// `n` distinct flight points spread over the study's ranges (a fixed low-discrepancy
@@ -34,22 +39,38 @@ fn points(n: usize) -> Vec<FlightPoint> {
 fn bits(r: &CaseResult) -> Vec<u64> {
     let t = &r.trajectories;
     let mut v: Vec<u64> = Vec::new();
-    for series in [&t.time, &t.gust_velocity, &t.lift, &t.tip_dz, &t.strain_energy, &t.kinetic_energy] {
+    for series in [
+        &t.time,
+        &t.gust_velocity,
+        &t.lift,
+        &t.tip_dz,
+        &t.strain_energy,
+        &t.kinetic_energy,
+    ] {
         v.push(series.len() as u64);
         v.extend(series.iter().map(|x| x.to_bits()));
     }
-    v.extend([r.qois.max_tip_dz.to_bits(), r.qois.mean_strain_energy.to_bits(), r.qois.time_of_max.to_bits()]);
+    v.extend([
+        r.qois.max_tip_dz.to_bits(),
+        r.qois.avg_strain_energy.to_bits(),
+        r.qois.time_of_max.to_bits(),
+    ]);
     v
 }
 
 #[test]
 fn a_thousand_parallel_coupled_runs_equal_the_serial_runs_bit_for_bit() {
-    let case = CoSimCase::load(&lpc_gust::system_file("system.ssd"), &small()).expect("packaged units: run `cargo run --release -p master -- package --out target/fmu` first");
+    let case = CoSimCase::load(&lpc_gust::system_file("system.ssd"), &small()).expect(
+        "packaged units: run `cargo run --release -p master -- package --out target/fmu` first",
+    );
     let plan = case.plan().unwrap();
     let pts = points(RUNS);
 
     let t0 = Instant::now();
-    let serial: Vec<Vec<u64>> = pts.iter().map(|p| bits(&case.run_with_plan(&plan, *p).unwrap())).collect();
+    let serial: Vec<Vec<u64>> = pts
+        .iter()
+        .map(|p| bits(&case.run_with_plan(&plan, *p).unwrap()))
+        .collect();
     let serial_s = t0.elapsed().as_secs_f64();
 
     // Threads take the next run from a shared counter, so neighbours in time are runs of

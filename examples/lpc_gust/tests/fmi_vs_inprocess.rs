@@ -1,31 +1,82 @@
 //! The FMI path (packaged units stepped by the master) against the in-process path (both
-//! solvers called directly): the same tip-displacement history to 1e-12 relative.
+//! solvers called directly): the same tip-displacement history to 1e-12 relative, for the
+//! baseline and for the paper case (each from its own system file).
 
-use lpc_gust::{run_in_process, system_file, CaseOptions, CoSimCase, FlightPoint};
+use lpc_gust::system::Case;
+use lpc_gust::{run_in_process, CaseOptions, CoSimCase, FlightPoint};
 
 fn small() -> CaseOptions {
     // A coarse box and a short wake keep the test fast; both paths use the same options.
-    CaseOptions { stop_time: 0.3, mesh_cells: Some((4, 2, 2)), aero_step: Some((0.005, 60)), ..CaseOptions::default() }
+    CaseOptions {
+        stop_time: 0.3,
+        mesh_cells: Some((4, 2, 2)),
+        aero_step: Some((0.005, 60)),
+        ..CaseOptions::default()
+    }
 }
 
 #[test]
 fn fmi_and_in_process_paths_give_the_same_histories() {
-    let opts = small();
-    let case = CoSimCase::load(&system_file("system.ssd"), &opts).expect("packaged units: run `cargo run --release -p master -- package` first");
-    for point in [FlightPoint::NOMINAL, FlightPoint { v_inf: 43.0, gust_length: 7.2, gust_peak: 12.5 }] {
+    for (c, point) in [
+        (Case::baseline(), FlightPoint::NOMINAL),
+        (
+            Case::baseline(),
+            FlightPoint {
+                v_inf: 43.0,
+                gust_length: 7.2,
+                gust_peak: 12.5,
+            },
+        ),
+        (Case::paper(), FlightPoint::NOMINAL),
+        (
+            Case::paper(),
+            FlightPoint {
+                v_inf: 57.0,
+                gust_length: 4.4,
+                gust_peak: 14.0,
+            },
+        ),
+    ] {
+        let opts = CaseOptions {
+            setup: c.setup.clone(),
+            ..small()
+        };
+        let case = CoSimCase::load(&c.file("system.ssd"), &opts)
+            .expect("packaged units: run `cargo run --release -p master -- package` first");
         let a = case.run(point).unwrap().trajectories;
         let b = run_in_process(point, &opts).unwrap().trajectories;
         assert_eq!(a.time.len(), b.time.len());
         let scale = b.tip_dz.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let dmax = a.tip_dz.iter().zip(&b.tip_dz).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        let smax = a.strain_energy.iter().zip(&b.strain_energy).map(|(x, y)| ((x - y) / y).abs()).fold(0.0, f64::max);
-        let lmax = a.lift.iter().zip(&b.lift).map(|(x, y)| ((x - y) / y).abs()).fold(0.0, f64::max);
-        println!("{point:?}: max |tip diff| {dmax:e} (scale {scale:e}), max rel SE diff {smax:e}, max rel lift diff {lmax:e}");
+        let dmax = a
+            .tip_dz
+            .iter()
+            .zip(&b.tip_dz)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let smax = a
+            .strain_energy
+            .iter()
+            .zip(&b.strain_energy)
+            .map(|(x, y)| ((x - y) / y).abs())
+            .fold(0.0, f64::max);
+        let lmax = a
+            .lift
+            .iter()
+            .zip(&b.lift)
+            .map(|(x, y)| ((x - y) / y).abs())
+            .fold(0.0, f64::max);
+        println!("{} {point:?}: max |tip diff| {dmax:e} (scale {scale:e}), max rel SE diff {smax:e}, max rel lift diff {lmax:e}", c.name);
         for (k, (x, y)) in a.tip_dz.iter().zip(&b.tip_dz).enumerate() {
-            assert!((x - y).abs() <= 1e-12 * scale, "{point:?} step {k}: FMI {x} vs in-process {y}");
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "{point:?} step {k}: FMI {x} vs in-process {y}"
+            );
         }
         for (x, y) in a.strain_energy.iter().zip(&b.strain_energy) {
-            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-30), "strain energy {x} vs {y}");
+            assert!(
+                (x - y).abs() <= 1e-12 * y.abs().max(1e-30),
+                "strain energy {x} vs {y}"
+            );
         }
     }
 }
@@ -33,19 +84,31 @@ fn fmi_and_in_process_paths_give_the_same_histories() {
 #[test]
 fn the_committed_system_files_are_what_the_generator_writes() {
     for (name, text) in lpc_gust::system::files() {
-        let on_disk = std::fs::read_to_string(lpc_gust::system::folder().join(name)).unwrap();
-        assert!(on_disk == text, "{name} differs from the generator: run `cargo run -p lpc-gust --example write_system`");
+        let on_disk = std::fs::read_to_string(lpc_gust::system::folder().join(&name)).unwrap();
+        assert!(
+            on_disk == text,
+            "{name} differs from the generator: run `cargo run -p lpc-gust --example write_system`"
+        );
     }
 }
 
 #[test]
 fn the_beam_system_differs_from_the_shell_system_in_one_line() {
-    let read = |f: &str| std::fs::read_to_string(lpc_gust::system_file(f)).unwrap();
-    for (shell, beam) in [("system.ssd", "system_beam.ssd"), ("system_gradients.ssd", "system_beam_gradients.ssd")] {
-        let (a, b) = (read(shell), read(beam));
-        let differing: Vec<(&str, &str)> = a.lines().zip(b.lines()).filter(|(x, y)| x != y).collect();
-        assert_eq!(a.lines().count(), b.lines().count());
-        assert_eq!(differing.len(), 1, "{differing:?}");
-        assert!(differing[0].0.contains("gust_struct.fmu") && differing[0].1.contains("gust_beam.fmu"));
+    for c in [Case::baseline(), Case::paper()] {
+        let read = |f: &str| std::fs::read_to_string(c.file(f)).unwrap();
+        for (shell, beam) in [
+            ("system.ssd", "system_beam.ssd"),
+            ("system_gradients.ssd", "system_beam_gradients.ssd"),
+        ] {
+            let (a, b) = (read(shell), read(beam));
+            let differing: Vec<(&str, &str)> =
+                a.lines().zip(b.lines()).filter(|(x, y)| x != y).collect();
+            assert_eq!(a.lines().count(), b.lines().count());
+            assert_eq!(differing.len(), 1, "{differing:?}");
+            assert!(
+                differing[0].0.contains("gust_struct.fmu")
+                    && differing[0].1.contains("gust_beam.fmu")
+            );
+        }
     }
 }

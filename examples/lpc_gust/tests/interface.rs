@@ -13,7 +13,10 @@ fn fmu_dir() -> PathBuf {
 /// A copy of `gust_struct.fmu` in `dir` whose modelDescription.xml has `edit` applied.
 fn doctored(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let src = fmu_dir().join("gust_struct.fmu");
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(&src).expect("run `cargo run --release -p master -- package` first")).unwrap();
+    let mut zin = zip::ZipArchive::new(
+        std::fs::File::open(&src).expect("run `cargo run --release -p master -- package` first"),
+    )
+    .unwrap();
     let out = dir.join(format!("{name}.fmu"));
     let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
     for i in 0..zin.len() {
@@ -40,8 +43,14 @@ fn doctored(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf 
 fn load_with_struct(fmu: &Path, dir: &Path) -> Result<master::System, String> {
     let text = std::fs::read_to_string(lpc_gust::system_file("system.ssd")).unwrap();
     let text = text
-        .replace(&format!("{}/gust_aero.fmu", lpc_gust::system::FMU_DIR), &fmu_dir().join("gust_aero.fmu").display().to_string())
-        .replace(&format!("{}/gust_struct.fmu", lpc_gust::system::FMU_DIR), &fmu.display().to_string());
+        .replace(
+            &format!("{}/gust_aero.fmu", lpc_gust::system::FMU_DIR),
+            &fmu_dir().join("gust_aero.fmu").display().to_string(),
+        )
+        .replace(
+            &format!("{}/gust_struct.fmu", lpc_gust::system::FMU_DIR),
+            &fmu.display().to_string(),
+        );
     for f in ["wing.ssv", "flight.ssv"] {
         std::fs::copy(lpc_gust::system::folder().join(f), dir.join(f)).unwrap();
     }
@@ -58,11 +67,15 @@ fn a_unit_missing_or_misnaming_an_interface_variable_is_refused_with_its_name() 
         panic!("the reference unit is refused: {e}");
     }
     // Misnamed output.
-    let f = doctored(dir.path(), "misnamed", |x| x.replace("name=\"tip_dz\"", "name=\"tip_deflection\""));
+    let f = doctored(dir.path(), "misnamed", |x| {
+        x.replace("name=\"tip_dz\"", "name=\"tip_deflection\"")
+    });
     let e = load_with_struct(&f, dir.path()).unwrap_err();
     assert!(e.contains("tip_dz") && e.contains("struct"), "{e}");
     // Missing input (renamed away).
-    let f = doctored(dir.path(), "missing", |x| x.replace("name=\"Fz[3,7]\"", "name=\"Fz_3_7\""));
+    let f = doctored(dir.path(), "missing", |x| {
+        x.replace("name=\"Fz[3,7]\"", "name=\"Fz_3_7\"")
+    });
     let e = load_with_struct(&f, dir.path()).unwrap_err();
     assert!(e.contains("Fz[3,7]"), "{e}");
     // Wrong unit: mass declared in J.
