@@ -61,9 +61,23 @@ pub struct CosimSpec {
 }
 
 impl CosimSpec {
-    /// The study of the paper on this project's reference case: `examples/lpc_gust`, the
-    /// modal structural model (20 modes, QoIs within 1e-6 of the full model) so that the
-    /// ground truth's thousands of runs take minutes.
+    /// The paper case (`examples/lpc_gust/paper`) with the modal structural model of 400
+    /// modes: after the start at rest under the full load its QoIs agree with the full
+    /// shell model within 6.1e-5 at the nominal point and the eight corners of the input box
+    /// (`cargo run --release -p lpc-gust --example modal_vs_full`), at a sixth of its cost.
+    /// The average strain energy is the companion script's step average.
+    pub fn paper() -> Self {
+        let mut c = Self::lpc_gust();
+        c.system = "examples/lpc_gust/paper/system.ssd".into();
+        c.gradient_system = Some("examples/lpc_gust/paper/system_gradients.ssd".into());
+        c.qois[1].reduction = Reduction::StepAverage;
+        c.settings = vec!["struct.modes=400".into()];
+        c
+    }
+
+    /// The baseline case (`examples/lpc_gust`), with the modal structural model (20 modes,
+    /// QoIs within 1e-6 of the full model after its static start) so that the ground
+    /// truth's thousands of runs take minutes.
     pub fn lpc_gust() -> Self {
         let tangents = |v: &str| (1..=3).map(|k| format!("struct.tangent[{k}].{v}")).collect();
         CosimSpec {

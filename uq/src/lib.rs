@@ -34,9 +34,11 @@ pub mod plots;
 pub mod poly;
 pub mod quadrature;
 pub mod report;
+pub mod reproduction;
 pub mod sobol;
 pub mod stats;
 pub mod study;
+pub mod truth;
 pub mod udr;
 
 pub use dist::{Distribution, Input};

@@ -88,8 +88,12 @@ enum Cmd {
         #[arg(long)]
         study: Option<PathBuf>,
     },
-    /// Print the default study (the paper's) as TOML.
-    ExampleStudy,
+    /// Print the default study (the paper's, on the paper case) as TOML.
+    ExampleStudy {
+        /// The same study on the baseline case instead.
+        #[arg(long)]
+        baseline: bool,
+    },
     /// Compare finished studies side by side (ground-truth risk measures with intervals,
     /// ratios to the first, the paper's values), e.g. the shell and the box-beam unit:
     ///   gust-uq compare out/study out/study_beam --out out/comparison.md
@@ -156,15 +160,23 @@ enum Cmd {
 }
 
 const EXAMPLE_HEADER: &str = "\
-# gust-uq study file: the study of the paper (DESIGN.md section 4).
+# gust-uq study file. `gust-uq example-study` prints the paper's study on the paper case
+# (examples/lpc_gust/paper/study.toml); `gust-uq example-study --baseline` the same study on
+# the baseline case (examples/lpc_gust/study.toml).
 #   seed                 every design derives its seed from it (reproducible runs)
 #   inputs, qois         used by command: models (analytic models bring their own)
 #   gradients            whether the command model answers want_gradient (GUDR needs it)
 #   percentile_samples   points sampled on surrogates for the 95th percentile
-#   [ground_truth]       sobol_runs direct runs (with intervals at `confidence`),
-#                        kriging_runs (0 = skip); reference = sobol | kriging | exact
+#   [ground_truth]       sobol_runs direct runs in `replicates` independent scramblings
+#                        (1: one design; >= 8: randomised-QMC intervals), intervals at
+#                        `confidence`; kriging_runs (0 = skip); reference = sobol | kriging | exact
 #   [monte_carlo] runs   [nipc] orders (runs = oversampling * C(d+p, p))
 #   [kriging] runs       [udr] / [gudr] nodes (Gauss points per input; cost d(n-1)+1)
+#   [[paper_reference]]  published risk measures shown beside ours
+#   [reproduction]       tolerance of the runs-to-tolerance measure, the published tails
+#                        (left | right) and findings (kind = worst | fewer_runs | same_mean |
+#                        smaller_error | hardest) to check against the convergence data
+#   [cosim]              the co-simulation: system files, parameters, QoIs, settings
 # Remove a method's section to skip it.
 ";
 
@@ -346,8 +358,8 @@ fn main() -> ExitCode {
     let r = match cli.command {
         Cmd::Study { study, model, out, threads, isolate, run_timeout } => run_study(study, &model, &out, threads, Isolation { on: isolate, run_timeout }),
         Cmd::Worker { model, study } => load_study(&study).and_then(|s| worker_main(&model, &s)),
-        Cmd::ExampleStudy => {
-            print!("{}{}", EXAMPLE_HEADER, Study::default().to_toml());
+        Cmd::ExampleStudy { baseline } => {
+            print!("{}{}", EXAMPLE_HEADER, if baseline { Study::baseline() } else { Study::paper() }.to_toml());
             Ok(())
         }
         Cmd::Compare { studies, out } => compare(&studies, out.as_deref()),

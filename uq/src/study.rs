@@ -4,16 +4,18 @@
 //! (`seed/gust-uq-paper.tex`, section 2.3 and 3): three uniform inputs, two QoIs, all five
 //! methods, ground truth by 4096 scrambled-Sobol direct runs and by kriging on 500 runs.
 
-use crate::design::{derive_seed, sample, DesignKind};
+use crate::design::{derive_seed, DesignKind};
 use crate::dist::{Distribution, Input};
 use crate::engine::{Engine, EngineCounts};
 use crate::error::UqError;
 use crate::gudr::gudr;
 use crate::kriging::{kriging, KrigingSettings};
-use crate::mc::{monte_carlo, McSettings, RiskIntervals};
+use crate::mc::{monte_carlo, McSettings};
 use crate::model::Model;
 use crate::nipc::{default_runs, nipc, NipcSettings};
 use crate::stats::RiskMeasures;
+pub use crate::truth::{GroundTruth, TruthChoice, TruthResults};
+use crate::reproduction::{Finding, Measure, Reproduction, ReproductionSpec, Tail, Test};
 use crate::udr::{udr, UdrSettings};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -34,38 +36,6 @@ pub struct PaperReference {
     pub std: f64,
     /// 95th percentile.
     pub p95: f64,
-}
-
-/// Which ground truth the relative errors are measured against.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum TruthChoice {
-    /// The scrambled-Sobol direct runs.
-    Sobol,
-    /// Kriging on `kriging_runs` runs (the paper's choice).
-    Kriging,
-    /// Exact values, when the model has them (analytic models).
-    Exact,
-}
-
-/// Ground-truth settings.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct GroundTruth {
-    /// Direct runs on a scrambled Sobol design (with confidence intervals).
-    pub sobol_runs: usize,
-    /// Runs of the kriging ground truth (0 = skip).
-    pub kriging_runs: usize,
-    /// Confidence level of the intervals.
-    pub confidence: f64,
-    /// Truth used for the relative errors.
-    pub reference: TruthChoice,
-}
-
-impl Default for GroundTruth {
-    fn default() -> Self {
-        GroundTruth { sobol_runs: 4096, kriging_runs: 500, confidence: 0.99, reference: TruthChoice::Sobol }
-    }
 }
 
 /// Monte Carlo budgets.
@@ -174,6 +144,9 @@ pub struct Study {
     /// The co-simulation behind `--model cosim` (system files, parameter and QoI mapping).
     #[serde(default)]
     pub cosim: Option<crate::cosim::CosimSpec>,
+    /// The published study this one reproduces: tails and findings to check.
+    #[serde(default)]
+    pub reproduction: Option<ReproductionSpec>,
 }
 
 fn default_title() -> String {
@@ -184,11 +157,55 @@ fn default_samples() -> usize {
 }
 
 impl Default for Study {
-    /// The paper's study (DESIGN.md section 4).
+    /// The paper's study on the paper case ([`Study::paper`]).
     fn default() -> Self {
+        Study::paper()
+    }
+}
+
+fn finding(claim: &str, test: Test) -> Finding {
+    Finding { claim: claim.into(), test }
+}
+
+impl Study {
+    /// The paper's study (its sections 2.3 and 3) on the paper case
+    /// (`examples/lpc_gust/paper/`): three uniform inputs, two QoIs, the five methods, a
+    /// ground truth of 32768 direct runs in 16 scramblings and kriging on 500 runs, the
+    /// paper's six numbers, tails and findings to check.
+    pub fn paper() -> Self {
+        let findings = vec![
+            finding("Monte Carlo underperforms the other methods", Test::Worst { method: "monte_carlo".into() }),
+            finding(
+                "kriging outperforms NIPC on the maximum tip displacement",
+                Test::FewerRuns { better: "kriging".into(), worse: "nipc".into(), qoi: "max_tip_displacement".into() },
+            ),
+            finding(
+                "NIPC outperforms kriging on the average strain energy",
+                Test::FewerRuns { better: "nipc".into(), worse: "kriging".into(), qoi: "avg_strain_energy".into() },
+            ),
+            finding("UDR and GUDR give the same mean", Test::SameMean { methods: ["udr".into(), "gudr".into()] }),
+            finding(
+                "GUDR improves on UDR for the standard deviation and the 95th percentile",
+                Test::SmallerError { better: "gudr".into(), worse: "udr".into(), measures: vec![Measure::Std, Measure::P95] },
+            ),
+            finding("the 95th percentile of the average strain energy is the hardest to estimate", Test::Hardest { qoi: "avg_strain_energy".into(), measure: Measure::P95 }),
+        ];
+        let tails = [("max_tip_displacement".to_string(), Tail::Left), ("avg_strain_energy".to_string(), Tail::Right)].into_iter().collect();
+        Study {
+            title: "Gust response of the Lift-Plus-Cruise wing, paper case: five non-intrusive UQ methods".into(),
+            ground_truth: GroundTruth { sobol_runs: 32768, replicates: 16, ..GroundTruth::default() },
+            cosim: Some(crate::cosim::CosimSpec::paper()),
+            reproduction: Some(ReproductionSpec { tolerance: 0.01, tails, findings }),
+            ..Study::baseline()
+        }
+    }
+
+    /// The same study on this project's baseline case (`examples/lpc_gust/`): 4096 direct
+    /// runs in one Sobol design, no reproduction checks.
+    pub fn baseline() -> Self {
         let u = |name: &str, lower: f64, upper: f64, unit: &str| Input { name: name.into(), distribution: Distribution::Uniform { lower, upper }, unit: Some(unit.into()) };
         Study {
-            title: "Gust response of the Lift-Plus-Cruise wing: five non-intrusive UQ methods".into(),
+            title: "Gust response of the Lift-Plus-Cruise wing, baseline case: five non-intrusive UQ methods".into(),
             seed: 2024,
             inputs: vec![u("V_inf", 40.0, 60.0, "m/s"), u("l_g", 4.0, 8.0, "m"), u("Vp", 5.0, 15.0, "m/s")],
             qois: vec!["max_tip_displacement".into(), "avg_strain_energy".into()],
@@ -205,6 +222,7 @@ impl Default for Study {
                 PaperReference { qoi: "avg_strain_energy".into(), unit: Some("J".into()), mean: 208.0, std: 60.9, p95: 313.0 },
             ],
             cosim: Some(crate::cosim::CosimSpec::lpc_gust()),
+            reproduction: None,
         }
     }
 }
@@ -230,29 +248,6 @@ pub struct MethodRun {
     pub error: Option<String>,
 }
 
-/// The ground truth computed by the study.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct TruthResults {
-    /// Direct scrambled-Sobol runs.
-    pub sobol_runs: usize,
-    /// Failed among them.
-    pub sobol_failed: usize,
-    /// Their risk measures per QoI.
-    pub sobol: Vec<RiskMeasures>,
-    /// Their confidence intervals per QoI.
-    pub sobol_intervals: Vec<RiskIntervals>,
-    /// Confidence level of the intervals.
-    pub confidence: f64,
-    /// Kriging ground truth per QoI (if computed).
-    pub kriging: Option<Vec<RiskMeasures>>,
-    /// Exact values, if the model has them.
-    pub exact: Option<Vec<RiskMeasures>>,
-    /// The truth the relative errors use.
-    pub used: TruthChoice,
-    /// The direct-run QoI values `[qoi][run]` (for the density figure).
-    pub samples: Vec<Vec<f64>>,
-}
-
 /// Everything a study produced.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StudyResults {
@@ -272,6 +267,9 @@ pub struct StudyResults {
     pub counts: EngineCounts,
     /// Wall time of the study (s).
     pub wall_seconds: f64,
+    /// The reproduction checks, when the study file asks for them.
+    #[serde(default)]
+    pub reproduction: Option<Reproduction>,
 }
 
 /// Builds the model named by a CLI spec: `analytic:NAME[@delay_ms=N]` or
@@ -317,12 +315,7 @@ impl Study {
         for i in &self.inputs {
             i.distribution.validate(&i.name)?;
         }
-        if self.ground_truth.sobol_runs < 2 {
-            return Err(UqError::setting("ground_truth.sobol_runs", self.ground_truth.sobol_runs, "needs at least 2"));
-        }
-        if !(self.ground_truth.confidence > 0.0 && self.ground_truth.confidence < 1.0) {
-            return Err(UqError::setting("ground_truth.confidence", self.ground_truth.confidence, "must be in (0, 1)"));
-        }
+        self.ground_truth.validate()?;
         if self.percentile_samples < 1000 {
             return Err(UqError::setting("percentile_samples", self.percentile_samples, "use at least 1000"));
         }
@@ -350,17 +343,13 @@ impl Study {
         let inputs = model.inputs().to_vec();
         let qois = model.qoi_names().to_vec();
         let d = inputs.len();
-        let nq = qois.len();
         let ps = self.percentile_samples;
         let log = |msg: String| eprintln!("[gust-uq {:>7.1} s] {msg}", t0.elapsed().as_secs_f64());
 
         // Ground truth: direct scrambled-Sobol runs with intervals.
         let gt = &self.ground_truth;
-        let mc = monte_carlo(&engine, &McSettings { runs: gt.sobol_runs, design: DesignKind::Sobol, confidence: gt.confidence, bootstrap: 1000, seed: derive_seed(self.seed, "truth-sobol") })?;
-        let pts = sample(&inputs, DesignKind::Sobol, gt.sobol_runs, derive_seed(self.seed, "truth-sobol"))?;
-        let (_, ys, _) = engine.evaluate_ok("truth", &pts)?;
-        let samples: Vec<Vec<f64>> = (0..nq).map(|q| ys.iter().map(|y| y[q]).collect()).collect();
-        log(format!("ground truth: {} Sobol runs ({} failed)", gt.sobol_runs, mc.failed));
+        let mut truth_results = crate::truth::sobol_truth(&engine, gt, self.seed)?;
+        log(format!("ground truth: {} Sobol runs in {} scrambling(s) ({} failed)", gt.sobol_runs, gt.replicates, truth_results.sobol_failed));
         let kriging_truth = if gt.kriging_runs > 0 {
             let r = kriging(&engine, &KrigingSettings { runs: gt.kriging_runs, design: DesignKind::LatinHypercube, n_start: 5, percentile_samples: ps, seed: derive_seed(self.seed, "truth-kriging") })?;
             log(format!("ground truth: kriging on {} runs", gt.kriging_runs));
@@ -378,7 +367,7 @@ impl Study {
             c => c,
         };
         let truth: Vec<RiskMeasures> = match used {
-            TruthChoice::Sobol => mc.risk.clone(),
+            TruthChoice::Sobol => truth_results.sobol.clone(),
             TruthChoice::Kriging => kriging_truth.clone().unwrap_or_default(),
             TruthChoice::Exact => exact.clone().unwrap_or_default(),
         };
@@ -438,11 +427,21 @@ impl Study {
             title: self.title.clone(),
             inputs,
             qois,
-            truth: TruthResults { sobol_runs: gt.sobol_runs, sobol_failed: mc.failed, sobol: mc.risk, sobol_intervals: mc.intervals, confidence: gt.confidence, kriging: kriging_truth, exact, used, samples },
+            truth: {
+                truth_results.kriging = kriging_truth;
+                truth_results.exact = exact;
+                truth_results.used = used;
+                truth_results
+            },
             methods,
             paper_reference: self.paper_reference.clone(),
             counts,
             wall_seconds: t0.elapsed().as_secs_f64(),
+            reproduction: None,
+        })
+        .map(|mut r| {
+            r.reproduction = self.reproduction.as_ref().map(|spec| crate::reproduction::evaluate(&r, spec));
+            r
         })
     }
 }

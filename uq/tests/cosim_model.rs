@@ -36,10 +36,10 @@ fn cosim_model_equals_the_in_process_coupling() {
     let e = model.evaluate(&p.to_array(), false).unwrap();
     let r = run_in_process(p, &small_case(false)).unwrap().qois;
     assert!((e.values[0] - r.max_tip_dz).abs() <= 1e-12 * r.max_tip_dz.abs(), "{} vs {}", e.values[0], r.max_tip_dz);
-    assert!((e.values[1] - r.mean_strain_energy).abs() <= 1e-12 * r.mean_strain_energy.abs());
+    assert!((e.values[1] - r.avg_strain_energy).abs() <= 1e-12 * r.avg_strain_energy.abs());
     let g = model.evaluate(&p.to_array(), true).unwrap();
     let rg = run_in_process(p, &small_case(true)).unwrap().qois;
-    let (gm, gs) = (rg.max_tip_dz_gradient.unwrap(), rg.mean_strain_energy_gradient.unwrap());
+    let (gm, gs) = (rg.max_tip_dz_gradient.unwrap(), rg.avg_strain_energy_gradient.unwrap());
     let grads = g.gradients.unwrap();
     for k in 0..3 {
         assert!((grads[0][k] - gm[k]).abs() <= 1e-10 * gm[k].abs(), "d max/dx{k}: {} vs {}", grads[0][k], gm[k]);
