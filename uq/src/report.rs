@@ -132,7 +132,7 @@ fn reproduction_section(r: &StudyResults, rep: &Reproduction) -> String {
         let _ = writeln!(s, "| {name} | {cov} | {paper_cov} | {skew} | {} | **{}** |", c.claim.trim_start_matches(name).trim(), c.verdict.text());
     }
     let tol = pct(rep.tolerance);
-    let _ = writeln!(s, "\n### Model runs to {tol}\n\nThe measure: a method reaches {tol} on a risk measure with N runs when its relative error is at most {tol} at the budget of N runs and at every larger budget of the study (\"> N\": not within {tol} to its largest budget N). A method beats another on a QoI when it needs fewer runs on at least two of the three measures.\n");
+    let _ = writeln!(s, "\n### Model runs to {tol}\n\nThe measures behind the verdicts. *Runs to {tol}*: a method reaches {tol} on a risk measure with N runs when its relative error is at most {tol} at the budget of N runs and at every larger budget of the study (\"> N\": not within {tol} up to its largest budget N); a method beats another on a QoI when it needs fewer runs on at least two of the three measures. *At equal cost*: a method underperforms another when, at a budget of the other, its own error at the smallest budget of at least as many runs is larger. *Difficulty* of a risk measure: the median over the methods of the error at each method's largest budget. Errors below the truth's resolution count as equal.\n");
     let mut header = String::from("| method |");
     let mut rule = String::from("|---|");
     for name in &r.qois {

@@ -3,12 +3,19 @@
 //! the methods with a verdict computed from the convergence data (`[reproduction]` of a
 //! study file; the report's "Reproduction" section).
 //!
-//! The measure. A method reaches a tolerance τ on a risk measure of a QoI with N model runs
-//! when its relative error against the truth is at most τ at the budget that uses N runs and
-//! at every larger budget of that method in the study ("runs to τ"; ∞ when it never stays
-//! there). A method beats another on a QoI when it needs fewer runs to τ on at least two of
-//! the three risk measures. Errors smaller than the truth's own relative half-width are
-//! below what the truth can resolve and are shown as "< truth".
+//! The measures.
+//! - Runs to τ: a method reaches a tolerance τ on a risk measure of a QoI with N model runs
+//!   when its relative error against the truth is at most τ at the budget that uses N runs
+//!   and at every larger budget of that method in the study (∞ when it never stays there).
+//!   A method beats another on a QoI when it needs fewer runs to τ on at least two of the
+//!   three risk measures.
+//! - At equal cost: a method underperforms another on a (QoI, measure) when, at each budget
+//!   of the other, its own error at the smallest budget of at least as many runs is larger.
+//! - Difficulty of a (QoI, measure): the median over the methods of the relative error at
+//!   each method's largest budget.
+//!
+//! Errors smaller than the truth's own relative half-width are below what the truth can
+//! resolve: they are shown as "< truth" and compare as equal.
 
 use crate::study::{MethodRun, StudyResults};
 use serde::{Deserialize, Serialize};
@@ -53,7 +60,8 @@ impl Measure {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Test {
-    /// `method` needs the most runs to τ on most (QoI, measure) pairs.
+    /// At equal cost, `method` has the larger error than the other methods in most
+    /// comparisons (module docs).
     Worst { method: String },
     /// `better` beats `worse` on `qoi` (module docs).
     FewerRuns { better: String, worse: String, qoi: String },
@@ -62,7 +70,8 @@ pub enum Test {
     SameMean { methods: [String; 2] },
     /// At every shared budget, `better` has the smaller error on most of `measures` × QoIs.
     SmallerError { better: String, worse: String, measures: Vec<Measure> },
-    /// `measure` of `qoi` is the hardest: it needs the most runs to τ, median over methods.
+    /// `measure` of `qoi` is the hardest: its median final error over the methods is the
+    /// largest (module docs).
     Hardest { qoi: String, measure: Measure },
 }
 
@@ -247,28 +256,44 @@ fn check<'a>(
     let tol = format!("{} %", 100.0 * tolerance);
     match &f.test {
         Test::Worst { method } => {
-            let Some(m) = find(method) else { return undecided(f, format!("no {method} runs")) };
-            let (mut worst, mut pairs, mut detail) = (0, 0, Vec::new());
-            for (q, name) in r.qois.iter().enumerate() {
-                for k in 0..3 {
-                    let mine = key(m.runs[q][k]);
-                    let others_max = all.iter().filter(|o| o.method != *method).map(|o| key(o.runs[q][k])).max();
-                    let Some(om) = others_max else { continue };
-                    pairs += 1;
-                    if mine >= om && !(mine == usize::MAX && om == usize::MAX) {
-                        worst += 1;
-                    }
-                    detail.push(format!("{name} {}: {}", Measure::ALL[k].name(), show(m.runs[q][k], m.largest)));
-                }
+            let mine = runs_of(r, method);
+            if mine.is_empty() {
+                return undecided(f, format!("no {method} runs"));
             }
-            let verdict = if pairs == 0 {
+            let (mut worse, mut cases) = (0, 0);
+            let mut detail = Vec::new();
+            for other in all.iter().filter(|o| o.method != *method) {
+                let (mut w, mut c) = (0, 0);
+                for b in runs_of(r, &other.method) {
+                    // Our error at the smallest budget of at least as many runs.
+                    let Some(a) = mine.iter().find(|a| a.runs >= b.runs) else { continue };
+                    for q in 0..r.qois.len() {
+                        let h = r.truth.relative_half_widths(q);
+                        for k in 0..3 {
+                            let (Some(ea), Some(eb)) = (a.relative_error.get(q), b.relative_error.get(q)) else { continue };
+                            let (ea, eb) = (ea.as_array()[k].max(h[k]), eb.as_array()[k].max(h[k]));
+                            if ea == eb {
+                                continue;
+                            }
+                            c += 1;
+                            if ea > eb {
+                                w += 1;
+                            }
+                        }
+                    }
+                }
+                detail.push(format!("than {} in {w} of {c}", other.method));
+                worse += w;
+                cases += c;
+            }
+            let verdict = if cases == 0 {
                 Verdict::Undecided
-            } else if 2 * worst > pairs {
+            } else if 2 * worse > cases {
                 Verdict::Holds
             } else {
                 Verdict::DoesNotHold
             };
-            Checked { claim: f.claim.clone(), verdict, evidence: format!("{method} needs the most runs to {tol} on {worst} of {pairs} pairs ({})", detail.join("; ")) }
+            Checked { claim: f.claim.clone(), verdict, evidence: format!("at equal or larger cost {method} has the larger error in {worse} of {cases} comparisons ({})", detail.join(", ")) }
         }
         Test::FewerRuns { better, worse, qoi: name } => {
             let (Some(a), Some(b), Some(q)) = (find(better), find(worse), qoi(name)) else {
@@ -314,6 +339,7 @@ fn check<'a>(
         Test::SmallerError { better, worse, measures } => {
             let (ra, rb) = (runs_of(r, better), runs_of(r, worse));
             let (mut wins, mut cases, mut detail) = (0, 0, Vec::new());
+            let last_shared = ra.iter().rev().find(|x| rb.iter().any(|y| y.budget == x.budget)).map(|x| x.budget.clone());
             for x in &ra {
                 let Some(y) = rb.iter().find(|y| y.budget == x.budget) else { continue };
                 for (q, name) in r.qois.iter().enumerate() {
@@ -330,7 +356,9 @@ fn check<'a>(
                         if ex < ey {
                             wins += 1;
                         }
-                        detail.push(format!("{} {name} {}: {ex:.1e} vs {ey:.1e}", x.budget, m.name()));
+                        if Some(&x.budget) == last_shared.as_ref() {
+                            detail.push(format!("{name} {}: {ex:.1e} vs {ey:.1e}", m.name()));
+                        }
                     }
                 }
             }
@@ -341,28 +369,60 @@ fn check<'a>(
             } else {
                 Verdict::DoesNotHold
             };
-            Checked { claim: f.claim.clone(), verdict, evidence: format!("{better} has the smaller error in {wins} of {cases} cases ({})", detail.join("; ")) }
+            let at = last_shared.map(|b| format!("; at {b}: ")).unwrap_or_default();
+            Checked { claim: f.claim.clone(), verdict, evidence: format!("{better} has the smaller error in {wins} of {cases} cases (budget, QoI, measure){at}{}", detail.join(", ")) }
         }
         Test::Hardest { qoi: name, measure } => {
             let Some(q0) = qoi(name) else { return undecided(f, format!("no QoI {name}")) };
             let median = |q: usize, k: usize| {
-                let mut v: Vec<usize> = all.iter().map(|m| key(m.runs[q][k])).collect();
-                v.sort_unstable();
-                v.get(v.len() / 2).copied().unwrap_or(0)
+                let h = r.truth.relative_half_widths(q)[k];
+                let mut v: Vec<f64> = all
+                    .iter()
+                    .filter_map(|m| runs_of(r, &m.method).last().and_then(|run| run.relative_error.get(q)).map(|e| e.as_array()[k].max(h)))
+                    .collect();
+                v.sort_by(|a, b| a.total_cmp(b));
+                v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
             };
             let target = median(q0, measure.index());
-            let mut harder = Vec::new();
+            let mut table = Vec::new();
+            let mut harder = 0;
             for (q, qn) in r.qois.iter().enumerate() {
                 for k in 0..3 {
-                    if (q, k) != (q0, measure.index()) && median(q, k) > target {
-                        harder.push(format!("{qn} {}", Measure::ALL[k].name()));
+                    let m = median(q, k);
+                    if (q, k) != (q0, measure.index()) && m > target {
+                        harder += 1;
                     }
+                    table.push(format!("{qn} {} {m:.1e}", Measure::ALL[k].name()));
                 }
             }
-            let shown = |v: usize| if v == usize::MAX { "never".to_string() } else { v.to_string() };
-            let verdict = if harder.is_empty() { Verdict::Holds } else { Verdict::DoesNotHold };
-            let others = if harder.is_empty() { "no other measure needs more".to_string() } else { format!("harder: {}", harder.join(", ")) };
-            Checked { claim: f.claim.clone(), verdict, evidence: format!("median runs to {tol} over the methods: {} ({others})", shown(target)) }
+            let verdict = if target.is_nan() {
+                Verdict::Undecided
+            } else if harder == 0 {
+                Verdict::Holds
+            } else {
+                Verdict::DoesNotHold
+            };
+            Checked { claim: f.claim.clone(), verdict, evidence: format!("median final error over the methods: {}", table.join(", ")) }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::RiskMeasures;
+
+    fn run(runs: usize, err: f64) -> MethodRun {
+        let e = RiskMeasures { mean: err, std: err, p95: err };
+        MethodRun { method: "m".into(), budget: format!("N={runs}"), runs, failed: 0, seconds: 0.0, risk: vec![e], relative_error: vec![e], error: None }
+    }
+
+    #[test]
+    fn runs_to_tolerance_needs_every_larger_budget_within_it() {
+        let runs = [run(10, 0.02), run(20, 0.005), run(30, 0.02), run(40, 0.004), run(50, 0.003)];
+        let refs: Vec<&MethodRun> = runs.iter().collect();
+        assert_eq!(runs_to(&refs, 0, 0, 0.01), Some(40));
+        assert_eq!(runs_to(&refs, 0, 0, 0.001), None);
+        assert_eq!(runs_to(&refs, 0, 0, 0.05), Some(10));
     }
 }
