@@ -11,7 +11,7 @@
 //! for v in [20.0, 25.0] {
 //!     let set = system.parse_setting(&format!("aero.V_inf={v}"))?;
 //!     let (traj, _stats) = plan.run_with(&[set], &mut |_, _| {})?; // fresh instances each run
-//!     println!("{:?}", traj.real("struct.tip_deflection").and_then(|x| x.last()));
+//!     println!("{:?}", traj.real("struct.tip_dz").and_then(|x| x.last()));
 //! }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -21,8 +21,9 @@
 //! Modules: [`archive`] (safe unzip), [`binding`] (the 34 symbols), [`log`] (the logger
 //! and its C shim), [`fmu`] and [`instance`] (import and lifecycle), [`ssp`] (system files),
 //! [`units`] and [`system`] (connection checks), [`graph`] (ordering), [`cosim`] (stepping),
-//! [`record`] (trajectories, CSV), [`inspect`] (what `master inspect` prints), [`package`]
-//! (building the workspace's FMUs).
+//! [`record`] (trajectories, CSV), [`inspect`] (what `master inspect` prints). The QoIs and
+//! figures a system file names are read and drawn by the `cosim-post` crate; the
+//! workspace's units are packaged by `gust-uq-pack` (`cargo xtask package`).
 
 // Errors carry the file, line, variable and the FMU's messages; they are the cold path.
 #![allow(clippy::result_large_err)]
@@ -36,9 +37,6 @@ pub mod graph;
 pub mod inspect;
 pub mod instance;
 pub mod log;
-pub mod package;
-pub mod plot;
-pub mod qoi;
 pub mod record;
 pub mod ssp;
 pub mod system;

@@ -20,10 +20,8 @@ Examples:
       override parameters (before initialisation) and choose the recorded columns
   master run loop.ssd --jacobi
       step a cyclic group Jacobi-style instead of refusing it
-  master package --out target/fmu
-      build every unit crate of the workspace (release) and write its .fmu
-  master package --out target/fmu -p cosim-gain -p cosim-sink
-      only these unit packages";
+
+The units of this workspace are built and packaged by `cargo xtask package`.";
 
 #[derive(Parser)]
 #[command(name = "master", version, about = ABOUT, after_help = EXAMPLES)]
@@ -101,38 +99,11 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
-    /// Build every unit crate of the workspace (release) and write its .fmu into OUT.
-    ///
-    /// The model description inside each archive is read from the built library itself,
-    /// so archive and binary always agree.
-    Package {
-        /// Output folder for the .fmu files.
-        #[arg(long, default_value = "target/fmu")]
-        out: PathBuf,
-        /// Workspace root (where Cargo.toml is).
-        #[arg(long, default_value = ".")]
-        workspace: PathBuf,
-        /// Package already-built libraries without running cargo build.
-        #[arg(long)]
-        no_build: bool,
-        /// Only these unit packages (repeatable; default: every unit of the workspace).
-        #[arg(short = 'p', long = "package", value_name = "PACKAGE")]
-        only: Vec<String>,
-    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Package { out, workspace, no_build, only } => match master::package::package_workspace(&workspace, &out, !no_build, &only) {
-            Ok(fmus) => {
-                for f in fmus {
-                    println!("{}", f.display());
-                }
-                Ok(())
-            }
-            Err(e) => Err(e.to_string()),
-        },
         Command::Inspect { fmu } => match master::inspect::load(&fmu) {
             Ok(f) => {
                 print!("{}", master::inspect::describe(&f));
@@ -190,11 +161,12 @@ fn run(a: RunArgs) -> Result<(), String> {
     for s in &a.set {
         settings.push(system.parse_setting(s).map_err(|e| e.to_string())?);
     }
-    let mut qois = system.experiment.qois.clone();
+    let outputs = post::Outputs::read(system.experiment.annotation_elements(post::outputs::ANNOTATION_TYPE)).map_err(|e| e.to_string())?;
+    let mut qois = outputs.qois;
     for q in &a.qoi {
-        qois.push(master::qoi::QoiDef::parse_cli(q)?);
+        qois.push(post::QoiDef::parse_cli(q).map_err(|e| e.to_string())?);
     }
-    let figures = if a.no_figures { Vec::new() } else { system.experiment.figures.clone() };
+    let figures = if a.no_figures { Vec::new() } else { outputs.figures };
     // What the QoIs and figures read must be recorded.
     let mut record = a.record.clone();
     if !record.is_empty() {
@@ -264,14 +236,23 @@ fn run(a: RunArgs) -> Result<(), String> {
         println!("trajectories written to {}", out.display());
     }
     for q in &qois {
-        let (v, at) = q.evaluate(&traj)?;
+        let h = traj.real(&q.variable).ok_or_else(|| format!("QoI {}: `{}` is not a recorded Real variable", q.name, q.variable))?;
+        let (v, at) = q.evaluate(h)?;
         let unit = traj.column(&q.variable).and_then(|c| c.unit.clone()).map(|u| format!(" {u}")).unwrap_or_default();
-        let when = at.map(|t| format!(" at t = {t} s")).unwrap_or_default();
+        let when = at.map(|k| format!(" at t = {} s", traj.time[k])).unwrap_or_default();
         println!("QoI {:<28} = {v}{unit}  ({} of {}{when})", q.name, q.reduction.name(), q.variable);
     }
     let dir = a.figures.clone().or_else(|| a.out.as_ref().and_then(|o| o.parent()).map(PathBuf::from)).unwrap_or_else(|| PathBuf::from("."));
+    let histories: Vec<post::figure::History<'_>> = traj
+        .columns
+        .iter()
+        .filter_map(|c| match &c.values {
+            master::Series::Real(v) => Some(post::figure::History { name: &c.name, unit: c.unit.as_deref(), values: v }),
+            _ => None,
+        })
+        .collect();
     for f in &figures {
-        match master::plot::draw_figure(f, &traj, &dir) {
+        match post::figure::draw_figure(f, &traj.time, &histories, &dir) {
             Ok(paths) => println!("figure {}", paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")),
             Err(e) => eprintln!("warning: {e}"),
         }

@@ -209,10 +209,29 @@ pub struct Experiment {
     pub stop: Option<f64>,
     /// Communication step size [s].
     pub step: Option<f64>,
-    /// QoIs named in an `org.gust-uq.master` annotation (`<Qoi name reduction variable/>`).
-    pub qois: Vec<crate::qoi::QoiDef>,
-    /// Figures named there (`<Figure name title variables="a.x b.y"/>`).
-    pub figures: Vec<crate::qoi::FigureDef>,
+    /// The elements of the DefaultExperiment's annotations, for the tools that own them
+    /// (the QoIs and figures of `org.gust-uq.master` are read by the `cosim-post` crate).
+    pub annotations: Vec<AnnotationElement>,
+}
+
+/// One element inside an `ssc:Annotation` (SSP 1.0 section 7.2), kept as written.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AnnotationElement {
+    /// The `type` of the enclosing annotation, e.g. `org.gust-uq.master`.
+    pub annotation_type: String,
+    /// Local name of the element, e.g. `Qoi`.
+    pub name: String,
+    /// Its attributes, in document order.
+    pub attributes: Vec<(String, String)>,
+    /// File and line, e.g. `system.ssd:12`.
+    pub origin: String,
+}
+
+impl Experiment {
+    /// The elements of the annotations of type `kind`, as (name, attributes, origin).
+    pub fn annotation_elements<'a>(&'a self, kind: &'a str) -> impl Iterator<Item = (&'a str, &'a [(String, String)], &'a str)> + 'a {
+        self.annotations.iter().filter(move |a| a.annotation_type == kind).map(|a| (a.name.as_str(), a.attributes.as_slice(), a.origin.as_str()))
+    }
 }
 
 /// Why a system file could not be read.

@@ -82,7 +82,7 @@ pub fn parse_ssd(text: &str, file: &Path, base: &Path) -> Result<SystemStructure
         experiment.start = cx.real(de, "startTime")?;
         experiment.stop = cx.real(de, "stopTime")?;
         experiment.step = step_annotation(&cx, de)?;
-        read_outputs_annotation(&cx, de, &mut experiment)?;
+        read_annotations(&cx, de, &mut experiment);
     }
     if experiment.step.is_none() {
         experiment.step = step_annotation(&cx, system_el)?;
@@ -97,31 +97,22 @@ pub fn parse_ssd(text: &str, file: &Path, base: &Path) -> Result<SystemStructure
     })
 }
 
-/// The QoIs and figures of an `org.gust-uq.master` annotation of `el`:
-/// `<Qoi name=".." reduction="max|min|mean|last" variable="comp.var"/>` and
-/// `<Figure name=".." title=".." variables="comp.a comp.b"/>`.
-fn read_outputs_annotation(cx: &Ctx<'_>, el: &Element, exp: &mut Experiment) -> Result<(), SspError> {
+/// Every element inside the `Annotations/Annotation`s of `el`, with its annotation's
+/// type, for the tools that own those types (the master itself reads only `stepSize`).
+fn read_annotations(cx: &Ctx<'_>, el: &Element, exp: &mut Experiment) {
     for anns in el.children_named("Annotations") {
-        for ann in anns.children_named("Annotation").filter(|a| a.attr("type") == Some("org.gust-uq.master")) {
-            for d in ann.descendants() {
-                let need = |a: &'static str| d.attr(a).ok_or_else(|| cx.invalid(d, a, "", "a value (attribute missing)"));
-                match d.name.as_str() {
-                    "Qoi" => {
-                        let r = need("reduction")?;
-                        let reduction = crate::qoi::Reduction::parse(r).ok_or_else(|| cx.invalid(d, "reduction", r, crate::qoi::Reduction::NAMES))?;
-                        exp.qois.push(crate::qoi::QoiDef { name: need("name")?.to_string(), reduction, variable: need("variable")?.to_string() });
-                    }
-                    "Figure" => {
-                        let variables: Vec<String> = need("variables")?.split_whitespace().map(str::to_string).collect();
-                        let name = need("name")?.to_string();
-                        exp.figures.push(crate::qoi::FigureDef { title: d.attr("title").unwrap_or(&name).to_string(), name, variables });
-                    }
-                    _ => {}
-                }
+        for ann in anns.children_named("Annotation") {
+            let kind = ann.attr("type").unwrap_or("").to_string();
+            for d in ann.descendants().into_iter().filter(|d| !std::ptr::eq(*d, ann)) {
+                exp.annotations.push(AnnotationElement {
+                    annotation_type: kind.clone(),
+                    name: d.name.clone(),
+                    attributes: d.attributes.clone(),
+                    origin: format!("{}:{}", cx.file.display(), d.line),
+                });
             }
         }
     }
-    Ok(())
 }
 
 /// A `stepSize` attribute anywhere inside `el/Annotations/Annotation`.
@@ -363,7 +354,13 @@ mod tests {
         assert_eq!(c.parameters[0].value, Value::Real(2.5));
         assert_eq!(c.parameters[1].value, Value::Boolean(true));
         assert_eq!(s.system.connections[0].describe(), "src.y -> g.u");
-        assert_eq!(s.experiment, Experiment { start: Some(0.0), stop: Some(2.0), step: Some(0.25), ..Experiment::default() });
+        let e = &s.experiment;
+        assert_eq!((e.start, e.stop, e.step), (Some(0.0), Some(2.0), Some(0.25)));
+        // The annotation's elements are kept for the tool that owns its type.
+        let kept: Vec<_> = e.annotation_elements("org.gust-uq.master").collect();
+        assert_eq!(kept.len(), 1);
+        assert_eq!((kept[0].0, kept[0].2), ("Master", "x.ssd:23"));
+        assert_eq!(e.annotation_elements("other").count(), 0);
     }
 
     #[test]

@@ -1,105 +1,19 @@
-//! Packaging: build the units' release `cdylib`s and write each as a standard `.fmu`
-//! (FMI 2.0.2 section 2.3): `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`,
-//! `resources/`, `documentation/index.html`. Zip entries stored or deflated, forward
-//! slashes, no zip64.
+//! One unit library as a standard `.fmu` (FMI 2.0.2 section 2.3): `modelDescription.xml`,
+//! `binaries/linux64/<modelIdentifier>.so`, `resources/`, `documentation/index.html`. Zip
+//! entries deflated, forward slashes, no zip64.
 //!
 //! The XML is read from the built library itself (the symbol
 //! [`fmi_export::abi::MODEL_DESCRIPTION_SYMBOL`]), so the archive always describes exactly the
 //! binary it carries.
 
+use crate::{io, PackageError};
 use model_description::ModelDescription;
 use std::ffi::{c_char, CStr};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
-
-/// Why packaging failed.
-#[derive(Debug, thiserror::Error)]
-pub enum PackageError {
-    #[error("`cargo {args}` failed: {why}")]
-    Cargo { args: String, why: String },
-    #[error("{path}: cannot load the library: {why}")]
-    Load { path: PathBuf, why: String },
-    #[error("{path}: the library exports no `{symbol}`, so it is not a unit of this project")]
-    NoDescription { path: PathBuf, symbol: &'static str },
-    #[error("{path}: its model description is invalid: {why}")]
-    Description { path: PathBuf, why: String },
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("{path}: writing the archive failed: {source}")]
-    Zip { path: PathBuf, source: zip::result::ZipError },
-}
-
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackageError + '_ {
-    move |source| PackageError::Io { path: path.to_path_buf(), source }
-}
-
-/// A workspace crate that builds a unit `cdylib`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UnitCrate {
-    /// Cargo package name, e.g. `fmu-aero`.
-    pub package: String,
-    /// The package folder (its `resources/` subfolder, if any, goes into the FMU).
-    pub dir: PathBuf,
-    /// Library target name, e.g. `fmu_aero` (the built file is `lib<name>.so`).
-    pub lib_name: String,
-}
-
-/// The workspace's unit crates: every package with a `cdylib` target, from `cargo metadata`.
-pub fn discover_units(workspace: &Path) -> Result<Vec<UnitCrate>, PackageError> {
-    let args = ["metadata", "--format-version", "1", "--no-deps", "--offline"];
-    let out = Command::new(cargo())
-        .args(args)
-        .current_dir(workspace)
-        .output()
-        .map_err(|e| PackageError::Cargo { args: args.join(" "), why: e.to_string() })?;
-    if !out.status.success() {
-        return Err(PackageError::Cargo { args: args.join(" "), why: String::from_utf8_lossy(&out.stderr).into_owned() });
-    }
-    let meta: serde_json::Value = serde_json::from_slice(&out.stdout)
-        .map_err(|e| PackageError::Cargo { args: args.join(" "), why: format!("unreadable output: {e}") })?;
-    let mut units = Vec::new();
-    for pkg in meta["packages"].as_array().into_iter().flatten() {
-        for target in pkg["targets"].as_array().into_iter().flatten() {
-            let is_cdylib = target["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib"));
-            if is_cdylib {
-                let manifest = PathBuf::from(pkg["manifest_path"].as_str().unwrap_or_default());
-                units.push(UnitCrate {
-                    package: pkg["name"].as_str().unwrap_or_default().to_string(),
-                    dir: manifest.parent().map(Path::to_path_buf).unwrap_or_default(),
-                    lib_name: target["name"].as_str().unwrap_or_default().replace('-', "_"),
-                });
-            }
-        }
-    }
-    units.sort_by(|a, b| a.package.cmp(&b.package));
-    Ok(units)
-}
-
-fn cargo() -> String {
-    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
-}
-
-/// Builds the given unit crates in release mode.
-pub fn build_units(workspace: &Path, units: &[UnitCrate]) -> Result<(), PackageError> {
-    let mut args = vec!["build".to_string(), "--release".to_string()];
-    for u in units {
-        args.push("-p".into());
-        args.push(u.package.clone());
-    }
-    let status = Command::new(cargo())
-        .args(&args)
-        .current_dir(workspace)
-        .status()
-        .map_err(|e| PackageError::Cargo { args: args.join(" "), why: e.to_string() })?;
-    if !status.success() {
-        return Err(PackageError::Cargo { args: args.join(" "), why: format!("exit status {status}") });
-    }
-    Ok(())
-}
 
 /// Reads the model description a unit library carries.
 pub fn embedded_description(library: &Path) -> Result<String, PackageError> {
@@ -217,26 +131,3 @@ pub fn documentation_html(md: &ModelDescription) -> String {
     h
 }
 
-/// Builds the units of the workspace (all of them when `only` is empty, else those packages)
-/// and writes each `.fmu` into `out_dir`; returns the paths.
-pub fn package_workspace(workspace: &Path, out_dir: &Path, build: bool, only: &[String]) -> Result<Vec<PathBuf>, PackageError> {
-    let mut units = discover_units(workspace)?;
-    if !only.is_empty() {
-        if let Some(unknown) = only.iter().find(|p| !units.iter().any(|u| &u.package == *p)) {
-            let known = units.iter().map(|u| u.package.as_str()).collect::<Vec<_>>().join(", ");
-            return Err(PackageError::Cargo { args: format!("metadata (-p {unknown})"), why: format!("no unit package `{unknown}`; units: {known}") });
-        }
-        units.retain(|u| only.contains(&u.package));
-    }
-    if build {
-        build_units(workspace, &units)?;
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace.join("target"));
-    units
-        .iter()
-        .map(|u| {
-            let lib = target.join("release").join(format!("lib{}.so", u.lib_name));
-            package_library(&lib, Some(&u.dir.join("resources")), out_dir)
-        })
-        .collect()
-}

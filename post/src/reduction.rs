@@ -1,11 +1,6 @@
-//! Quantities of interest: reductions of a recorded history over the communication points
-//! (DESIGN.md section 4: the maximum of the tip displacement, the mean of the strain energy).
-//!
-//! A system file can name its QoIs in an annotation of type `org.gust-uq.master`
-//! (`<Qoi name="max_tip_displacement" reduction="max" variable="struct.tip_dz"/>`), and
-//! `master run --qoi max:struct.tip_dz` adds more; `master run` prints them after the run.
-
-use crate::record::Trajectories;
+//! Reductions of a history x(t_k) over the communication points t_0 … t_(N−1) to one number
+//! (docs/design.md section 4: the maximum of the tip displacement, the average of the strain
+//! energy), and the matching derivative from the history of the variable's tangent.
 
 /// How a QoI reduces a history.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -89,47 +84,6 @@ impl Reduction {
     }
 }
 
-/// A named QoI of a system.
-#[derive(Clone, Debug, PartialEq)]
-pub struct QoiDef {
-    /// Name shown in the summary.
-    pub name: String,
-    pub reduction: Reduction,
-    /// The recorded Real variable, `component.variable`.
-    pub variable: String,
-}
-
-impl QoiDef {
-    /// Parses the CLI form `REDUCTION:component.variable[=NAME]`.
-    pub fn parse_cli(text: &str) -> Result<Self, String> {
-        let (spec, name) = match text.split_once('=') {
-            Some((s, n)) => (s, Some(n)),
-            None => (text, None),
-        };
-        let (r, var) = spec.split_once(':').ok_or_else(|| format!("--qoi {text:?}: expected REDUCTION:component.variable (e.g. max:struct.tip_dz)"))?;
-        let reduction = Reduction::parse(r).ok_or_else(|| format!("--qoi {text:?}: reduction {r:?} is not {}", Reduction::NAMES))?;
-        Ok(QoiDef { name: name.map(str::to_string).unwrap_or_else(|| format!("{r}({var})")), reduction, variable: var.to_string() })
-    }
-
-    /// Its value on `t`, with the time it was taken at (max/min/last).
-    pub fn evaluate(&self, t: &Trajectories) -> Result<(f64, Option<f64>), String> {
-        let h = t.real(&self.variable).ok_or_else(|| format!("QoI {}: `{}` is not a recorded Real variable", self.name, self.variable))?;
-        let (v, k) = self.reduction.apply(h).ok_or_else(|| format!("QoI {}: `{}` has no samples", self.name, self.variable))?;
-        Ok((v, k.map(|k| t.time[k])))
-    }
-}
-
-/// A figure of recorded histories against time: one panel per variable.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FigureDef {
-    /// File stem (`.png` and `.svg` are written).
-    pub name: String,
-    /// Title.
-    pub title: String,
-    /// The variables, top to bottom.
-    pub variables: Vec<String>,
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,14 +101,8 @@ mod tests {
         assert_eq!(Reduction::Max.tangent(&d, Some(1)), Some(0.2));
         assert_eq!(Reduction::StepAverage.tangent(&d, None), Some(1.5 / 4.0));
         assert_eq!(Reduction::Mean.tangent(&d, None), Some(0.3));
-    }
-
-    #[test]
-    fn cli_form() {
-        let q = QoiDef::parse_cli("max:struct.tip_dz=max_tip").unwrap();
-        assert_eq!((q.name.as_str(), q.reduction, q.variable.as_str()), ("max_tip", Reduction::Max, "struct.tip_dz"));
-        assert_eq!(QoiDef::parse_cli("mean:a.b").unwrap().name, "mean(a.b)");
-        assert!(QoiDef::parse_cli("median:a.b").is_err());
-        assert!(QoiDef::parse_cli("a.b").is_err());
+        for r in [Reduction::Max, Reduction::Min, Reduction::Mean, Reduction::StepAverage, Reduction::Last] {
+            assert_eq!(Reduction::parse(r.name()), Some(r));
+        }
     }
 }

@@ -1,0 +1,62 @@
+//! `gust-uq-pack` (`cargo xtask package`): builds the workspace's units in release mode and
+//! writes each as a standard `.fmu`.
+
+use clap::{Parser, Subcommand};
+use pack::UnitKind;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Builds the units of the gust-uq workspace and packages each as an FMI 2.0 `.fmu`
+/// (modelDescription.xml read back from the built library, binaries/linux64, resources,
+/// documentation).
+///
+/// Examples:
+///   cargo xtask package                          the study's units into target/fmu
+///   cargo xtask package --fixtures               the test suite's fixture units too
+///   cargo xtask package -p gust-aero-fmu --out /tmp/fmu
+#[derive(Parser)]
+#[command(name = "gust-uq-pack", version, verbatim_doc_comment)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Build the units (release) and write their .fmu archives into OUT.
+    Package {
+        /// Output folder.
+        #[arg(long, default_value = "target/fmu")]
+        out: PathBuf,
+        /// Workspace root.
+        #[arg(long, default_value = ".")]
+        workspace: PathBuf,
+        /// Also package the test fixture units (tests/units/*).
+        #[arg(long)]
+        fixtures: bool,
+        /// Package the libraries as they are, without building.
+        #[arg(long)]
+        no_build: bool,
+        /// Only these unit packages (repeatable; default: the study's units).
+        #[arg(short = 'p', long = "package", value_name = "PACKAGE")]
+        only: Vec<String>,
+    },
+}
+
+fn main() -> ExitCode {
+    let Cmd::Package { out, workspace, fixtures, no_build, only } = Cli::parse().command;
+    let kinds: &[UnitKind] = if fixtures { &[UnitKind::Product, UnitKind::Fixture] } else { &[UnitKind::Product] };
+    let r = pack::select(&workspace, kinds, &only).and_then(|units| pack::package(&workspace, &units, &out, !no_build));
+    match r {
+        Ok(paths) => {
+            for p in paths {
+                println!("{}", p.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("gust-uq-pack: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
