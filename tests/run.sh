@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite of gust-uq, as CI runs it:
 #   1. a Python virtual environment (.venv) with FMPy, chaospy and SMT for the interop checks,
-#   2. every unit built in release and packaged as an .fmu into target/fmu,
+#   2. every unit and test fixture built in release and packaged as an .fmu into target/fmu,
 #   3. the Rust tests of every crate (release: the physics checks need optimised code),
 #   4. the interop checks: our model descriptions against FMPy's schema and rule checks, and
 #      tests/interop (FMPy, chaospy, SMT) against the packaged units and release binaries.
@@ -13,7 +13,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 
-cargo run --release --quiet -p master -- package --out target/fmu
+cargo xtask package --fixtures --out target/fmu
 cargo test --release --workspace
 cargo test --release -p model-description --test fmpy_interop -- --ignored
 .venv/bin/python -m pytest -q tests/interop

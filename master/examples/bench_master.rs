@@ -11,7 +11,7 @@
 //! Also: the per-run cost (instantiate, initialise, terminate, free) of a short run, which
 //! a UQ study pays once per sample.
 //!
-//! Run: `cargo run --release -p master -- package --out target/fmu` first, then
+//! Run: `cargo xtask package --fixtures` first, then
 //! `cargo run --release -p master --example bench_master`.
 
 use cosim_gain::Gain;
@@ -23,7 +23,7 @@ use std::time::Instant;
 fn gain_fmu() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/gain.fmu");
     if !p.is_file() {
-        eprintln!("{} is missing: run `cargo run --release -p master -- package --out target/fmu` first", p.display());
+        eprintln!("{} is missing: run `cargo xtask package --fixtures` first", p.display());
         std::process::exit(2);
     }
     p

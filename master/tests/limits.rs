@@ -103,7 +103,7 @@ fn a_zip_bomb_with_lying_sizes_is_stopped_at_the_limit() {
 /// A copy of the dahlquist FMU whose modelDescription.xml is `xml`.
 fn fmu_with_description(dir: &Path, xml: &str) -> PathBuf {
     let fmu = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/dahlquist.fmu");
-    assert!(fmu.is_file(), "run `cargo run --release -p master -- package --out target/fmu` first");
+    assert!(fmu.is_file(), "run `cargo xtask package --fixtures` first");
     let mut src = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
     let mut entries = Vec::new();
     for i in 0..src.len() {

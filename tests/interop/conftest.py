@@ -15,7 +15,7 @@ def fmu_path(identifier: str) -> pathlib.Path:
     """Path of a packaged unit; fails with the command that makes it when it is missing."""
     path = FMU_DIR / f"{identifier}.fmu"
     if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo run --release -p master -- package` first")
+        pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
     return path
 
 

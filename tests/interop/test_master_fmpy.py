@@ -2,7 +2,7 @@
 same packaged fixture FMUs, same parameters, same communication step, give the same
 trajectories to 1e-12 (issue: master).
 
-Run `cargo run --release -p master -- package --out target/fmu` first (it also builds
+Run `cargo xtask package --fixtures` first (it also builds
 target/release/master).
 """
 import csv
@@ -23,7 +23,7 @@ TOL = 1e-12
 def master_binary() -> pathlib.Path:
     path = RELEASE / "master"
     if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo run --release -p master -- package --out target/fmu` first")
+        pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
     return path
 
 

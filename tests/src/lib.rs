@@ -17,13 +17,13 @@ pub fn target_dir() -> PathBuf {
 /// command that builds it when it is missing.
 pub fn release_library(lib_name: &str) -> PathBuf {
     let p = target_dir().join("release").join(format!("lib{lib_name}.so"));
-    assert!(p.exists(), "{} is missing: run `cargo run --release -p master -- package` first", p.display());
+    assert!(p.exists(), "{} is missing: run `cargo xtask package --fixtures` first", p.display());
     p
 }
 
 /// A packaged unit in `target/fmu`; panics with the command that makes it when it is missing.
 pub fn fmu(identifier: &str) -> PathBuf {
     let p = target_dir().join("fmu").join(format!("{identifier}.fmu"));
-    assert!(p.exists(), "{} is missing: run `cargo run --release -p master -- package` first", p.display());
+    assert!(p.exists(), "{} is missing: run `cargo xtask package --fixtures` first", p.display());
     p
 }

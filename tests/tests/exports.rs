@@ -30,7 +30,7 @@ fn the_fmu_holds_the_description_of_its_binary() {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&archive).unwrap()).unwrap();
     let mut xml = String::new();
     zip.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
-    let embedded = master::package::embedded_description(&release_library("dahlquist")).unwrap();
+    let embedded = pack::embedded_description(&release_library("dahlquist")).unwrap();
     assert_eq!(xml, embedded);
     let md = model_description::ModelDescription::from_xml(&xml).unwrap();
     md.validate().unwrap();

@@ -11,14 +11,12 @@
 //! The system files and every FMU are loaded once; each run instantiates afresh, so the
 //! model is safe to evaluate from many threads.
 
-use crate::dist::Input;
-use crate::error::{ModelError, UqError};
-use crate::model::{Evaluation, Model};
-use master::{Plan, RunOptions, Setting, System};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-pub use master::qoi::Reduction;
+pub use post::Reduction;
+#[cfg(feature = "cosim")]
+pub use run::CosimModel;
 
 /// One QoI of a co-simulation model.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -95,119 +93,130 @@ impl CosimSpec {
     }
 }
 
-/// A loaded system with its fixed settings and recorded outputs.
-struct Loaded {
-    system: System,
-    settings: Vec<Setting>,
-    record: Vec<String>,
-}
+/// The model: the systems loaded once, a fresh instance of every FMU per run.
+#[cfg(feature = "cosim")]
+mod run {
+    use super::CosimSpec;
+    use crate::dist::Input;
+    use crate::error::{ModelError, UqError};
+    use crate::model::{Evaluation, Model};
+    use master::{Plan, RunOptions, Setting, System};
+    use std::path::Path;
 
-/// The co-simulation model.
-pub struct CosimModel {
-    spec: CosimSpec,
-    inputs: Vec<Input>,
-    qoi_names: Vec<String>,
-    values: Loaded,
-    gradients: Option<Loaded>,
-}
-
-fn load(path: &Path, spec: &CosimSpec, with_tangents: bool) -> Result<Loaded, UqError> {
-    let err = |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
-    let system = System::load(path).map_err(|e| err(e.to_string()))?;
-    let settings = spec.settings.iter().map(|s| system.parse_setting(s)).collect::<Result<Vec<_>, _>>().map_err(|e| err(e.to_string()))?;
-    for p in &spec.parameters {
-        // Checks the name and type now rather than at the first run.
-        system.parse_setting(&format!("{p}=1")).map_err(|e| err(e.to_string()))?;
-    }
-    let mut record: Vec<String> = spec.qois.iter().map(|q| q.variable.clone()).collect();
-    if with_tangents {
-        record.extend(spec.qois.iter().flat_map(|q| q.tangents.iter().cloned()));
-    }
-    record.dedup();
-    Ok(Loaded { system, settings, record })
-}
-
-impl CosimModel {
-    /// Loads the system file(s) of `spec` for a study with `inputs` and `qois`.
-    pub fn new(spec: CosimSpec, inputs: Vec<Input>, qois: Vec<String>) -> Result<Self, UqError> {
-        if spec.parameters.len() != inputs.len() {
-            return Err(UqError::Study(format!("[cosim] parameters lists {} variables for {} study inputs", spec.parameters.len(), inputs.len())));
-        }
-        let names: Vec<&String> = spec.qois.iter().map(|q| &q.name).collect();
-        if names.len() != qois.len() || names.iter().zip(&qois).any(|(a, b)| *a != b) {
-            return Err(UqError::Study(format!("[cosim] qois {names:?} differ from the study's qois {qois:?}")));
-        }
-        if let Some(q) = spec.qois.iter().find(|q| spec.gradient_system.is_some() && q.tangents.len() != inputs.len()) {
-            return Err(UqError::Study(format!("[cosim] QoI `{}` names {} tangents for {} inputs", q.name, q.tangents.len(), inputs.len())));
-        }
-        let values = load(&spec.system, &spec, false)?;
-        let gradients = spec.gradient_system.as_ref().map(|g| load(g, &spec, true)).transpose()?;
-        Ok(CosimModel { spec, inputs, qoi_names: qois, values, gradients })
+    /// A loaded system with its fixed settings and recorded outputs.
+    struct Loaded {
+        system: System,
+        settings: Vec<Setting>,
+        record: Vec<String>,
     }
 
-    fn run(&self, loaded: &Loaded, x: &[f64], tangents: bool) -> Result<Evaluation, ModelError> {
-        let fail = |reason: String| ModelError::Command { command: format!("cosim {}", self.spec.system.display()), reason };
-        let options = RunOptions {
-            stop: self.spec.stop_time,
-            step: self.spec.step,
-            settings: loaded.settings.clone(),
-            record: Some(loaded.record.clone()),
-            ..RunOptions::default()
-        };
-        let plan = Plan::new(&loaded.system, &options).map_err(|e| fail(e.to_string()))?;
-        let extra = self
-            .spec
-            .parameters
-            .iter()
-            .zip(x)
-            .map(|(p, v)| loaded.system.parse_setting(&format!("{p}={v:?}")))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| fail(e.to_string()))?;
-        let (traj, _) = plan.run_with(&extra, &mut |_, _| {}).map_err(|e| fail(e.to_string()))?;
-        let column = |n: &str| traj.real(n).ok_or_else(|| fail(format!("`{n}` was not recorded (is it a Real output?)")));
-        let mut values = Vec::with_capacity(self.spec.qois.len());
-        let mut gradients = Vec::with_capacity(self.spec.qois.len());
-        for q in &self.spec.qois {
-            let h = column(&q.variable)?;
-            let (value, at) = q.reduction.apply(h).ok_or_else(|| fail(format!("`{}` has no samples", q.variable)))?;
-            values.push(value);
-            if tangents {
-                let g = q
-                    .tangents
-                    .iter()
-                    .map(|t| {
-                        let d = column(t)?;
-                        q.reduction.tangent(d, at).ok_or_else(|| fail(format!("`{t}` has no sample at the QoI's point")))
-                    })
-                    .collect::<Result<Vec<f64>, ModelError>>()?;
-                gradients.push(g);
+    /// The co-simulation model.
+    pub struct CosimModel {
+        spec: CosimSpec,
+        inputs: Vec<Input>,
+        qoi_names: Vec<String>,
+        values: Loaded,
+        gradients: Option<Loaded>,
+    }
+
+    fn load(path: &Path, spec: &CosimSpec, with_tangents: bool) -> Result<Loaded, UqError> {
+        let err = |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
+        let system = System::load(path).map_err(|e| err(e.to_string()))?;
+        let settings = spec.settings.iter().map(|s| system.parse_setting(s)).collect::<Result<Vec<_>, _>>().map_err(|e| err(e.to_string()))?;
+        for p in &spec.parameters {
+            // Checks the name and type now rather than at the first run.
+            system.parse_setting(&format!("{p}=1")).map_err(|e| err(e.to_string()))?;
+        }
+        let mut record: Vec<String> = spec.qois.iter().map(|q| q.variable.clone()).collect();
+        if with_tangents {
+            record.extend(spec.qois.iter().flat_map(|q| q.tangents.iter().cloned()));
+        }
+        record.dedup();
+        Ok(Loaded { system, settings, record })
+    }
+
+    impl CosimModel {
+        /// Loads the system file(s) of `spec` for a study with `inputs` and `qois`.
+        pub fn new(spec: CosimSpec, inputs: Vec<Input>, qois: Vec<String>) -> Result<Self, UqError> {
+            if spec.parameters.len() != inputs.len() {
+                return Err(UqError::Study(format!("[cosim] parameters lists {} variables for {} study inputs", spec.parameters.len(), inputs.len())));
             }
+            let names: Vec<&String> = spec.qois.iter().map(|q| &q.name).collect();
+            if names.len() != qois.len() || names.iter().zip(&qois).any(|(a, b)| *a != b) {
+                return Err(UqError::Study(format!("[cosim] qois {names:?} differ from the study's qois {qois:?}")));
+            }
+            if let Some(q) = spec.qois.iter().find(|q| spec.gradient_system.is_some() && q.tangents.len() != inputs.len()) {
+                return Err(UqError::Study(format!("[cosim] QoI `{}` names {} tangents for {} inputs", q.name, q.tangents.len(), inputs.len())));
+            }
+            let values = load(&spec.system, &spec, false)?;
+            let gradients = spec.gradient_system.as_ref().map(|g| load(g, &spec, true)).transpose()?;
+            Ok(CosimModel { spec, inputs, qoi_names: qois, values, gradients })
         }
-        Ok(Evaluation { values, gradients: tangents.then_some(gradients) })
-    }
-}
 
-impl Model for CosimModel {
-    fn inputs(&self) -> &[Input] {
-        &self.inputs
-    }
-
-    fn qoi_names(&self) -> &[String] {
-        &self.qoi_names
-    }
-
-    fn provides_gradients(&self) -> bool {
-        self.gradients.is_some()
-    }
-
-    fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
-        if x.len() != self.inputs.len() {
-            return Err(ModelError::Dimension { model: "cosim".into(), expected: self.inputs.len(), got: x.len() });
+        fn run(&self, loaded: &Loaded, x: &[f64], tangents: bool) -> Result<Evaluation, ModelError> {
+            let fail = |reason: String| ModelError::Command { command: format!("cosim {}", self.spec.system.display()), reason };
+            let options = RunOptions {
+                stop: self.spec.stop_time,
+                step: self.spec.step,
+                settings: loaded.settings.clone(),
+                record: Some(loaded.record.clone()),
+                ..RunOptions::default()
+            };
+            let plan = Plan::new(&loaded.system, &options).map_err(|e| fail(e.to_string()))?;
+            let extra = self
+                .spec
+                .parameters
+                .iter()
+                .zip(x)
+                .map(|(p, v)| loaded.system.parse_setting(&format!("{p}={v:?}")))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| fail(e.to_string()))?;
+            let (traj, _) = plan.run_with(&extra, &mut |_, _| {}).map_err(|e| fail(e.to_string()))?;
+            let column = |n: &str| traj.real(n).ok_or_else(|| fail(format!("`{n}` was not recorded (is it a Real output?)")));
+            let mut values = Vec::with_capacity(self.spec.qois.len());
+            let mut gradients = Vec::with_capacity(self.spec.qois.len());
+            for q in &self.spec.qois {
+                let h = column(&q.variable)?;
+                let (value, at) = q.reduction.apply(h).ok_or_else(|| fail(format!("`{}` has no samples", q.variable)))?;
+                values.push(value);
+                if tangents {
+                    let g = q
+                        .tangents
+                        .iter()
+                        .map(|t| {
+                            let d = column(t)?;
+                            q.reduction.tangent(d, at).ok_or_else(|| fail(format!("`{t}` has no sample at the QoI's point")))
+                        })
+                        .collect::<Result<Vec<f64>, ModelError>>()?;
+                    gradients.push(g);
+                }
+            }
+            Ok(Evaluation { values, gradients: tangents.then_some(gradients) })
         }
-        match (&self.gradients, want_gradient) {
-            (Some(g), true) => self.run(g, x, true),
-            (None, true) => Err(ModelError::NoGradients { model: format!("cosim {}", self.spec.system.display()) }),
-            _ => self.run(&self.values, x, false),
+    }
+
+    impl Model for CosimModel {
+        fn inputs(&self) -> &[Input] {
+            &self.inputs
+        }
+
+        fn qoi_names(&self) -> &[String] {
+            &self.qoi_names
+        }
+
+        fn provides_gradients(&self) -> bool {
+            self.gradients.is_some()
+        }
+
+        fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
+            if x.len() != self.inputs.len() {
+                return Err(ModelError::Dimension { model: "cosim".into(), expected: self.inputs.len(), got: x.len() });
+            }
+            match (&self.gradients, want_gradient) {
+                (Some(g), true) => self.run(g, x, true),
+                (None, true) => Err(ModelError::NoGradients { model: format!("cosim {}", self.spec.system.display()) }),
+                _ => self.run(&self.values, x, false),
+            }
         }
     }
 }

@@ -23,13 +23,17 @@ pub mod design;
 pub mod dist;
 pub mod engine;
 pub mod error;
+#[cfg(feature = "cosim")]
+pub mod fmu_model;
 pub mod gudr;
 pub mod isolate;
 pub mod kriging;
 pub mod mc;
 pub mod model;
+pub mod models;
 pub mod nipc;
 pub mod optim;
+#[cfg(feature = "plots")]
 pub mod plots;
 pub mod poly;
 pub mod quadrature;

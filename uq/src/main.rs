@@ -10,16 +10,18 @@ use std::time::Instant;
 use uq::dist::Distribution;
 use uq::kriging::{Kriging, KrigingOptions, Theta};
 use uq::nipc::fit_regression;
-use uq::isolate::{build_model, worker_main, IsolatedModel, WorkerCommand};
-use uq::study::{model_from_spec, Study};
+use uq::isolate::{worker_main, IsolatedModel, WorkerCommand};
+use uq::models::model_from_spec;
+use uq::study::Study;
 use uq::UqError;
 
 /// Non-intrusive uncertainty quantification of a black-box model: Monte Carlo,
 /// regression polynomial chaos (NIPC), kriging, univariate dimension reduction (UDR) and
 /// gradient-enhanced UDR (GUDR), with a convergence study and a report.
 ///
-/// Quick start (from the repository root, after `cargo run --release -p master -- package`):
-///   gust-uq study --out out/study             # the paper's study on the coupled FMUs
+/// Quick start (from the repository root):
+///   cargo run --release -p gust-uq -- study --out out/study
+///                                             # the paper's study on the paper case
 ///   gust-uq example-study > study.toml        # the paper's study, to edit
 ///   gust-uq study --model analytic:ishigami --out out/ishigami
 ///   gust-uq study study.toml --model command:"python3 sim.py" --out out/sim
@@ -40,7 +42,7 @@ enum Cmd {
     ///
     /// MODEL is one of:
     ///   cosim (default) — the co-simulation of the study file's [cosim] table: an SSP
-    ///       system run by the master (default: examples/lpc_gust/system.ssd, with
+    ///       system run by the master (default: examples/lpc_gust/paper/system.ssd, with
     ///       system_gradients.ssd for the gradient runs of GUDR); cosim:SYSTEM.ssd runs
     ///       another system with the same parameter and QoI mapping
     ///   analytic:ishigami | analytic:sum | analytic:sumN | analytic:exp-sum |
@@ -77,6 +79,11 @@ enum Cmd {
         /// killed and the run recorded as a timeout.
         #[arg(long, requires = "isolate")]
         run_timeout: Option<f64>,
+        /// Do not package the workspace's units before a co-simulation study (by default,
+        /// inside the gust-uq workspace, missing or stale units are built and packaged into
+        /// target/fmu first).
+        #[arg(long)]
+        no_package: bool,
     },
     /// Serve model runs over stdin/stdout for `study --isolate` (one JSON request per
     /// line in, one JSON reply per line out; see the `uq::isolate` documentation).
@@ -322,6 +329,27 @@ fn compare(dirs: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), UqErro
     Ok(())
 }
 
+/// Inside the gust-uq workspace, builds and packages the units a co-simulation model loads
+/// when they are missing or older than their sources (nothing runs when they are current).
+#[cfg(feature = "cosim")]
+fn package_units(model: &str) -> Result<(), UqError> {
+    if !(model == "cosim" || model.starts_with("cosim:")) {
+        return Ok(());
+    }
+    let Some(root) = std::env::current_dir().ok().and_then(|d| pack::find_workspace(&d)) else { return Ok(()) };
+    let out = root.join("target").join("fmu");
+    let written = pack::ensure_units(&root, &out).map_err(|e| UqError::Study(format!("packaging the units into {}: {e}", out.display())))?;
+    for p in written {
+        eprintln!("packaged {}", p.display());
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "cosim"))]
+fn package_units(_model: &str) -> Result<(), UqError> {
+    Ok(())
+}
+
 fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads: usize, iso: Isolation) -> Result<(), UqError> {
     let s = load_study(&study)?;
     let (m, exact): (Box<dyn uq::Model>, _) = if iso.on {
@@ -337,7 +365,7 @@ fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads
         let cmd = WorkerCommand::gust_uq(&exe, model, study_abs.as_deref());
         (Box::new(IsolatedModel::spawn(cmd, threads, timeout)?), exact)
     } else {
-        build_model(model, &s)?
+        model_from_spec(model, &s)?
     };
     let names: Vec<&str> = m.inputs().iter().map(|i| i.name.as_str()).collect();
     let study_names: Vec<&str> = s.inputs.iter().map(|i| i.name.as_str()).collect();
@@ -356,7 +384,10 @@ fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
-        Cmd::Study { study, model, out, threads, isolate, run_timeout } => run_study(study, &model, &out, threads, Isolation { on: isolate, run_timeout }),
+        Cmd::Study { study, model, out, threads, isolate, run_timeout, no_package } => {
+            let packaged = if no_package { Ok(()) } else { package_units(&model) };
+            packaged.and_then(|()| run_study(study, &model, &out, threads, Isolation { on: isolate, run_timeout }))
+        }
         Cmd::Worker { model, study } => load_study(&study).and_then(|s| worker_main(&model, &s)),
         Cmd::ExampleStudy { baseline } => {
             print!("{}{}", EXAMPLE_HEADER, if baseline { Study::baseline() } else { Study::paper() }.to_toml());

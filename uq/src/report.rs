@@ -7,7 +7,6 @@
 //! with that truth and is written "< truth".
 
 use crate::error::UqError;
-use crate::plots::write_figures;
 use crate::reproduction::{Measure, Reproduction};
 use crate::stats::RiskMeasures;
 use crate::study::StudyResults;
@@ -153,17 +152,28 @@ fn reproduction_section(r: &StudyResults, rep: &Reproduction) -> String {
     s
 }
 
-/// Writes `report.md`, `results.json` and `figures/` into `out_dir`.
-pub fn write_report(r: &StudyResults, out_dir: &Path) -> Result<(), UqError> {
-    // A figure that cannot be drawn (for example no font for its labels) is reported,
-    // not fatal: the numbers are the study's result.
-    let (figures, note) = match write_figures(r, &out_dir.join("figures")) {
+/// The figures of `r` in `out_dir/figures` (feature `plots`), and why they are missing.
+#[cfg(feature = "plots")]
+fn figures(r: &StudyResults, out_dir: &Path) -> (Vec<PathBuf>, Option<String>) {
+    match crate::plots::write_figures(r, &out_dir.join("figures")) {
         Ok(f) => (f, None),
         Err(e) => {
             eprintln!("gust-uq: warning: {e}");
             (vec![], Some(e.to_string()))
         }
-    };
+    }
+}
+
+#[cfg(not(feature = "plots"))]
+fn figures(_r: &StudyResults, _out_dir: &Path) -> (Vec<PathBuf>, Option<String>) {
+    (vec![], Some("this gust-uq was built without the `plots` feature".into()))
+}
+
+/// Writes `report.md`, `results.json` and `figures/` into `out_dir`.
+pub fn write_report(r: &StudyResults, out_dir: &Path) -> Result<(), UqError> {
+    // A figure that cannot be drawn (for example no font for its labels) is reported,
+    // not fatal: the numbers are the study's result.
+    let (figures, note) = figures(r, out_dir);
     let mut md = render_markdown(r, &figures);
     if let Some(n) = note {
         md.push_str(&format!("Figures could not be drawn: {n}\n"));

@@ -272,31 +272,6 @@ pub struct StudyResults {
     pub reproduction: Option<Reproduction>,
 }
 
-/// Builds the model named by a CLI spec: `analytic:NAME[@delay_ms=N]` or
-/// `command:CMD` (inputs, QoIs and gradient support from the study). Returns the model
-/// and its exact risk measures when known. A new kind of model (for example
-/// `cosim:SYSTEM.ssp`) is one more arm here plus its `Model` implementation.
-pub fn model_from_spec(spec: &str, study: &Study) -> Result<(Box<dyn Model>, Option<Vec<RiskMeasures>>), UqError> {
-    if let Some(name) = spec.strip_prefix("analytic:") {
-        let a = crate::analytic::AnalyticModel::from_spec(name)?;
-        let exact = a.exact().map(|r| vec![r]);
-        Ok((Box::new(a), exact))
-    } else if let Some(cmd) = spec.strip_prefix("command:") {
-        if study.inputs.is_empty() || study.qois.is_empty() {
-            return Err(UqError::Study("a command: model takes its inputs and QoIs from the study file; it has none".into()));
-        }
-        Ok((Box::new(crate::command::CommandModel::new(cmd, study.inputs.clone(), study.qois.clone(), study.gradients)), None))
-    } else if spec == "cosim" || spec.starts_with("cosim:") {
-        let mut c = study.cosim.clone().ok_or_else(|| UqError::Study("--model cosim needs a [cosim] table in the study file".into()))?;
-        if let Some(path) = spec.strip_prefix("cosim:") {
-            c.system = path.into();
-        }
-        Ok((Box::new(crate::cosim::CosimModel::new(c, study.inputs.clone(), study.qois.clone())?), None))
-    } else {
-        Err(UqError::setting("--model", spec, "expected analytic:NAME, command:\"CMD\", cosim or cosim:SYSTEM.ssd"))
-    }
-}
-
 impl Study {
     /// Parses a study from TOML text.
     pub fn from_toml(text: &str) -> Result<Study, UqError> {

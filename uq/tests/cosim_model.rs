@@ -30,7 +30,7 @@ fn workspace() -> std::path::PathBuf {
 fn cosim_model_equals_the_in_process_coupling() {
     std::env::set_current_dir(workspace()).unwrap();
     let s = Study::default();
-    let model = CosimModel::new(small_spec(), s.inputs.clone(), s.qois.clone()).expect("packaged units: run `cargo run --release -p master -- package` first");
+    let model = CosimModel::new(small_spec(), s.inputs.clone(), s.qois.clone()).expect("packaged units: run `cargo xtask package --fixtures` first");
     assert!(model.provides_gradients());
     let p = FlightPoint { v_inf: 46.0, gust_length: 6.5, gust_peak: 12.0 };
     let e = model.evaluate(&p.to_array(), false).unwrap();

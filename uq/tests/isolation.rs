@@ -3,7 +3,7 @@
 //! one-component SSP system), finishes with the runs that
 //! segfault, abort or hang recorded as failed with the right reason, and every other run
 //! intact (bit for bit the unit's smooth response). Needs the packaged FMU:
-//! `cargo run --release -p master -- package -p crasher --out target/fmu`.
+//! `cargo xtask package -p crasher`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -32,7 +32,7 @@ const TIMEOUT_S: f64 = 1.0;
 
 fn crasher_fmu() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/crasher.fmu");
-    assert!(p.is_file(), "{} is missing: run `cargo run --release -p master -- package -p crasher --out target/fmu` first", p.display());
+    assert!(p.is_file(), "{} is missing: run `cargo xtask package -p crasher` first", p.display());
     p
 }
 

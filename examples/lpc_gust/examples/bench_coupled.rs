@@ -5,7 +5,7 @@
 //! overhead. Targets (DESIGN.md section 10): < 350 ms full, < 30 ms modal, overhead < 2 %;
 //! a run with tangents at most 3 times a run without (printed per model at the end).
 //!
-//! `cargo run --release -p master -- package && cargo run --release -p lpc-gust --example bench_coupled`
+//! `cargo xtask package --fixtures && cargo run --release -p lpc-gust --example bench_coupled`
 
 use lpc_gust::{run_in_process, system_file, CaseOptions, CoSimCase, FlightPoint};
 use std::time::Instant;
@@ -50,7 +50,7 @@ fn main() {
             "system.ssd"
         };
         let case = CoSimCase::load(&system_file(file), &opts)
-            .expect("packaged units: run `cargo run --release -p master -- package` first");
+            .expect("packaged units: run `cargo xtask package --fixtures` first");
         let plan = case.plan().unwrap();
         // Warm both caches (the structure is prepared once per process and per library).
         run_in_process(FlightPoint::NOMINAL, &opts).unwrap();

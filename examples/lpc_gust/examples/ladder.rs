@@ -10,11 +10,11 @@
 //! Every ground-truth run is appended to OUT/<rung>/runs.jsonl, so a second invocation
 //! reuses them; the table is printed and written to OUT/ladder.md.
 
-use lpc_gust::setup::{ladder, Averaging, Rung};
+use lpc_gust::setup::{ladder, Rung};
 use lpc_gust::{system::Case, CaseOptions, CoSimCase, FlightPoint};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use uq::cosim::{CosimModel, CosimSpec, Reduction};
+use uq::cosim::{CosimModel, CosimSpec};
 use uq::truth::{sobol_truth, GroundTruth};
 use uq::study::Study;
 use uq::Engine;
@@ -33,10 +33,7 @@ fn truth(rung: &Rung, runs: usize, out: &std::path::Path) -> String {
     spec.gradient_system = None;
     spec.settings = rung.setup.settings();
     spec.settings.push(format!("struct.modes={modes}"));
-    spec.qois[1].reduction = match rung.setup.averaging {
-        Averaging::Mean => Reduction::Mean,
-        Averaging::StepAverage => Reduction::StepAverage,
-    };
+    spec.qois[1].reduction = rung.setup.averaging;
     let model = CosimModel::new(spec, study.inputs.clone(), study.qois.clone()).unwrap_or_else(|e| panic!("{e}"));
     let dir = out.join(rung.label.replace(' ', "_"));
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));

@@ -20,7 +20,7 @@ pub mod system;
 pub use cosim::CoSimCase;
 pub use inprocess::run_in_process;
 pub use qoi::{Qois, Trajectories};
-pub use setup::{Averaging, Setup};
+pub use setup::Setup;
 
 /// The uncertain inputs of the study (DESIGN.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,7 +2,7 @@
 //! (DESIGN.md section 4): maximum tip displacement and average strain energy, and their
 //! gradients (the tangent at the arg-max step; the same average of the tangents).
 
-use crate::setup::Averaging;
+use post::Reduction;
 
 /// Histories at the communication points t_k = k Δt.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -33,7 +33,7 @@ pub struct Trajectories {
 pub struct Qois {
     /// max_k tip_dz(t_k) [m].
     pub max_tip_dz: f64,
-    /// Average of strain_energy(t_k) [J] ([`Averaging`]).
+    /// Average of strain_energy(t_k) [J] (mean or step average, as the setup says).
     pub avg_strain_energy: f64,
     /// Communication point of the maximum [s].
     pub time_of_max: f64,
@@ -45,36 +45,20 @@ pub struct Qois {
 
 impl Trajectories {
     /// Reduces the histories to the QoIs (first maximum on ties), averaging the strain
-    /// energy as `averaging` says.
-    pub fn qois(&self, averaging: Averaging) -> Qois {
-        let mut arg = 0;
-        for (k, &v) in self.tip_dz.iter().enumerate() {
-            if v > self.tip_dz[arg] {
-                arg = k;
-            }
-        }
-        let points = self.strain_energy.len().max(1);
-        let n = match averaging {
-            Averaging::Mean => points,
-            Averaging::StepAverage => (points - 1).max(1),
-        } as f64;
-        let mean = self.strain_energy.iter().sum::<f64>() / n;
+    /// energy with `averaging` (mean or step average; [`post::Reduction`]).
+    pub fn qois(&self, averaging: Reduction) -> Qois {
+        let (max_tip_dz, arg) = Reduction::Max.apply(&self.tip_dz).unwrap_or((f64::NAN, None));
+        let avg_strain_energy = averaging.apply(&self.strain_energy).map_or(f64::NAN, |(v, _)| v);
         let has_tangents = !self.tip_dz_tangent.is_empty();
-        let mean_tangent = has_tangents.then(|| {
-            let mut g = [0.0; 3];
-            for t in &self.strain_energy_tangent {
-                for k in 0..3 {
-                    g[k] += t[k] / n;
-                }
-            }
-            g
-        });
+        let tangent = |hist: &[[f64; 3]], at: Option<usize>, r: Reduction| {
+            [0, 1, 2].map(|k| r.tangent(&hist.iter().map(|t| t[k]).collect::<Vec<_>>(), at).unwrap_or(f64::NAN))
+        };
         Qois {
-            max_tip_dz: self.tip_dz.get(arg).copied().unwrap_or(f64::NAN),
-            avg_strain_energy: mean,
-            time_of_max: self.time.get(arg).copied().unwrap_or(f64::NAN),
-            max_tip_dz_gradient: has_tangents.then(|| self.tip_dz_tangent[arg]),
-            avg_strain_energy_gradient: mean_tangent,
+            max_tip_dz,
+            avg_strain_energy,
+            time_of_max: arg.and_then(|k| self.time.get(k).copied()).unwrap_or(f64::NAN),
+            max_tip_dz_gradient: has_tangents.then(|| tangent(&self.tip_dz_tangent, arg, Reduction::Max)),
+            avg_strain_energy_gradient: has_tangents.then(|| tangent(&self.strain_energy_tangent, None, averaging)),
         }
     }
 }

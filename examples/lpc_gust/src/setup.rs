@@ -7,26 +7,7 @@
 //! baseline to the paper case one difference at a time.
 
 use fmu_aero::GustConvention;
-
-/// How the average strain energy is formed from the history at the communication points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Averaging {
-    /// The mean over the N + 1 points t_0 … t_N (the baseline's; master reduction `mean`).
-    Mean,
-    /// The sum over the N + 1 points divided by the N steps (the companion script's; master
-    /// reduction `step_average`).
-    StepAverage,
-}
-
-impl Averaging {
-    /// The master's reduction name.
-    pub fn reduction(self) -> &'static str {
-        match self {
-            Averaging::Mean => "mean",
-            Averaging::StepAverage => "step_average",
-        }
-    }
-}
+use post::Reduction;
 
 /// The setup of a run (flight point and mesh sizes aside).
 #[derive(Debug, Clone, PartialEq)]
@@ -48,8 +29,10 @@ pub struct Setup {
     pub rib_thickness: f64,
     /// Gravity [m/s²] on the box and the boom weights, 0 for none (`struct.gravity`).
     pub gravity: f64,
-    /// Averaging of the strain energy.
-    pub averaging: Averaging,
+    /// How the strain energy is averaged over the communication points: the mean over the
+    /// N + 1 points (the baseline's) or their sum divided by the N steps (the companion
+    /// script's [`Reduction::StepAverage`]).
+    pub averaging: Reduction,
 }
 
 /// Mach 0.18 at 1 m altitude in the standard atmosphere (a = 340.29 m/s): the companion
@@ -73,7 +56,7 @@ impl Setup {
             start_at_rest: false,
             rib_thickness: 0.001,
             gravity: 0.0,
-            averaging: Averaging::Mean,
+            averaging: Reduction::Mean,
         }
     }
 
@@ -91,7 +74,7 @@ impl Setup {
             start_at_rest: true,
             rib_thickness: 0.0001,
             gravity: 0.0,
-            averaging: Averaging::StepAverage,
+            averaging: Reduction::StepAverage,
         }
     }
 
@@ -166,7 +149,7 @@ pub fn ladder() -> Vec<Rung> {
     step(
         "averaging",
         "strain energy summed over all levels / steps",
-        &|s| s.averaging = Averaging::StepAverage,
+        &|s| s.averaging = Reduction::StepAverage,
     );
     step(
         "dynamic pressure",

@@ -243,7 +243,7 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
-"#, avg = case.setup.averaging.reduction()));
+"#, avg = case.setup.averaging.name()));
     s
 }
 

@@ -3,7 +3,7 @@
 //! instances, give bit for bit the results of the same runs done one after the other.
 //! Any shared mutable state in a unit or the master (a static, a cache, a non-reentrant
 //! library call) would show up as a differing bit. Small mesh so the test takes seconds.
-//! Needs the packaged units: `cargo run --release -p master -- package --out target/fmu`.
+//! Needs the packaged units: `cargo xtask package --fixtures`.
 
 use lpc_gust::{CaseOptions, CaseResult, CoSimCase, FlightPoint};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -61,7 +61,7 @@ fn bits(r: &CaseResult) -> Vec<u64> {
 #[test]
 fn a_thousand_parallel_coupled_runs_equal_the_serial_runs_bit_for_bit() {
     let case = CoSimCase::load(&lpc_gust::system_file("system.ssd"), &small()).expect(
-        "packaged units: run `cargo run --release -p master -- package --out target/fmu` first",
+        "packaged units: run `cargo xtask package --fixtures` first",
     );
     let plan = case.plan().unwrap();
     let pts = points(RUNS);

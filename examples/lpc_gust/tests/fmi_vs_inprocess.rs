@@ -42,7 +42,7 @@ fn fmi_and_in_process_paths_give_the_same_histories() {
             ..small()
         };
         let case = CoSimCase::load(&c.file("system.ssd"), &opts)
-            .expect("packaged units: run `cargo run --release -p master -- package` first");
+            .expect("packaged units: run `cargo xtask package --fixtures` first");
         let a = case.run(point).unwrap().trajectories;
         let b = run_in_process(point, &opts).unwrap().trajectories;
         assert_eq!(a.time.len(), b.time.len());

@@ -36,7 +36,7 @@ fn qoi_gradients_equal_central_differences_of_whole_runs_paper_case() {
 
 fn check(c: &Case) {
     let grad_case = CoSimCase::load(&c.file("system_gradients.ssd"), &opts(c, true))
-        .expect("packaged units: run `cargo run --release -p master -- package` first");
+        .expect("packaged units: run `cargo xtask package --fixtures` first");
     let value_case = CoSimCase::load(&c.file("system.ssd"), &opts(c, false)).unwrap();
     let points = [
         FlightPoint::NOMINAL,

@@ -14,7 +14,7 @@ fn fmu_dir() -> PathBuf {
 fn doctored(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let src = fmu_dir().join("gust_struct.fmu");
     let mut zin = zip::ZipArchive::new(
-        std::fs::File::open(&src).expect("run `cargo run --release -p master -- package` first"),
+        std::fs::File::open(&src).expect("run `cargo xtask package --fixtures` first"),
     )
     .unwrap();
     let out = dir.join(format!("{name}.fmu"));

@@ -6,7 +6,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The command that packages the fixture FMUs.
-pub const PACKAGE: &str = "cargo run --release -p master -- package --out target/fmu";
+pub const PACKAGE: &str = "cargo xtask package --fixtures";
 
 /// The workspace root.
 pub fn workspace() -> PathBuf {
