@@ -251,7 +251,7 @@ impl VariableTable {
 }
 
 /// SI base-unit exponents of the units this project uses (FMI 2.0.2 section 2.2.2).
-fn unit_definition(name: &str) -> md::Unit {
+fn unit_definition(name: &str) -> md::UnitDefinition {
     let b = |kg, m, s, rad| Some(md::BaseUnit { kg, m, s, rad, ..Default::default() });
     let base_unit = match name {
         "m" => b(0, 1, 0, 0),
@@ -269,7 +269,7 @@ fn unit_definition(name: &str) -> md::Unit {
         "1" => Some(md::BaseUnit::default()),
         _ => None,
     };
-    md::Unit { name: name.to_string(), base_unit, display_units: Vec::new() }
+    md::UnitDefinition { name: name.to_string(), base_unit, display_units: Vec::new() }
 }
 
 /// A GUID derived from the description text (FNV-1a, 128 bits as two 64-bit lanes), so the

@@ -46,7 +46,7 @@ impl LoadVars {
 }
 
 /// Handles of every variable of the unit.
-pub struct Vars {
+pub struct AeroVars {
     v_inf: RealRef,
     alpha_deg: RealRef,
     rho: RealRef,
@@ -122,7 +122,7 @@ fn write_loads(refine: usize, coarse: &mut Loads, out: &LoadVars, l: &Loads, val
 }
 
 impl AeroUnit {
-    fn write_outputs(&mut self, v: &Vars, values: &mut Values) {
+    fn write_outputs(&mut self, v: &AeroVars, values: &mut Values) {
         let (solver, coarse, r) = (&self.solver, &mut self.coarse, self.refine);
         let l = solver.loads();
         write_loads(r, coarse, &v.loads, l, values);
@@ -136,9 +136,9 @@ impl AeroUnit {
 }
 
 impl Unit for AeroUnit {
-    type Vars = Vars;
+    type Vars = AeroVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<AeroVars> {
         let r = AeroConfig::reference();
         let mut t = TableBuilder::new();
         let p = Kind::PARAMETER;
@@ -176,12 +176,12 @@ impl Unit for AeroUnit {
         let tangent = (0..3)
             .map(|k| LoadVars::declare(&mut t, &tangent_prefix(k), &format!("d/d{} (per unit of it) of the ", TANGENT_PARAMETERS[k])))
             .collect();
-        let vars = Vars { v_inf, alpha_deg, rho, dynamic_pressure_speed, gust_convention, gust_length, gust_peak, gust_onset, wing, time_step, wake_rows, refine, tangents, loads, gust_velocity, tangent };
+        let vars = AeroVars { v_inf, alpha_deg, rho, dynamic_pressure_speed, gust_convention, gust_length, gust_peak, gust_onset, wing, time_step, wake_rows, refine, tangents, loads, gust_velocity, tangent };
         let info = unit_info("GustAero", "gust_aero", "Unsteady vortex-lattice wing (Katz & Plotkin ring vortices, frozen wake, symmetry plane) in a convected 1-cos gust; per-panel loads on the 6 x 24 grid");
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &AeroVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let (nc, ns) = LOAD_GRID;
         let rows = values.get_int(v.wake_rows);
         if rows < 1 {
@@ -226,7 +226,7 @@ impl Unit for AeroUnit {
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &AeroVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         self.solver.advance(h).map_err(|e| UnitError::Step { time: t, reason: e.to_string() })?;
         self.write_outputs(v, values);
         Ok(())

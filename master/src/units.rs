@@ -53,11 +53,11 @@ pub fn same_unit(md_a: &ModelDescription, a: Option<&str>, md_b: &ModelDescripti
 #[cfg(test)]
 mod tests {
     use super::*;
-    use model_description::Unit;
+    use model_description::UnitDefinition;
 
     fn md(units: &[(&str, BaseUnit)]) -> ModelDescription {
         ModelDescription {
-            unit_definitions: units.iter().map(|(n, b)| Unit { name: n.to_string(), base_unit: Some(b.clone()), display_units: Vec::new() }).collect(),
+            unit_definitions: units.iter().map(|(n, b)| UnitDefinition { name: n.to_string(), base_unit: Some(b.clone()), display_units: Vec::new() }).collect(),
             ..Default::default()
         }
     }

@@ -28,7 +28,7 @@ fn description(outputs: usize) -> ModelDescription {
                 .with_description("load on panel <i,j> & \"tangent\""),
         );
     }
-    let unit = |name: &str| Unit { name: name.into(), base_unit: Some(BaseUnit::default()), display_units: vec![] };
+    let unit = |name: &str| UnitDefinition { name: name.into(), base_unit: Some(BaseUnit::default()), display_units: vec![] };
     let mut md = ModelDescription {
         model_name: "bench".into(),
         guid: "{bench}".into(),

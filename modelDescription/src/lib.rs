@@ -40,7 +40,7 @@ mod xml;
 pub use error::{ParseError, ParseErrorKind};
 pub use model::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumItem, Lookup, ModelDescription, ModelExchange,
-    NamingConvention, SimpleType, SimpleTypeKind, Unit,
+    NamingConvention, SimpleType, SimpleTypeKind, UnitDefinition,
 };
 pub use structure::{DependencyKind, ModelStructure, Unknown};
 pub use validate::names::check_structured_name;

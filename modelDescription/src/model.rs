@@ -41,7 +41,7 @@ pub struct ModelDescription {
     /// `CoSimulation` element: the FMU can be used for Co-Simulation.
     pub co_simulation: Option<CoSimulation>,
     /// `UnitDefinitions/Unit`.
-    pub unit_definitions: Vec<Unit>,
+    pub unit_definitions: Vec<UnitDefinition>,
     /// `TypeDefinitions/SimpleType`.
     pub type_definitions: Vec<SimpleType>,
     /// `LogCategories/Category`.
@@ -148,7 +148,7 @@ pub struct ModelExchange {
 
 /// `UnitDefinitions/Unit` (FMI 2.0.4 section 2.2.2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Unit {
+pub struct UnitDefinition {
     /// `name`, as referenced by `unit` attributes, e.g. "N.m".
     pub name: String,
     /// `BaseUnit`: the unit in SI base units.
@@ -353,7 +353,7 @@ impl ModelDescription {
     }
 
     /// The `Unit` called `name`.
-    pub fn unit_definition(&self, name: &str) -> Option<&Unit> {
+    pub fn unit_definition(&self, name: &str) -> Option<&UnitDefinition> {
         self.unit_definitions.iter().find(|u| u.name == name)
     }
 

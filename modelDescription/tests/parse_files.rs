@@ -70,29 +70,29 @@ fn expected_full() -> ModelDescription {
             source_files: vec!["cs.c".into()],
         }),
         unit_definitions: vec![
-            Unit { name: "m".into(), base_unit: base(&|b| b.m = 1), display_units: vec![] },
-            Unit { name: "s".into(), base_unit: base(&|b| b.s = 1), display_units: vec![] },
-            Unit {
+            UnitDefinition { name: "m".into(), base_unit: base(&|b| b.m = 1), display_units: vec![] },
+            UnitDefinition { name: "s".into(), base_unit: base(&|b| b.s = 1), display_units: vec![] },
+            UnitDefinition {
                 name: "N".into(),
                 base_unit: base(&|b| (b.kg, b.m, b.s) = (1, 1, -2)),
                 display_units: vec![DisplayUnit { name: "kN".into(), factor: 0.001, offset: 0.0 }],
             },
-            Unit {
+            UnitDefinition {
                 name: "rad".into(),
                 base_unit: base(&|b| b.rad = 1),
                 display_units: vec![DisplayUnit { name: "deg".into(), factor: 57.29577951308232, offset: 0.0 }],
             },
-            Unit {
+            UnitDefinition {
                 name: "degC".into(),
                 base_unit: base(&|b| (b.k, b.offset) = (1, 273.15)),
                 display_units: vec![DisplayUnit { name: "degF".into(), factor: 1.8, offset: 32.0 }],
             },
-            Unit {
+            UnitDefinition {
                 name: "all".into(),
                 base_unit: Some(BaseUnit { kg: 1, m: 2, s: -3, a: -1, k: 4, mol: 5, cd: 6, rad: -7, factor: 2.5, offset: -0.5 }),
                 display_units: vec![],
             },
-            Unit { name: "none".into(), base_unit: None, display_units: vec![] },
+            UnitDefinition { name: "none".into(), base_unit: None, display_units: vec![] },
         ],
         type_definitions: vec![
             SimpleType {

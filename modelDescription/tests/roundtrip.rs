@@ -189,7 +189,7 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
             source_files: (0..rng.below(3)).map(|_| rng.text()).collect(),
         }),
         unit_definitions: (0..rng.below(4))
-            .map(|_| Unit {
+            .map(|_| UnitDefinition {
                 name: rng.text(),
                 base_unit: rng.chance(70).then(|| BaseUnit {
                     kg: rng.next() as i32,

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use super::names::check_structured_name;
 use super::{Report, Rule};
-use crate::model::{ModelDescription, NamingConvention, SimpleType, SimpleTypeKind, Unit};
+use crate::model::{ModelDescription, NamingConvention, SimpleType, SimpleTypeKind, UnitDefinition};
 use crate::structure::index_into;
 use crate::variable::*;
 use crate::xml::write::{causality_str, initial_str, variability_str};
@@ -14,7 +14,7 @@ use crate::xml::write::{causality_str, initial_str, variability_str};
 /// Definitions looked up while checking variables.
 struct Context<'a> {
     md: &'a ModelDescription,
-    units: HashMap<&'a str, &'a Unit>,
+    units: HashMap<&'a str, &'a UnitDefinition>,
     types: HashMap<&'a str, &'a SimpleType>,
 }
 

@@ -400,13 +400,13 @@ impl<'a> Parser<'a> {
         Ok(me)
     }
 
-    fn unit_definitions(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<Unit>, ParseError> {
+    fn unit_definitions(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<UnitDefinition>, ParseError> {
         let mut units = Vec::new();
         self.children(e, empty, |p, u, empty| {
             if u.name != "Unit" {
                 return Err(unexpected(u));
             }
-            let mut unit = Unit { name: u.req_string("name")?, base_unit: None, display_units: Vec::new() };
+            let mut unit = UnitDefinition { name: u.req_string("name")?, base_unit: None, display_units: Vec::new() };
             p.children(&u, empty, |p, c, empty| {
                 match c.name.as_str() {
                     "BaseUnit" if unit.base_unit.is_some() => {

@@ -135,7 +135,7 @@ fn source_files(mut tag: Tag<'_>, name: &'static str, files: &[String]) {
     w.close(name);
 }
 
-fn unit_definition(w: &mut Writer, unit: &Unit) {
+fn unit_definition(w: &mut Writer, unit: &UnitDefinition) {
     let mut t = w.open("Unit");
     t.str("name", &unit.name);
     if unit.base_unit.is_none() && unit.display_units.is_empty() {

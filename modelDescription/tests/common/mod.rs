@@ -20,7 +20,7 @@ pub fn around(vars: Vec<ScalarVariable>) -> ModelDescription {
         model_name: "test".into(),
         guid: "{00000000-0000-0000-0000-000000000001}".into(),
         co_simulation: Some(CoSimulation { model_identifier: "test".into(), ..Default::default() }),
-        unit_definitions: vec![Unit { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![] }],
+        unit_definitions: vec![UnitDefinition { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![] }],
         model_variables: vars,
         ..Default::default()
     };
@@ -67,19 +67,19 @@ pub fn rich_description() -> ModelDescription {
         },
     ];
     let units = vec![
-        Unit { name: "s".into(), base_unit: Some(BaseUnit { s: 1, ..Default::default() }), display_units: vec![] },
-        Unit {
+        UnitDefinition { name: "s".into(), base_unit: Some(BaseUnit { s: 1, ..Default::default() }), display_units: vec![] },
+        UnitDefinition {
             name: "N".into(),
             base_unit: Some(BaseUnit { kg: 1, m: 1, s: -2, ..Default::default() }),
             display_units: vec![DisplayUnit { name: "kN".into(), factor: 0.001, offset: 0.0 }],
         },
-        Unit {
+        UnitDefinition {
             name: "weird".into(),
             base_unit: Some(BaseUnit { kg: -1, m: 2, s: 3, a: -4, k: 5, mol: -6, cd: 7, rad: -8, factor: 0.1 + 0.2, offset: -273.15 }),
             display_units: vec![DisplayUnit { name: "w&<>\"".into(), factor: 3.0, offset: 1e-300 }],
         },
-        Unit { name: "empty".into(), base_unit: None, display_units: vec![] },
-        Unit { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![DisplayUnit::new("%")] },
+        UnitDefinition { name: "empty".into(), base_unit: None, display_units: vec![] },
+        UnitDefinition { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![DisplayUnit::new("%")] },
     ];
     let vars = vec![
         ScalarVariable::new("time", 0, VariableKind::Real(RealAttributes { unit: Some("s".into()), ..Default::default() }))

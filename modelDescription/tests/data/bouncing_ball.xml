@@ -28,13 +28,13 @@
   </CoSimulation>
 
   <UnitDefinitions>
-    <Unit name="m">
+    <UnitDefinition name="m">
       <BaseUnit m="1"/>
     </Unit>
-    <Unit name="m/s">
+    <UnitDefinition name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
-    <Unit name="m/s2">
+    <UnitDefinition name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>

@@ -17,21 +17,21 @@
     </SourceFiles>
   </ModelExchange>
   <UnitDefinitions>
-    <Unit name="rad">
+    <UnitDefinition name="rad">
       <BaseUnit rad="1" />
       <DisplayUnit name="deg" factor="57.29577951308232" />
     </Unit>
-    <Unit name="rad/s">
+    <UnitDefinition name="rad/s">
       <BaseUnit s="-1" rad="1" />
       <DisplayUnit name="rev/min" factor="9.549296585513721" />
     </Unit>
-    <Unit name="rad/s2">
+    <UnitDefinition name="rad/s2">
       <BaseUnit s="-2" rad="1" />
     </Unit>
-    <Unit name="N.m">
+    <UnitDefinition name="N.m">
       <BaseUnit kg="1" m="2" s="-2" />
     </Unit>
-    <Unit name="kg.m2">
+    <UnitDefinition name="kg.m2">
       <BaseUnit kg="1" m="2" />
     </Unit>
   </UnitDefinitions>

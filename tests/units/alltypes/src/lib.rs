@@ -14,7 +14,7 @@
 use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct AllTypesVars {
     p_real: RealRef,
     p_int: IntegerRef,
     p_bool: BooleanRef,
@@ -36,7 +36,7 @@ pub struct AllTypes {
 }
 
 impl AllTypes {
-    fn outputs(&self, v: &Vars, values: &mut Values, t: f64) {
+    fn outputs(&self, v: &AllTypesVars, values: &mut Values, t: f64) {
         let y = values.get(v.p_real) * values.get(v.u_real) + t.sin();
         values.set(v.y_real, y);
         let i = values.get_int(v.p_int).wrapping_mul(values.get_int(v.u_int)).wrapping_add(self.n);
@@ -50,11 +50,11 @@ impl AllTypes {
 }
 
 impl Unit for AllTypes {
-    type Vars = Vars;
+    type Vars = AllTypesVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<AllTypesVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = AllTypesVars {
             p_real: t.real("p_real", Kind::PARAMETER, Some(2.0), "1", "Real parameter"),
             p_int: t.integer("p_int", Kind::PARAMETER, Some(3), "Integer parameter"),
             p_bool: t.boolean("p_bool", Kind::PARAMETER, Some(false), "Boolean parameter"),
@@ -80,7 +80,7 @@ impl Unit for AllTypes {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &AllTypesVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let p = values.get(v.p_real);
         if !p.is_finite() {
             return Err(UnitError::Parameter { name: "p_real".into(), value: p.to_string(), reason: "must be finite".into() });
@@ -90,7 +90,7 @@ impl Unit for AllTypes {
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &AllTypesVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         self.n += 1;
         self.outputs(v, values, t + h);
         Ok(())

@@ -29,7 +29,7 @@ pub fn smooth(x: f64) -> f64 {
 }
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct CrasherVars {
     pub x: RealRef,
     pub y: RealRef,
 }
@@ -40,11 +40,11 @@ pub struct Crasher {
 }
 
 impl Unit for Crasher {
-    type Vars = Vars;
+    type Vars = CrasherVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<CrasherVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = CrasherVars {
             x: t.real("x", Kind::PARAMETER, Some(0.0), "1", "Input x (crashes in some ranges)"),
             y: t.real("y", Kind::OUTPUT, None, "1", "Output y = sin(2 pi x) + x^2"),
         };
@@ -59,7 +59,7 @@ impl Unit for Crasher {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &CrasherVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         let x = values.get(v.x);
         if !x.is_finite() {
             return Err(UnitError::Parameter { name: "x".into(), value: x.to_string(), reason: "must be finite".into() });
@@ -68,7 +68,7 @@ impl Unit for Crasher {
         Ok(Crasher { x })
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &CrasherVars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
         let x = self.x;
         if SEGFAULT.contains(&x) {
             // SAFETY: none: this is the deliberate crash the fixture exists for.

@@ -8,7 +8,7 @@
 use fmi_export::{BooleanRef, Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct DahlquistVars {
     k: RealRef,
     x0: RealRef,
     x: RealRef,
@@ -23,11 +23,11 @@ pub struct Dahlquist {
 }
 
 impl Unit for Dahlquist {
-    type Vars = Vars;
+    type Vars = DahlquistVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<DahlquistVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = DahlquistVars {
             k: t.real("k", Kind::PARAMETER, Some(1.0), "1/s", "Decay rate k"),
             x0: t.real("x0", Kind::PARAMETER, Some(1.0), "1", "Initial state x(t0)"),
             x: t.real("x", Kind::OUTPUT, None, "1", "State x(t) = x0 exp(-k (t - t0))"),
@@ -45,7 +45,7 @@ impl Unit for Dahlquist {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &DahlquistVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         let k = values.get(v.k);
         if !k.is_finite() {
             return Err(UnitError::Parameter { name: "k".into(), value: k.to_string(), reason: "must be finite".into() });
@@ -56,7 +56,7 @@ impl Unit for Dahlquist {
         Ok(Dahlquist { x, k })
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, _t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &DahlquistVars, values: &mut Values, _t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         if values.get_bool(v.panic_in_step) {
             panic!("deliberate panic in Dahlquist::do_step (fail.panic_in_step = true)");
         }

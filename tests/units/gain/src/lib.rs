@@ -8,7 +8,7 @@
 use fmi_export::{Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct GainVars {
     pub k: RealRef,
     pub u: RealRef,
     pub y: RealRef,
@@ -20,11 +20,11 @@ pub struct Gain {
 }
 
 impl Unit for Gain {
-    type Vars = Vars;
+    type Vars = GainVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<GainVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = GainVars {
             k: t.real("k", Kind::PARAMETER, Some(1.0), "1", "Gain k"),
             u: t.real("u", Kind::INPUT, Some(0.0), "m", "Input u"),
             y: t.real("y", Kind::OUTPUT, None, "m", "Output y = k u"),
@@ -40,7 +40,7 @@ impl Unit for Gain {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &GainVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         let k = values.get(v.k);
         if !k.is_finite() {
             return Err(UnitError::Parameter { name: "k".into(), value: k.to_string(), reason: "must be finite".into() });
@@ -49,7 +49,7 @@ impl Unit for Gain {
         Ok(Gain { k })
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &GainVars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
         values.set(v.y, self.k * values.get(v.u));
         Ok(())
     }

@@ -10,7 +10,7 @@
 use fmi_export::{Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct ResourceTableVars {
     scale: RealRef,
     w: RealRef,
     rows: IntegerRef,
@@ -74,11 +74,11 @@ pub fn parse_table(text: &str) -> Result<(String, Vec<f64>, Vec<f64>), String> {
 }
 
 impl Unit for ResourceTable {
-    type Vars = Vars;
+    type Vars = ResourceTableVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<ResourceTableVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = ResourceTableVars {
             scale: t.real("scale", Kind::PARAMETER, Some(1.0), "1", "Factor on the tabulated values"),
             w: t.real("w", Kind::OUTPUT, None, "m/s", "scale * table(t), linearly interpolated"),
             rows: t.integer("rows", Kind::DISCRETE_OUTPUT, None, "Rows read from resources/table.txt"),
@@ -95,7 +95,7 @@ impl Unit for ResourceTable {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &ResourceTableVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let dir = ctx.resources.as_ref().ok_or_else(|| UnitError::Other("no fmuResourceLocation was given, so resources/table.txt cannot be read".into()))?;
         let path = dir.join("table.txt");
         let text = std::fs::read_to_string(&path).map_err(|e| UnitError::Other(format!("{}: {e}", path.display())))?;
@@ -111,7 +111,7 @@ impl Unit for ResourceTable {
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &ResourceTableVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         values.set(v.w, self.scale * self.at(t + h));
         Ok(())
     }

@@ -7,7 +7,7 @@
 use fmi_export::{Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct SinkVars {
     u: RealRef,
     last: RealRef,
     integral: RealRef,
@@ -19,11 +19,11 @@ pub struct Sink {
 }
 
 impl Unit for Sink {
-    type Vars = Vars;
+    type Vars = SinkVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<SinkVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = SinkVars {
             u: t.real("u", Kind::INPUT, Some(0.0), "m", "Input u"),
             last: t.real("last", Kind::OUTPUT, None, "m", "The input seen by the last step"),
             integral: t.real("integral", Kind::OUTPUT, None, "m.s", "Right-endpoint rule sum of u h"),
@@ -39,13 +39,13 @@ impl Unit for Sink {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &SinkVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         values.set(v.last, values.get(v.u));
         values.set(v.integral, 0.0);
         Ok(Sink { integral: 0.0 })
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, _t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &SinkVars, values: &mut Values, _t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         let u = values.get(v.u);
         if !u.is_finite() {
             return Err(UnitError::Input { name: "u".into(), value: u.to_string(), time: _t, reason: "must be finite".into() });

@@ -8,7 +8,7 @@
 use fmi_export::{Context, Description, IntegerRef, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
 
 /// Handles into the value store.
-pub struct Vars {
+pub struct SourceVars {
     a: RealRef,
     y: RealRef,
     count: IntegerRef,
@@ -21,11 +21,11 @@ pub struct Source {
 }
 
 impl Unit for Source {
-    type Vars = Vars;
+    type Vars = SourceVars;
 
-    fn describe() -> Description<Vars> {
+    fn describe() -> Description<SourceVars> {
         let mut t = TableBuilder::new();
-        let vars = Vars {
+        let vars = SourceVars {
             a: t.real("a", Kind::PARAMETER, Some(1.0), "m/s2", "Coefficient a of y = a t^2"),
             y: t.real("y", Kind::OUTPUT, None, "m", "y = a t^2 at the communication point"),
             count: t.integer("count", Kind::DISCRETE_OUTPUT, None, "Steps taken since initialisation"),
@@ -41,7 +41,7 @@ impl Unit for Source {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(v: &SourceVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let a = values.get(v.a);
         if !a.is_finite() {
             return Err(UnitError::Parameter { name: "a".into(), value: a.to_string(), reason: "must be finite".into() });
@@ -52,7 +52,7 @@ impl Unit for Source {
         Ok(Source { a, count: 0 })
     }
 
-    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(&mut self, v: &SourceVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
         let t1 = t + h;
         self.count += 1;
         values.set(v.y, self.a * t1 * t1);
