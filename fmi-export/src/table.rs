@@ -20,13 +20,21 @@ pub struct StringRef(pub u32);
 /// Everything about a unit that its model description states besides the variables.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UnitInfo {
+    /// `modelName`.
     pub model_name: String,
+    /// `CoSimulation/@modelIdentifier`, also the name of the shared library.
     pub model_identifier: String,
+    /// `description`.
     pub description: String,
+    /// `version`.
     pub version: String,
+    /// `author`.
     pub author: String,
     /// DefaultExperiment: start, stop, step [s].
     pub default_experiment: Option<(f64, f64, f64)>,
+    /// Whether the unit steps only with its own fixed communication step (declared as
+    /// `canHandleVariableCommunicationStepSize="false"`).
+    pub fixed_step: bool,
 }
 
 /// Builds the variable table. Value references are assigned densely per base type in
@@ -225,7 +233,7 @@ impl VariableTable {
             model_exchange: None,
             co_simulation: Some(md::CoSimulation {
                 model_identifier: info.model_identifier.clone(),
-                can_handle_variable_communication_step_size: true,
+                can_handle_variable_communication_step_size: !info.fixed_step,
                 can_be_instantiated_only_once_per_process: false,
                 can_not_use_memory_management_functions: true,
                 ..Default::default()

@@ -82,7 +82,7 @@ pub enum Start {
 /// Everything a run of [`crate::AeroSolver`] needs. Units SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AeroConfig {
-    /// Wing geometry (planform, NACA section), shared with the structural unit.
+    /// Wing geometry (planform, section), shared with the structural unit.
     pub wing: wing::Wing,
     /// Chordwise panel count (uniform spacing).
     pub nc: usize,

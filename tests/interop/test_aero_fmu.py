@@ -1,5 +1,5 @@
 """The aerodynamic unit through FMPy: it validates, and FMPy's run gives the loads of the
-in-process library to 1e-12 (issue: aerodynamic unit)."""
+in-process library to 1e-12."""
 import csv
 import io
 import subprocess

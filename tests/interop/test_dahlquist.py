@@ -1,4 +1,4 @@
-"""The foundation's outside check: the Dahlquist test unit through FMPy (issue: foundation)."""
+"""The foundation's outside check: the Dahlquist test unit through FMPy."""
 import pathlib
 import subprocess
 import sys

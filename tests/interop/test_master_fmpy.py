@@ -1,6 +1,6 @@
 """The master against FMPy: `master run` (the release binary) and `fmpy.simulate_fmu` on the
 same packaged fixture FMUs, same parameters, same communication step, give the same
-trajectories to 1e-12 (issue: master).
+trajectories to 1e-12.
 
 Run `cargo xtask package --fixtures` first (it also builds
 target/release/master).

@@ -1,5 +1,5 @@
 """The structural unit through FMPy: it validates, and with constant loads FMPy's run stays at
-the static deflection the in-process library gives (issue: structural unit)."""
+the static deflection the in-process library gives."""
 import subprocess
 
 import numpy as np

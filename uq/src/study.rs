@@ -1,8 +1,8 @@
 //! The study driver: a TOML study file (inputs, QoIs, methods with their budgets for the
 //! convergence study, ground-truth settings, seed) run over a [`Model`] through the
-//! resumable [`Engine`]. [`Study::default`] is the study of the paper
-//! (`seed/gust-uq-paper.tex`, section 2.3 and 3): three uniform inputs, two QoIs, all five
-//! methods, ground truth by 4096 scrambled-Sobol direct runs and by kriging on 500 runs.
+//! resumable [`Engine`]. [`Study::default`] is the paper's study (its sections 2.3 and 3;
+//! docs/design.md section 8) on the paper case ([`Study::paper`]); [`Study::baseline`] the
+//! same study on the baseline case.
 
 use crate::design::{derive_seed, DesignKind};
 use crate::dist::{Distribution, Input};

@@ -1,4 +1,4 @@
-//! The UQ validation references of DESIGN.md section 9, one test per claim of the brief.
+//! The UQ validation references of docs/design.md section 9, one test per reference.
 
 use uq::analytic::AnalyticModel;
 use uq::design::DesignKind;

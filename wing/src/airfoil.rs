@@ -30,12 +30,12 @@ impl Naca4 {
         Ok(Naca4 { m, p, t })
     }
 
-    /// Code as an integer, e.g. 2417 (the FMI parameter `wing.naca` is an Integer).
+    /// Code as an integer, e.g. 2417.
     pub fn code(&self) -> i32 {
         ((self.m * 100.0).round() * 1000.0 + (self.p * 10.0).round() * 100.0 + (self.t * 100.0).round()) as i32
     }
 
-    /// From the integer code of `wing.naca`.
+    /// From an integer code, e.g. 2417 (0 to 9999).
     pub fn from_code(code: i32) -> Result<Self, GeometryError> {
         if !(0..=9999).contains(&code) {
             return Err(GeometryError::Naca(code.to_string()));

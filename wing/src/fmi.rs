@@ -122,9 +122,10 @@ pub fn tangent_prefix(k: usize) -> String {
 /// interface rather than a parameter.
 pub const LOAD_GRID: (usize, usize) = (6, 24);
 
-/// The model information of a gust-uq unit: version and author of the workspace, and the
-/// reference case's experiment (0 to 1 s at the communication step 0.01 s; DESIGN.md
-/// section 4) as the DefaultExperiment.
+/// The model information of a gust-uq unit: version and author of the workspace, the
+/// reference case's experiment (0 to 1 s at the communication step 0.01 s; docs/design.md
+/// section 4) as the DefaultExperiment, and a fixed communication step (the aerodynamic
+/// unit steps whole multiples of its internal step, the structural units their Newmark step).
 pub fn unit_info(model_name: &str, model_identifier: &str, description: &str) -> UnitInfo {
     UnitInfo {
         model_name: model_name.into(),
@@ -133,5 +134,6 @@ pub fn unit_info(model_name: &str, model_identifier: &str, description: &str) ->
         version: env!("CARGO_PKG_VERSION").into(),
         author: "gust-uq".into(),
         default_experiment: Some((0.0, 1.0, 0.01)),
+        fixed_step: true,
     }
 }

@@ -55,6 +55,7 @@ impl Unit for Crasher {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 0.1, 0.05)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }

@@ -41,6 +41,7 @@ impl Unit for Dahlquist {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 10.0, 0.1)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }

@@ -36,6 +36,7 @@ impl Unit for Gain {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 1.0, 0.01)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }

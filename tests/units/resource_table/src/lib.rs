@@ -91,6 +91,7 @@ impl Unit for ResourceTable {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.05)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }

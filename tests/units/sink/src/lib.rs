@@ -35,6 +35,7 @@ impl Unit for Sink {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.25)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }

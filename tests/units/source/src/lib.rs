@@ -37,6 +37,7 @@ impl Unit for Source {
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.25)),
+            fixed_step: false,
         };
         Description::new(info, t.finish(), vars)
     }
