@@ -83,5 +83,7 @@ pub enum AeroError {
     },
 }
 
-/// The FMI 2.0 Co-Simulation adapter (exports the `fmi2` symbols from the cdylib).
+/// The FMI 2.0 Co-Simulation adapter (its `fmi2` symbols are exported by the cdylib crate
+/// `fmu-aero/fmu`), with the feature `fmi`.
+#[cfg(feature = "fmi")]
 pub mod fmi;
