@@ -5,7 +5,7 @@
 //! Usage: `cargo run --release -p fmu-beam --example beam_reference -- FZ_PER_PANEL`.
 
 use fmu_beam::{BeamConfig, BeamModel};
-use fmu_struct::model::PanelLoads;
+use struct_interface::{PanelLoads, StructuralModel};
 
 fn main() {
     let fz: f64 = match std::env::args().nth(1).map(|s| s.parse()) {

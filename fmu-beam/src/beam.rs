@@ -25,7 +25,7 @@ use crate::element::{congruence, local_mass, local_stiffness, rotation, ElementP
 use crate::error::BeamError;
 use crate::section::{box_section, rib_mass, BoxSection, RibMass};
 use faer::Mat;
-use fmu_struct::wingbox::WingBoxConfig;
+use struct_interface::WingBoxConfig;
 use wing::Wing;
 
 /// One element: its end nodes, frame and properties.

@@ -1,32 +1,27 @@
 //! The FMI 2.0 Co-Simulation adapter of the box-beam unit (`modelIdentifier` `gust_beam`).
 //!
-//! The variables are those of the shell unit `gust_struct`, declared by the same code:
-//! the load inputs, outputs and tangent channels by [`fmu_struct::fmi::Interface`], the
-//! `box.*`, `material.*` and `mesh.*` parameters by [`fmu_struct::fmi::BoxVars`], the
-//! `wing.*` parameters by [`wing::fmi::WingParams`]; then `rayleigh_alpha`, `rayleigh_beta`,
-//! `start_at_rest`, `time_step` and `tangents` with the shell unit's meanings and defaults.
-//! The beam ignores `mesh.*` (declared so that a system file written for the shell unit
-//! loads unchanged; still range-checked); its discretisation is its own parameter
-//! `beam.elements` (Integer, default 40). The shell-only options `modes`, `lumped_mass` and
-//! `vtk_dir` are not declared.
+//! The variables are those of the shell unit `gust_struct`, declared by the same code, that
+//! of the structural interface (`struct_interface::fmi`): the load inputs, outputs and tangent
+//! channels by `Interface`, the `box.*`, `material.*` and `mesh.*` parameters by `BoxVars`,
+//! `rayleigh_alpha`, `rayleigh_beta`, `start_at_rest`, `time_step` by `DynamicsVars` and
+//! `tangents` by `TangentsVar`, with the shell unit's meanings and defaults, and the `wing.*`
+//! parameters by [`wing::fmi::WingParams`]. The beam ignores `mesh.*` (declared so that a
+//! system file written for the shell unit loads unchanged; still range-checked); its
+//! discretisation is its own parameter `beam.elements` (Integer, default 40). The shell-only
+//! options `modes`, `lumped_mass`, `vtk_dir`, `gravity` and `booms.*` are not declared.
 
-use crate::error::BeamError;
 use crate::model::{BeamConfig, BeamModel, DEFAULT_ELEMENTS};
-use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, TableBuilder, Unit, UnitError, Values};
-use fmu_struct::fmi::{BoxVars, Interface, Running, StructuralModel};
-use fmu_struct::model::{PanelLoads, Start, StructOutputs};
-use wing::fmi::{WingParams, LOAD_GRID, unit_info};
+use fmi_export::{Context, Description, IntegerRef, Kind, TableBuilder, Unit, UnitError, Values};
+use struct_interface::fmi::{refuse, BoxVars, DynamicsVars, Interface, Running, TangentsVar};
+use wing::fmi::{unit_info, WingParams, LOAD_GRID};
 
 /// Handles of every variable of the unit.
 pub struct Vars {
     wing: WingParams,
     wing_box: BoxVars,
     elements: IntegerRef,
-    rayleigh_alpha: RealRef,
-    rayleigh_beta: RealRef,
-    start_at_rest: BooleanRef,
-    time_step: RealRef,
-    tangents: BooleanRef,
+    dynamics: DynamicsVars,
+    tangents: TangentsVar,
     io: Interface,
 }
 
@@ -35,60 +30,19 @@ pub struct BeamUnit {
     run: Running<BeamModel>,
 }
 
-impl StructuralModel for BeamModel {
-    fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), String> {
-        BeamModel::initialize(self, loads, tangents).map_err(|e| e.to_string())
-    }
-    fn step(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), String> {
-        BeamModel::step(self, loads, tangents).map_err(|e| e.to_string())
-    }
-    fn outputs(&self) -> &StructOutputs {
-        BeamModel::outputs(self)
-    }
-    fn mass(&self) -> f64 {
-        BeamModel::mass(self)
-    }
-    fn time_step(&self) -> f64 {
-        self.config().dt
-    }
-}
-
-/// A model error as the FMI layer reports it (parameters named).
-fn refuse(e: BeamError) -> UnitError {
-    match e {
-        BeamError::Parameter { name, value, why } => UnitError::Parameter { name: name.into(), value: value.to_string(), reason: why.into() },
-        BeamError::WingBox(fmu_struct::wingbox::WingBoxError::Parameter { name, value, why }) => {
-            UnitError::Parameter { name: name.into(), value: value.to_string(), reason: why.into() }
-        }
-        BeamError::Geometry(wing::GeometryError::Parameter { name, value, why }) => {
-            UnitError::Parameter { name: name.into(), value: value.to_string(), reason: why.into() }
-        }
-        other => UnitError::Other(other.to_string()),
-    }
-}
-
 impl Unit for BeamUnit {
     type Vars = Vars;
 
     fn describe() -> Description<Vars> {
         let d = BeamConfig::default();
-        let p = Kind::PARAMETER;
         let mut t = TableBuilder::new();
         let wing = WingParams::declare(&mut t);
         let wing_box = BoxVars::declare(&mut t);
-        let elements = t.integer(
-            "beam.elements",
-            p,
-            Some(DEFAULT_ELEMENTS as i32),
-            "Timoshenko beam elements from root to tip (the beam ignores mesh.*)",
-        );
-        let rayleigh_alpha = t.real("rayleigh_alpha", p, Some(d.rayleigh_alpha), "1/s", "Rayleigh damping C = alpha M + beta K: mass coefficient");
-        let rayleigh_beta = t.real("rayleigh_beta", p, Some(d.rayleigh_beta), "s", "Rayleigh damping: stiffness coefficient");
-        let start_at_rest = t.boolean("start_at_rest", p, Some(false), "Start at rest instead of in static equilibrium under the t = 0 loads");
-        let time_step = t.real("time_step", p, Some(d.dt), "s", "Newmark time step; must equal the communication step");
-        let tangents = t.boolean("tangents", p, Some(false), "Propagate the three tangent channels of the loads");
+        let elements = t.integer("beam.elements", Kind::PARAMETER, Some(DEFAULT_ELEMENTS as i32), "Timoshenko beam elements from root to tip (the beam ignores mesh.*)");
+        let dynamics = DynamicsVars::declare(&mut t, (d.rayleigh_alpha, d.rayleigh_beta), d.dt);
+        let tangents = TangentsVar::declare(&mut t);
         let io = Interface::declare(&mut t);
-        let vars = Vars { wing, wing_box, elements, rayleigh_alpha, rayleigh_beta, start_at_rest, time_step, tangents, io };
+        let vars = Vars { wing, wing_box, elements, dynamics, tangents, io };
         let info = unit_info("GustBeam", "gust_beam", "Thin-walled box beam of the wing box (Timoshenko elements on the shear-centre axis, clamped root) with Newmark average-acceleration dynamics; the interface of gust_struct");
         Description::new(info, t.finish(), vars)
     }
@@ -99,17 +53,18 @@ impl Unit for BeamUnit {
         if elements < 1 {
             return Err(UnitError::Parameter { name: "beam.elements".into(), value: elements.to_string(), reason: "must be 1 to 500".into() });
         }
-        let channels = if values.get_bool(v.tangents) { 3 } else { 0 };
+        let channels = v.tangents.channels(values);
+        let d = v.dynamics.read(values);
         let cfg = BeamConfig {
             wing: v.wing.read(values)?,
             nc,
             ns,
             wing_box: v.wing_box.read(values)?,
             elements: elements as usize,
-            rayleigh_alpha: values.get(v.rayleigh_alpha),
-            rayleigh_beta: values.get(v.rayleigh_beta),
-            start: if values.get_bool(v.start_at_rest) { Start::Rest } else { Start::StaticEquilibrium },
-            dt: values.get(v.time_step),
+            rayleigh_alpha: d.rayleigh_alpha,
+            rayleigh_beta: d.rayleigh_beta,
+            start: d.start,
+            dt: d.dt,
             tangent_channels: channels,
         };
         let model = BeamModel::new(cfg).map_err(refuse)?;

@@ -17,7 +17,7 @@
 //! section carried by the linearly interpolated axis motion, exact for a rigid-body motion of
 //! the beam.
 
-use crate::error::BeamError;
+use crate::error::{BeamError, BeamFailure};
 
 /// The map G of every load point: two nodes, their weights and the lever arm.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,7 +43,7 @@ impl LoadMap {
             .map(|(index, p)| {
                 let y = p[1];
                 if !(y >= y0 - tol && y <= y1 + tol) || nodes.len() < 2 {
-                    return Err(BeamError::LoadPointOutside { index, y, span: y1 });
+                    return Err(BeamError::from(BeamFailure::LoadPointOutside { index, y, span: y1 }));
                 }
                 let e = nodes.windows(2).position(|w| y <= w[1][1]).unwrap_or(nodes.len() - 2);
                 let (a, b) = (nodes[e], nodes[e + 1]);

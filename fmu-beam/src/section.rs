@@ -33,8 +33,8 @@
 //! Ribs are plates of thickness t_r filling the enclosed area in the plane y = y_r; their mass
 //! ρ t_r A_e and moments of inertia are lumped at their stations ([`rib_mass`]).
 
-use crate::error::BeamError;
-use fmu_struct::wingbox::WingBoxConfig;
+use crate::error::{BeamError, BeamFailure};
+use struct_interface::WingBoxConfig;
 use wing::Wing;
 
 /// Straight pieces per skin in [`box_walls`] (the spar webs are straight: one piece each).
@@ -144,10 +144,10 @@ fn unit_shear_flow(walls: &[Wall], pts: &[([f64; 2], [f64; 2])], coord: usize, i
 /// contour, end to end (module docs). `y` only labels errors.
 pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamError> {
     if walls.len() < 3 {
-        return Err(BeamError::Section { y, why: "a closed cell needs at least three walls" });
+        return Err(BeamFailure::Section { y, why: "a closed cell needs at least three walls" }.into());
     }
     if walls.iter().any(|w| !(w.t > 0.0 && w.length() > 0.0 && w.length().is_finite())) {
-        return Err(BeamError::Section { y, why: "every wall needs a positive thickness and length" });
+        return Err(BeamFailure::Section { y, why: "every wall needs a positive thickness and length" }.into());
     }
     // Area and centroid.
     let (mut area, mut sx, mut sz) = (0.0, 0.0, 0.0);
@@ -187,7 +187,7 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
     let enclosed = 0.5 * walls.iter().map(|w| cross2(w.a, w.b)).sum::<f64>().abs();
     let ds_over_t: f64 = walls.iter().map(|w| w.length() / w.t).sum();
     if !(enclosed > 0.0 && i_flap > 0.0 && i_lag > 0.0) {
-        return Err(BeamError::Section { y, why: "the wall contour encloses no area" });
+        return Err(BeamFailure::Section { y, why: "the wall contour encloses no area" }.into());
     }
     let torsion_constant = 4.0 * enclosed * enclosed / ds_over_t;
     // Shear centre and shear areas from unit shear forces along ζ and ξ.

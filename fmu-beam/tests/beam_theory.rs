@@ -17,13 +17,12 @@
 //!   (Hughes, *The Finite Element Method*, section 9.3; period elongation ≈ (ωΔt)²/12).
 
 use fmu_beam::beam::{element_axes, Beam, Element};
-use fmu_beam::dynamics::{matvec, modes, Cholesky, State};
+use fmu_beam::dynamics::{matvec, modes, Cholesky};
 use fmu_beam::element::ElementProperties;
 use fmu_beam::section::{box_section, box_walls, cell_properties, Wall};
 use fmu_beam::{BeamConfig, BeamModel};
 use faer::Mat;
-use fmu_struct::model::{PanelLoads, Start};
-use fmu_struct::wingbox::WingBoxConfig;
+use struct_interface::{PanelLoads, Start, StructuralModel, WingBoxConfig};
 use wing::Wing;
 
 const L: f64 = 3.0;
@@ -215,23 +214,25 @@ fn newmark_conserves_energy_undamped_and_dissipates_with_rayleigh_damping() {
 #[test]
 fn newmark_vibrates_a_single_mode_at_the_discrete_trapezoidal_frequency() {
     let m = BeamModel::new(BeamConfig::default()).unwrap();
-    let nm = m.newmark();
-    let md = modes(&nm.k, &nm.m).unwrap();
+    let (nm, dofs, beam) = (m.newmark(), m.dofs(), &m.structure().beam);
+    let m_ff = free_matrix(beam, &beam.m);
+    let md = modes(&free_matrix(beam, &beam.k), &m_ff).unwrap();
     let (w, phi) = (md.omega[0], md.shapes[0].clone());
     let n = phi.len();
-    let a: Vec<f64> = phi.iter().map(|p| -w * w * p).collect();
-    let mut s = State { u: phi.clone(), v: vec![0.0; n], a };
-    let zero = vec![0.0; n];
-    let mut scratch = nm.scratch();
+    // Released from the mode shape at rest, with the consistent acceleration a₀ = −M⁻¹Kφ ≈ −ω²φ
+    // (the states are full length, zero on the root dofs).
+    let zero = vec![0.0; beam.dof_count()];
+    let mut s = nm.initial_state(&dofs.expand(&phi).unwrap(), &zero, &zero).unwrap();
     let mut mphi = vec![0.0; n];
-    matvec(&nm.m, &phi, &mut mphi);
+    matvec(&m_ff, &phi, &mut mphi);
     // Modal coordinate q = φᵀ M u; its upward zero crossings, linearly interpolated.
-    let dt = nm.dt;
+    let dt = nm.dt();
     let (mut prev, mut crossings, mut leak) = (1.0f64, Vec::new(), 0.0f64);
     for k in 1..=2000 {
-        nm.step(&mut s, &zero, &mut scratch);
-        let q: f64 = mphi.iter().zip(&s.u).map(|(x, y)| x * y).sum();
-        let rest: f64 = s.u.iter().zip(&phi).map(|(u, p)| (u - q * p).abs()).fold(0.0, f64::max);
+        nm.step(&mut s, &zero).unwrap();
+        let u = dofs.reduce(&s.u).unwrap();
+        let q: f64 = mphi.iter().zip(&u).map(|(x, y)| x * y).sum();
+        let rest: f64 = u.iter().zip(&phi).map(|(u, p)| (u - q * p).abs()).fold(0.0, f64::max);
         leak = leak.max(rest / phi.iter().map(|p| p.abs()).fold(0.0, f64::max));
         if prev < 0.0 && q >= 0.0 {
             crossings.push(dt * ((k - 1) as f64 + prev / (prev - q)));

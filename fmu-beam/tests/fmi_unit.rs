@@ -1,16 +1,13 @@
-//! The FMI adapter in process: the beam unit declares every variable of the shell unit that
-//! the coupling uses (same name, causality, variability, type, unit and start value), runs
-//! like the library, and refuses non-physical parameters with the parameter named.
+//! The FMI adapter in process: the beam unit runs like the library, and refuses non-physical
+//! parameters with the parameter named. (That it declares every variable of the shell unit
+//! that the coupling uses is checked against the shell in the cross-crate tests,
+//! `tests/tests/beam_interface.rs`: this crate does not depend on the shell unit.)
 
-use fmi_export::model_description::{Causality, ScalarVariable, VariableKind};
+use fmi_export::model_description::ScalarVariable;
 use fmi_export::{Context, IntegerRef, Logger, RealRef, Unit, UnitError};
 use fmu_beam::fmi::BeamUnit;
 use fmu_beam::{BeamConfig, BeamModel};
-use fmu_struct::fmi::StructUnit;
-use fmu_struct::model::PanelLoads;
-
-/// Shell-only options the beam does not declare.
-const SHELL_ONLY: [&str; 3] = ["modes", "lumped_mass", "vtk_dir"];
+use struct_interface::{PanelLoads, StructuralModel};
 
 fn context() -> Context {
     Context { instance_name: "beam".into(), resources: None, start_time: 0.0, stop_time: None, tolerance: None, logger: Logger::new(None, "beam", false) }
@@ -18,26 +15,6 @@ fn context() -> Context {
 
 fn find<'a>(vars: &'a [ScalarVariable], name: &str) -> Option<&'a ScalarVariable> {
     vars.iter().find(|v| v.name == name)
-}
-
-#[test]
-fn the_beam_declares_every_coupling_variable_of_the_shell_unit() {
-    let shell = StructUnit::describe();
-    let beam = BeamUnit::describe();
-    let (sv, bv) = (shell.table.variables(), beam.table.variables());
-    let mut checked = 0;
-    for s in sv.iter().filter(|s| !SHELL_ONLY.contains(&s.name.as_str())) {
-        let b = find(bv, &s.name).unwrap_or_else(|| panic!("gust_beam lacks `{}`", s.name));
-        assert_eq!((b.causality, b.variability), (s.causality, s.variability), "{}", s.name);
-        assert_eq!(b.kind, s.kind, "{}: type, unit or start differ", s.name);
-        checked += 1;
-    }
-    let extra: Vec<&str> = bv.iter().filter(|b| find(sv, &b.name).is_none()).map(|b| b.name.as_str()).collect();
-    let inputs = sv.iter().filter(|s| s.causality == Causality::Input).count();
-    println!("{checked} shell variables found in the beam ({inputs} inputs); beam-only: {extra:?}; model identifier {}", beam.info.model_identifier);
-    assert_eq!(extra, ["beam.elements"]);
-    assert_eq!(beam.info.model_identifier, "gust_beam");
-    assert!(matches!(find(bv, "beam.elements").unwrap().kind, VariableKind::Integer { .. }));
 }
 
 fn real(desc: &fmi_export::Description<<BeamUnit as Unit>::Vars>, name: &str) -> RealRef {

@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)] // load-point index p runs over several arrays
 
 use fmu_beam::{BeamConfig, BeamModel};
-use fmu_struct::model::{PanelLoads, Start, StructOutputs};
+use struct_interface::{PanelLoads, Start, StructOutputs, StructuralModel};
 
 /// Deterministic loads with all three components varying over the grid.
 fn loads(n: usize, seed: f64) -> PanelLoads {

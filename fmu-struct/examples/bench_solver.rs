@@ -8,8 +8,7 @@
 use fmu_struct::assembly::{assemble, node_dofs, AssemblyOptions, DofMap};
 use fmu_struct::eigen::lowest_modes;
 use fmu_struct::mesh::{Material, Mesh, Section};
-use fmu_struct::newmark::{Newmark, NewmarkState};
-use fmu_struct::solver::StaticSolver;
+use struct_interface::{Newmark, NewmarkState, StaticSolver};
 use std::time::Instant;
 
 fn plate(nx: usize, ny: usize) -> (Mesh, Vec<usize>) {

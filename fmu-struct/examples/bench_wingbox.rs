@@ -9,9 +9,8 @@
 
 use fmu_struct::assembly::{assemble, AssemblyOptions, DofMap};
 use fmu_struct::eigen::lowest_modes;
-use fmu_struct::model::{factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, DEFAULT_MODES};
-use fmu_struct::newmark::{Newmark, NewmarkState};
-use fmu_struct::solver::StaticSolver;
+use fmu_struct::model::{factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, StructuralModel, DEFAULT_MODES};
+use struct_interface::{Newmark, NewmarkState, StaticSolver};
 use fmu_struct::wingbox::WingBox;
 use std::time::Instant;
 use wing::Wing;

@@ -19,9 +19,9 @@
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::assembly::{sparse_matvec, Assembled, DofMap};
-use crate::error::StructError;
-use crate::solver::SparseCholesky;
+use struct_interface::{sparse_matvec, Assembled, DofMap};
+use struct_interface::StructError;
+use struct_interface::SparseCholesky;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::MatMut;

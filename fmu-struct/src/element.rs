@@ -35,7 +35,7 @@
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::error::ElementError;
+use struct_interface::ElementError;
 use crate::mesh::Section;
 
 /// Drilling penalty relative to the smallest nodal bending-rotation stiffness of the element

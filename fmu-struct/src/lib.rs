@@ -1,18 +1,18 @@
 //! fmu-struct: the structural unit of gust-uq.
 //!
 //! A Reissner-Mindlin shell model of the wing box: MITC4 elements ([`element`]), sparse
-//! assembly and constraints ([`assembly`]), the static solver ([`solver`]), Newmark
-//! average-acceleration dynamics ([`newmark`]) and shift-invert Lanczos modes ([`eigen`]),
-//! on the mesh contract of [`mesh`] (dofs `6 node + d`, d = u_x, u_y, u_z, θ_x, θ_y, θ_z).
+//! assembly and constraints ([`assembly`]), shift-invert Lanczos modes ([`eigen`]) and the
+//! modal solver with static correction ([`modal`]), on the mesh contract of [`mesh`] (dofs
+//! `6 node + d`, d = u_x, u_y, u_z, θ_x, θ_y, θ_z). The static solver, the sparse Cholesky
+//! factorisation and Newmark average-acceleration dynamics are those of the structural
+//! interface (`struct_interface::{cholesky, newmark}`), shared with the beam unit, and so are
+//! the loads, outputs, wing-box layout and errors the model speaks.
 //! See `/work/shared/DESIGN.md` section 6.
 
 pub mod assembly;
 pub mod eigen;
 pub mod element;
-pub mod error;
 pub mod mesh;
-pub mod newmark;
-pub mod solver;
 
 // Wing-box mesher, load mapping, VTK output and model glue (the other helper's modules).
 pub mod loadmap;
@@ -23,10 +23,10 @@ pub mod wingbox;
 
 pub use assembly::{assemble, Assembled, AssemblyOptions, DofMap};
 pub use eigen::{lowest_modes, Modes};
-pub use error::{ElementError, StructError};
 pub use mesh::{Material, Mesh, Section};
-pub use newmark::{Newmark, NewmarkState};
-pub use solver::{SparseCholesky, StaticSolver};
+pub use struct_interface::{ElementError, Newmark, NewmarkState, SparseCholesky, StaticSolver, StructError};
 
-/// The FMI 2.0 Co-Simulation adapter (exports the `fmi2` symbols from the cdylib).
+/// The FMI 2.0 Co-Simulation adapter (its `fmi2` symbols are exported by the cdylib crate
+/// `fmu-struct/fmu`), with the feature `fmi`.
+#[cfg(feature = "fmi")]
 pub mod fmi;

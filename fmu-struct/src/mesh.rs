@@ -4,21 +4,8 @@
 //! VTK writer. Degrees of freedom: node n carries dofs `6 n + d`, d = 0..6 for
 //! (u_x, u_y, u_z, θ_x, θ_y, θ_z) in the global frame [m, rad].
 
-/// Isotropic linear-elastic material.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    /// Young's modulus E [Pa].
-    pub e: f64,
-    /// Poisson's ratio ν [-].
-    pub nu: f64,
-    /// Density ρ [kg/m³].
-    pub rho: f64,
-}
-
-impl Material {
-    /// Aluminium of the reference case (DESIGN.md section 4): E 69 GPa, ν 0.33, ρ 2700 kg/m³.
-    pub const ALUMINIUM: Material = Material { e: 69e9, nu: 0.33, rho: 2700.0 };
-}
+/// The material, shared with the beam unit through the wing-box layout.
+pub use struct_interface::config::Material;
 
 /// Shell section: a thickness and a material.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -25,11 +25,11 @@
 //!
 //! Kinetic energy T = ½ q̇ᵀq̇ (the quasi-static correction carries no velocity in this method).
 
-use crate::assembly::{Assembled, DofMap};
+use struct_interface::{Assembled, DofMap};
 use crate::eigen::lowest_modes;
-use crate::error::StructError;
+use struct_interface::StructError;
 use crate::loadmap::LoadMap;
-use crate::solver::StaticSolver;
+use struct_interface::StaticSolver;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
 
@@ -201,7 +201,7 @@ impl ModalBasis {
 
 /// Average-acceleration Newmark for the decoupled modal equations
 /// q̈_i + (α + β ω_i²) q̇_i + ω_i² q_i = p_i ([FEP] section 9.2.4, the scalar form of the
-/// full-model recursion in [`crate::newmark`]).
+/// full-model recursion in `struct_interface::newmark`).
 #[derive(Debug, Clone)]
 pub struct ModalNewmark {
     dt: f64,

@@ -31,124 +31,45 @@ pub use energy::{Energies, EnergyForms};
 pub use gravity::{Gravity, ModalConstant, PointWeight, LPC_BOOMS};
 pub use prepared::{clear_cache, factorisation_count, prepare, Engine, Prepared, RootMoment, CACHE_CAPACITY};
 
-use crate::error::StructError;
+// The interface types the model speaks (shared with the beam unit), re-exported for its users.
+pub use struct_interface::{PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS};
+
 use crate::loadmap::LoadMapError;
 use crate::modal::ModalState;
-use crate::newmark::NewmarkState;
 use crate::vtk::{VtkError, VtkSeries};
-use crate::wingbox::{WingBoxConfig, WingBoxError};
+use crate::wingbox::WingBoxConfig;
 use std::path::PathBuf;
 use std::sync::Arc;
+use struct_interface::{check_settings, gather_channels, NewmarkState};
 use thiserror::Error;
-use wing::{panel_var, GeometryError, Wing};
+use wing::Wing;
 
-/// Errors of the structural model, with the parameter, variable or time concerned.
+/// The failures of the shell model beside those every structural unit has.
 #[derive(Debug, Error)]
-pub enum ModelError {
-    /// A model parameter is out of range.
-    #[error("structural parameter `{name}` = {value} is not allowed: {why}")]
-    Parameter {
-        /// FMI-style parameter name.
-        name: &'static str,
-        /// The refused value.
-        value: f64,
-        /// The allowed range.
-        why: &'static str,
-    },
-    /// The wing box is invalid.
-    #[error(transparent)]
-    WingBox(#[from] WingBoxError),
-    /// The wing geometry is invalid.
-    #[error(transparent)]
-    Geometry(#[from] GeometryError),
+pub enum ShellFailure {
     /// The load points cannot be mapped to the box.
     #[error(transparent)]
     LoadMap(#[from] LoadMapError),
-    /// Assembly or a solver failed.
-    #[error(transparent)]
-    Solver(#[from] StructError),
     /// VTK output failed.
     #[error(transparent)]
     Vtk(#[from] VtkError),
-    /// A load array has the wrong length.
-    #[error("{what}: {got} values given, the load grid has {expected} panels")]
-    LoadLength {
-        /// Which array (e.g. `Fz`, `tangent 2 of Fx`).
-        what: String,
-        /// Panel count nc ns.
-        expected: usize,
-        /// Given length.
-        got: usize,
-    },
-    /// The number of tangent load sets differs from `tangent_channels`.
-    #[error("{got} tangent load sets given, the model has {expected} tangent channels")]
-    TangentCount {
-        /// `tangent_channels`.
-        expected: usize,
-        /// Number of tangent load sets given.
-        got: usize,
-    },
-    /// A load is NaN or infinite.
-    #[error("load {variable} = {value} at t = {time} s is not finite")]
-    NonFiniteLoad {
-        /// FMI name of the load, e.g. `Fz[3,12]` or `tangent 1 of Fz[3,12]`.
-        variable: String,
-        /// The value.
-        value: f64,
-        /// Time of the load [s].
-        time: f64,
-    },
-    /// `step` was called before `initialize`.
-    #[error("step called before initialize")]
-    NotInitialized,
 }
 
-/// Per-panel loads [N] of the load grid, index `i * ns + j` (DESIGN.md section 3).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PanelLoads {
-    /// F_x per panel [N].
-    pub fx: Vec<f64>,
-    /// F_y per panel [N].
-    pub fy: Vec<f64>,
-    /// F_z per panel [N].
-    pub fz: Vec<f64>,
-}
+/// Errors of the structural model, with the parameter, variable or time concerned (the
+/// shared variants of `struct_interface::ModelError`, and the shell's own in
+/// [`ShellFailure`]).
+pub type ModelError = struct_interface::ModelError<ShellFailure>;
 
-impl PanelLoads {
-    /// Zero loads on `n` panels.
-    pub fn zeros(n: usize) -> Self {
-        PanelLoads { fx: vec![0.0; n], fy: vec![0.0; n], fz: vec![0.0; n] }
-    }
-
-    /// Copies the loads of an `nc` x `ns` grid into `out`, 3 per load point (x, y, z of point
-    /// `i * ns + j`), checking the lengths and that every value is finite; `what` prefixes the
-    /// variable names in errors (e.g. `tangent 2 of `), reported with the time [s].
-    pub fn gather(&self, nc: usize, ns: usize, what: &str, time: f64, out: &mut [f64]) -> Result<(), ModelError> {
-        let n_lp = nc * ns;
-        for (c, (name, v)) in [("Fx", &self.fx), ("Fy", &self.fy), ("Fz", &self.fz)].into_iter().enumerate() {
-            if v.len() != n_lp {
-                return Err(ModelError::LoadLength { what: format!("{what}{name}"), expected: n_lp, got: v.len() });
-            }
-            for (p, &x) in v.iter().enumerate() {
-                if !x.is_finite() {
-                    let variable = format!("{what}{}", panel_var(name, p / ns, p % ns));
-                    return Err(ModelError::NonFiniteLoad { variable, value: x, time });
-                }
-                out[3 * p + c] = x;
-            }
-        }
-        Ok(())
+impl From<LoadMapError> for ModelError {
+    fn from(e: LoadMapError) -> Self {
+        ModelError::Unit(e.into())
     }
 }
 
-/// Initial state of the structure.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Start {
-    /// Static equilibrium under the t = 0 loads, u = K⁻¹ f₀, v = a = 0 (DESIGN.md section 4).
-    #[default]
-    StaticEquilibrium,
-    /// At rest, u = v = 0, with the consistent acceleration a₀ = M⁻¹ f₀.
-    Rest,
+impl From<VtkError> for ModelError {
+    fn from(e: VtkError) -> Self {
+        ModelError::Unit(e.into())
+    }
 }
 
 /// How the structural dynamics is solved.
@@ -166,8 +87,6 @@ pub enum SolverKind {
 
 /// Default number of modes of [`SolverKind::Modal`].
 pub const DEFAULT_MODES: usize = 20;
-/// Largest number of tangent channels accepted (DESIGN.md section 3 uses 3).
-pub const MAX_TANGENT_CHANNELS: usize = 3;
 
 /// Configuration of the structural model (FMI parameters of the structural unit).
 #[derive(Debug, Clone, PartialEq)]
@@ -229,24 +148,7 @@ impl StructConfig {
         let bad = |name, value: f64, why| Err(ModelError::Parameter { name, value, why });
         self.wing.validate()?;
         self.wing_box.validate()?;
-        if self.nc == 0 {
-            return bad("nc", 0.0, "must be at least 1");
-        }
-        if self.ns == 0 {
-            return bad("ns", 0.0, "must be at least 1");
-        }
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return bad("dt", self.dt, "must be finite and > 0 s");
-        }
-        if !(self.rayleigh_alpha.is_finite() && self.rayleigh_alpha >= 0.0) {
-            return bad("rayleigh_alpha", self.rayleigh_alpha, "must be finite and >= 0 1/s");
-        }
-        if !(self.rayleigh_beta.is_finite() && self.rayleigh_beta >= 0.0) {
-            return bad("rayleigh_beta", self.rayleigh_beta, "must be finite and >= 0 s");
-        }
-        if self.tangent_channels > MAX_TANGENT_CHANNELS {
-            return bad("tangent_channels", self.tangent_channels as f64, "must be 0 to 3");
-        }
+        check_settings(self.nc, self.ns, self.dt, self.rayleigh_alpha, self.rayleigh_beta, self.tangent_channels)?;
         if let Err((name, value, why)) = self.gravity.validate(self.wing.planform.semi_span) {
             return bad(name, value, why);
         }
@@ -279,42 +181,6 @@ impl StructConfig {
         k.extend(self.gravity.key());
         k
     }
-}
-
-/// Tangents of the scalar outputs along one tangent channel.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ScalarTangents {
-    /// d tip_dz [m per unit of the channel's parameter].
-    pub tip_dz: f64,
-    /// d strain_energy = uᵀK du [J per unit].
-    pub strain_energy: f64,
-    /// d kinetic_energy = vᵀM dv [J per unit].
-    pub kinetic_energy: f64,
-    /// d root_bending_moment [N·m per unit].
-    pub root_bending_moment: f64,
-}
-
-/// The outputs at the current time.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct StructOutputs {
-    /// Time t [s].
-    pub time: f64,
-    /// Mean vertical displacement of the tip-rib nodes [m].
-    pub tip_dz: f64,
-    /// ½ uᵀKu [J].
-    pub strain_energy: f64,
-    /// ½ vᵀMv [J].
-    pub kinetic_energy: f64,
-    /// Root bending moment about the x axis [N·m] (module docs).
-    pub root_bending_moment: f64,
-    /// Load-point displacement u_x [m], index `i * ns + j`.
-    pub ux: Vec<f64>,
-    /// Load-point displacement u_y [m].
-    pub uy: Vec<f64>,
-    /// Load-point displacement u_z [m].
-    pub uz: Vec<f64>,
-    /// Per tangent channel, the tangents of the four scalars.
-    pub tangents: Vec<ScalarTangents>,
 }
 
 /// Time-stepping state of one engine.
@@ -366,13 +232,7 @@ impl StructModel {
             Engine::Modal { basis, .. } => basis.m,
             Engine::Full(_) => 0,
         };
-        let outputs = StructOutputs {
-            ux: vec![0.0; n_lp],
-            uy: vec![0.0; n_lp],
-            uz: vec![0.0; n_lp],
-            tangents: vec![ScalarTangents::default(); k],
-            ..Default::default()
-        };
+        let outputs = StructOutputs::zeros(n_lp, k);
         Ok(StructModel {
             prep,
             state: State::Empty,
@@ -398,16 +258,6 @@ impl StructModel {
     /// The shared prepared structure (mesh, matrices, factorisations).
     pub fn prepared(&self) -> &Arc<Prepared> {
         &self.prep
-    }
-
-    /// Total structural mass [kg].
-    pub fn mass(&self) -> f64 {
-        self.prep.mass
-    }
-
-    /// The outputs at the current time (zeros before [`StructModel::initialize`]).
-    pub fn outputs(&self) -> &StructOutputs {
-        &self.outputs
     }
 
     /// The full-model Newmark state (u, v, a, full length), if this is an initialised full model.
@@ -450,20 +300,7 @@ impl StructModel {
     }
 
     fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<(), ModelError> {
-        if tangents.len() != self.cfg.tangent_channels {
-            return Err(ModelError::TangentCount { expected: self.cfg.tangent_channels, got: tangents.len() });
-        }
-        let mut f = std::mem::take(&mut self.f_lp);
-        let r = loads.gather(self.cfg.nc, self.cfg.ns, "", time, &mut f);
-        self.f_lp = f;
-        r?;
-        for (k, t) in tangents.iter().enumerate() {
-            let mut df = std::mem::take(&mut self.df_lp[k]);
-            const PREFIX: [&str; MAX_TANGENT_CHANNELS] = ["tangent 1 of ", "tangent 2 of ", "tangent 3 of "];
-            let r = t.gather(self.cfg.nc, self.cfg.ns, PREFIX[k.min(MAX_TANGENT_CHANNELS - 1)], time, &mut df);
-            self.df_lp[k] = df;
-            r?;
-        }
+        gather_channels(loads, tangents, self.cfg.nc, self.cfg.ns, time, &mut self.f_lp, &mut self.df_lp)?;
         let map = &self.prep.load_map;
         if let Engine::Full(_) = self.prep.engine {
             map.spread(&self.f_lp, &mut self.f_full);
@@ -475,86 +312,6 @@ impl StructModel {
             }
         }
         Ok(())
-    }
-
-    /// Sets the state at t = 0 under `loads` (and the tangent states under `tangents`, one
-    /// per channel) according to `start`, and computes the outputs.
-    pub fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), ModelError> {
-        self.take_loads(loads, tangents, 0.0)?;
-        let prep = self.prep.clone();
-        let start = self.cfg.start;
-        self.state = match &prep.engine {
-            Engine::Full(_) => {
-                let one = |f: &[f64]| -> Result<NewmarkState, ModelError> {
-                    Ok(match start {
-                        Start::StaticEquilibrium => NewmarkState::static_equilibrium(&prep.statics, f)?,
-                        Start::Rest => {
-                            let mut s = NewmarkState::at_rest(f.len());
-                            s.a = prep.rest_acceleration(f)?;
-                            s
-                        }
-                    })
-                };
-                let mut states = Vec::with_capacity(1 + self.df_full.len());
-                states.push(one(&self.f_full)?);
-                for df in &self.df_full {
-                    states.push(one(df)?);
-                }
-                State::Full { states }
-            }
-            Engine::Modal { basis, integrator, constant, .. } => {
-                let mut one = |f: &[f64], c: Option<&ModalConstant>| {
-                    basis.modal_force(f, &mut self.p);
-                    add_constant(&mut self.p, c);
-                    match start {
-                        Start::StaticEquilibrium => integrator.static_equilibrium(&self.p),
-                        Start::Rest => integrator.at_rest(&self.p),
-                    }
-                };
-                let phys = one(&self.f_lp, constant.as_ref());
-                let tan = self.df_lp.clone().iter().map(|df| one(df, None)).collect();
-                State::Modal { phys, tan }
-            }
-        };
-        self.outputs.time = 0.0;
-        self.vtk = match &self.cfg.vtk_dir {
-            Some(dir) => Some(VtkSeries::new(dir)?),
-            None => None,
-        };
-        self.update_outputs()
-    }
-
-    /// Advances one step Δt to the loads at t + Δt (and their tangents).
-    pub fn step(&mut self, loads_next: &PanelLoads, tangents_next: &[PanelLoads]) -> Result<(), ModelError> {
-        if let State::Empty = self.state {
-            return Err(ModelError::NotInitialized);
-        }
-        let time = self.outputs.time + self.cfg.dt;
-        self.take_loads(loads_next, tangents_next, time)?;
-        let prep = self.prep.clone();
-        match (&prep.engine, &mut self.state) {
-            (Engine::Full(nm), State::Full { states }) => {
-                // Physical and tangent states: one pass over the factor for all of them.
-                let mut loads: [&[f64]; 1 + MAX_TANGENT_CHANNELS] = [&[]; 1 + MAX_TANGENT_CHANNELS];
-                loads[0] = &self.f_full;
-                for (l, df) in loads[1..].iter_mut().zip(&self.df_full) {
-                    *l = df;
-                }
-                nm.step_batch(states, &loads[..1 + self.df_full.len()])?;
-            }
-            (Engine::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
-                basis.modal_force(&self.f_lp, &mut self.p);
-                add_constant(&mut self.p, constant.as_ref());
-                integrator.step(phys, &self.p);
-                for (s, df) in tan.iter_mut().zip(&self.df_lp) {
-                    basis.modal_force(df, &mut self.p);
-                    integrator.step(s, &self.p);
-                }
-            }
-            _ => return Err(ModelError::NotInitialized),
-        }
-        self.outputs.time = time;
-        self.update_outputs()
     }
 
     fn update_outputs(&mut self) -> Result<(), ModelError> {
@@ -627,12 +384,106 @@ impl StructModel {
             }
             _ => {}
         }
-        for p in 0..out.ux.len() {
-            out.ux[p] = self.u_lp[3 * p];
-            out.uy[p] = self.u_lp[3 * p + 1];
-            out.uz[p] = self.u_lp[3 * p + 2];
-        }
+        out.set_displacements(&self.u_lp);
         Ok(())
+    }
+}
+
+impl StructuralModel for StructModel {
+    type Failure = ShellFailure;
+
+    /// Sets the state at t = 0 under `loads` (and the tangent states under `tangents`, one
+    /// per channel) according to `start`, and computes the outputs.
+    fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), ModelError> {
+        self.take_loads(loads, tangents, 0.0)?;
+        let prep = self.prep.clone();
+        let start = self.cfg.start;
+        self.state = match &prep.engine {
+            Engine::Full(_) => {
+                let one = |f: &[f64]| -> Result<NewmarkState, ModelError> {
+                    Ok(match start {
+                        Start::StaticEquilibrium => NewmarkState::static_equilibrium(&prep.statics, f)?,
+                        Start::Rest => {
+                            let mut s = NewmarkState::at_rest(f.len());
+                            s.a = prep.rest_acceleration(f)?;
+                            s
+                        }
+                    })
+                };
+                let mut states = Vec::with_capacity(1 + self.df_full.len());
+                states.push(one(&self.f_full)?);
+                for df in &self.df_full {
+                    states.push(one(df)?);
+                }
+                State::Full { states }
+            }
+            Engine::Modal { basis, integrator, constant, .. } => {
+                let mut one = |f: &[f64], c: Option<&ModalConstant>| {
+                    basis.modal_force(f, &mut self.p);
+                    add_constant(&mut self.p, c);
+                    match start {
+                        Start::StaticEquilibrium => integrator.static_equilibrium(&self.p),
+                        Start::Rest => integrator.at_rest(&self.p),
+                    }
+                };
+                let phys = one(&self.f_lp, constant.as_ref());
+                let tan = self.df_lp.clone().iter().map(|df| one(df, None)).collect();
+                State::Modal { phys, tan }
+            }
+        };
+        self.outputs.time = 0.0;
+        self.vtk = match &self.cfg.vtk_dir {
+            Some(dir) => Some(VtkSeries::new(dir)?),
+            None => None,
+        };
+        self.update_outputs()
+    }
+
+    /// Advances one step Δt to the loads at t + Δt (and their tangents).
+    fn step(&mut self, loads_next: &PanelLoads, tangents_next: &[PanelLoads]) -> Result<(), ModelError> {
+        if let State::Empty = self.state {
+            return Err(ModelError::NotInitialized);
+        }
+        let time = self.outputs.time + self.cfg.dt;
+        self.take_loads(loads_next, tangents_next, time)?;
+        let prep = self.prep.clone();
+        match (&prep.engine, &mut self.state) {
+            (Engine::Full(nm), State::Full { states }) => {
+                // Physical and tangent states: one pass over the factor for all of them.
+                let mut loads: [&[f64]; 1 + MAX_TANGENT_CHANNELS] = [&[]; 1 + MAX_TANGENT_CHANNELS];
+                loads[0] = &self.f_full;
+                for (l, df) in loads[1..].iter_mut().zip(&self.df_full) {
+                    *l = df;
+                }
+                nm.step_batch(states, &loads[..1 + self.df_full.len()])?;
+            }
+            (Engine::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
+                basis.modal_force(&self.f_lp, &mut self.p);
+                add_constant(&mut self.p, constant.as_ref());
+                integrator.step(phys, &self.p);
+                for (s, df) in tan.iter_mut().zip(&self.df_lp) {
+                    basis.modal_force(df, &mut self.p);
+                    integrator.step(s, &self.p);
+                }
+            }
+            _ => return Err(ModelError::NotInitialized),
+        }
+        self.outputs.time = time;
+        self.update_outputs()
+    }
+
+    /// The outputs at the current time (zeros before [`StructModel::initialize`]).
+    fn outputs(&self) -> &StructOutputs {
+        &self.outputs
+    }
+
+    /// Total structural mass [kg].
+    fn mass(&self) -> f64 {
+        self.prep.mass
+    }
+
+    fn time_step(&self) -> f64 {
+        self.cfg.dt
     }
 }
 

@@ -10,8 +10,7 @@ mod common;
 use common::{gid, grid, section};
 use fmu_struct::assembly::{assemble, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
 use fmu_struct::eigen::{lowest_modes, Modes};
-use fmu_struct::newmark::{Newmark, NewmarkState};
-use fmu_struct::solver::StaticSolver;
+use struct_interface::{Newmark, NewmarkState, StaticSolver};
 use std::sync::Arc;
 
 /// Cantilever strip L 10, b 1, h 0.5, E 1e7, ν 0.3, ρ 1, 10 × 2 MITC4 cells, clamped at x = 0.

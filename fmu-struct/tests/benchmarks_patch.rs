@@ -11,7 +11,7 @@ use common::section;
 use fmu_struct::assembly::{assemble, sparse_matvec, AssemblyOptions, DofMap};
 use fmu_struct::element;
 use fmu_struct::mesh::Mesh;
-use fmu_struct::solver::StaticSolver;
+use struct_interface::StaticSolver;
 
 /// The patch: 0.24 × 0.12 rectangle, four distorted interior nodes.
 fn patch_plane() -> (Vec<[f64; 2]>, Vec<[usize; 4]>) {

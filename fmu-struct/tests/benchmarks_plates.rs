@@ -8,7 +8,7 @@ mod common;
 
 use common::{gid, grid, section, surface_load};
 use fmu_struct::assembly::{assemble, AssemblyOptions, DofMap};
-use fmu_struct::solver::StaticSolver;
+use struct_interface::StaticSolver;
 
 /// Centre deflection of a square plate a = 1, h = 0.01 (a/h = 100), ν = 0.3, q = 1 on an
 /// n × n mesh, normalised by q a⁴ / D. `clamped`: all rotations held on the edges; otherwise

@@ -7,7 +7,7 @@ mod common;
 
 use common::{gid, grid, section, surface_load};
 use fmu_struct::assembly::{assemble, AssemblyOptions, DofMap};
-use fmu_struct::solver::StaticSolver;
+use struct_interface::StaticSolver;
 
 /// Scordelis-Lo roof: R 25, L 50, 80° arc, t 0.25, E 4.32e8, ν 0, self-weight 90 per area,
 /// rigid diaphragms. Quarter model: x ∈ [0, 25] (diaphragm at x = 0, midspan symmetry at

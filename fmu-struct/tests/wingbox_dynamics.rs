@@ -3,7 +3,7 @@
 //! displacement field against the full one.
 
 use fmu_struct::assembly::sparse_matvec;
-use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel};
 use fmu_struct::wingbox::WingBoxConfig;
 
 fn coarse(solver: SolverKind) -> StructConfig {

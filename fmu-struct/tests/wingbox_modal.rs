@@ -3,7 +3,7 @@
 //! gust-like load history, on the reference wing box, at the default number of modes.
 //! Target (DESIGN.md section 10): within 0.5 %.
 
-use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel, DEFAULT_MODES};
+use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, DEFAULT_MODES};
 use wing::Wing;
 
 /// Vertical panel forces of a uniform pressure `p` [Pa] (the static lift distribution).

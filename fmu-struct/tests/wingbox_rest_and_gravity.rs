@@ -1,7 +1,7 @@
 //! The paper case's structural options: the start at rest under the full load (a step load on
 //! the undamped box) and gravity (self-weight and boom weights as constant loads).
 
-use fmu_struct::model::{Gravity, PanelLoads, PointWeight, SolverKind, Start, StructConfig, StructModel, LPC_BOOMS};
+use fmu_struct::model::{Gravity, PanelLoads, PointWeight, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS};
 use fmu_struct::wingbox::WingBoxConfig;
 
 fn coarse(solver: SolverKind, start: Start) -> StructConfig {

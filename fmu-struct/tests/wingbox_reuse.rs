@@ -3,7 +3,7 @@
 //! changed thickness factors again. One test function, because the factorisation counter is
 //! process-wide.
 
-use fmu_struct::model::{factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, StructOutputs};
+use fmu_struct::model::{factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, StructOutputs, StructuralModel};
 use fmu_struct::wingbox::WingBoxConfig;
 use std::sync::Arc;
 

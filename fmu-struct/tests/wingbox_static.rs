@@ -20,7 +20,7 @@
 //!    integrated with the trapezoidal rule on 2000 intervals. Shear deflection and shear lag
 //!    are neglected (a few per cent for this slender box).
 
-use fmu_struct::model::{PanelLoads, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
 use wing::Wing;
 
 /// Uniform pressure `p` [Pa] on every lattice panel as vertical panel forces [N] (planform

@@ -3,7 +3,7 @@
 //! quadratic (energies) in the loads, so the central difference with any step is exact up
 //! to round-off: the tolerance is 1e-8 relative.
 
-use fmu_struct::model::{ModelError, PanelLoads, SolverKind, Start, StructConfig, StructModel};
+use fmu_struct::model::{ModelError, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel};
 use fmu_struct::wingbox::WingBoxConfig;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -6,7 +6,7 @@
 //! `cargo run --release -p lpc-gust --example convergence`
 
 use fmu_aero::{AeroConfig, AeroSolver};
-use fmu_struct::model::{PanelLoads, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
 
 /// Coupled run with an `nc x ns` lattice whose loads are summed onto the reference 6 x 24
 /// load grid is not possible for other lattices, so the structure sees the lattice's own load

@@ -5,7 +5,7 @@
 use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Trajectories};
 use fmu_aero::{AeroConfig, AeroSolver, Loads};
 use fmu_struct::model::{
-    Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, LPC_BOOMS,
+    Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS,
 };
 
 fn section(opts: &CaseOptions) -> Result<wing::Section, CaseError> {

@@ -2,7 +2,7 @@
 //! uᵀK du, vᵀM dv, evaluated in one pass over the strict lower triangles of K and M.
 
 use super::MAX_TANGENT_CHANNELS;
-use crate::assembly::Assembled;
+use struct_interface::Assembled;
 
 /// ½ uᵀKu and ½ vᵀMv and their tangents in one pass over the strict lower triangles of the
 /// symmetric K and M (union pattern), halving the memory traffic of two full-storage products:

@@ -12,11 +12,11 @@
 //! residual flexibility, [`crate::modal`]): p_c = Φᵀ f_c, w_c = Gᵀ R f_c, e_c = f_cᵀ R f_c,
 //! t_c = cᵀ R f_c for the tip functional c, and its root-moment share.
 
-use crate::assembly::{sparse_matvec, Assembled};
-use crate::error::StructError;
+use struct_interface::{sparse_matvec, Assembled};
+use struct_interface::StructError;
 use crate::loadmap::{LoadMap, LoadMapError};
 use crate::modal::ModalBasis;
-use crate::solver::StaticSolver;
+use struct_interface::StaticSolver;
 use crate::wingbox::WingBox;
 use wing::Wing;
 

@@ -4,12 +4,13 @@
 use super::energy::EnergyForms;
 use super::gravity::ModalConstant;
 use super::{ModelError, SolverKind, StructConfig};
-use crate::assembly::{assemble, sparse_matvec, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
-use crate::error::StructError;
+use crate::assembly::{assemble, AssemblyOptions};
+use struct_interface::{sparse_matvec, sparse_quadratic, Assembled, DofMap};
+use struct_interface::StructError;
 use crate::loadmap::LoadMap;
 use crate::modal::{ModalBasis, ModalNewmark};
-use crate::newmark::Newmark;
-use crate::solver::{SparseCholesky, StaticSolver};
+use struct_interface::Newmark;
+use struct_interface::{SparseCholesky, StaticSolver};
 use crate::wingbox::WingBox;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -4,7 +4,7 @@
 //!
 //! Usage: `struct_reference FZ_PER_PANEL [MODES]`.
 
-use fmu_struct::model::{PanelLoads, SolverKind, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, SolverKind, StructConfig, StructModel, StructuralModel};
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();

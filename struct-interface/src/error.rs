@@ -1,10 +1,13 @@
-//! Typed errors of the structural core (element, assembly, solvers).
-
-#![warn(missing_docs)]
+//! Typed errors shared by the structural units: the sparse solvers and assembly
+//! ([`StructError`], with [`ElementError`] for one element), the wing-box layout
+//! ([`WingBoxError`]) and the model behind an FMU ([`ModelError`]), each naming the parameter,
+//! variable, matrix or time concerned.
 
 use thiserror::Error;
+use wing::GeometryError;
 
-/// Errors raised while building one shell element.
+/// Errors raised while building one finite element (the shell unit's MITC4 quadrilateral:
+/// its section, its corner coordinates, its Jacobian at a natural point).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ElementError {
     /// A section property is non-physical (thickness ≤ 0, E ≤ 0, ν outside (−1, ½), ρ < 0, NaN).
@@ -24,7 +27,9 @@ pub enum ElementError {
         coord: [f64; 3],
     },
     /// The quadrilateral is degenerate, inverted or too warped (Jacobian ≤ 0 somewhere).
-    #[error("degenerate element geometry: Jacobian determinant {det_j:e} at natural point ({r}, {s})")]
+    #[error(
+        "degenerate element geometry: Jacobian determinant {det_j:e} at natural point ({r}, {s})"
+    )]
     DegenerateGeometry {
         /// Natural coordinate r of the failing point.
         r: f64,
@@ -117,4 +122,84 @@ pub enum StructError {
         /// The library's message.
         message: String,
     },
+}
+
+/// A wing-box parameter that cannot describe a structure.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum WingBoxError {
+    /// A physical or mesh parameter is out of range; `name` is its FMI-style name.
+    #[error("wing-box parameter `{name}` = {value} is not physical: {why}")]
+    Parameter {
+        /// FMI-style parameter name.
+        name: &'static str,
+        /// The refused value.
+        value: f64,
+        /// The allowed range.
+        why: &'static str,
+    },
+    /// The wing geometry itself is invalid.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
+
+/// Why a structural model refused a configuration, a load or a call, with the parameter,
+/// variable or time concerned. The variants are those every structural unit has; `E` holds
+/// the failures of one unit's own model (its mesh, load map, output files...), so that each
+/// unit names its error `ModelError<ItsFailure>`.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError<E> {
+    /// A model parameter is out of range; `name` is the setting's name in the unit's
+    /// configuration (e.g. `dt`, `rayleigh_alpha`, `beam.elements`).
+    #[error("structural parameter `{name}` = {value} is not allowed: {why}")]
+    Parameter {
+        /// Name of the setting.
+        name: &'static str,
+        /// The refused value.
+        value: f64,
+        /// The allowed range.
+        why: &'static str,
+    },
+    /// A wing-box parameter (`box.*`, `material.*`, `mesh.*`) is out of range.
+    #[error(transparent)]
+    WingBox(#[from] WingBoxError),
+    /// The wing geometry (`wing.*`) is invalid.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    /// Assembly or a solver (a factorisation, names the matrix and the dof) failed.
+    #[error(transparent)]
+    Solver(#[from] StructError),
+    /// A load array has the wrong length.
+    #[error("{what}: {got} values given, the load grid has {expected} panels")]
+    LoadLength {
+        /// Which array (e.g. `Fz`, `tangent 2 of Fx`).
+        what: String,
+        /// Panel count nc ns.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// The number of tangent load sets differs from the configured tangent channels.
+    #[error("{got} tangent load sets given, the model has {expected} tangent channels")]
+    TangentCount {
+        /// The configured `tangent_channels`.
+        expected: usize,
+        /// Number of tangent load sets given.
+        got: usize,
+    },
+    /// A load is NaN or infinite.
+    #[error("load {variable} = {value} at t = {time} s is not finite")]
+    NonFiniteLoad {
+        /// FMI name of the load, e.g. `Fz[3,12]` or `tangent 1 of Fz[3,12]`.
+        variable: String,
+        /// The value.
+        value: f64,
+        /// Time of the load [s].
+        time: f64,
+    },
+    /// `step` was called before `initialize`.
+    #[error("step called before initialize")]
+    NotInitialized,
+    /// A failure of the unit's own model.
+    #[error(transparent)]
+    Unit(E),
 }

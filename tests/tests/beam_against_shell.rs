@@ -7,12 +7,16 @@
 //! shell structure. The first bending mode of either model is the mode, among the lowest
 //! six, with the largest effective mass in z, (φᵀ M e_z)² / (φᵀ M φ) (e_z the rigid
 //! translation along z), printed with its fraction of the total mass.
+//!
+//! Here, among the cross-crate tests, because it needs both units, which do not depend on
+//! each other.
 
+use faer::Mat;
 use fmu_beam::dynamics::{matvec, modes};
 use fmu_beam::{BeamConfig, BeamModel};
 use fmu_struct::assembly::sparse_matvec;
 use fmu_struct::eigen::lowest_modes;
-use fmu_struct::model::{PanelLoads, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
 
 fn uniform_lift() -> PanelLoads {
     PanelLoads { fz: vec![100.0; 144], ..PanelLoads::zeros(144) }
@@ -46,9 +50,10 @@ fn static_tip_deflection_and_first_bending_frequency_match_the_shell_within_10_p
     let mut beam = BeamModel::new(BeamConfig::default()).unwrap();
     beam.initialize(&lift, &[]).unwrap();
     let bo = beam.outputs().clone();
-    let nm = beam.newmark();
-    let bm = modes(&nm.k, &nm.m).unwrap();
     let bfull = &beam.structure().beam;
+    let free = beam.free_dofs();
+    let free_block = |a: &Mat<f64>| Mat::from_fn(free.len(), free.len(), |i, j| a[(free[i], free[j])]);
+    let bm = modes(&free_block(&bfull.k), &free_block(&bfull.m)).unwrap();
     let nb = bfull.dof_count();
     let mut bez = vec![0.0; nb];
     (0..nb / 6).for_each(|i| bez[6 * i + 2] = 1.0);

@@ -4,30 +4,29 @@
 //! `P A Pᵀ = L Lᵀ` (faer's supernodal sparse Cholesky with approximate-minimum-degree
 //! ordering; Davis, *Direct Methods for Sparse Linear Systems*, SIAM 2006, chapters 4 and 7).
 //! The ordering is AMD on the node graph with the dofs of a node kept together
-//! (`node_block_ordering`). The factorisation runs on one thread (`Par::Seq`), so results are bit-reproducible.
+//! (`node_block_ordering`; node of dof d = d / 6, the numbering of both units). The factorisation runs on one thread (`Par::Seq`), so results are bit-reproducible.
 //!
 //! Singularity check: a structure with a mechanism gives, in floating point, either a
 //! non-positive pivot or a pivot that is round-off small compared with the diagonal of the
 //! matrix. Both are reported as [`StructError::Singular`] naming the dof; the relative
 //! threshold is [`PIVOT_TOLERANCE`].
 
-#![warn(missing_docs)]
 // Index loops mirror the textbook index notation; `!(x > y)` comparisons deliberately
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::assembly::DofMap;
 use crate::error::StructError;
+use crate::sparse::DofMap;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::LltError;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, supernodal::SupernodalLltRef, CholeskySymbolicParams, LltRef,
     SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::perm::PermRef;
-use faer::sparse::linalg::amd;
 use faer::sparse::{SparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -55,10 +54,18 @@ impl SparseCholesky {
     ) -> Result<Self, StructError> {
         let n = a.nrows();
         if a.ncols() != n {
-            return Err(StructError::DimensionMismatch { what: name, expected: n, got: a.ncols() });
+            return Err(StructError::DimensionMismatch {
+                what: name,
+                expected: n,
+                got: a.ncols(),
+            });
         }
-        let sparse_err = |e: String| StructError::Sparse { context: name, message: e };
-        let node_perm = node_block_ordering(a, model_dof).map_err(|e| sparse_err(format!("{e:?}")))?;
+        let sparse_err = |e: String| StructError::Sparse {
+            context: name,
+            message: e,
+        };
+        let node_perm =
+            node_block_ordering(a, model_dof).map_err(|e| sparse_err(format!("{e:?}")))?;
         let ordering = match &node_perm {
             Some((fwd, inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, n)),
             None => SymmetricOrdering::Amd,
@@ -75,8 +82,10 @@ impl SparseCholesky {
         .map_err(|e| sparse_err(format!("{e:?}")))?;
         let mut values = vec![0.0; symbolic.len_val()];
         let par = Par::Seq;
-        let mut mem = MemBuffer::try_new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()))
-            .map_err(|e| sparse_err(format!("{e:?}")))?;
+        let mut mem = MemBuffer::try_new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        )
+        .map_err(|e| sparse_err(format!("{e:?}")))?;
         // Diagonal of A (model order) for the pivot check.
         let mut diag = vec![0.0; n];
         let ar = a.as_ref();
@@ -139,7 +148,11 @@ impl SparseCholesky {
         if n > 0 && !(min_ratio > PIVOT_TOLERANCE) {
             return Err(singular(min_at, min_ratio));
         }
-        Ok(SparseCholesky { symbolic, values, min_pivot_ratio: min_ratio })
+        Ok(SparseCholesky {
+            symbolic,
+            values,
+            min_pivot_ratio: min_ratio,
+        })
     }
 
     /// Matrix dimension.
@@ -177,7 +190,10 @@ impl SparseCholesky {
     pub fn solve_vec(&self, b: &mut [f64]) {
         let mut mem = MemBuffer::new(self.solve_scratch(1));
         let n = b.len();
-        self.solve_with_stack(MatMut::from_column_major_slice_mut(b, n, 1), MemStack::new(&mut mem));
+        self.solve_with_stack(
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            MemStack::new(&mut mem),
+        );
     }
 }
 
@@ -232,7 +248,13 @@ fn node_block_ordering(
     let mut perm = vec![0usize; nn];
     let mut perm_inv = vec![0usize; nn];
     let mut mem = MemBuffer::try_new(amd::order_scratch::<usize>(nn, row_idx.len()))?;
-    amd::order(&mut perm, &mut perm_inv, graph, amd::Control::default(), MemStack::new(&mut mem))?;
+    amd::order(
+        &mut perm,
+        &mut perm_inv,
+        graph,
+        amd::Control::default(),
+        MemStack::new(&mut mem),
+    )?;
     let mut fwd = Vec::with_capacity(n);
     for &node in &perm {
         fwd.extend_from_slice(&groups[node]);
@@ -246,7 +268,11 @@ fn node_block_ordering(
 
 fn check_finite(what: &'static str, v: &[f64]) -> Result<(), StructError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(index) => Err(StructError::NonFinite { what, index, value: v[index] }),
+        Some(index) => Err(StructError::NonFinite {
+            what,
+            index,
+            value: v[index],
+        }),
         None => Ok(()),
     }
 }
@@ -261,12 +287,15 @@ pub struct StaticSolver {
 
 impl StaticSolver {
     /// Factorises K_ff. `k_full` is the unconstrained n_dof × n_dof stiffness (e.g.
-    /// [`crate::assembly::Assembled::k`]). Errors: [`StructError::Singular`] for a mechanism
+    /// [`crate::sparse::Assembled::k`]). Errors: [`StructError::Singular`] for a mechanism
     /// (e.g. no supports), naming the first bad dof.
     pub fn new(k_full: &SparseColMat<usize, f64>, dofs: &DofMap) -> Result<Self, StructError> {
         let kff = dofs.reduce_matrix(k_full)?;
         let chol = SparseCholesky::factorize(&kff, "stiffness K_ff", dofs.free_dofs())?;
-        Ok(StaticSolver { dofs: dofs.clone(), chol })
+        Ok(StaticSolver {
+            dofs: dofs.clone(),
+            chol,
+        })
     }
 
     /// The constraint map used.
@@ -303,7 +332,8 @@ impl StaticSolver {
         check_finite("StaticSolver::solve_in_place loads", f)?;
         let mut red = vec![0.0; nf * ncols];
         for c in 0..ncols {
-            self.dofs.reduce_into(&f[c * n..(c + 1) * n], &mut red[c * nf..(c + 1) * nf])?;
+            self.dofs
+                .reduce_into(&f[c * n..(c + 1) * n], &mut red[c * nf..(c + 1) * nf])?;
         }
         let mut mem = MemBuffer::new(self.chol.solve_scratch(ncols));
         self.chol.solve_with_stack(
@@ -311,7 +341,8 @@ impl StaticSolver {
             MemStack::new(&mut mem),
         );
         for c in 0..ncols {
-            self.dofs.expand_into(&red[c * nf..(c + 1) * nf], &mut f[c * n..(c + 1) * n])?;
+            self.dofs
+                .expand_into(&red[c * nf..(c + 1) * nf], &mut f[c * n..(c + 1) * n])?;
         }
         Ok(())
     }

@@ -1,4 +1,6 @@
-//! Newmark average-acceleration time integration of M ü + C u̇ + K u = f(t).
+//! Newmark average-acceleration time integration of M ü + C u̇ + K u = f(t), for any
+//! structure given by its assembled K and M ([`Assembled`]) and its supports ([`DofMap`]):
+//! the shell wing box and the box beam step with this one integrator.
 //!
 //! Newmark's method with β = ¼, γ = ½ ([FEP] section 9.2.4; Hughes,
 //! *The Finite Element Method*, 2000, section 9.1), in the effective-stiffness form:
@@ -18,15 +20,16 @@
 //! K_eff is factorised once in [`Newmark::new`]; the integrator is immutable afterwards and
 //! `Send + Sync`, so one `Arc<Newmark>` can step any number of states (the physical state and
 //! the tangent states of a linear system obey the same recursion). Steps do not allocate.
+//!
+//! Reference: K. J. Bathe, *Finite Element Procedures* (1996/2014), cited as [FEP].
 
-#![warn(missing_docs)]
 // Index loops mirror the textbook index notation; `!(x > y)` comparisons deliberately
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::assembly::{sparse_matvec, sparse_quadratic, Assembled, DofMap};
+use crate::cholesky::{SparseCholesky, StaticSolver};
 use crate::error::StructError;
-use crate::solver::{SparseCholesky, StaticSolver};
+use crate::sparse::{sparse_matvec, sparse_quadratic, Assembled, DofMap};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::MatMut;
@@ -119,10 +122,18 @@ impl std::fmt::Debug for NewmarkState {
 
 fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), StructError> {
     if v.len() != n {
-        return Err(StructError::DimensionMismatch { what, expected: n, got: v.len() });
+        return Err(StructError::DimensionMismatch {
+            what,
+            expected: n,
+            got: v.len(),
+        });
     }
     match v.iter().position(|x| !x.is_finite()) {
-        Some(index) => Err(StructError::NonFinite { what, index, value: v[index] }),
+        Some(index) => Err(StructError::NonFinite {
+            what,
+            index,
+            value: v[index],
+        }),
         None => Ok(()),
     }
 }
@@ -164,26 +175,56 @@ impl NewmarkState {
 impl Newmark {
     /// Factorises K_eff = K + 4/Δt² M + 2/Δt C on the free dofs, C = α M + β K.
     /// `dt` [s] > 0; `alpha` [1/s] ≥ 0 and `beta` [s] ≥ 0 are the Rayleigh coefficients.
-    pub fn new(asm: &Assembled, dofs: &DofMap, dt: f64, alpha: f64, beta: f64) -> Result<Self, StructError> {
+    pub fn new(
+        asm: &Assembled,
+        dofs: &DofMap,
+        dt: f64,
+        alpha: f64,
+        beta: f64,
+    ) -> Result<Self, StructError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(StructError::InvalidParameter { name: "dt", value: dt, reason: "time step must be > 0" });
+            return Err(StructError::InvalidParameter {
+                name: "dt",
+                value: dt,
+                reason: "time step must be > 0",
+            });
         }
         if !(alpha.is_finite() && alpha >= 0.0) {
-            return Err(StructError::InvalidParameter { name: "rayleigh alpha", value: alpha, reason: "must be >= 0" });
+            return Err(StructError::InvalidParameter {
+                name: "rayleigh alpha",
+                value: alpha,
+                reason: "must be >= 0",
+            });
         }
         if !(beta.is_finite() && beta >= 0.0) {
-            return Err(StructError::InvalidParameter { name: "rayleigh beta", value: beta, reason: "must be >= 0" });
+            return Err(StructError::InvalidParameter {
+                name: "rayleigh beta",
+                value: beta,
+                reason: "must be >= 0",
+            });
         }
         let n = dofs.dof_count();
         if asm.k.nrows() != n || asm.m.nrows() != n {
-            return Err(StructError::DimensionMismatch { what: "Newmark::new matrices vs DofMap", expected: n, got: asm.k.nrows() });
+            return Err(StructError::DimensionMismatch {
+                what: "Newmark::new matrices vs DofMap",
+                expected: n,
+                got: asm.k.nrows(),
+            });
         }
         let ck = 1.0 + 2.0 / dt * beta;
         let cm = 4.0 / (dt * dt) + 2.0 / dt * alpha;
         let keff_full = linear_combination(&asm.k, ck, &asm.m, cm)?;
         let kff = dofs.reduce_matrix(&keff_full)?;
         let keff = SparseCholesky::factorize(&kff, "Newmark K_eff", dofs.free_dofs())?;
-        Ok(Newmark { dofs: dofs.clone(), k: asm.k.clone(), m: asm.m.clone(), dt, alpha, beta, keff })
+        Ok(Newmark {
+            dofs: dofs.clone(),
+            k: asm.k.clone(),
+            m: asm.m.clone(),
+            dt,
+            alpha,
+            beta,
+            keff,
+        })
     }
 
     /// Time step Δt [s].
@@ -238,7 +279,12 @@ impl Newmark {
     /// load f₀, with the consistent acceleration a₀ = M⁻¹ (f₀ − K u₀ − C v₀) on the free dofs
     /// (the equation of motion at t = 0; factorises M_ff once). E.g. a release from a deflected shape:
     /// u₀ = static deflection, v₀ = 0, f₀ = 0.
-    pub fn initial_state(&self, u0: &[f64], v0: &[f64], f0: &[f64]) -> Result<NewmarkState, StructError> {
+    pub fn initial_state(
+        &self,
+        u0: &[f64],
+        v0: &[f64],
+        f0: &[f64],
+    ) -> Result<NewmarkState, StructError> {
         let n = self.dof_count();
         check_vec("Newmark::initial_state u0", u0, n)?;
         check_vec("Newmark::initial_state v0", v0, n)?;
@@ -284,7 +330,10 @@ impl Newmark {
         }
         self.dofs.reduce_into(&w.x, &mut w.red)?;
         if let Some(mem) = w.mem.as_mut() {
-            self.keff.solve_with_stack(MatMut::from_column_major_slice_mut(&mut w.red, nf, 1), MemStack::new(mem));
+            self.keff.solve_with_stack(
+                MatMut::from_column_major_slice_mut(&mut w.red, nf, 1),
+                MemStack::new(mem),
+            );
         }
         self.dofs.expand_into(&w.red, &mut w.y)?;
         self.finish(state, f_next);
@@ -295,10 +344,18 @@ impl Newmark {
     /// `states[c]` to the load `loads[c]`, with ONE multi-right-hand-side solve (cheaper than
     /// separate [`Newmark::step`] calls). The scratch lives in `states[0]`; allocation-free
     /// after the first call with the same number of states.
-    pub fn step_batch(&self, states: &mut [NewmarkState], loads: &[&[f64]]) -> Result<(), StructError> {
+    pub fn step_batch(
+        &self,
+        states: &mut [NewmarkState],
+        loads: &[&[f64]],
+    ) -> Result<(), StructError> {
         let k = states.len();
         if loads.len() != k {
-            return Err(StructError::DimensionMismatch { what: "Newmark::step_batch loads vs states", expected: k, got: loads.len() });
+            return Err(StructError::DimensionMismatch {
+                what: "Newmark::step_batch loads vs states",
+                expected: k,
+                got: loads.len(),
+            });
         }
         if k == 0 {
             return Ok(());
@@ -315,14 +372,19 @@ impl Newmark {
         }
         self.dofs.reduce_into(&w0.x, &mut w0.batch[..nf])?;
         for (c, s) in rest.iter().enumerate() {
-            self.dofs.reduce_into(&s.work.x, &mut w0.batch[(c + 1) * nf..(c + 2) * nf])?;
+            self.dofs
+                .reduce_into(&s.work.x, &mut w0.batch[(c + 1) * nf..(c + 2) * nf])?;
         }
         if let Some(mem) = w0.batch_mem.as_mut() {
-            self.keff.solve_with_stack(MatMut::from_column_major_slice_mut(&mut w0.batch, nf, k), MemStack::new(mem));
+            self.keff.solve_with_stack(
+                MatMut::from_column_major_slice_mut(&mut w0.batch, nf, k),
+                MemStack::new(mem),
+            );
         }
         self.dofs.expand_into(&w0.batch[..nf], &mut w0.y)?;
         for (c, s) in rest.iter_mut().enumerate() {
-            self.dofs.expand_into(&w0.batch[(c + 1) * nf..(c + 2) * nf], &mut s.work.y)?;
+            self.dofs
+                .expand_into(&w0.batch[(c + 1) * nf..(c + 2) * nf], &mut s.work.y)?;
         }
         for (s, f) in states.iter_mut().zip(loads) {
             self.finish(s, f);
@@ -335,9 +397,18 @@ impl Newmark {
     fn prepare(&self, state: &mut NewmarkState, f_next: &[f64]) -> Result<(), StructError> {
         let n = self.dof_count();
         check_vec("Newmark::step load", f_next, n)?;
-        for (what, v) in [("state u", &state.u), ("state v", &state.v), ("state a", &state.a), ("state last load", &state.f_prev)] {
+        for (what, v) in [
+            ("state u", &state.u),
+            ("state v", &state.v),
+            ("state a", &state.a),
+            ("state last load", &state.f_prev),
+        ] {
             if v.len() != n {
-                return Err(StructError::DimensionMismatch { what, expected: n, got: v.len() });
+                return Err(StructError::DimensionMismatch {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
             }
         }
         let (dt, alpha, beta) = (self.dt, self.alpha, self.beta);
@@ -399,7 +470,11 @@ impl Newmark {
         }
         state.external_work += work_ext;
         for d in 0..n {
-            state.f_prev[d] = if self.dofs.free_index(d).is_some() { f_next[d] } else { 0.0 };
+            state.f_prev[d] = if self.dofs.free_index(d).is_some() {
+                f_next[d]
+            } else {
+                0.0
+            };
         }
         state.steps += 1;
     }
@@ -421,8 +496,10 @@ fn linear_combination(
             }
         }
     }
-    SparseColMat::try_new_from_triplets(n, a.ncols(), &trip)
-        .map_err(|e| StructError::Sparse { context: "K_eff = K + c M", message: format!("{e:?}") })
+    SparseColMat::try_new_from_triplets(n, a.ncols(), &trip).map_err(|e| StructError::Sparse {
+        context: "K_eff = K + c M",
+        message: format!("{e:?}"),
+    })
 }
 
 /// Compile-time check that the integrator can be shared across threads.

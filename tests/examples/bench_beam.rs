@@ -2,10 +2,11 @@
 //! structure, 100 Newmark steps (1 s at Δt = 0.01 s) of a 1-cos load history, with and without
 //! the three tangent channels, and the QoIs of both models (max tip_dz, mean strain energy).
 //!
-//! `cargo run --release -p fmu-beam --example bench_beam`
+//! `cargo run --release -p gust-uq-tests --example bench_beam` (among the cross-crate tests:
+//! it needs both units, which do not depend on each other)
 
 use fmu_beam::{BeamConfig, BeamModel};
-use fmu_struct::model::{PanelLoads, StructConfig, StructModel};
+use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
 use std::time::Instant;
 
 fn history(t: f64) -> PanelLoads {

@@ -1,0 +1,219 @@
+//! The configuration both structural units take: the material, the wing-box layout, sizing
+//! and mesh density ([`WingBoxConfig`], DESIGN.md section 4; the shell unit meshes it, the
+//! beam unit reduces it to section properties), the initial state ([`Start`]) and the checks
+//! of the settings every unit's configuration has.
+//!
+//! Names: the Rust configurations of both units call the time step `dt` [s] and the number of
+//! tangent channels `tangent_channels` (0 to [`MAX_TANGENT_CHANNELS`]); errors name them so.
+//! Their FMI variables are `time_step` and the Boolean `tangents` (3 channels or none), see
+//! `fmi::fmi_parameter_name` with the feature `fmi`.
+
+// `!(x > y)` comparisons deliberately reject NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::error::{ModelError, WingBoxError};
+
+/// Isotropic linear-elastic material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Young's modulus E [Pa].
+    pub e: f64,
+    /// Poisson's ratio ν [-].
+    pub nu: f64,
+    /// Density ρ [kg/m³].
+    pub rho: f64,
+}
+
+impl Material {
+    /// Aluminium of the reference case (DESIGN.md section 4): E 69 GPa, ν 0.33, ρ 2700 kg/m³.
+    pub const ALUMINIUM: Material = Material {
+        e: 69e9,
+        nu: 0.33,
+        rho: 2700.0,
+    };
+}
+
+/// Structural layout, sizing and mesh density of the wing box (DESIGN.md section 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingBoxConfig {
+    /// Front spar position x_f [chord fraction] (`box.front_spar`).
+    pub front_spar: f64,
+    /// Rear spar position x_r [chord fraction] (`box.rear_spar`).
+    pub rear_spar: f64,
+    /// Number of ribs, evenly spaced from the root (y = 0) to the tip (y = b/2) (`box.ribs`).
+    pub ribs: usize,
+    /// Skin thickness [m] (`box.skin_thickness`).
+    pub skin_thickness: f64,
+    /// Spar web thickness [m] (`box.spar_thickness`).
+    pub spar_thickness: f64,
+    /// Rib thickness [m] (`box.rib_thickness`).
+    pub rib_thickness: f64,
+    /// Material of every part (`material.E`, `material.nu`, `material.rho`).
+    pub material: Material,
+    /// Chordwise cells between the spars (`mesh.chord_cells`).
+    pub chord_cells: usize,
+    /// Cells through the spar height (`mesh.height_cells`).
+    pub height_cells: usize,
+    /// Spanwise cells per rib bay (`mesh.bay_cells`).
+    pub bay_cells: usize,
+    /// Refinement factor multiplying all three cell counts (`mesh.refine`).
+    pub refine: usize,
+}
+
+impl Default for WingBoxConfig {
+    /// The reference box: spars at 0.15 c and 0.65 c, 9 ribs, skin 10 mm, spar webs and ribs
+    /// 1 mm, aluminium; 10 x 4 x 8 cells giving 2152 quadrilaterals.
+    fn default() -> Self {
+        WingBoxConfig {
+            front_spar: 0.15,
+            rear_spar: 0.65,
+            ribs: 9,
+            skin_thickness: 0.010,
+            spar_thickness: 0.001,
+            rib_thickness: 0.001,
+            material: Material::ALUMINIUM,
+            chord_cells: 10,
+            height_cells: 4,
+            bay_cells: 8,
+            refine: 1,
+        }
+    }
+}
+
+/// Largest mesh the mesher accepts (cells), a guard against a mistyped refinement.
+pub const MAX_CELLS: usize = 2_000_000;
+
+impl WingBoxConfig {
+    /// Refuses non-physical values with the parameter named.
+    pub fn validate(&self) -> Result<(), WingBoxError> {
+        let bad = |name, value: f64, why| Err(WingBoxError::Parameter { name, value, why });
+        if !(self.front_spar.is_finite() && self.front_spar > 0.0 && self.front_spar < 1.0) {
+            return bad(
+                "box.front_spar",
+                self.front_spar,
+                "must be a chord fraction in (0, 1)",
+            );
+        }
+        if !(self.rear_spar.is_finite() && self.rear_spar > self.front_spar && self.rear_spar < 1.0)
+        {
+            return bad(
+                "box.rear_spar",
+                self.rear_spar,
+                "must be a chord fraction in (box.front_spar, 1)",
+            );
+        }
+        if self.ribs < 2 {
+            return bad("box.ribs", self.ribs as f64, "at least 2 (root and tip)");
+        }
+        for (name, h) in [
+            ("box.skin_thickness", self.skin_thickness),
+            ("box.spar_thickness", self.spar_thickness),
+            ("box.rib_thickness", self.rib_thickness),
+        ] {
+            if !(h.is_finite() && h > 0.0 && h < 1.0) {
+                return bad(name, h, "must be finite and in (0, 1) m");
+            }
+        }
+        let m = self.material;
+        if !(m.e.is_finite() && m.e > 0.0) {
+            return bad("material.E", m.e, "must be finite and > 0 Pa");
+        }
+        if !(m.nu.is_finite() && m.nu > -1.0 && m.nu < 0.5) {
+            return bad("material.nu", m.nu, "must be in (-1, 0.5)");
+        }
+        if !(m.rho.is_finite() && m.rho > 0.0) {
+            return bad("material.rho", m.rho, "must be finite and > 0 kg/m^3");
+        }
+        for (name, n) in [
+            ("mesh.chord_cells", self.chord_cells),
+            ("mesh.height_cells", self.height_cells),
+            ("mesh.bay_cells", self.bay_cells),
+            ("mesh.refine", self.refine),
+        ] {
+            if n == 0 {
+                return bad(name, 0.0, "must be at least 1");
+            }
+        }
+        let (nx, nz, ny) = self.cells();
+        let cells = nx
+            .saturating_mul(ny)
+            .saturating_mul(2)
+            .saturating_add(nz.saturating_mul(ny).saturating_mul(2))
+            .saturating_add(self.ribs.saturating_mul(nx).saturating_mul(nz));
+        if cells > MAX_CELLS {
+            return bad(
+                "mesh.refine",
+                self.refine as f64,
+                "mesh would exceed 2 000 000 cells",
+            );
+        }
+        Ok(())
+    }
+
+    /// Cell counts (nx chordwise, nz through the height, ny spanwise over the whole span)
+    /// after refinement.
+    pub fn cells(&self) -> (usize, usize, usize) {
+        let r = self.refine;
+        let nb = self.bay_cells.saturating_mul(r);
+        (
+            self.chord_cells.saturating_mul(r),
+            self.height_cells.saturating_mul(r),
+            nb.saturating_mul(self.ribs.saturating_sub(1)),
+        )
+    }
+}
+
+/// Initial state of the structure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Start {
+    /// Static equilibrium under the t = 0 loads, u = K⁻¹ f₀, v = a = 0 (DESIGN.md section 4).
+    #[default]
+    StaticEquilibrium,
+    /// At rest, u = v = 0, with the consistent acceleration a₀ = M⁻¹ f₀.
+    Rest,
+}
+
+/// Largest number of tangent channels accepted (DESIGN.md section 3 uses 3).
+pub const MAX_TANGENT_CHANNELS: usize = 3;
+
+/// Checks the settings every structural unit's configuration has: the load grid `nc` x `ns`
+/// (at least one panel each way), the time step `dt` [s] (finite, > 0), the Rayleigh
+/// coefficients `rayleigh_alpha` [1/s] and `rayleigh_beta` [s] (finite, ≥ 0) and
+/// `tangent_channels` (0 to [`MAX_TANGENT_CHANNELS`]); an error names the setting.
+pub fn check_settings<E>(
+    nc: usize,
+    ns: usize,
+    dt: f64,
+    rayleigh_alpha: f64,
+    rayleigh_beta: f64,
+    tangent_channels: usize,
+) -> Result<(), ModelError<E>> {
+    let bad = |name, value: f64, why| Err(ModelError::Parameter { name, value, why });
+    if nc == 0 {
+        return bad("nc", 0.0, "must be at least 1");
+    }
+    if ns == 0 {
+        return bad("ns", 0.0, "must be at least 1");
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return bad("dt", dt, "must be finite and > 0 s");
+    }
+    if !(rayleigh_alpha.is_finite() && rayleigh_alpha >= 0.0) {
+        return bad(
+            "rayleigh_alpha",
+            rayleigh_alpha,
+            "must be finite and >= 0 1/s",
+        );
+    }
+    if !(rayleigh_beta.is_finite() && rayleigh_beta >= 0.0) {
+        return bad("rayleigh_beta", rayleigh_beta, "must be finite and >= 0 s");
+    }
+    if tangent_channels > MAX_TANGENT_CHANNELS {
+        return bad(
+            "tangent_channels",
+            tangent_channels as f64,
+            "must be 0 to 3",
+        );
+    }
+    Ok(())
+}

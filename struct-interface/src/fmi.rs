@@ -1,0 +1,555 @@
+//! The FMI face of the structural interface (DESIGN.md section 3): the variable table every
+//! structural unit declares ([`Interface`]: load inputs, outputs, tangent channels), the
+//! `box.*`, `material.*` and `mesh.*` parameters of [`WingBoxConfig`] ([`BoxVars`]), the
+//! time-integration parameters both units have ([`DynamicsVars`], [`TangentsVar`]), and the
+//! generic FMU body [`Running`] over a [`StructuralModel`] with its checks: the communication
+//! step must be the model's time step ([`check_time_step`]) and model errors reach the
+//! importer with the FMI parameter named ([`refuse`]).
+//!
+//! Inputs: the panel loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N] of the 6 x 24 load grid and,
+//! with `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1..3; a unit
+//! does not know which parameter a channel follows: it propagates directions). Inputs set
+//! before `fmi2DoStep(t, h)` are the loads at t + h (with a Gauss-Seidel master, the upstream
+//! outputs at the end of the step), which Newmark's implicit step needs.
+//!
+//! Outputs: `tip_dz`, `strain_energy`, `kinetic_energy`, `root_bending_moment`, `mass`, the
+//! load-point displacements `ux[i,j]`, `uy[i,j]`, `uz[i,j]` and the tangents
+//! `tangent[k].tip_dz`, `tangent[k].strain_energy`, `tangent[k].kinetic_energy`,
+//! `tangent[k].root_bending_moment`.
+
+use crate::config::{Material, Start, WingBoxConfig};
+use crate::error::{ModelError, WingBoxError};
+use crate::loads::PanelLoads;
+use crate::model::StructuralModel;
+use crate::outputs::StructOutputs;
+use fmi_export::{BooleanRef, Context, IntegerRef, Kind, RealRef, TableBuilder, UnitError, Values};
+use wing::fmi::{tangent_prefix, PanelVars, LOAD_GRID, TANGENT_PARAMETERS};
+use wing::GeometryError;
+
+/// Handles of the tangent inputs and outputs of one channel.
+pub struct TangentVars {
+    /// Inputs `tangent[k].Fx[i,j]`, `tangent[k].Fy[i,j]`, `tangent[k].Fz[i,j]` [N per unit].
+    pub loads: PanelVars,
+    /// Output `tangent[k].tip_dz` [m per unit].
+    pub tip_dz: RealRef,
+    /// Output `tangent[k].strain_energy` [J per unit].
+    pub strain_energy: RealRef,
+    /// Output `tangent[k].kinetic_energy` [J per unit].
+    pub kinetic_energy: RealRef,
+    /// Output `tangent[k].root_bending_moment` [N·m per unit].
+    pub root_bending_moment: RealRef,
+}
+
+/// The structural interface (DESIGN.md section 3): the load inputs and the outputs that the
+/// coupling and the UQ layer use. Any structural unit built on this crate declares exactly
+/// these, so that it can replace `gust_struct` in a system file
+/// (`examples/lpc_gust/STRUCTURAL_INTERFACE.md`).
+pub struct Interface {
+    /// Inputs `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N].
+    pub loads: PanelVars,
+    /// Output `tip_dz` [m].
+    pub tip_dz: RealRef,
+    /// Output `strain_energy` [J].
+    pub strain_energy: RealRef,
+    /// Output `kinetic_energy` [J].
+    pub kinetic_energy: RealRef,
+    /// Output `root_bending_moment` [N·m].
+    pub root_bending_moment: RealRef,
+    /// Output `mass` [kg].
+    pub mass: RealRef,
+    /// Outputs `ux[i,j]`, `uy[i,j]`, `uz[i,j]` [m].
+    pub displacements: PanelVars,
+    /// The three tangent channels.
+    pub tangent: Vec<TangentVars>,
+}
+
+impl Interface {
+    /// Declares the inputs `Fx/Fy/Fz[i,j]`, `tangent[k].F*[i,j]` and the outputs `tip_dz`,
+    /// `strain_energy`, `kinetic_energy`, `root_bending_moment`, `mass`, `ux/uy/uz[i,j]`,
+    /// `tangent[k].tip_dz` ... on the 6 x 24 load grid.
+    pub fn declare(t: &mut TableBuilder) -> Self {
+        let (nc, ns) = LOAD_GRID;
+        let loads = PanelVars::declare(
+            t,
+            "",
+            ["Fx", "Fy", "Fz"],
+            Kind::INPUT,
+            "N",
+            "Aerodynamic panel force",
+            nc,
+            ns,
+        );
+        let tangent_inputs: Vec<PanelVars> = (0..3)
+            .map(|k| {
+                let what = format!(
+                    "Tangent channel {} of the panel force (d/d{} upstream)",
+                    k + 1,
+                    TANGENT_PARAMETERS[k]
+                );
+                PanelVars::declare(
+                    t,
+                    &tangent_prefix(k),
+                    ["Fx", "Fy", "Fz"],
+                    Kind::INPUT,
+                    "N",
+                    &what,
+                    nc,
+                    ns,
+                )
+            })
+            .collect();
+        let o = Kind::OUTPUT;
+        let tip_dz = t.real(
+            "tip_dz",
+            o,
+            None,
+            "m",
+            "Mean vertical displacement of the tip-rib nodes",
+        );
+        let strain_energy = t.real(
+            "strain_energy",
+            o,
+            None,
+            "J",
+            "Strain energy 1/2 u^T K u of the whole model",
+        );
+        let kinetic_energy = t.real("kinetic_energy", o, None, "J", "Kinetic energy 1/2 v^T M v");
+        let root_bending_moment = t.real(
+            "root_bending_moment",
+            o,
+            None,
+            "N.m",
+            "Root bending moment about the x axis",
+        );
+        let mass = t.real("mass", o, None, "kg", "Mass of the wing box");
+        let displacements = PanelVars::declare(
+            t,
+            "",
+            ["ux", "uy", "uz"],
+            o,
+            "m",
+            "Displacement of the load point",
+            nc,
+            ns,
+        );
+        let tangent = tangent_inputs
+            .into_iter()
+            .enumerate()
+            .map(|(k, loads)| {
+                let pre = tangent_prefix(k);
+                let what = format!("along tangent channel {}", k + 1);
+                TangentVars {
+                    loads,
+                    tip_dz: t.real(
+                        &format!("{pre}tip_dz"),
+                        o,
+                        None,
+                        "m",
+                        &format!("Tangent of tip_dz {what}"),
+                    ),
+                    strain_energy: t.real(
+                        &format!("{pre}strain_energy"),
+                        o,
+                        None,
+                        "J",
+                        &format!("Tangent of strain_energy {what}"),
+                    ),
+                    kinetic_energy: t.real(
+                        &format!("{pre}kinetic_energy"),
+                        o,
+                        None,
+                        "J",
+                        &format!("Tangent of kinetic_energy {what}"),
+                    ),
+                    root_bending_moment: t.real(
+                        &format!("{pre}root_bending_moment"),
+                        o,
+                        None,
+                        "N.m",
+                        &format!("Tangent of root_bending_moment {what}"),
+                    ),
+                }
+            })
+            .collect();
+        Interface {
+            loads,
+            tip_dz,
+            strain_energy,
+            kinetic_energy,
+            root_bending_moment,
+            mass,
+            displacements,
+            tangent,
+        }
+    }
+
+    /// Reads the loads and the first `tangents.len()` tangent channels, reusing the buffers.
+    pub fn read_loads(&self, values: &Values, loads: &mut PanelLoads, tangents: &mut [PanelLoads]) {
+        let read = |vars: &PanelVars, l: &mut PanelLoads| {
+            let mut buf = [
+                std::mem::take(&mut l.fx),
+                std::mem::take(&mut l.fy),
+                std::mem::take(&mut l.fz),
+            ];
+            vars.read(values, &mut buf);
+            let [fx, fy, fz] = buf;
+            *l = PanelLoads { fx, fy, fz };
+        };
+        read(&self.loads, loads);
+        for (tl, tv) in tangents.iter_mut().zip(&self.tangent) {
+            read(&tv.loads, tl);
+        }
+    }
+
+    /// Writes the outputs (and the tangents present in `o`).
+    pub fn write_outputs(&self, values: &mut Values, o: &StructOutputs) {
+        values.set(self.tip_dz, o.tip_dz);
+        values.set(self.strain_energy, o.strain_energy);
+        values.set(self.kinetic_energy, o.kinetic_energy);
+        values.set(self.root_bending_moment, o.root_bending_moment);
+        self.displacements.write(values, &o.ux, &o.uy, &o.uz);
+        for (tv, t) in self.tangent.iter().zip(&o.tangents) {
+            values.set(tv.tip_dz, t.tip_dz);
+            values.set(tv.strain_energy, t.strain_energy);
+            values.set(tv.kinetic_energy, t.kinetic_energy);
+            values.set(tv.root_bending_moment, t.root_bending_moment);
+        }
+    }
+}
+
+/// Refuses a communication step `h` [s] at time `t` that is not the model's Newmark step
+/// `dt` (the structural units integrate with a fixed step, factorised once).
+pub fn check_time_step(t: f64, h: f64, dt: f64) -> Result<(), UnitError> {
+    if (h - dt).abs() > 1e-9 * dt {
+        return Err(UnitError::Step {
+            time: t,
+            reason: format!("communication step {h} s differs from the parameter time_step = {dt} s (set time_step to the communication step)"),
+        });
+    }
+    Ok(())
+}
+
+/// A running structural FMU: the model and its load buffers, stepped through [`Interface`].
+/// This is the whole `fmi2DoStep` of a structural unit; the unit only declares its
+/// parameters and builds its model.
+pub struct Running<M> {
+    /// The model.
+    pub model: M,
+    loads: PanelLoads,
+    tangent_loads: Vec<PanelLoads>,
+}
+
+impl<M: StructuralModel> Running<M> {
+    /// Reads the t = 0 loads (and `channels` tangent channels), initialises `model`, writes
+    /// the outputs and the mass; `what` names the structure in the log.
+    pub fn start(
+        io: &Interface,
+        model: M,
+        channels: usize,
+        values: &mut Values,
+        ctx: &Context,
+        what: &str,
+    ) -> Result<Self, UnitError> {
+        let mut r = Running {
+            model,
+            loads: PanelLoads::default(),
+            tangent_loads: vec![PanelLoads::default(); channels],
+        };
+        io.read_loads(values, &mut r.loads, &mut r.tangent_loads);
+        r.model
+            .initialize(&r.loads, &r.tangent_loads)
+            .map_err(|e| UnitError::Other(e.to_string()))?;
+        values.set(io.mass, r.model.mass());
+        ctx.logger.info(&format!(
+            "{what} mass {:.3} kg, initial tip_dz {:.6e} m",
+            r.model.mass(),
+            r.model.outputs().tip_dz
+        ));
+        io.write_outputs(values, r.model.outputs());
+        Ok(r)
+    }
+
+    /// One communication step from `t` to `t + h` [s] (h must be the model's time step).
+    pub fn step(
+        &mut self,
+        io: &Interface,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+    ) -> Result<(), UnitError> {
+        check_time_step(t, h, self.model.time_step())?;
+        io.read_loads(values, &mut self.loads, &mut self.tangent_loads);
+        self.model
+            .step(&self.loads, &self.tangent_loads)
+            .map_err(|e| UnitError::Step {
+                time: t,
+                reason: e.to_string(),
+            })?;
+        io.write_outputs(values, self.model.outputs());
+        Ok(())
+    }
+}
+
+/// Handles of the `box.*`, `material.*` and `mesh.*` parameters (the fields of
+/// [`WingBoxConfig`]), declared by both units: the beam reads `mesh.*` but does not use it,
+/// so that a system file written for the shell unit loads unchanged.
+pub struct BoxVars {
+    front_spar: RealRef,
+    rear_spar: RealRef,
+    ribs: IntegerRef,
+    skin_thickness: RealRef,
+    spar_thickness: RealRef,
+    rib_thickness: RealRef,
+    e: RealRef,
+    nu: RealRef,
+    rho: RealRef,
+    chord_cells: IntegerRef,
+    height_cells: IntegerRef,
+    bay_cells: IntegerRef,
+    refine: IntegerRef,
+}
+
+/// An Integer parameter read as a count of at least `min`, refused with its name otherwise.
+fn count(values: &Values, r: IntegerRef, name: &str, min: i32) -> Result<usize, UnitError> {
+    let n = values.get_int(r);
+    if n < min {
+        return Err(UnitError::Parameter {
+            name: name.into(),
+            value: n.to_string(),
+            reason: format!("must be at least {min}"),
+        });
+    }
+    Ok(n as usize)
+}
+
+impl BoxVars {
+    /// Declares the `box.*`, `material.*` and `mesh.*` parameters with the reference defaults.
+    pub fn declare(t: &mut TableBuilder) -> Self {
+        let d = WingBoxConfig::default();
+        let p = Kind::PARAMETER;
+        BoxVars {
+            front_spar: t.real(
+                "box.front_spar",
+                p,
+                Some(d.front_spar),
+                "1",
+                "Front spar position, fraction of the local chord",
+            ),
+            rear_spar: t.real(
+                "box.rear_spar",
+                p,
+                Some(d.rear_spar),
+                "1",
+                "Rear spar position, fraction of the local chord",
+            ),
+            ribs: t.integer(
+                "box.ribs",
+                p,
+                Some(d.ribs as i32),
+                "Number of ribs, evenly spaced from root to tip",
+            ),
+            skin_thickness: t.real(
+                "box.skin_thickness",
+                p,
+                Some(d.skin_thickness),
+                "m",
+                "Upper and lower skin thickness",
+            ),
+            spar_thickness: t.real(
+                "box.spar_thickness",
+                p,
+                Some(d.spar_thickness),
+                "m",
+                "Spar web thickness",
+            ),
+            rib_thickness: t.real(
+                "box.rib_thickness",
+                p,
+                Some(d.rib_thickness),
+                "m",
+                "Rib thickness",
+            ),
+            e: t.real("material.E", p, Some(d.material.e), "Pa", "Young's modulus"),
+            nu: t.real(
+                "material.nu",
+                p,
+                Some(d.material.nu),
+                "1",
+                "Poisson's ratio",
+            ),
+            rho: t.real("material.rho", p, Some(d.material.rho), "kg/m3", "Density"),
+            chord_cells: t.integer(
+                "mesh.chord_cells",
+                p,
+                Some(d.chord_cells as i32),
+                "Shell cells chordwise between the spars",
+            ),
+            height_cells: t.integer(
+                "mesh.height_cells",
+                p,
+                Some(d.height_cells as i32),
+                "Shell cells through the spar height",
+            ),
+            bay_cells: t.integer(
+                "mesh.bay_cells",
+                p,
+                Some(d.bay_cells as i32),
+                "Shell cells spanwise per rib bay",
+            ),
+            refine: t.integer(
+                "mesh.refine",
+                p,
+                Some(d.refine as i32),
+                "Refinement factor multiplying all three cell counts",
+            ),
+        }
+    }
+
+    /// Reads and range-checks the box parameters.
+    pub fn read(&self, v: &Values) -> Result<WingBoxConfig, UnitError> {
+        Ok(WingBoxConfig {
+            front_spar: v.get(self.front_spar),
+            rear_spar: v.get(self.rear_spar),
+            ribs: count(v, self.ribs, "box.ribs", 2)?,
+            skin_thickness: v.get(self.skin_thickness),
+            spar_thickness: v.get(self.spar_thickness),
+            rib_thickness: v.get(self.rib_thickness),
+            material: Material {
+                e: v.get(self.e),
+                nu: v.get(self.nu),
+                rho: v.get(self.rho),
+            },
+            chord_cells: count(v, self.chord_cells, "mesh.chord_cells", 1)?,
+            height_cells: count(v, self.height_cells, "mesh.height_cells", 1)?,
+            bay_cells: count(v, self.bay_cells, "mesh.bay_cells", 1)?,
+            refine: count(v, self.refine, "mesh.refine", 1)?,
+        })
+    }
+}
+
+/// Handles of the time-integration parameters both units declare, in this order:
+/// `rayleigh_alpha`, `rayleigh_beta`, `start_at_rest`, `time_step`.
+pub struct DynamicsVars {
+    rayleigh_alpha: RealRef,
+    rayleigh_beta: RealRef,
+    start_at_rest: BooleanRef,
+    time_step: RealRef,
+}
+
+/// The values of [`DynamicsVars`], under the names of the units' configurations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
+    pub rayleigh_alpha: f64,
+    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
+    pub rayleigh_beta: f64,
+    /// Initial state (`start_at_rest`).
+    pub start: Start,
+    /// Time step Δt [s] (`time_step`).
+    pub dt: f64,
+}
+
+impl DynamicsVars {
+    /// Declares the four parameters with the defaults `rayleigh` (α [1/s], β [s]) and `dt` [s].
+    pub fn declare(t: &mut TableBuilder, rayleigh: (f64, f64), dt: f64) -> Self {
+        let p = Kind::PARAMETER;
+        DynamicsVars {
+            rayleigh_alpha: t.real(
+                "rayleigh_alpha",
+                p,
+                Some(rayleigh.0),
+                "1/s",
+                "Rayleigh damping C = alpha M + beta K: mass coefficient",
+            ),
+            rayleigh_beta: t.real(
+                "rayleigh_beta",
+                p,
+                Some(rayleigh.1),
+                "s",
+                "Rayleigh damping: stiffness coefficient",
+            ),
+            start_at_rest: t.boolean(
+                "start_at_rest",
+                p,
+                Some(false),
+                "Start at rest instead of in static equilibrium under the t = 0 loads",
+            ),
+            time_step: t.real(
+                "time_step",
+                p,
+                Some(dt),
+                "s",
+                "Newmark time step; must equal the communication step",
+            ),
+        }
+    }
+
+    /// Reads the values (checked by the model's configuration, [`crate::config::check_settings`]).
+    pub fn read(&self, v: &Values) -> Dynamics {
+        Dynamics {
+            rayleigh_alpha: v.get(self.rayleigh_alpha),
+            rayleigh_beta: v.get(self.rayleigh_beta),
+            start: if v.get_bool(self.start_at_rest) {
+                Start::Rest
+            } else {
+                Start::StaticEquilibrium
+            },
+            dt: v.get(self.time_step),
+        }
+    }
+}
+
+/// Handle of the Boolean parameter `tangents`: propagate the three tangent channels or none.
+pub struct TangentsVar(BooleanRef);
+
+impl TangentsVar {
+    /// Declares `tangents` (default false).
+    pub fn declare(t: &mut TableBuilder) -> Self {
+        TangentsVar(t.boolean(
+            "tangents",
+            Kind::PARAMETER,
+            Some(false),
+            "Propagate the three tangent channels of the loads",
+        ))
+    }
+
+    /// The number of tangent channels, 3 or 0.
+    pub fn channels(&self, v: &Values) -> usize {
+        if v.get_bool(self.0) {
+            3
+        } else {
+            0
+        }
+    }
+}
+
+/// The FMI variable of a setting of the units' configurations: `dt` is `time_step`,
+/// `tangent_channels` is `tangents`; every other setting has its FMI name.
+pub fn fmi_parameter_name(name: &str) -> &str {
+    match name {
+        "dt" => "time_step",
+        "tangent_channels" => "tangents",
+        other => other,
+    }
+}
+
+/// A model error as the FMI layer reports it: a refused parameter (of the model, the wing
+/// box or the wing) as [`UnitError::Parameter`] with its FMI name, anything else as
+/// [`UnitError::Other`] with the message.
+pub fn refuse<E: std::fmt::Display>(e: ModelError<E>) -> UnitError {
+    let parameter = |name: &str, value: f64, why: &str| UnitError::Parameter {
+        name: fmi_parameter_name(name).into(),
+        value: value.to_string(),
+        reason: why.into(),
+    };
+    match e {
+        ModelError::Parameter { name, value, why } => parameter(name, value, why),
+        ModelError::WingBox(WingBoxError::Parameter { name, value, why }) => {
+            parameter(name, value, why)
+        }
+        ModelError::Geometry(GeometryError::Parameter { name, value, why }) => {
+            parameter(name, value, why)
+        }
+        other => UnitError::Other(other.to_string()),
+    }
+}

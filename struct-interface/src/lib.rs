@@ -1,0 +1,38 @@
+//! struct-interface: the contract every structural unit of gust-uq provides, and the pieces
+//! the units share (DESIGN.md sections 3, 4 and 6).
+//!
+//! - The interface itself: the load grid and its gathering ([`loads`]), the outputs
+//!   ([`outputs`]), the wing-box layout both units take and the checks of the settings every
+//!   unit has ([`config`]), the typed errors ([`error`]) and the contract of a model
+//!   ([`model::StructuralModel`]).
+//! - The solvers both units integrate with: sparse matrices and the constraint map
+//!   ([`sparse`]), the sparse Cholesky factorisation and the static solver ([`cholesky`]) and
+//!   Newmark average-acceleration time integration of M ü + C u̇ + K u = f ([`newmark`]).
+//! - With the feature `fmi`, the FMI face ([`fmi`]): the variable table of the interface, the
+//!   shared parameter declarations and the generic FMU body [`fmi::Running`]. Without it the
+//!   crate builds without the export layer, as `wing` does.
+//!
+//! The units: `fmu-struct` (MITC4 shell wing box, `gust_struct`) and `fmu-beam` (Timoshenko
+//! box beam, `gust_beam`); each depends on this crate and not on the other.
+
+#![warn(missing_docs)]
+
+pub mod cholesky;
+pub mod config;
+pub mod error;
+#[cfg(feature = "fmi")]
+pub mod fmi;
+pub mod loads;
+pub mod model;
+pub mod newmark;
+pub mod outputs;
+pub mod sparse;
+
+pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
+pub use config::{check_settings, Material, Start, WingBoxConfig, MAX_CELLS, MAX_TANGENT_CHANNELS};
+pub use error::{ElementError, ModelError, StructError, WingBoxError};
+pub use loads::{gather_channels, PanelLoads};
+pub use model::StructuralModel;
+pub use newmark::{Newmark, NewmarkState};
+pub use outputs::{ScalarTangents, StructOutputs};
+pub use sparse::{sparse_matvec, sparse_quadratic, Assembled, DofMap};

@@ -1,0 +1,64 @@
+//! The outputs of a structural unit at one time (DESIGN.md section 3): the four scalars the
+//! coupling and the UQ layer use, the load-point displacements and, per tangent channel, the
+//! tangents of the scalars. Each unit defines them the same way on its own structure (its
+//! `model` module docs).
+
+/// Tangents of the scalar outputs along one tangent channel.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ScalarTangents {
+    /// d tip_dz [m per unit of the channel's parameter].
+    pub tip_dz: f64,
+    /// d strain_energy = uᵀK du [J per unit].
+    pub strain_energy: f64,
+    /// d kinetic_energy = vᵀM dv [J per unit].
+    pub kinetic_energy: f64,
+    /// d root_bending_moment [N·m per unit].
+    pub root_bending_moment: f64,
+}
+
+/// The outputs at the current time.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StructOutputs {
+    /// Time t [s].
+    pub time: f64,
+    /// Vertical displacement of the tip section [m] (the shell: mean u_z of the tip-rib nodes).
+    pub tip_dz: f64,
+    /// ½ uᵀKu [J].
+    pub strain_energy: f64,
+    /// ½ vᵀMv [J].
+    pub kinetic_energy: f64,
+    /// Root bending moment about the x axis [N·m] (from the root reaction).
+    pub root_bending_moment: f64,
+    /// Load-point displacement u_x [m], index `i * ns + j`.
+    pub ux: Vec<f64>,
+    /// Load-point displacement u_y [m].
+    pub uy: Vec<f64>,
+    /// Load-point displacement u_z [m].
+    pub uz: Vec<f64>,
+    /// Per tangent channel, the tangents of the four scalars.
+    pub tangents: Vec<ScalarTangents>,
+}
+
+impl StructOutputs {
+    /// Zero outputs at t = 0 for `n_points` load points and `channels` tangent channels (the
+    /// vectors sized once, so that updates allocate nothing).
+    pub fn zeros(n_points: usize, channels: usize) -> Self {
+        StructOutputs {
+            ux: vec![0.0; n_points],
+            uy: vec![0.0; n_points],
+            uz: vec![0.0; n_points],
+            tangents: vec![ScalarTangents::default(); channels],
+            ..Default::default()
+        }
+    }
+
+    /// Sets `ux`, `uy`, `uz` from the load-point displacements `u_lp` [m], 3 per point
+    /// (x, y, z of point p at `3 p`, `3 p + 1`, `3 p + 2`).
+    pub fn set_displacements(&mut self, u_lp: &[f64]) {
+        for p in 0..self.ux.len() {
+            self.ux[p] = u_lp[3 * p];
+            self.uy[p] = u_lp[3 * p + 1];
+            self.uz[p] = u_lp[3 * p + 2];
+        }
+    }
+}
