@@ -10,8 +10,16 @@ use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
 use std::time::Instant;
 
 fn history(t: f64) -> PanelLoads {
-    let s = 1.0 + if t < 0.12 { 0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.12).cos()) } else { 0.0 };
-    PanelLoads { fz: vec![100.0 * s; 144], ..PanelLoads::zeros(144) }
+    let s = 1.0
+        + if t < 0.12 {
+            0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.12).cos())
+        } else {
+            0.0
+        };
+    PanelLoads {
+        fz: vec![100.0 * s; 144],
+        ..PanelLoads::zeros(144)
+    }
 }
 
 fn main() {
@@ -22,7 +30,11 @@ fn main() {
     }
     let build = t0.elapsed().as_secs_f64() / reps as f64;
     let run = |channels: usize| -> (f64, f64, f64) {
-        let mut m = BeamModel::new(BeamConfig { tangent_channels: channels, ..Default::default() }).expect("reference beam");
+        let mut m = BeamModel::new(BeamConfig {
+            tangent_channels: channels,
+            ..Default::default()
+        })
+        .expect("reference beam");
         let tan = |t: f64| vec![history(t); channels];
         let t0 = Instant::now();
         m.initialize(&history(0.0), &tan(0.0)).expect("initialize");
@@ -37,7 +49,12 @@ fn main() {
     };
     let (t_plain, dz_b, se_b) = run(0);
     let (t_tan, _, _) = run(3);
-    println!("beam (40 elements): build {:.3} ms, 100 steps {:.3} ms, with 3 tangent channels {:.3} ms", 1e3 * build, 1e3 * t_plain, 1e3 * t_tan);
+    println!(
+        "beam (40 elements): build {:.3} ms, 100 steps {:.3} ms, with 3 tangent channels {:.3} ms",
+        1e3 * build,
+        1e3 * t_plain,
+        1e3 * t_tan
+    );
 
     let t0 = Instant::now();
     let mut shell = StructModel::new(StructConfig::default()).expect("reference shell");
@@ -51,8 +68,15 @@ fn main() {
         se += shell.outputs().strain_energy;
     }
     let t_shell = t0.elapsed().as_secs_f64();
-    println!("shell (reference mesh): build {:.1} ms, 100 steps {:.1} ms", 1e3 * shell_build, 1e3 * t_shell);
-    println!("speed-up of 100 steps beam vs shell: {:.0}x", t_shell / t_plain);
+    println!(
+        "shell (reference mesh): build {:.1} ms, 100 steps {:.1} ms",
+        1e3 * shell_build,
+        1e3 * t_shell
+    );
+    println!(
+        "speed-up of 100 steps beam vs shell: {:.0}x",
+        t_shell / t_plain
+    );
     println!("QoIs: max tip_dz beam {dz_b:.6} m, shell {max_dz:.6} m (ratio {:.4}); mean strain energy beam {se_b:.3} J, shell {:.3} J (ratio {:.4})",
         dz_b / max_dz, se / 101.0, se_b / (se / 101.0));
 }

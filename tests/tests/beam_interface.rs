@@ -23,14 +23,29 @@ fn the_beam_declares_every_coupling_variable_of_the_shell_unit() {
     let mut checked = 0;
     for s in sv.iter().filter(|s| !SHELL_ONLY.contains(&s.name.as_str())) {
         let b = find(bv, &s.name).unwrap_or_else(|| panic!("gust_beam lacks `{}`", s.name));
-        assert_eq!((b.causality, b.variability), (s.causality, s.variability), "{}", s.name);
+        assert_eq!(
+            (b.causality, b.variability),
+            (s.causality, s.variability),
+            "{}",
+            s.name
+        );
         assert_eq!(b.kind, s.kind, "{}: type, unit or start differ", s.name);
         checked += 1;
     }
-    let extra: Vec<&str> = bv.iter().filter(|b| find(sv, &b.name).is_none()).map(|b| b.name.as_str()).collect();
-    let inputs = sv.iter().filter(|s| s.causality == Causality::Input).count();
+    let extra: Vec<&str> = bv
+        .iter()
+        .filter(|b| find(sv, &b.name).is_none())
+        .map(|b| b.name.as_str())
+        .collect();
+    let inputs = sv
+        .iter()
+        .filter(|s| s.causality == Causality::Input)
+        .count();
     println!("{checked} shell variables found in the beam ({inputs} inputs); beam-only: {extra:?}; model identifier {}", beam.info.model_identifier);
     assert_eq!(extra, ["beam.elements"]);
     assert_eq!(beam.info.model_identifier, "gust_beam");
-    assert!(matches!(find(bv, "beam.elements").unwrap().kind, VariableKind::Integer { .. }));
+    assert!(matches!(
+        find(bv, "beam.elements").unwrap().kind,
+        VariableKind::Integer { .. }
+    ));
 }
