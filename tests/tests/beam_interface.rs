@@ -9,7 +9,17 @@ use fmu_beam::fmi::BeamUnit;
 use fmu_struct::fmi::StructUnit;
 
 /// Shell-only options the beam does not declare.
-const SHELL_ONLY: [&str; 3] = ["modes", "lumped_mass", "vtk_dir"];
+const SHELL_ONLY: [&str; 9] = [
+    "modes",
+    "lumped_mass",
+    "vtk_dir",
+    "gravity",
+    "booms.inner_mass",
+    "booms.outer_mass",
+    "booms.inner_y",
+    "booms.outer_y",
+    "booms.chord_fraction",
+];
 
 fn find<'a>(vars: &'a [ScalarVariable], name: &str) -> Option<&'a ScalarVariable> {
     vars.iter().find(|v| v.name == name)
