@@ -27,13 +27,15 @@ use crate::dynamics::to_sparse;
 use crate::error::{BeamError, BeamFailure};
 use crate::loadmap::LoadMap;
 use faer::Mat;
-use struct_interface::{check_settings, gather_channels, sparse_matvec, sparse_quadratic, Assembled, DofMap, Newmark, NewmarkState, StaticSolver, WingBoxConfig};
+use struct_interface::{check_settings, gather_channels, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig};
 use wing::Wing;
 
 /// Default number of beam elements (`beam.elements`): 5 per rib bay of the reference box.
 pub const DEFAULT_ELEMENTS: usize = 40;
 
-/// Configuration of the beam model (the FMI parameters of the unit).
+/// Configuration of the beam model (the FMI parameters of the unit): the settings every
+/// structural unit has (`struct_interface::Settings`, same names) and the beam's own
+/// `elements`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BeamConfig {
     /// Wing geometry shared with the aerodynamic unit (`wing.*`).
@@ -60,20 +62,10 @@ pub struct BeamConfig {
 }
 
 impl Default for BeamConfig {
-    /// The reference case of DESIGN.md section 4 with 40 elements.
+    /// The reference case of DESIGN.md section 4 (`struct_interface::Settings::default`) with
+    /// 40 elements.
     fn default() -> Self {
-        BeamConfig {
-            wing: Wing::default(),
-            nc: 6,
-            ns: 24,
-            wing_box: WingBoxConfig::default(),
-            elements: DEFAULT_ELEMENTS,
-            rayleigh_alpha: 0.0,
-            rayleigh_beta: 0.0,
-            start: Start::StaticEquilibrium,
-            dt: 0.01,
-            tangent_channels: 0,
-        }
+        unit_config!(BeamConfig, Settings::default(), elements: DEFAULT_ELEMENTS)
     }
 }
 

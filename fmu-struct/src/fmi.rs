@@ -2,27 +2,24 @@
 //! `gust_struct`): a thin layer that maps the variable table (DESIGN.md section 3) onto
 //! [`StructConfig`] and [`StructModel`].
 //!
-//! The interface (load inputs, outputs, tangent channels), the `box.*`, `material.*`,
-//! `mesh.*` parameters, the time-integration parameters and the FMU body are those of
-//! `struct_interface::fmi`, shared with the beam unit; this adapter adds the shell's own
-//! parameters `modes`, `lumped_mass`, `vtk_dir`, `gravity` and `booms.*`.
+//! The interface (load inputs, outputs, tangent channels), the parameters every structural
+//! unit has (`wing.*`, `box.*`, `material.*`, `mesh.*`, the time integration, `tangents`) and
+//! the FMU body are those of `struct_interface::fmi`, shared with the beam unit; this adapter
+//! adds the shell's own parameters `modes`, `lumped_mass`, `vtk_dir`, `gravity` and `booms.*`.
 
 use crate::model::{Gravity, PointWeight, SolverKind, StructConfig, StructModel, DEFAULT_MODES, LPC_BOOMS};
-use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, Values};
-use struct_interface::fmi::{refuse, BoxVars, DynamicsVars, Interface, Running, TangentsVar};
-use wing::fmi::{unit_info, WingParams, LOAD_GRID};
+use fmi_export::{BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Values};
+use struct_interface::fmi::{count, refuse, Running, StructuralUnit};
+use struct_interface::{unit_config, Settings};
+use wing::fmi::unit_info;
 
-/// Handles of every variable of the unit.
-pub struct Vars {
-    wing: WingParams,
-    wing_box: BoxVars,
-    dynamics: DynamicsVars,
+/// Handles of the unit's own parameters (after those every structural unit has, before the
+/// interface's variables).
+pub struct Parameters {
     modes: IntegerRef,
-    tangents: TangentsVar,
     lumped_mass: BooleanRef,
     vtk_dir: StringRef,
     gravity: GravityVars,
-    io: Interface,
 }
 
 /// Handles of the `gravity` and `booms.*` parameters.
@@ -78,63 +75,38 @@ impl GravityVars {
     }
 }
 
-/// The structural FMU: the running model.
-pub struct StructUnit {
-    run: Running<StructModel>,
-}
+/// The structural FMU: the shared FMU body over the shell model.
+pub type StructUnit = Running<StructModel>;
 
-impl Unit for StructUnit {
-    type Vars = Vars;
+impl StructuralUnit for StructModel {
+    type Parameters = Parameters;
 
-    fn describe() -> Description<Vars> {
-        let d = StructConfig::default();
+    const STRUCTURE: &'static str = "wing box";
+
+    fn declare(t: &mut TableBuilder) -> (UnitInfo, Parameters) {
         let p = Kind::PARAMETER;
-        let mut t = TableBuilder::new();
-        let wing = WingParams::declare(&mut t);
-        let wing_box = BoxVars::declare(&mut t);
-        let dynamics = DynamicsVars::declare(&mut t, (d.rayleigh_alpha, d.rayleigh_beta), d.dt);
-        let modes = t.integer("modes", p, Some(0), &format!("0: full shell model (reference); m > 0: m lowest modes with static correction (e.g. {DEFAULT_MODES})"));
-        let tangents = TangentsVar::declare(&mut t);
-        let lumped_mass = t.boolean("lumped_mass", p, Some(false), "Lumped instead of consistent mass");
-        let vtk_dir = t.string("vtk_dir", p, Some(""), "Folder for a VTK time series of the deformed box (empty: none)");
-        let gravity = GravityVars::declare(&mut t);
-        let io = Interface::declare(&mut t);
-        let vars = Vars { wing, wing_box, dynamics, modes, tangents, lumped_mass, vtk_dir, gravity, io };
+        let parameters = Parameters {
+            modes: t.integer("modes", p, Some(0), &format!("0: full shell model (reference); m > 0: m lowest modes with static correction (e.g. {DEFAULT_MODES})")),
+            lumped_mass: t.boolean("lumped_mass", p, Some(false), "Lumped instead of consistent mass"),
+            vtk_dir: t.string("vtk_dir", p, Some(""), "Folder for a VTK time series of the deformed box (empty: none)"),
+            gravity: GravityVars::declare(t),
+        };
         let info = unit_info("GustStruct", "gust_struct", "MITC4 Reissner-Mindlin shell wing box (skins, two spars, ribs; clamped root) with Newmark average-acceleration dynamics; RBE3-style load mapping from the 6 x 24 load grid");
-        Description::new(info, t.finish(), vars)
+        (info, parameters)
     }
 
-    fn initialize(v: &Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
-        let (nc, ns) = LOAD_GRID;
-        let modes = values.get_int(v.modes);
-        if modes < 0 {
-            return Err(UnitError::Parameter { name: "modes".into(), value: modes.to_string(), reason: "must be 0 (full model) or a mode count".into() });
-        }
+    fn build(v: &Parameters, values: &Values, settings: Settings) -> Result<Self, UnitError> {
+        let modes = count(values, v.modes, "modes", 0)?;
         let vtk = values.get_str(v.vtk_dir).trim().to_string();
-        let channels = v.tangents.channels(values);
-        let wing = v.wing.read(values)?;
-        let gravity = v.gravity.read(values, wing.planform.semi_span)?;
-        let d = v.dynamics.read(values);
-        let cfg = StructConfig {
-            wing,
-            nc,
-            ns,
-            wing_box: v.wing_box.read(values)?,
-            rayleigh_alpha: d.rayleigh_alpha,
-            rayleigh_beta: d.rayleigh_beta,
-            start: d.start,
-            dt: d.dt,
-            solver: if modes == 0 { SolverKind::Full } else { SolverKind::Modal { modes: modes as usize } },
-            tangent_channels: channels,
+        let gravity = v.gravity.read(values, settings.wing.planform.semi_span)?;
+        let cfg = unit_config!(
+            StructConfig,
+            settings,
+            solver: if modes == 0 { SolverKind::Full } else { SolverKind::Modal { modes } },
             vtk_dir: (!vtk.is_empty()).then(|| vtk.into()),
             lumped_mass: values.get_bool(v.lumped_mass),
             gravity,
-        };
-        let model = StructModel::new(cfg).map_err(refuse)?;
-        Ok(StructUnit { run: Running::start(&v.io, model, channels, values, ctx, "wing box")? })
-    }
-
-    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
-        self.run.step(&v.io, values, t, h)
+        );
+        StructModel::new(cfg).map_err(refuse)
     }
 }

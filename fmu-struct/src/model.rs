@@ -40,7 +40,7 @@ use crate::vtk::{VtkError, VtkSeries};
 use crate::wingbox::WingBoxConfig;
 use std::path::PathBuf;
 use std::sync::Arc;
-use struct_interface::{check_settings, gather_channels, NewmarkState};
+use struct_interface::{check_settings, gather_channels, unit_config, NewmarkState, Settings};
 use thiserror::Error;
 use wing::Wing;
 
@@ -88,7 +88,9 @@ pub enum SolverKind {
 /// Default number of modes of [`SolverKind::Modal`].
 pub const DEFAULT_MODES: usize = 20;
 
-/// Configuration of the structural model (FMI parameters of the structural unit).
+/// Configuration of the structural model (FMI parameters of the structural unit): the
+/// settings every structural unit has (`struct_interface::Settings`, same names) and the
+/// shell's own (`solver`, `vtk_dir`, `lumped_mass`, `gravity`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StructConfig {
     /// Wing geometry shared with the aerodynamic unit (`wing.*`).
@@ -121,24 +123,11 @@ pub struct StructConfig {
 }
 
 impl Default for StructConfig {
-    /// The reference case of DESIGN.md section 4: 6 x 24 load grid, reference box, undamped,
-    /// static-equilibrium start, Δt = 0.01 s, full model, no tangents.
+    /// The reference case of DESIGN.md section 4 (`struct_interface::Settings::default`: 6 x 24
+    /// load grid, reference box, undamped, static-equilibrium start, Δt = 0.01 s, no
+    /// tangents), full model, no gravity.
     fn default() -> Self {
-        StructConfig {
-            wing: Wing::default(),
-            nc: 6,
-            ns: 24,
-            wing_box: WingBoxConfig::default(),
-            rayleigh_alpha: 0.0,
-            rayleigh_beta: 0.0,
-            start: Start::StaticEquilibrium,
-            dt: 0.01,
-            solver: SolverKind::Full,
-            tangent_channels: 0,
-            vtk_dir: None,
-            lumped_mass: false,
-            gravity: Gravity::default(),
-        }
+        unit_config!(StructConfig, Settings::default(), solver: SolverKind::Full, vtk_dir: None, lumped_mass: false, gravity: Gravity::default())
     }
 }
 

@@ -1,17 +1,23 @@
 //! The configuration both structural units take: the material, the wing-box layout, sizing
 //! and mesh density ([`WingBoxConfig`], DESIGN.md section 4; the shell unit meshes it, the
-//! beam unit reduces it to section properties), the initial state ([`Start`]) and the checks
-//! of the settings every unit's configuration has.
+//! beam unit reduces it to section properties), the initial state ([`Start`]), and the
+//! settings every unit's configuration has ([`Settings`]: the wing, the load grid, the wing
+//! box, the time integration, the tangent channels) with their reference values and checks
+//! ([`check_settings`]).
 //!
-//! Names: the Rust configurations of both units call the time step `dt` [s] and the number of
-//! tangent channels `tangent_channels` (0 to [`MAX_TANGENT_CHANNELS`]); errors name them so.
-//! Their FMI variables are `time_step` and the Boolean `tangents` (3 channels or none), see
-//! `fmi::fmi_parameter_name` with the feature `fmi`.
+//! A unit's configuration (`fmu_struct::model::StructConfig`, `fmu_beam::BeamConfig`) has
+//! the fields of [`Settings`] under the same names, beside its own; [`unit_config!`] builds
+//! one from a [`Settings`] and the unit's own fields (and fails to compile if a name differs).
+//! Names: the time step is `dt` [s], the number of tangent channels `tangent_channels`
+//! (0 to [`MAX_TANGENT_CHANNELS`]); errors name them so. Their FMI variables are `time_step`
+//! and the Boolean `tangents` (3 channels or none), see `fmi::fmi_parameter_name` with the
+//! feature `fmi`.
 
 // `!(x > y)` comparisons deliberately reject NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::error::{ModelError, WingBoxError};
+use wing::Wing;
 
 /// Isotropic linear-elastic material.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,4 +222,89 @@ pub fn check_settings<E>(
         );
     }
     Ok(())
+}
+
+/// The settings every structural unit's configuration has, under the same field names
+/// (module docs); [`Settings::default`] is the reference case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Wing geometry shared with the aerodynamic unit (`wing.*`).
+    pub wing: Wing,
+    /// Chordwise panels of the load grid (`nc`).
+    pub nc: usize,
+    /// Spanwise panels of the load grid (`ns`).
+    pub ns: usize,
+    /// Wing-box layout, sizing and mesh (`box.*`, `material.*`, `mesh.*`; the beam ignores
+    /// `mesh.*`).
+    pub wing_box: WingBoxConfig,
+    /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
+    pub rayleigh_alpha: f64,
+    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
+    pub rayleigh_beta: f64,
+    /// Initial state (FMI `start_at_rest`).
+    pub start: Start,
+    /// Time step Δt [s] (FMI `time_step`, the communication step).
+    pub dt: f64,
+    /// Number of tangent channels, 0 (off) to 3 (FMI `tangents`: 0 or 3).
+    pub tangent_channels: usize,
+}
+
+impl Default for Settings {
+    /// The reference case of DESIGN.md section 4: the reference wing and box, the 6 x 24 load
+    /// grid, undamped, static-equilibrium start, Δt = 0.01 s, no tangents.
+    fn default() -> Self {
+        Settings {
+            wing: Wing::default(),
+            nc: 6,
+            ns: 24,
+            wing_box: WingBoxConfig::default(),
+            rayleigh_alpha: 0.0,
+            rayleigh_beta: 0.0,
+            start: Start::StaticEquilibrium,
+            dt: 0.01,
+            tangent_channels: 0,
+        }
+    }
+}
+
+/// A unit's configuration from [`Settings`] and the unit's own fields: `unit_config!(Type,
+/// settings, own_field: value, ...)` is `Type { wing: settings.wing, nc: settings.nc, ...,
+/// own_field: value, ... }` with every field of [`Settings`] taken from `settings`.
+///
+/// ```
+/// use struct_interface::{unit_config, Settings, Start, WingBoxConfig};
+///
+/// struct MyConfig {
+///     wing: wing::Wing,
+///     nc: usize,
+///     ns: usize,
+///     wing_box: WingBoxConfig,
+///     rayleigh_alpha: f64,
+///     rayleigh_beta: f64,
+///     start: Start,
+///     dt: f64,
+///     tangent_channels: usize,
+///     elements: usize,
+/// }
+///
+/// let cfg = unit_config!(MyConfig, Settings::default(), elements: 40);
+/// assert_eq!((cfg.nc, cfg.ns, cfg.dt, cfg.elements), (6, 24, 0.01, 40));
+/// ```
+#[macro_export]
+macro_rules! unit_config {
+    ($config:ident, $settings:expr, $($own:tt)*) => {{
+        let s: $crate::config::Settings = $settings;
+        $config {
+            wing: s.wing,
+            nc: s.nc,
+            ns: s.ns,
+            wing_box: s.wing_box,
+            rayleigh_alpha: s.rayleigh_alpha,
+            rayleigh_beta: s.rayleigh_beta,
+            start: s.start,
+            dt: s.dt,
+            tangent_channels: s.tangent_channels,
+            $($own)*
+        }
+    }};
 }

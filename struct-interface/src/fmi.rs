@@ -1,10 +1,12 @@
 //! The FMI face of the structural interface (DESIGN.md section 3): the variable table every
 //! structural unit declares ([`Interface`]: load inputs, outputs, tangent channels), the
-//! `box.*`, `material.*` and `mesh.*` parameters of [`WingBoxConfig`] ([`BoxVars`]), the
-//! time-integration parameters both units have ([`DynamicsVars`], [`TangentsVar`]), and the
-//! generic FMU body [`Running`] over a [`StructuralModel`] with its checks: the communication
-//! step must be the model's time step ([`check_time_step`]) and model errors reach the
-//! importer with the FMI parameter named ([`refuse`]).
+//! parameters they share ([`SettingsVars`]: `wing.*`, `box.*`, `material.*`, `mesh.*`, the
+//! time integration, `tangents`), and the generic FMU body [`Running`] over a
+//! [`StructuralModel`]. With [`StructuralUnit`] (a unit's model information, its own
+//! parameters and how they build its model), `Running<Model>` is the unit's
+//! [`fmi_export::Unit`], exported by `fmi_export::export_fmu!`. The body's checks: the
+//! communication step must be the model's time step ([`check_time_step`]) and model errors
+//! reach the importer with the FMI parameter named ([`refuse`]).
 //!
 //! Inputs: the panel loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N] of the 6 x 24 load grid and,
 //! with `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1..3; a unit
@@ -17,12 +19,18 @@
 //! `tangent[k].tip_dz`, `tangent[k].strain_energy`, `tangent[k].kinetic_energy`,
 //! `tangent[k].root_bending_moment`.
 
-use crate::config::{Material, Start, WingBoxConfig};
+mod parameters;
+
+pub use parameters::{count, BoxVars, SettingsVars};
+
+use crate::config::Settings;
 use crate::error::{ModelError, WingBoxError};
 use crate::loads::PanelLoads;
 use crate::model::StructuralModel;
 use crate::outputs::StructOutputs;
-use fmi_export::{BooleanRef, Context, IntegerRef, Kind, RealRef, TableBuilder, UnitError, Values};
+use fmi_export::{
+    Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values,
+};
 use wing::fmi::{tangent_prefix, PanelVars, LOAD_GRID, TANGENT_PARAMETERS};
 use wing::GeometryError;
 
@@ -230,8 +238,8 @@ pub fn check_time_step(t: f64, h: f64, dt: f64) -> Result<(), UnitError> {
 }
 
 /// A running structural FMU: the model and its load buffers, stepped through [`Interface`].
-/// This is the whole `fmi2DoStep` of a structural unit; the unit only declares its
-/// parameters and builds its model.
+/// This is the whole FMU body of a structural unit (its [`Unit`] with [`StructuralUnit`]);
+/// the unit only declares its parameters and builds its model.
 pub struct Running<M> {
     /// The model.
     pub model: M,
@@ -290,236 +298,75 @@ impl<M: StructuralModel> Running<M> {
     }
 }
 
-/// Handles of the `box.*`, `material.*` and `mesh.*` parameters (the fields of
-/// [`WingBoxConfig`]), declared by both units: the beam reads `mesh.*` but does not use it,
-/// so that a system file written for the shell unit loads unchanged.
-pub struct BoxVars {
-    front_spar: RealRef,
-    rear_spar: RealRef,
-    ribs: IntegerRef,
-    skin_thickness: RealRef,
-    spar_thickness: RealRef,
-    rib_thickness: RealRef,
-    e: RealRef,
-    nu: RealRef,
-    rho: RealRef,
-    chord_cells: IntegerRef,
-    height_cells: IntegerRef,
-    bay_cells: IntegerRef,
-    refine: IntegerRef,
+/// What a structural unit adds to the shared FMU body: its model information, its own
+/// parameters and how their values build its model. With it, `Running<Self>` is the unit's
+/// [`Unit`]; its variables are the parameters of [`Settings`] ([`SettingsVars`]), then the
+/// unit's own, then the [`Interface`].
+pub trait StructuralUnit: StructuralModel + Sized {
+    /// Handles of the unit's own parameters.
+    type Parameters: Send + Sync + 'static;
+
+    /// What the log calls the structure (e.g. `wing box`).
+    const STRUCTURE: &'static str;
+
+    /// Declares the unit's own parameters; returns them with the unit's model information
+    /// (`wing::fmi::unit_info`).
+    fn declare(t: &mut TableBuilder) -> (UnitInfo, Self::Parameters);
+
+    /// Reads and checks the unit's own parameters and builds its model with `settings` (a
+    /// refused parameter by its FMI name, see [`refuse`]).
+    fn build(
+        parameters: &Self::Parameters,
+        values: &Values,
+        settings: Settings,
+    ) -> Result<Self, UnitError>;
 }
 
-/// An Integer parameter read as a count of at least `min`, refused with its name otherwise.
-fn count(values: &Values, r: IntegerRef, name: &str, min: i32) -> Result<usize, UnitError> {
-    let n = values.get_int(r);
-    if n < min {
-        return Err(UnitError::Parameter {
-            name: name.into(),
-            value: n.to_string(),
-            reason: format!("must be at least {min}"),
-        });
-    }
-    Ok(n as usize)
+/// Handles of every variable of a structural unit, in the order they are declared.
+pub struct UnitVars<P> {
+    /// The parameters every unit has.
+    pub settings: SettingsVars,
+    /// The unit's own parameters.
+    pub parameters: P,
+    /// The load inputs, outputs and tangent channels.
+    pub io: Interface,
 }
 
-impl BoxVars {
-    /// Declares the `box.*`, `material.*` and `mesh.*` parameters with the reference defaults.
-    pub fn declare(t: &mut TableBuilder) -> Self {
-        let d = WingBoxConfig::default();
-        let p = Kind::PARAMETER;
-        BoxVars {
-            front_spar: t.real(
-                "box.front_spar",
-                p,
-                Some(d.front_spar),
-                "1",
-                "Front spar position, fraction of the local chord",
-            ),
-            rear_spar: t.real(
-                "box.rear_spar",
-                p,
-                Some(d.rear_spar),
-                "1",
-                "Rear spar position, fraction of the local chord",
-            ),
-            ribs: t.integer(
-                "box.ribs",
-                p,
-                Some(d.ribs as i32),
-                "Number of ribs, evenly spaced from root to tip",
-            ),
-            skin_thickness: t.real(
-                "box.skin_thickness",
-                p,
-                Some(d.skin_thickness),
-                "m",
-                "Upper and lower skin thickness",
-            ),
-            spar_thickness: t.real(
-                "box.spar_thickness",
-                p,
-                Some(d.spar_thickness),
-                "m",
-                "Spar web thickness",
-            ),
-            rib_thickness: t.real(
-                "box.rib_thickness",
-                p,
-                Some(d.rib_thickness),
-                "m",
-                "Rib thickness",
-            ),
-            e: t.real("material.E", p, Some(d.material.e), "Pa", "Young's modulus"),
-            nu: t.real(
-                "material.nu",
-                p,
-                Some(d.material.nu),
-                "1",
-                "Poisson's ratio",
-            ),
-            rho: t.real("material.rho", p, Some(d.material.rho), "kg/m3", "Density"),
-            chord_cells: t.integer(
-                "mesh.chord_cells",
-                p,
-                Some(d.chord_cells as i32),
-                "Shell cells chordwise between the spars",
-            ),
-            height_cells: t.integer(
-                "mesh.height_cells",
-                p,
-                Some(d.height_cells as i32),
-                "Shell cells through the spar height",
-            ),
-            bay_cells: t.integer(
-                "mesh.bay_cells",
-                p,
-                Some(d.bay_cells as i32),
-                "Shell cells spanwise per rib bay",
-            ),
-            refine: t.integer(
-                "mesh.refine",
-                p,
-                Some(d.refine as i32),
-                "Refinement factor multiplying all three cell counts",
-            ),
-        }
-    }
+impl<M: StructuralUnit> Unit for Running<M> {
+    type Vars = UnitVars<M::Parameters>;
 
-    /// Reads and range-checks the box parameters.
-    pub fn read(&self, v: &Values) -> Result<WingBoxConfig, UnitError> {
-        Ok(WingBoxConfig {
-            front_spar: v.get(self.front_spar),
-            rear_spar: v.get(self.rear_spar),
-            ribs: count(v, self.ribs, "box.ribs", 2)?,
-            skin_thickness: v.get(self.skin_thickness),
-            spar_thickness: v.get(self.spar_thickness),
-            rib_thickness: v.get(self.rib_thickness),
-            material: Material {
-                e: v.get(self.e),
-                nu: v.get(self.nu),
-                rho: v.get(self.rho),
+    fn describe() -> Description<Self::Vars> {
+        let mut t = TableBuilder::new();
+        let settings = SettingsVars::declare(&mut t);
+        let (info, parameters) = M::declare(&mut t);
+        let io = Interface::declare(&mut t);
+        Description::new(
+            info,
+            t.finish(),
+            UnitVars {
+                settings,
+                parameters,
+                io,
             },
-            chord_cells: count(v, self.chord_cells, "mesh.chord_cells", 1)?,
-            height_cells: count(v, self.height_cells, "mesh.height_cells", 1)?,
-            bay_cells: count(v, self.bay_cells, "mesh.bay_cells", 1)?,
-            refine: count(v, self.refine, "mesh.refine", 1)?,
-        })
-    }
-}
-
-/// Handles of the time-integration parameters both units declare, in this order:
-/// `rayleigh_alpha`, `rayleigh_beta`, `start_at_rest`, `time_step`.
-pub struct DynamicsVars {
-    rayleigh_alpha: RealRef,
-    rayleigh_beta: RealRef,
-    start_at_rest: BooleanRef,
-    time_step: RealRef,
-}
-
-/// The values of [`DynamicsVars`], under the names of the units' configurations.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dynamics {
-    /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
-    pub rayleigh_alpha: f64,
-    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
-    pub rayleigh_beta: f64,
-    /// Initial state (`start_at_rest`).
-    pub start: Start,
-    /// Time step Δt [s] (`time_step`).
-    pub dt: f64,
-}
-
-impl DynamicsVars {
-    /// Declares the four parameters with the defaults `rayleigh` (α [1/s], β [s]) and `dt` [s].
-    pub fn declare(t: &mut TableBuilder, rayleigh: (f64, f64), dt: f64) -> Self {
-        let p = Kind::PARAMETER;
-        DynamicsVars {
-            rayleigh_alpha: t.real(
-                "rayleigh_alpha",
-                p,
-                Some(rayleigh.0),
-                "1/s",
-                "Rayleigh damping C = alpha M + beta K: mass coefficient",
-            ),
-            rayleigh_beta: t.real(
-                "rayleigh_beta",
-                p,
-                Some(rayleigh.1),
-                "s",
-                "Rayleigh damping: stiffness coefficient",
-            ),
-            start_at_rest: t.boolean(
-                "start_at_rest",
-                p,
-                Some(false),
-                "Start at rest instead of in static equilibrium under the t = 0 loads",
-            ),
-            time_step: t.real(
-                "time_step",
-                p,
-                Some(dt),
-                "s",
-                "Newmark time step; must equal the communication step",
-            ),
-        }
+        )
     }
 
-    /// Reads the values (checked by the model's configuration, [`crate::config::check_settings`]).
-    pub fn read(&self, v: &Values) -> Dynamics {
-        Dynamics {
-            rayleigh_alpha: v.get(self.rayleigh_alpha),
-            rayleigh_beta: v.get(self.rayleigh_beta),
-            start: if v.get_bool(self.start_at_rest) {
-                Start::Rest
-            } else {
-                Start::StaticEquilibrium
-            },
-            dt: v.get(self.time_step),
-        }
-    }
-}
-
-/// Handle of the Boolean parameter `tangents`: propagate the three tangent channels or none.
-pub struct TangentsVar(BooleanRef);
-
-impl TangentsVar {
-    /// Declares `tangents` (default false).
-    pub fn declare(t: &mut TableBuilder) -> Self {
-        TangentsVar(t.boolean(
-            "tangents",
-            Kind::PARAMETER,
-            Some(false),
-            "Propagate the three tangent channels of the loads",
-        ))
+    fn initialize(v: &Self::Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
+        let settings = v.settings.read(values)?;
+        let channels = settings.tangent_channels;
+        let model = M::build(&v.parameters, values, settings)?;
+        Running::start(&v.io, model, channels, values, ctx, M::STRUCTURE)
     }
 
-    /// The number of tangent channels, 3 or 0.
-    pub fn channels(&self, v: &Values) -> usize {
-        if v.get_bool(self.0) {
-            3
-        } else {
-            0
-        }
+    fn do_step(
+        &mut self,
+        v: &Self::Vars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
+        self.step(&v.io, values, t, h)
     }
 }
 

@@ -31,7 +31,8 @@ pub trait StructuralModel: Send + 'static {
         tangents_next: &[PanelLoads],
     ) -> Result<(), ModelError<Self::Failure>>;
 
-    /// The outputs at the current time (zeros before [`StructuralModel::initialize`]).
+    /// The outputs at the current time (zeros before [`StructuralModel::initialize`]); their
+    /// `tangents` have one entry per tangent channel of the configuration.
     fn outputs(&self) -> &StructOutputs;
 
     /// Total structural mass [kg].
