@@ -27,7 +27,7 @@ use crate::dynamics::to_sparse;
 use crate::error::{BeamError, BeamFailure};
 use crate::loadmap::LoadMap;
 use faer::Mat;
-use struct_interface::{check_settings, gather_channels, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig};
+use struct_interface::{check_settings, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, LoadVectors, Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig};
 use wing::Wing;
 
 /// Default number of beam elements (`beam.elements`): 5 per rib bay of the reference box.
@@ -124,10 +124,7 @@ pub struct BeamModel {
     mass: f64,
     /// The physical state and one tangent state per channel.
     state: Option<(NewmarkState, Vec<NewmarkState>)>,
-    f_lp: Vec<f64>,
-    df_lp: Vec<Vec<f64>>,
-    f_full: Vec<f64>,
-    df_full: Vec<Vec<f64>>,
+    loads: LoadVectors,
     ku: Vec<f64>,
     u_lp: Vec<f64>,
     outputs: StructOutputs,
@@ -163,10 +160,7 @@ impl BeamModel {
             root,
             mass,
             state: None,
-            f_lp: vec![0.0; 3 * n_lp],
-            df_lp: vec![vec![0.0; 3 * n_lp]; k],
-            f_full: vec![0.0; n],
-            df_full: vec![vec![0.0; n]; k],
+            loads: LoadVectors::zeros(n_lp, n, k),
             ku: vec![0.0; n],
             u_lp: vec![0.0; 3 * n_lp],
             outputs: StructOutputs::zeros(n_lp, k),
@@ -223,13 +217,13 @@ impl BeamModel {
     /// Gathers and maps the loads (physical and per channel) to full-length nodal loads; returns
     /// ρᵀ f on the root dofs of each: the physical first, then the channels.
     fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<[f64; 1 + MAX_TANGENT_CHANNELS], BeamError> {
-        gather_channels(loads, tangents, self.cfg.nc, self.cfg.ns, time, &mut self.f_lp, &mut self.df_lp)?;
+        self.loads.gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
+        let map = &self.load_map;
+        self.loads.spread(|f_lp, f| map.spread(f_lp, f));
         let mut roots = [0.0; 1 + MAX_TANGENT_CHANNELS];
-        self.load_map.spread(&self.f_lp, &mut self.f_full);
-        roots[0] = self.root.of_load(&self.f_full);
-        for (k, (df_lp, df)) in self.df_lp.iter().zip(self.df_full.iter_mut()).enumerate() {
-            self.load_map.spread(df_lp, df);
-            roots[1 + k] = self.root.of_load(df);
+        roots[0] = self.root.of_load(&self.loads.f_full);
+        for (r, df) in roots[1..].iter_mut().zip(&self.loads.df_full) {
+            *r = self.root.of_load(df);
         }
         Ok(roots)
     }
@@ -275,8 +269,8 @@ impl StructuralModel for BeamModel {
     /// the configured start, and computes the outputs.
     fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), BeamError> {
         let roots = self.take_loads(loads, tangents, 0.0)?;
-        let phys = self.start_state(&self.f_full)?;
-        let tan = self.df_full.iter().map(|df| self.start_state(df)).collect::<Result<_, _>>()?;
+        let phys = self.start_state(&self.loads.f_full)?;
+        let tan = self.loads.df_full.iter().map(|df| self.start_state(df)).collect::<Result<_, _>>()?;
         self.state = Some((phys, tan));
         self.outputs.time = 0.0;
         self.update_outputs(roots);
@@ -291,8 +285,8 @@ impl StructuralModel for BeamModel {
         let time = self.outputs.time + self.cfg.dt;
         let roots = self.take_loads(loads_next, tangents_next, time)?;
         let Some((phys, tan)) = self.state.as_mut() else { return Err(BeamError::NotInitialized) };
-        self.newmark.step(phys, &self.f_full)?;
-        for (s, df) in tan.iter_mut().zip(&self.df_full) {
+        self.newmark.step(phys, &self.loads.f_full)?;
+        for (s, df) in tan.iter_mut().zip(&self.loads.df_full) {
             self.newmark.step(s, df)?;
         }
         self.outputs.time = time;

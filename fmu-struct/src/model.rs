@@ -40,7 +40,7 @@ use crate::vtk::{VtkError, VtkSeries};
 use crate::wingbox::WingBoxConfig;
 use std::path::PathBuf;
 use std::sync::Arc;
-use struct_interface::{check_settings, gather_channels, unit_config, NewmarkState, Settings};
+use struct_interface::{check_settings, unit_config, LoadVectors, NewmarkState, Settings};
 use thiserror::Error;
 use wing::Wing;
 
@@ -198,10 +198,7 @@ pub struct StructModel {
     cfg: StructConfig,
     prep: Arc<Prepared>,
     state: State,
-    f_lp: Vec<f64>,
-    df_lp: Vec<Vec<f64>>,
-    f_full: Vec<f64>,
-    df_full: Vec<Vec<f64>>,
+    loads: LoadVectors,
     p: Vec<f64>,
     w: Vec<f64>,
     u_lp: Vec<f64>,
@@ -225,10 +222,7 @@ impl StructModel {
         Ok(StructModel {
             prep,
             state: State::Empty,
-            f_lp: vec![0.0; 3 * n_lp],
-            df_lp: vec![vec![0.0; 3 * n_lp]; k],
-            f_full: vec![0.0; n],
-            df_full: vec![vec![0.0; n]; k],
+            loads: LoadVectors::zeros(n_lp, n, k),
             p: vec![0.0; m],
             w: vec![0.0; 3 * n_lp],
             u_lp: vec![0.0; 3 * n_lp],
@@ -274,7 +268,7 @@ impl StructModel {
             (_, State::Full { states }) => Ok(states.first().map(|s| s.u.clone())),
             (Engine::Modal { basis, .. }, State::Modal { phys, .. }) => {
                 let mut f = vec![0.0; prep.dofs.dof_count()];
-                prep.load_map.spread(&self.f_lp, &mut f);
+                prep.load_map.spread(&self.loads.f_lp, &mut f);
                 Ok(Some(basis.displacement(&prep.statics, &phys.q, &f)?))
             }
             _ => Ok(None),
@@ -289,15 +283,12 @@ impl StructModel {
     }
 
     fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<(), ModelError> {
-        gather_channels(loads, tangents, self.cfg.nc, self.cfg.ns, time, &mut self.f_lp, &mut self.df_lp)?;
-        let map = &self.prep.load_map;
+        self.loads.gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
         if let Engine::Full(_) = self.prep.engine {
-            map.spread(&self.f_lp, &mut self.f_full);
+            let map = &self.prep.load_map;
+            self.loads.spread(|f_lp, f| map.spread(f_lp, f));
             if let Some(fc) = &self.prep.gravity_load {
-                self.f_full.iter_mut().zip(fc).for_each(|(f, c)| *f += c);
-            }
-            for k in 0..tangents.len() {
-                map.spread(&self.df_lp[k], &mut self.df_full[k]);
+                self.loads.f_full.iter_mut().zip(fc).for_each(|(f, c)| *f += c);
             }
         }
         Ok(())
@@ -322,14 +313,14 @@ impl StructModel {
                 out.tip_dz = wb.tip_dz(&phys.u);
                 out.strain_energy = self.energies.strain;
                 out.kinetic_energy = self.energies.kinetic;
-                out.root_bending_moment = prep.root_bending_moment(&phys.u, &phys.v, &phys.a, &self.f_full);
+                out.root_bending_moment = prep.root_bending_moment(&phys.u, &phys.v, &phys.a, &self.loads.f_full);
                 prep.load_map.gather(&phys.u, &mut self.u_lp);
                 for (k, s) in tan.iter().enumerate() {
                     out.tangents[k] = ScalarTangents {
                         tip_dz: wb.tip_dz(&s.u),
                         strain_energy: self.energies.strain_tangent[k],
                         kinetic_energy: self.energies.kinetic_tangent[k],
-                        root_bending_moment: prep.root_bending_moment(&s.u, &s.v, &s.a, &self.df_full[k]),
+                        root_bending_moment: prep.root_bending_moment(&s.u, &s.v, &s.a, &self.loads.df_full[k]),
                     };
                 }
                 if let Some(series) = &mut self.vtk {
@@ -340,23 +331,23 @@ impl StructModel {
                 let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
                 let rbm =
                     |s: &ModalState, f: &[f64]| dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f);
-                basis.residual(&self.f_lp, &mut self.w);
-                out.tip_dz = basis.functional(0, &phys.q, &self.f_lp);
-                out.strain_energy = basis.strain_energy(&phys.q, &self.f_lp, &self.w);
+                basis.residual(&self.loads.f_lp, &mut self.w);
+                out.tip_dz = basis.functional(0, &phys.q, &self.loads.f_lp);
+                out.strain_energy = basis.strain_energy(&phys.q, &self.loads.f_lp, &self.w);
                 out.kinetic_energy = 0.5 * dot(&phys.v, &phys.v);
-                out.root_bending_moment = rbm(phys, &self.f_lp);
+                out.root_bending_moment = rbm(phys, &self.loads.f_lp);
                 if let Some(c) = constant {
                     // With the constant load f_c: w = R_G F + w_c, tip += t_c, and
                     // ½ (GF + f_c)ᵀ R (GF + f_c) = ½ Fᵀ R_G F + Fᵀ w_c + ½ e_c
                     // (gravity module docs); the tangents need only the total w.
-                    out.strain_energy += dot(&self.f_lp, &c.w) + 0.5 * c.energy;
+                    out.strain_energy += dot(&self.loads.f_lp, &c.w) + 0.5 * c.energy;
                     self.w.iter_mut().zip(&c.w).for_each(|(w, wc)| *w += wc);
                     out.tip_dz += c.tip;
                     out.root_bending_moment += c.root_moment;
                 }
                 basis.load_point_displacements(&phys.q, &self.w, &mut self.u_lp);
                 for (k, s) in tan.iter().enumerate() {
-                    let df = &self.df_lp[k];
+                    let df = &self.loads.df_lp[k];
                     // Fᵀ R_G dF = (R_G F)ᵀ dF = wᵀ dF (R_G symmetric): no second product.
                     out.tangents[k] = ScalarTangents {
                         tip_dz: basis.functional(0, &s.q, df),
@@ -366,8 +357,8 @@ impl StructModel {
                     };
                 }
                 if let Some(series) = &mut self.vtk {
-                    prep.load_map.spread(&self.f_lp, &mut self.f_full);
-                    let u = basis.displacement(&prep.statics, &phys.q, &self.f_full)?;
+                    prep.load_map.spread(&self.loads.f_lp, &mut self.loads.f_full);
+                    let u = basis.displacement(&prep.statics, &phys.q, &self.loads.f_full)?;
                     series.write(out.time, &wb.mesh, &u)?;
                 }
             }
@@ -399,9 +390,9 @@ impl StructuralModel for StructModel {
                         }
                     })
                 };
-                let mut states = Vec::with_capacity(1 + self.df_full.len());
-                states.push(one(&self.f_full)?);
-                for df in &self.df_full {
+                let mut states = Vec::with_capacity(1 + self.loads.df_full.len());
+                states.push(one(&self.loads.f_full)?);
+                for df in &self.loads.df_full {
                     states.push(one(df)?);
                 }
                 State::Full { states }
@@ -415,8 +406,8 @@ impl StructuralModel for StructModel {
                         Start::Rest => integrator.at_rest(&self.p),
                     }
                 };
-                let phys = one(&self.f_lp, constant.as_ref());
-                let tan = self.df_lp.clone().iter().map(|df| one(df, None)).collect();
+                let phys = one(&self.loads.f_lp, constant.as_ref());
+                let tan = self.loads.df_lp.clone().iter().map(|df| one(df, None)).collect();
                 State::Modal { phys, tan }
             }
         };
@@ -440,17 +431,17 @@ impl StructuralModel for StructModel {
             (Engine::Full(nm), State::Full { states }) => {
                 // Physical and tangent states: one pass over the factor for all of them.
                 let mut loads: [&[f64]; 1 + MAX_TANGENT_CHANNELS] = [&[]; 1 + MAX_TANGENT_CHANNELS];
-                loads[0] = &self.f_full;
-                for (l, df) in loads[1..].iter_mut().zip(&self.df_full) {
+                loads[0] = &self.loads.f_full;
+                for (l, df) in loads[1..].iter_mut().zip(&self.loads.df_full) {
                     *l = df;
                 }
-                nm.step_batch(states, &loads[..1 + self.df_full.len()])?;
+                nm.step_batch(states, &loads[..1 + self.loads.df_full.len()])?;
             }
             (Engine::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
-                basis.modal_force(&self.f_lp, &mut self.p);
+                basis.modal_force(&self.loads.f_lp, &mut self.p);
                 add_constant(&mut self.p, constant.as_ref());
                 integrator.step(phys, &self.p);
-                for (s, df) in tan.iter_mut().zip(&self.df_lp) {
+                for (s, df) in tan.iter_mut().zip(&self.loads.df_lp) {
                     basis.modal_force(df, &mut self.p);
                     integrator.step(s, &self.p);
                 }

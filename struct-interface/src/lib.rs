@@ -31,7 +31,7 @@ pub mod sparse;
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
 pub use config::{check_settings, Material, Settings, Start, WingBoxConfig, MAX_CELLS, MAX_TANGENT_CHANNELS};
 pub use error::{ElementError, ModelError, StructError, WingBoxError};
-pub use loads::{gather_channels, PanelLoads};
+pub use loads::{LoadVectors, PanelLoads};
 pub use model::StructuralModel;
 pub use newmark::{Newmark, NewmarkState};
 pub use outputs::{ScalarTangents, StructOutputs};
