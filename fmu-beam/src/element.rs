@@ -23,6 +23,8 @@
 //!   axis: with the rigid-section map u_cg = u + θ × e of each node, M = Tₑᵀ M_cg Tₑ (the
 //!   offset-beam treatment of, e.g., MSC Nastran's CBEAM offsets).
 
+use struct_interface::add_congruence;
+
 /// Stiffness and inertia of one element (constant along it), in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElementProperties {
@@ -135,28 +137,10 @@ pub fn local_mass(p: &ElementProperties, l: f64) -> Mat12 {
     congruence(&m, &t)
 }
 
-/// Tᵀ A T for 12 x 12 matrices.
+/// Tᵀ A T for 12 x 12 matrices (`struct_interface::add_congruence`).
 pub fn congruence(a: &Mat12, t: &Mat12) -> Mat12 {
-    let mut at = [[0.0; 12]; 12];
-    for i in 0..12 {
-        for k in 0..12 {
-            if a[i][k] != 0.0 {
-                for j in 0..12 {
-                    at[i][j] += a[i][k] * t[k][j];
-                }
-            }
-        }
-    }
     let mut out = [[0.0; 12]; 12];
-    for k in 0..12 {
-        for i in 0..12 {
-            if t[k][i] != 0.0 {
-                for j in 0..12 {
-                    out[i][j] += t[k][i] * at[k][j];
-                }
-            }
-        }
-    }
+    add_congruence(&mut out, a, t, 1.0);
     out
 }
 

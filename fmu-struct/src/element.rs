@@ -35,7 +35,7 @@
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use struct_interface::ElementError;
+use struct_interface::{add_congruence, ElementError};
 use crate::mesh::Section;
 
 /// Drilling penalty relative to the smallest nodal bending-rotation stiffness of the element
@@ -369,27 +369,8 @@ pub fn stiffness(x: &[[f64; 3]; 4], s: &Section) -> Result<Matrix24, ElementErro
         for &r in &pts {
             for &ss in &pts {
                 let (b, det) = b_matrix_tied(&geo, &tie, r, ss, t)?;
-                // DB = D B (D is block-diagonal-sparse, but keep it general).
-                let mut db = [[0.0; 24]; 5];
-                for i in 0..5 {
-                    for j in 0..5 {
-                        if d[i][j] != 0.0 {
-                            for q in 0..24 {
-                                db[i][q] += d[i][j] * b[j][q];
-                            }
-                        }
-                    }
-                }
-                for p in 0..24 {
-                    for i in 0..5 {
-                        let bp = b[i][p] * det;
-                        if bp != 0.0 {
-                            for q in 0..24 {
-                                k[p][q] += bp * db[i][q];
-                            }
-                        }
-                    }
-                }
+                // K += det Bᵀ (D B) (D is block-diagonal-sparse: its zeros are skipped).
+                add_congruence(&mut k, &d, &b, det);
             }
         }
     }

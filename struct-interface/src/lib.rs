@@ -5,8 +5,8 @@
 //!   ([`outputs`]), the wing-box layout both units take and the checks of the settings every
 //!   unit has ([`config`]), the typed errors ([`error`]) and the contract of a model
 //!   ([`model::StructuralModel`]).
-//! - The solvers both units integrate with: sparse matrices and the constraint map
-//!   ([`sparse`]), the sparse Cholesky factorisation and the static solver ([`cholesky`]) and
+//! - The solvers both units integrate with: dense element-matrix products ([`dense`]),
+//!   sparse matrices and the constraint map ([`sparse`]), the sparse Cholesky factorisation and the static solver ([`cholesky`]) and
 //!   Newmark average-acceleration time integration of M ü + C u̇ + K u = f ([`newmark`]).
 //! - With the feature `fmi`, the FMI face ([`fmi`]): the variable table of the interface, the
 //!   shared parameter declarations and the generic FMU body [`fmi::Running`]. Without it the
@@ -19,6 +19,7 @@
 
 pub mod cholesky;
 pub mod config;
+pub mod dense;
 pub mod error;
 #[cfg(feature = "fmi")]
 pub mod fmi;
@@ -29,6 +30,7 @@ pub mod outputs;
 pub mod sparse;
 
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
+pub use dense::add_congruence;
 pub use config::{check_settings, Material, Settings, Start, WingBoxConfig, MAX_CELLS, MAX_TANGENT_CHANNELS};
 pub use error::{ElementError, ModelError, StructError, WingBoxError};
 pub use loads::{LoadVectors, PanelLoads};
