@@ -1,6 +1,6 @@
 //! The FMI 2.0 Co-Simulation adapter of the structural unit (`modelIdentifier`
 //! `gust_struct`): a thin layer that maps the variable table (DESIGN.md section 3) onto
-//! [`StructConfig`] and [`StructModel`].
+//! [`StructConfig`](crate::model::StructConfig) and [`StructModel`](crate::model::StructModel).
 //!
 //! The interface (load inputs, outputs, tangent channels), the parameters every structural
 //! unit has (`wing.*`, `box.*`, `material.*`, `mesh.*`, the time integration, `tangents`) and

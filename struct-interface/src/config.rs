@@ -6,7 +6,7 @@
 //! ([`check_settings`]).
 //!
 //! A unit's configuration (`fmu_struct::model::StructConfig`, `fmu_beam::BeamConfig`) has
-//! the fields of [`Settings`] under the same names, beside its own; [`unit_config!`] builds
+//! the fields of [`Settings`] under the same names, beside its own; [`unit_config!`](crate::unit_config) builds
 //! one from a [`Settings`] and the unit's own fields (and fails to compile if a name differs).
 //! Names: the time step is `dt` [s], the number of tangent channels `tangent_channels`
 //! (0 to [`MAX_TANGENT_CHANNELS`]); errors name them so. Their FMI variables are `time_step`
