@@ -1,16 +1,18 @@
 //! struct-interface: the contract every structural unit of gust-uq provides, and the pieces
 //! the units share (DESIGN.md sections 3, 4 and 6).
 //!
-//! - The interface itself: the load grid and its gathering ([`loads`]), the outputs
-//!   ([`outputs`]), the wing-box layout both units take and the checks of the settings every
-//!   unit has ([`config`]), the typed errors ([`error`]) and the contract of a model
-//!   ([`model::StructuralModel`]).
+//! - The interface itself: the load grid, its gathering and the load vectors a model keeps
+//!   ([`loads`]), the outputs ([`outputs`]), the wing-box layout both units take and the
+//!   settings every unit has, with their checks ([`config`], [`unit_config!`]), the typed
+//!   errors ([`error`]) and the contract of a model ([`model::StructuralModel`]).
 //! - The solvers both units integrate with: dense element-matrix products ([`dense`]),
-//!   sparse matrices and the constraint map ([`sparse`]), the sparse Cholesky factorisation and the static solver ([`cholesky`]) and
-//!   Newmark average-acceleration time integration of M ü + C u̇ + K u = f ([`newmark`]).
-//! - With the feature `fmi`, the FMI face ([`fmi`]): the variable table of the interface, the
-//!   shared parameter declarations and the generic FMU body [`fmi::Running`]. Without it the
-//!   crate builds without the export layer, as `wing` does.
+//!   sparse matrices and the constraint map ([`sparse`]), the sparse Cholesky factorisation
+//!   and the static solver ([`cholesky`]) and Newmark average-acceleration time integration
+//!   of M ü + C u̇ + K u = f ([`newmark`]).
+//! - With the feature `fmi`, the FMI face (`fmi`): the variable table of the interface, the
+//!   shared parameter declarations and the generic FMU body `fmi::Running`, which with a
+//!   unit's `fmi::StructuralUnit` is that unit's FMU. Without the feature the crate builds
+//!   without the export layer, as `wing` does.
 //!
 //! The units: `fmu-struct` (MITC4 shell wing box, `gust_struct`) and `fmu-beam` (Timoshenko
 //! box beam, `gust_beam`); each depends on this crate and not on the other.
@@ -30,8 +32,10 @@ pub mod outputs;
 pub mod sparse;
 
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
+pub use config::{
+    check_settings, Material, Settings, Start, WingBoxConfig, MAX_CELLS, MAX_TANGENT_CHANNELS,
+};
 pub use dense::add_congruence;
-pub use config::{check_settings, Material, Settings, Start, WingBoxConfig, MAX_CELLS, MAX_TANGENT_CHANNELS};
 pub use error::{ElementError, ModelError, StructError, WingBoxError};
 pub use loads::{LoadVectors, PanelLoads};
 pub use model::StructuralModel;
