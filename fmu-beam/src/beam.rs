@@ -26,6 +26,7 @@ use crate::error::BeamError;
 use crate::section::{box_section, rib_mass, BoxSection, RibMass};
 use faer::Mat;
 use struct_interface::WingBoxConfig;
+use wing::vec3::{cross, normalise};
 use wing::Wing;
 
 /// One element: its end nodes, frame and properties.
@@ -69,14 +70,6 @@ pub struct Beam {
     pub fixed: Vec<usize>,
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn normalise(a: [f64; 3]) -> [f64; 3] {
-    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    [a[0] / n, a[1] / n, a[2] / n]
-}
 
 /// The element frame of the axis `from` → `to` with e₃ the part of `up` normal to the axis.
 pub fn element_axes(from: [f64; 3], to: [f64; 3], up: [f64; 3]) -> [[f64; 3]; 3] {

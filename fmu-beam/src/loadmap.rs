@@ -18,6 +18,7 @@
 //! the beam.
 
 use crate::error::{BeamError, BeamFailure};
+use wing::vec3::cross;
 
 /// The map G of every load point: two nodes, their weights and the lever arm.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,9 +29,6 @@ pub struct LoadMap {
     pub n_dof: usize,
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
 
 impl LoadMap {
     /// The map of `load_points` [m] onto the beam with nodes `nodes` [m] (increasing y).

@@ -37,6 +37,7 @@
 
 use struct_interface::{add_congruence, ElementError};
 use crate::mesh::Section;
+use wing::vec3::{cross, dot, norm, scale};
 
 /// Drilling penalty relative to the smallest nodal bending-rotation stiffness of the element
 /// (dimensionless; the brief's 10⁻³..10⁻⁴ range).
@@ -54,18 +55,6 @@ const NODE_S: [f64; 4] = [-1.0, -1.0, 1.0, 1.0];
 
 type V3 = [f64; 3];
 
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-fn scale(a: V3, c: f64) -> V3 {
-    [a[0] * c, a[1] * c, a[2] * c]
-}
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
 
 /// Bilinear shape functions and their r, s derivatives at (r, s) ([FEP] section 5.3.1, four-node element).
 fn shape(r: f64, s: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {

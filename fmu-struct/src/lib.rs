@@ -7,14 +7,14 @@
 //! factorisation and Newmark average-acceleration dynamics are those of the structural
 //! interface (`struct_interface::{cholesky, newmark}`), shared with the beam unit, and so are
 //! the loads, outputs, wing-box layout and errors the model speaks.
-//! See `/work/shared/DESIGN.md` section 6.
+//! See docs/design.md section 6.
 
 pub mod assembly;
 pub mod eigen;
 pub mod element;
 pub mod mesh;
 
-// Wing-box mesher, load mapping, VTK output and model glue (the other helper's modules).
+// The wing box: mesher, load mapping, the model the FMU wraps, VTK output.
 pub mod loadmap;
 pub mod modal;
 pub mod model;

@@ -19,6 +19,7 @@
 
 use crate::wingbox::WingBox;
 use thiserror::Error;
+use wing::vec3::cross;
 
 /// A load point the RBE3 mapping cannot connect to the box.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -56,9 +57,6 @@ pub struct LoadMap {
     pub val: Vec<f64>,
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
 
 /// Inverse of a symmetric 3x3 matrix by cofactors; `None` when its determinant is below
 /// `1e-12` times the cube of its largest diagonal entry (relative singularity).

@@ -29,7 +29,7 @@ mod prepared;
 
 pub use energy::{Energies, EnergyForms};
 pub use gravity::{Gravity, ModalConstant, PointWeight, LPC_BOOMS};
-pub use prepared::{clear_cache, factorisation_count, prepare, Engine, Prepared, RootMoment, CACHE_CAPACITY};
+pub use prepared::{clear_cache, factorisation_count, prepare, Integrator, Prepared, RootMoment, CACHE_CAPACITY};
 
 // The interface types the model speaks (shared with the beam unit), re-exported for its users.
 pub use struct_interface::{PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS};
@@ -172,7 +172,7 @@ impl StructConfig {
     }
 }
 
-/// Time-stepping state of one engine.
+/// Time-stepping state of one integrator.
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)] // one per model
 enum State {
@@ -214,9 +214,9 @@ impl StructModel {
         let n_lp = cfg.nc * cfg.ns;
         let n = prep.dofs.dof_count();
         let k = cfg.tangent_channels;
-        let m = match &prep.engine {
-            Engine::Modal { basis, .. } => basis.m,
-            Engine::Full(_) => 0,
+        let m = match &prep.integrator {
+            Integrator::Modal { basis, .. } => basis.m,
+            Integrator::Full(_) => 0,
         };
         let outputs = StructOutputs::zeros(n_lp, k);
         Ok(StructModel {
@@ -264,9 +264,9 @@ impl StructModel {
     /// [`StructModel::initialize`].
     pub fn displacement(&self) -> Result<Option<Vec<f64>>, ModelError> {
         let prep = &*self.prep;
-        match (&prep.engine, &self.state) {
+        match (&prep.integrator, &self.state) {
             (_, State::Full { states }) => Ok(states.first().map(|s| s.u.clone())),
-            (Engine::Modal { basis, .. }, State::Modal { phys, .. }) => {
+            (Integrator::Modal { basis, .. }, State::Modal { phys, .. }) => {
                 let mut f = vec![0.0; prep.dofs.dof_count()];
                 prep.load_map.spread(&self.loads.f_lp, &mut f);
                 Ok(Some(basis.displacement(&prep.statics, &phys.q, &f)?))
@@ -284,7 +284,7 @@ impl StructModel {
 
     fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<(), ModelError> {
         self.loads.gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
-        if let Engine::Full(_) = self.prep.engine {
+        if let Integrator::Full(_) = self.prep.integrator {
             let map = &self.prep.load_map;
             self.loads.spread(|f_lp, f| map.spread(f_lp, f));
             if let Some(fc) = &self.prep.gravity_load {
@@ -298,8 +298,8 @@ impl StructModel {
         let prep = &*self.prep;
         let wb = &prep.wing_box;
         let out = &mut self.outputs;
-        match (&prep.engine, &self.state) {
-            (Engine::Full(_), State::Full { states }) => {
+        match (&prep.integrator, &self.state) {
+            (Integrator::Full(_), State::Full { states }) => {
                 let (phys, tan) = match states.split_first() {
                     Some(st) => st,
                     None => return Ok(()),
@@ -327,7 +327,7 @@ impl StructModel {
                     series.write(out.time, &wb.mesh, &phys.u)?;
                 }
             }
-            (Engine::Modal { basis, rbm_q, rbm_v, rbm_a, rbm_f, constant, .. }, State::Modal { phys, tan }) => {
+            (Integrator::Modal { basis, rbm_q, rbm_v, rbm_a, rbm_f, constant, .. }, State::Modal { phys, tan }) => {
                 let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
                 let rbm =
                     |s: &ModalState, f: &[f64]| dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f);
@@ -378,8 +378,8 @@ impl StructuralModel for StructModel {
         self.take_loads(loads, tangents, 0.0)?;
         let prep = self.prep.clone();
         let start = self.cfg.start;
-        self.state = match &prep.engine {
-            Engine::Full(_) => {
+        self.state = match &prep.integrator {
+            Integrator::Full(_) => {
                 let one = |f: &[f64]| -> Result<NewmarkState, ModelError> {
                     Ok(match start {
                         Start::StaticEquilibrium => NewmarkState::static_equilibrium(&prep.statics, f)?,
@@ -397,7 +397,7 @@ impl StructuralModel for StructModel {
                 }
                 State::Full { states }
             }
-            Engine::Modal { basis, integrator, constant, .. } => {
+            Integrator::Modal { basis, integrator, constant, .. } => {
                 let mut one = |f: &[f64], c: Option<&ModalConstant>| {
                     basis.modal_force(f, &mut self.p);
                     add_constant(&mut self.p, c);
@@ -427,8 +427,8 @@ impl StructuralModel for StructModel {
         let time = self.outputs.time + self.cfg.dt;
         self.take_loads(loads_next, tangents_next, time)?;
         let prep = self.prep.clone();
-        match (&prep.engine, &mut self.state) {
-            (Engine::Full(nm), State::Full { states }) => {
+        match (&prep.integrator, &mut self.state) {
+            (Integrator::Full(nm), State::Full { states }) => {
                 // Physical and tangent states: one pass over the factor for all of them.
                 let mut loads: [&[f64]; 1 + MAX_TANGENT_CHANNELS] = [&[]; 1 + MAX_TANGENT_CHANNELS];
                 loads[0] = &self.loads.f_full;
@@ -437,7 +437,7 @@ impl StructuralModel for StructModel {
                 }
                 nm.step_batch(states, &loads[..1 + self.loads.df_full.len()])?;
             }
-            (Engine::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
+            (Integrator::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
                 basis.modal_force(&self.loads.f_lp, &mut self.p);
                 add_constant(&mut self.p, constant.as_ref());
                 integrator.step(phys, &self.p);

@@ -58,7 +58,7 @@ fn a_single_mode_follows_the_closed_form_newmark_step_response() {
     let loads = lift(n);
     m.initialize(&loads, &[]).unwrap();
     let fundamental = m.prepared().clone();
-    let fmu_struct::model::Engine::Modal { basis, .. } = &fundamental.engine else { panic!("modal engine") };
+    let fmu_struct::model::Integrator::Modal { basis, .. } = &fundamental.integrator else { panic!("modal engine") };
     let w = basis.omega[0];
     let p = m.modal_state().unwrap().a[0];
     let q_static = p / (w * w);

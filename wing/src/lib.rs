@@ -11,6 +11,7 @@ pub mod lattice;
 pub mod planform;
 pub mod section;
 pub mod tabulated;
+pub mod vec3;
 #[cfg(feature = "fmi")]
 pub mod fmi;
 

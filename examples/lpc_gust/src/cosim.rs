@@ -2,7 +2,7 @@
 //! system file, with the flight point and the options applied as `component.variable`
 //! settings. The system (and every FMU in it) is loaded once; each run instantiates afresh.
 
-use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Trajectories};
+use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Histories};
 use master::{Plan, RunOptions, Setting, System};
 use std::path::Path;
 
@@ -119,14 +119,14 @@ impl CoSimCase {
                 .map(<[f64]>::to_vec)
                 .ok_or_else(|| CaseError::Master(format!("{n} was not recorded")))
         };
-        let mut traj = Trajectories {
+        let mut traj = Histories {
             time: t.time.clone(),
             gust_velocity: col(SCALARS[0])?,
             lift: col(SCALARS[1])?,
             tip_dz: col(SCALARS[2])?,
             strain_energy: col(SCALARS[3])?,
             kinetic_energy: col(SCALARS[4])?,
-            ..Trajectories::default()
+            ..Histories::default()
         };
         if self.opts.tangents {
             let tip: Vec<Vec<f64>> = (1..=3)

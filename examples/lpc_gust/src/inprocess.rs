@@ -2,7 +2,7 @@
 //! in the same Gauss-Seidel order the master uses (aero steps t → t + Δt, its loads at
 //! t + Δt go to the structure, which then steps t → t + Δt).
 
-use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Trajectories};
+use crate::{CaseError, CaseOptions, CaseResult, FlightPoint, Histories};
 use fmu_aero::{AeroConfig, AeroSolver, Loads};
 use fmu_struct::model::{
     Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS,
@@ -107,7 +107,7 @@ pub fn run_in_process(point: FlightPoint, opts: &CaseOptions) -> Result<CaseResu
             .collect()
     };
     structure.initialize(&panel_loads(aero.loads(), r), &tangent_loads(&aero))?;
-    let mut traj = Trajectories::default();
+    let mut traj = Histories::default();
     let mut record = |a: &AeroSolver, s: &StructModel, t: f64| {
         let o = s.outputs();
         let l = a.loads();

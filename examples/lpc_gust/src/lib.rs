@@ -19,7 +19,7 @@ pub mod system;
 
 pub use cosim::CoSimCase;
 pub use inprocess::run_in_process;
-pub use qoi::{Qois, Trajectories};
+pub use qoi::{Qois, Histories};
 pub use setup::Setup;
 
 /// The uncertain inputs of the study (DESIGN.md section 4).
@@ -104,7 +104,7 @@ pub enum CaseError {
 /// What one run gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseResult {
-    pub trajectories: Trajectories,
+    pub trajectories: Histories,
     pub qois: Qois,
 }
 

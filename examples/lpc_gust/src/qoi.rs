@@ -1,12 +1,13 @@
-//! Trajectories at the communication points and the study's quantities of interest
-//! (DESIGN.md section 4): maximum tip displacement and average strain energy, and their
-//! gradients (the tangent at the arg-max step; the same average of the tangents).
+//! The histories of a coupled run at the communication points and the study's quantities
+//! of interest (docs/design.md section 4): maximum tip displacement and average strain
+//! energy, and their gradients (the tangent at the arg-max step; the same average of the
+//! tangents).
 
 use post::Reduction;
 
 /// Histories at the communication points t_k = k Δt.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Trajectories {
+pub struct Histories {
     /// t_k [s].
     pub time: Vec<f64>,
     /// Gust velocity at the root leading edge [m/s].
@@ -43,7 +44,7 @@ pub struct Qois {
     pub avg_strain_energy_gradient: Option<[f64; 3]>,
 }
 
-impl Trajectories {
+impl Histories {
     /// Reduces the histories to the QoIs (first maximum on ties), averaging the strain
     /// energy with `averaging` (mean or step average; [`post::Reduction`]).
     pub fn qois(&self, averaging: Reduction) -> Qois {

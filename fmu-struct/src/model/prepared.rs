@@ -19,7 +19,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 /// The time integrator of a prepared structure.
 #[derive(Debug)]
 #[allow(clippy::large_enum_variant)] // one per prepared structure, behind an Arc
-pub enum Engine {
+pub enum Integrator {
     /// Full model: Newmark with K_eff factorised once.
     Full(Newmark),
     /// Modal model with static correction.
@@ -70,7 +70,7 @@ pub struct Prepared {
     /// Factorised K_ff (static start, static correction).
     pub statics: StaticSolver,
     /// The integrator.
-    pub engine: Engine,
+    pub integrator: Integrator,
     /// Root bending moment rows.
     pub root_moment: RootMoment,
     /// The energy quadratic forms.
@@ -177,8 +177,8 @@ impl Prepared {
         };
         let (alpha, beta) = (cfg.rayleigh_alpha, cfg.rayleigh_beta);
         let gravity_load = if cfg.gravity.is_on() { Some(cfg.gravity.nodal_forces(&cfg.wing, &wing_box, &assembled)?) } else { None };
-        let engine = match cfg.solver {
-            SolverKind::Full => Engine::Full(counted(Newmark::new(&assembled, &dofs, cfg.dt, alpha, beta))?),
+        let time_integrator = match cfg.solver {
+            SolverKind::Full => Integrator::Full(counted(Newmark::new(&assembled, &dofs, cfg.dt, alpha, beta))?),
             SolverKind::Modal { modes } => {
                 let m = modes.min(dofs.free_count());
                 let mut tip = vec![0.0; n];
@@ -205,7 +205,7 @@ impl Prepared {
                 let mut rho_g = vec![0.0; 3 * load_map.n_points];
                 load_map.gather(&rho, &mut rho_g);
                 let rbm_f = rho_g.iter().zip(k_f).map(|(r, k)| r - k).collect();
-                Engine::Modal { basis, integrator, rbm_q, rbm_v, rbm_a, rbm_f, constant }
+                Integrator::Modal { basis, integrator, rbm_q, rbm_v, rbm_a, rbm_f, constant }
             }
         };
         let energy_forms = EnergyForms::new(&assembled);
@@ -216,7 +216,7 @@ impl Prepared {
             assembled,
             dofs,
             statics,
-            engine,
+            integrator: time_integrator,
             root_moment,
             energy_forms,
             mass,
