@@ -1,4 +1,4 @@
-//! Generic FMI 2.0 Co-Simulation export layer (DESIGN.md section 2).
+//! Generic FMI 2.0 Co-Simulation export layer (docs/design.md section 2).
 //!
 //! A unit implements the small [`Unit`] trait over plain Rust types: it declares its
 //! variables once in a [`TableBuilder`], builds its model from the parameter and input values

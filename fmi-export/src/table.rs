@@ -1,5 +1,5 @@
 //! The variable table: the one source of truth from which a unit's value store, its
-//! `modelDescription.xml` and its GUID are all derived (DESIGN.md section 2).
+//! `modelDescription.xml` and its GUID are all derived (docs/design.md section 2).
 
 use model_description as md;
 use model_description::{Causality, Initial, ScalarVariable, Variability, VariableKind};

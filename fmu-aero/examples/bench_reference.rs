@@ -1,4 +1,4 @@
-//! Reference-case benchmark (DESIGN.md section 10): one run = build the lattice, the bound
+//! Reference-case benchmark (docs/design.md section 10): one run = build the lattice, the bound
 //! and frozen-wake influence, solve t = 0, and march 1 s with communication step 0.01 s.
 //! Prints the median run time with and without tangents and their ratio, then the total
 //! lift over time at the nominal point (V 50 m/s, l_g 6 m, Vp 10 m/s, T0 0.05 s).

@@ -1,11 +1,11 @@
-//! Run configuration of the aerodynamic unit and its validation (DESIGN.md sections 4, 11).
+//! Run configuration of the aerodynamic unit and its validation (docs/design.md sections 4, 11).
 
 use crate::AeroError;
 
 /// Shape of the vertical gust.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GustProfile {
-    /// 1-minus-cosine gust of DESIGN.md section 4:
+    /// 1-minus-cosine gust of docs/design.md section 4:
     /// `Vg(τ) = ½ Vp (1 − cos(2π (τ − T0) V_inf / l_g))` for `T0 < τ < T0 + l_g / V_inf`.
     #[default]
     OneMinusCosine,
@@ -61,7 +61,7 @@ pub struct GustConfig {
 }
 
 impl Default for GustConfig {
-    /// The nominal gust of DESIGN.md section 4: 1-cos, l_g = 6 m, Vp = 10 m/s, T0 = 0.05 s.
+    /// The nominal gust of docs/design.md section 4: 1-cos, l_g = 6 m, Vp = 10 m/s, T0 = 0.05 s.
     fn default() -> Self {
         GustConfig { profile: GustProfile::OneMinusCosine, convention: GustConvention::Paper, length: 6.0, peak: 10.0, onset: 0.05 }
     }
@@ -72,7 +72,7 @@ impl Default for GustConfig {
 pub enum Start {
     /// Converged steady solution with a wake of the same finite length (`wake_rows` rows,
     /// all carrying the steady trailing-edge circulation): the exact fixed point of the
-    /// marching scheme without gust (DESIGN.md section 4, "aero: converged steady wake").
+    /// marching scheme without gust (docs/design.md section 4, "aero: converged steady wake").
     #[default]
     SteadyWake,
     /// Impulsive start: the wing is set in motion at t = 0 with no wake (Wagner problem).
@@ -118,7 +118,7 @@ pub struct AeroConfig {
 pub const MAX_WAKE_COEFFICIENTS: usize = 150_000_000;
 
 impl AeroConfig {
-    /// The reference case of DESIGN.md section 4: Lift-Plus-Cruise wing, 6 x 24 lattice,
+    /// The reference case of docs/design.md section 4: Lift-Plus-Cruise wing, 6 x 24 lattice,
     /// V_inf 50 m/s, α 0°, ρ 1.225 kg/m³, nominal 1-cos gust; internal step 0.005 s (wake
     /// rows 0.25 m long, near the 0.35 m chordwise panel of the 2.12 m root chord) and 200
     /// wake rows, so that the wake covers the whole 1 s run.

@@ -1,7 +1,7 @@
 //! Forward-mode automatic differentiation: dual numbers with three tangent lanes and with one.
 //!
 //! The solver's tangents are exact derivatives of the discrete solver with respect to the
-//! sensitivity parameters `V_inf`, `gust_length` and `gust_peak` (DESIGN.md section 5).
+//! sensitivity parameters `V_inf`, `gust_length` and `gust_peak` (docs/design.md section 5).
 //! Pointwise kernels (Biot-Savart, gust profile, unsteady Bernoulli) are written once,
 //! generic over [`Real`], and run either on `f64` (tangents off) or on [`Dual3`] (tangents
 //! on); quantities that depend on one parameter only (the frozen-wake geometry, on V_inf)

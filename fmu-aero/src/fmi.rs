@@ -1,5 +1,5 @@
 //! The FMI 2.0 Co-Simulation adapter of the aerodynamic unit: a thin layer that maps the
-//! variable table (DESIGN.md section 3) onto [`AeroConfig`] and [`AeroSolver`].
+//! variable table (docs/design.md section 3) onto [`AeroConfig`] and [`AeroSolver`].
 //!
 //! Parameters: `V_inf`, `alpha_deg`, `rho`, `dynamic_pressure_speed`, `gust_convention`,
 //! `gust_length`, `gust_peak`, `gust_onset`, the `wing.*` geometry, `time_step` (internal step), `wake_rows`, `tangents`. Outputs: the panel

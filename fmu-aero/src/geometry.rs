@@ -3,7 +3,7 @@
 //!
 //! Each panel (i, j) of the [`wing::Lattice`] carries a vortex ring whose leading segment lies
 //! on the panel's quarter-chord line (the bound vortex, whose midpoint is the load point of
-//! DESIGN.md section 3) and whose trailing segment lies on the quarter-chord line of the
+//! docs/design.md section 3) and whose trailing segment lies on the quarter-chord line of the
 //! next panel; the last row's trailing segment lies a quarter panel behind the trailing
 //! edge. The collocation point is at the panel's three-quarter chord, mid-span of its strip,
 //! with the ring normal taken from the ring diagonals (K&P eq. 12.24).

@@ -1,4 +1,4 @@
-//! Vertical gust convected with the free stream (DESIGN.md section 4; Hoblit, *Gust Loads
+//! Vertical gust convected with the free stream (docs/design.md section 4; Hoblit, *Gust Loads
 //! on Aircraft*, section 2.3; Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, section 5-7
 //! for the sharp-edged gust).
 //!

@@ -1,5 +1,5 @@
 //! Unsteady vortex-lattice aerodynamics of a rigid half wing in a convected vertical gust
-//! (DESIGN.md section 5), as a plain Rust library; the FMI 2.0 adapter is a thin layer on top.
+//! (docs/design.md section 5), as a plain Rust library; the FMI 2.0 adapter is a thin layer on top.
 //!
 //! Method: Katz & Plotkin, *Low-Speed Aerodynamics* (2nd ed.), ch. 12-13: vortex rings on
 //! the mean camber surface ([`geometry`]), Biot-Savart with a core cut-off and image rings
@@ -10,7 +10,7 @@
 //! tangents with respect to V_inf, gust length and gust peak by forward-mode
 //! differentiation of the discrete solver ([`dual`]).
 //!
-//! Frame and units (DESIGN.md section 3): SI; x aft, y along the half span from the root,
+//! Frame and units (docs/design.md section 3): SI; x aft, y along the half span from the root,
 //! z up. Per-panel loads are indexed `i * ns + j` (i chordwise from the LE, j spanwise from
 //! the root), the FMI variable `Fz[i+1,j+1]` (see [`wing::panel_var`]).
 //!

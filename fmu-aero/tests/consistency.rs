@@ -205,7 +205,7 @@ fn bad_parameters_are_refused_with_their_name() {
 
 #[test]
 fn solver_can_move_between_threads() {
-    // FMI instances may live on any thread (DESIGN.md section 2: no global state).
+    // FMI instances may live on any thread (docs/design.md section 2: no global state).
     fn check<T: Send + Sync>() {}
     check::<AeroSolver>();
     let h = std::thread::spawn(|| {

@@ -1,4 +1,4 @@
-//! Forward-mode tangents of whole runs against central finite differences (DESIGN.md
+//! Forward-mode tangents of whole runs against central finite differences (docs/design.md
 //! section 5: exact derivatives of the discrete solver with respect to V_inf, gust length
 //! and gust peak).
 

@@ -1,5 +1,5 @@
 //! Indicial and gust responses of a very high aspect ratio flat wing against the 2-D
-//! references of DESIGN.md section 9: Wagner (R.T. Jones' approximation), Küssner
+//! references of docs/design.md section 9: Wagner (R.T. Jones' approximation), Küssner
 //! (tabulated), and the peak lift of a 1-cos gust.
 
 mod common;

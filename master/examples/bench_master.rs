@@ -146,5 +146,5 @@ fn main() {
         total / runs as f64 * 1e6,
         stepping / runs as f64 * 1e6
     );
-    println!("reference (DESIGN.md section 10): the master's own cost must stay under 2 % of a coupled run (30 ms modal => 600 us per run).");
+    println!("reference (docs/design.md section 10): the master's own cost must stay under 2 % of a coupled run (30 ms modal => 600 us per run).");
 }

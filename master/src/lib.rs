@@ -1,4 +1,4 @@
-//! The gust-uq co-simulation master (DESIGN.md section 7): imports any FMI 2.0
+//! The gust-uq co-simulation master (docs/design.md section 7): imports any FMI 2.0
 //! Co-Simulation FMU, reads SSP 1.0 systems, orders the components from the connection
 //! graph and steps them with a fixed communication step (Gauss-Seidel), recording
 //! trajectories in memory and as CSV.

@@ -1,5 +1,5 @@
 //! Analytic test functions with exact gradients and, where known, exact risk measures
-//! (DESIGN.md section 9). They stand in for the simulator while testing the methods.
+//! (docs/design.md section 9). They stand in for the simulator while testing the methods.
 
 use crate::dist::{Distribution, Input};
 use crate::error::{ModelError, UqError};
@@ -105,7 +105,7 @@ impl AnalyticModel {
     }
 
     /// Exact mean and standard deviation, and the 95th percentile where known in closed
-    /// form (DESIGN.md section 9; derivations in the comments).
+    /// form (docs/design.md section 9; derivations in the comments).
     pub fn exact(&self) -> Option<RiskMeasures> {
         match self.function {
             AnalyticFunction::Ishigami { a, b } => {

@@ -1,6 +1,6 @@
 //! The co-simulation as a black-box model: an SSP system run by the `master` library, with
 //! the study's inputs set as `component.variable` parameters and the QoIs reduced from the
-//! recorded output histories (DESIGN.md sections 4, 8).
+//! recorded output histories (docs/design.md sections 4, 8).
 //!
 //! Gradients come from the units' tangent channels: a second system file connects them and
 //! switches them on, and each QoI names, per input, the output that carries its tangent. The

@@ -1,4 +1,4 @@
-//! Gradient-enhanced univariate dimension reduction (Wang et al. 2024; DESIGN.md
+//! Gradient-enhanced univariate dimension reduction (Wang et al. 2024; docs/design.md
 //! section 8): y_G(x) = ŷ_UDR(x) + ½ Σᵢ Σ_{j≠i} [∂ⱼy(μ + Δᵢeᵢ) − ∂ⱼy(μ)] Δⱼ, Δ = x − μ,
 //! using gradients at the same univariate nodes as UDR. Exact for any function whose
 //! mixed terms are bilinear; its mean equals UDR's (the correction has zero mean for

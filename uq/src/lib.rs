@@ -8,7 +8,7 @@
 //! * five methods, each returning [`RiskMeasures`] (mean, standard deviation, 95th
 //!   percentile) per QoI and the number of model runs used:
 //!   [`mc::monte_carlo`], [`nipc::nipc`], [`kriging::kriging`], [`udr::udr`],
-//!   [`gudr::gudr`] (DESIGN.md section 8),
+//!   [`gudr::gudr`] (docs/design.md section 8),
 //! * a resumable, parallel evaluation [`engine`], with optional process isolation of
 //!   every run ([`isolate`]: crashing or hanging models cost only their run),
 //! * a TOML [`study`] driver that writes a report with figures ([`report`], [`plots`]).

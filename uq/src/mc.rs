@@ -1,5 +1,5 @@
 //! Monte Carlo: sample statistics of direct model runs, with confidence intervals
-//! (DESIGN.md section 8).
+//! (docs/design.md section 8).
 
 use crate::design::{sample, DesignKind};
 use crate::dist::standard_normal_inv_cdf;

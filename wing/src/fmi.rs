@@ -1,4 +1,4 @@
-//! The FMI face of the shared geometry (DESIGN.md section 3): the `wing.*` parameters and the
+//! The FMI face of the shared geometry (docs/design.md section 3): the `wing.*` parameters and the
 //! per-panel load-grid variables, declared once here so that the aerodynamic and the
 //! structural unit (and any alternative structural unit built on this crate) use the same
 //! names, units, defaults and value layout.
@@ -18,7 +18,7 @@ pub struct WingParams {
 }
 
 impl WingParams {
-    /// Declares the six parameters with the baseline-wing defaults (DESIGN.md section 4).
+    /// Declares the six parameters with the baseline-wing defaults (docs/design.md section 4).
     pub fn declare(t: &mut TableBuilder) -> Self {
         let p = Planform::default();
         WingParams {
@@ -109,7 +109,7 @@ impl PanelVars {
 }
 
 /// Names of the three sensitivity parameters the tangent channels k = 1..3 follow
-/// (DESIGN.md section 3).
+/// (docs/design.md section 3).
 pub const TANGENT_PARAMETERS: [&str; 3] = ["V_inf", "gust_length", "gust_peak"];
 
 /// Prefix of tangent channel `k` (0-based): `tangent[k+1].`.
@@ -117,7 +117,7 @@ pub fn tangent_prefix(k: usize) -> String {
     format!("tangent[{}].", k + 1)
 }
 
-/// The load grid of the FMU interface, chordwise x spanwise panels (DESIGN.md section 4:
+/// The load grid of the FMU interface, chordwise x spanwise panels (docs/design.md section 4:
 /// nc = 6, ns = 24). It fixes the variable list of both units, so it is a constant of the
 /// interface rather than a parameter.
 pub const LOAD_GRID: (usize, usize) = (6, 24);

@@ -1,4 +1,4 @@
-//! The vortex-lattice grid and its load points (DESIGN.md sections 3-4).
+//! The vortex-lattice grid and its load points (docs/design.md sections 3-4).
 //!
 //! Panels are indexed (i, j): i = 0..nc chordwise from the leading edge, j = 0..ns
 //! spanwise from the root. Chordwise spacing is uniform; spanwise spacing is
@@ -21,7 +21,7 @@ pub struct Lattice {
     /// Panel corners [m], `(nc+1) x (ns+1)`, row-major in i: `corners[i * (ns + 1) + j]`.
     pub corners: Vec<[f64; 3]>,
     /// Load point of panel (i, j) [m]: midpoint of its bound vortex segment, which lies on
-    /// the panel's quarter-chord line (DESIGN.md section 3). Row-major: `i * ns + j`.
+    /// the panel's quarter-chord line (docs/design.md section 3). Row-major: `i * ns + j`.
     pub load_points: Vec<[f64; 3]>,
 }
 

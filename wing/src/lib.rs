@@ -1,9 +1,9 @@
-//! Wing geometry shared by the aerodynamic and the structural unit (DESIGN.md sections 3-4).
+//! Wing geometry shared by the aerodynamic and the structural unit (docs/design.md sections 3-4).
 //!
 //! One source for the planform, the section (NACA 4-digit or tabulated), the vortex-lattice
 //! grid and the load points, so that both units agree on where every load acts.
 //!
-//! Frame (DESIGN.md section 3): x aft (streamwise), y along the half span from the symmetry
+//! Frame (docs/design.md section 3): x aft (streamwise), y along the half span from the symmetry
 //! plane (root at y = 0, tip at y = b/2), z up; SI units.
 
 pub mod airfoil;
@@ -70,7 +70,7 @@ impl Wing {
         [self.planform.x_le(y) + xc * c, y, self.planform.z_le(y) + zc * c]
     }
 
-    /// The `nc` x `ns` vortex-lattice grid on the mean camber surface (DESIGN.md section 4).
+    /// The `nc` x `ns` vortex-lattice grid on the mean camber surface (docs/design.md section 4).
     pub fn lattice(&self, nc: usize, ns: usize) -> Result<Lattice, GeometryError> {
         Lattice::new(self, nc, ns)
     }

@@ -1,4 +1,4 @@
-//! Trapezoidal planform of the half wing (DESIGN.md section 4).
+//! Trapezoidal planform of the half wing (docs/design.md section 4).
 
 use crate::GeometryError;
 
@@ -21,7 +21,7 @@ pub struct Planform {
 }
 
 impl Default for Planform {
-    /// Lift-Plus-Cruise wing: AR 12.12, S_ref 19.6 m², λ 0.2 (DESIGN.md section 4).
+    /// Lift-Plus-Cruise wing: AR 12.12, S_ref 19.6 m², λ 0.2 (docs/design.md section 4).
     fn default() -> Self {
         Planform { semi_span: 7.71, root_chord: 2.12, taper: 0.2, sweep_le_deg: 0.0, dihedral_deg: 0.0 }
     }
@@ -95,7 +95,7 @@ mod tests {
     #[test]
     fn reference_planform_matches_the_study() {
         let p = Planform::default();
-        // DESIGN.md section 4: AR 12.12, S_ref 19.6 m² for the full wing.
+        // docs/design.md section 4: AR 12.12, S_ref 19.6 m² for the full wing.
         assert!((p.aspect_ratio() - 12.12).abs() < 0.02, "AR {}", p.aspect_ratio());
         assert!((2.0 * p.half_area() - 19.6).abs() < 0.05, "S {}", 2.0 * p.half_area());
         assert!((p.tip_chord() - 0.424).abs() < 1e-12);

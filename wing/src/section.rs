@@ -20,7 +20,7 @@ pub enum Section {
 }
 
 impl Default for Section {
-    /// NACA 2417, the section of the baseline case (DESIGN.md section 4).
+    /// NACA 2417, the section of the baseline case (docs/design.md section 4).
     fn default() -> Self {
         Section::Naca4(Naca4::parse("2417").expect("valid code"))
     }

@@ -1,4 +1,4 @@
-//! Process isolation of model runs (DESIGN.md section 11: nothing may bring a study down).
+//! Process isolation of model runs (docs/design.md section 11: nothing may bring a study down).
 //!
 //! A model that loads third-party native code (an FMU) can segfault, abort or loop
 //! forever, and in-process that kills or stalls the whole study. [`IsolatedModel`] runs
