@@ -36,11 +36,23 @@ pub const VERSION: &std::ffi::CStr = c"2.0";
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Fmi2Status {
+    /// `fmi2OK`: the call succeeded.
     Ok = 0,
+    /// `fmi2Warning`: the call succeeded, but something is not quite right (e.g. a value
+    /// was clipped); the simulation can continue. The FMU logs why.
     Warning = 1,
+    /// `fmi2Discard`: in Co-Simulation, the slave could not complete the communication
+    /// step (or compute a requested value); the master may retry with a smaller step or
+    /// stop. The instance stays usable.
     Discard = 2,
+    /// `fmi2Error`: the call failed and the instance cannot continue the simulation; only
+    /// `fmi2FreeInstance`, `fmi2Reset` and the getters for debugging remain allowed.
     Error = 3,
+    /// `fmi2Fatal`: the model computations are irreparably corrupted, for all instances of
+    /// the FMU; only `fmi2FreeInstance` remains allowed.
     Fatal = 4,
+    /// `fmi2Pending`: an asynchronous `fmi2DoStep` is still running (Co-Simulation,
+    /// `canRunAsynchronuously`); the slave calls `stepFinished` when done.
     Pending = 5,
 }
 
@@ -79,9 +91,17 @@ pub const FMI2_CO_SIMULATION: c_int = 1;
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fmi2StatusKind {
+    /// `fmi2DoStepStatus`: asked with `fmi2GetStatus`, the status of the last
+    /// (asynchronous) `fmi2DoStep` once it has finished, or `fmi2Pending`.
     DoStepStatus = 0,
+    /// `fmi2PendingStatus`: asked with `fmi2GetStringStatus`, a text describing the
+    /// progress of a pending `fmi2DoStep`.
     PendingStatus = 1,
+    /// `fmi2LastSuccessfulTime`: asked with `fmi2GetRealStatus`, the end time [s] of the
+    /// last communication step the slave completed (of use after `fmi2Discard`).
     LastSuccessfulTime = 2,
+    /// `fmi2Terminated`: asked with `fmi2GetBooleanStatus`, whether the slave wants to end
+    /// the simulation (e.g. it met a stop condition during the last step).
     Terminated = 3,
 }
 
@@ -105,10 +125,20 @@ pub type Fmi2StepFinished = unsafe extern "C" fn(env: Fmi2ComponentEnvironment, 
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct Fmi2CallbackFunctions {
+    /// `logger`: the importer's message sink; the FMU passes `component_environment`, its
+    /// instance name, the status, a log category and a printf-style message. Required by
+    /// the standard (a null logger makes `fmi2Instantiate` fail).
     pub logger: Option<Fmi2CallbackLogger>,
+    /// `allocateMemory`: `calloc`-like allocator (zeroed array of `nobj` objects of `size`
+    /// bytes) the FMU must use for memory it hands out; required in FMI 2.0.
     pub allocate_memory: Option<Fmi2CallbackAllocateMemory>,
+    /// `freeMemory`: releases memory obtained from `allocate_memory`; required in FMI 2.0.
     pub free_memory: Option<Fmi2CallbackFreeMemory>,
+    /// `stepFinished`: optional; called by a slave that runs `fmi2DoStep` asynchronously
+    /// when the step has finished.
     pub step_finished: Option<Fmi2StepFinished>,
+    /// `componentEnvironment`: the importer's opaque pointer, passed back unchanged as the
+    /// first argument of `logger` and `step_finished`.
     pub component_environment: Fmi2ComponentEnvironment,
 }
 

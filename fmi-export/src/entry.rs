@@ -59,23 +59,36 @@ fn log_guarded(logger: &Logger, status: Fmi2Status, msg: &str) {
 }
 
 /// Borrows `n` elements behind `p`; `None` if `p` is null while `n > 0`.
+///
+/// # Safety
+/// A non-null `p` must point to `n` initialised, properly aligned elements that stay valid
+/// and unmodified for `'a` (the FMI array arguments during one call).
 unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts(p, n))
+        // SAFETY: `p` is non-null here and, by this function's contract, points to `n`
+        // valid elements for `'a`.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
+/// Borrows `n` elements behind `p` mutably; `None` if `p` is null while `n > 0`.
+///
+/// # Safety
+/// A non-null `p` must point to `n` properly aligned elements, writable and not accessed
+/// through any other pointer for `'a` (the FMI output arrays during one call).
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: `p` is non-null here and, by this function's contract, points to `n`
+        // writable elements that nothing else accesses for `'a`.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
@@ -83,11 +96,18 @@ fn null_arg(what: &str, n: usize) -> CallError {
     CallError::error(format!("`{what}` is a null pointer but nvr = {n}"))
 }
 
+/// The UTF-8 text behind a C string; `None` if `p` is null or the text is not UTF-8.
+///
+/// # Safety
+/// A non-null `p` must point to a NUL-terminated string that stays valid and unmodified
+/// for `'a` (an `fmi2String` argument during one call).
 unsafe fn opt_str<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
-        CStr::from_ptr(p).to_str().ok()
+        // SAFETY: `p` is non-null here and, by this function's contract, NUL-terminated and
+        // valid for `'a`.
+        unsafe { CStr::from_ptr(p) }.to_str().ok()
     }
 }
 
@@ -106,6 +126,9 @@ pub fn get_version() -> *const c_char {
 ///
 /// # Safety
 /// Pointers as the FMI standard defines them (each may be null; then the call fails).
+// The parameters are those of `fmi2Instantiate` (FMI 2.0.2 section 2.1.5) one for one, plus
+// the unit's description, so that `export_fmu!` forwards the C arguments unchanged.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<U: Unit>(
     desc: fn() -> &'static Description<U::Vars>,
     instance_name: Fmi2String,
@@ -117,8 +140,12 @@ pub unsafe fn instantiate<U: Unit>(
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
     let r = catch_unwind(AssertUnwindSafe(|| {
-        let callbacks = if functions.is_null() { None } else { Some(*functions) };
-        let name = opt_str(instance_name).unwrap_or("").to_string();
+        // SAFETY: a non-null `functions` points to the importer's `fmi2CallbackFunctions`,
+        // valid during the call (FMI 2.0.2 section 2.1.5); the struct is `Copy` and
+        // `#[repr(C)]` with the layout of the C struct, so reading it by value is sound.
+        let callbacks = if functions.is_null() { None } else { Some(unsafe { *functions }) };
+        // SAFETY: `instanceName` is null or a NUL-terminated string valid during the call.
+        let name = unsafe { opt_str(instance_name) }.unwrap_or("").to_string();
         let logger = Logger::new(callbacks, if name.is_empty() { "?" } else { &name }, logging_on != 0);
         let fail = |msg: String| {
             log_guarded(&logger, Fmi2Status::Error, &format!("fmi2Instantiate: {msg}"));
@@ -134,11 +161,13 @@ pub unsafe fn instantiate<U: Unit>(
         if fmu_type != FMI2_CO_SIMULATION {
             return fail(format!("fmuType {fmu_type} requested, but {} is a Co-Simulation FMU only", desc.info.model_identifier));
         }
-        match opt_str(guid) {
+        // SAFETY: `fmuGUID` is null or a NUL-terminated string valid during the call.
+        match unsafe { opt_str(guid) } {
             Some(g) if g == desc.guid() => {}
             other => return fail(format!("GUID {:?} does not match this binary's {}", other.unwrap_or("<null>"), desc.guid())),
         }
-        let resources = match opt_str(resource_location) {
+        // SAFETY: `fmuResourceLocation` is null or a NUL-terminated string valid during the call.
+        let resources = match unsafe { opt_str(resource_location) } {
             None => None,
             Some(uri) => match crate::resource::uri_to_path(uri) {
                 Ok(p) => Some(p),
@@ -165,7 +194,10 @@ pub unsafe fn free_instance<U: Unit>(c: Fmi2Component) {
     if c.is_null() || !instance::unregister(c as usize) {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance<U>))));
+    // SAFETY: `c` was live in the registry, so it is a pointer from `Box::into_raw` of an
+    // `Instance<U>` in `instantiate::<U>` (one unit type per library); removing it from the
+    // registry above makes this the only release, and no other call may use it any more.
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c as *mut Instance<U>) })));
 }
 
 /// `fmi2SetDebugLogging`.
@@ -174,10 +206,13 @@ pub unsafe fn free_instance<U: Unit>(c: Fmi2Component) {
 /// FMI pointers.
 pub unsafe fn set_debug_logging<U: Unit>(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> c_int {
     with_instance::<U>(c, "fmi2SetDebugLogging", |inst| {
-        let cats = slice(categories, n).ok_or_else(|| CallError::error(format!("categories is null but nCategories = {n}")))?;
+        // SAFETY: FMI 2.0.2 section 2.1.5: `categories` holds `nCategories` strings, valid
+        // during the call.
+        let cats = unsafe { slice(categories, n) }.ok_or_else(|| CallError::error(format!("categories is null but nCategories = {n}")))?;
         let mut names = Vec::with_capacity(n);
         for &p in cats {
-            let name = opt_str(p).ok_or_else(|| CallError::error("a category name is null or not UTF-8"))?;
+            // SAFETY: each category is null or a NUL-terminated string valid during the call.
+            let name = unsafe { opt_str(p) }.ok_or_else(|| CallError::error("a category name is null or not UTF-8"))?;
             if !crate::logging::CATEGORIES.iter().any(|(c, _)| *c == name) {
                 return Err(CallError::error(format!("unknown log category `{name}`")));
             }
@@ -301,16 +336,23 @@ macro_rules! getter_setter {
         #[doc = concat!("`", $gname, "`.\n\n# Safety\nFMI pointers: `vr` and `value` hold `nvr` elements.")]
         pub unsafe fn $get<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut $ty) -> c_int {
             with_instance::<U>(c, $gname, |inst| {
-                let vrs = slice(vr, nvr).ok_or_else(|| null_arg("vr", nvr))?;
-                let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value", nvr))?;
+                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
+                // during the call.
+                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
+                // SAFETY: `value` is the caller's output array of `nvr` elements, which
+                // nothing else accesses during the call.
+                let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
                 get(inst, $gname, $slot, vrs, out, |$i, $k| $read)
             })
         }
         #[doc = concat!("`", $sname, "`.\n\n# Safety\nFMI pointers: `vr` and `value` hold `nvr` elements.")]
         pub unsafe fn $set<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const $ty) -> c_int {
             with_instance::<U>(c, $sname, |inst| {
-                let vrs = slice(vr, nvr).ok_or_else(|| null_arg("vr", nvr))?;
-                let vals = slice(value, nvr).ok_or_else(|| null_arg("value", nvr))?;
+                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
+                // during the call.
+                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
+                // SAFETY: `value` holds the `nvr` values to set, valid during the call.
+                let vals = unsafe { slice(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
                 set(inst, $sname, $slot, vrs, vals, $check, |$wi, $wk, $wv| $write)
             })
         }
@@ -350,8 +392,12 @@ getter_setter!(get_boolean, set_boolean, Fmi2Boolean, 2, "fmi2GetBoolean", "fmi2
 /// FMI pointers: `vr` and `value` hold `nvr` elements.
 pub unsafe fn get_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> c_int {
     with_instance::<U>(c, "fmi2GetString", |inst| {
-        let vrs = slice(vr, nvr).ok_or_else(|| null_arg("vr", nvr))?;
-        let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value", nvr))?;
+        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
+        // the call.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
+        // SAFETY: `value` is the caller's output array of `nvr` string pointers, which
+        // nothing else accesses during the call.
+        let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
         let mut texts = vec![String::new(); nvr];
         get(inst, "fmi2GetString", 3, vrs, &mut texts, |i, k| i.values.string[k].clone())?;
         inst.string_out = texts.into_iter().map(|t| CString::new(t.replace('\0', "?")).unwrap_or_default()).collect();
@@ -368,11 +414,16 @@ pub unsafe fn get_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReferenc
 /// FMI pointers: `vr` and `value` hold `nvr` elements, each a NUL-terminated string.
 pub unsafe fn set_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> c_int {
     with_instance::<U>(c, "fmi2SetString", |inst| {
-        let vrs = slice(vr, nvr).ok_or_else(|| null_arg("vr", nvr))?;
-        let ptrs = slice(value, nvr).ok_or_else(|| null_arg("value", nvr))?;
+        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
+        // the call.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
+        // SAFETY: `value` holds `nvr` string pointers, valid during the call.
+        let ptrs = unsafe { slice(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
         let mut texts = Vec::with_capacity(nvr);
         for &p in ptrs {
-            texts.push(opt_str(p).ok_or_else(|| CallError::error("fmi2SetString: a value is null or not UTF-8"))?.to_string());
+            // SAFETY: each value is null or a NUL-terminated string valid during the call;
+            // it is copied before the call returns.
+            texts.push(unsafe { opt_str(p) }.ok_or_else(|| CallError::error("fmi2SetString: a value is null or not UTF-8"))?.to_string());
         }
         let idx: Vec<usize> = (0..nvr).collect();
         set(inst, "fmi2SetString", 3, vrs, &idx, |_, _| Ok(()), |i, k, j| i.values.string[k] = texts[j].clone())
@@ -431,7 +482,9 @@ pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mu
         if kind != Fmi2StatusKind::LastSuccessfulTime as c_int {
             return Err(CallError::discard(format!("status kind {kind} is not available")));
         }
-        *value = inst.time;
+        // SAFETY: `value` is non-null (checked above) and, by the FMI contract, points to an
+        // `fmi2Real` the caller owns for the duration of the call.
+        unsafe { *value = inst.time };
         Ok(Fmi2Status::Ok)
     })
 }
@@ -448,7 +501,9 @@ pub unsafe fn get_boolean_status<U: Unit>(c: Fmi2Component, kind: c_int, value: 
         if kind != Fmi2StatusKind::Terminated as c_int {
             return Err(CallError::discard(format!("status kind {kind} is not available")));
         }
-        *value = FMI2_FALSE;
+        // SAFETY: `value` is non-null (checked above) and, by the FMI contract, points to an
+        // `fmi2Boolean` the caller owns for the duration of the call.
+        unsafe { *value = FMI2_FALSE };
         Ok(Fmi2Status::Ok)
     })
 }

@@ -33,13 +33,34 @@ use std::ffi::CString;
 pub enum UnitError {
     /// A parameter value that the model cannot use.
     #[error("parameter `{name}` = {value}: {reason}")]
-    Parameter { name: String, value: String, reason: String },
+    Parameter {
+        /// The parameter's variable name, as in the model description.
+        name: String,
+        /// The refused value, as text.
+        value: String,
+        /// Why the model cannot use it.
+        reason: String,
+    },
     /// An input value that the model cannot use at time `time` [s].
     #[error("input `{name}` = {value} at t = {time} s: {reason}")]
-    Input { name: String, value: String, time: f64, reason: String },
+    Input {
+        /// The input's variable name, as in the model description.
+        name: String,
+        /// The refused value, as text.
+        value: String,
+        /// Simulation time at which the value was seen [s].
+        time: f64,
+        /// Why the model cannot use it.
+        reason: String,
+    },
     /// A failure while stepping from `time` [s].
     #[error("step from t = {time} s failed: {reason}")]
-    Step { time: f64, reason: String },
+    Step {
+        /// Start of the failed communication step [s].
+        time: f64,
+        /// What went wrong.
+        reason: String,
+    },
     /// Anything else, in words.
     #[error("{0}")]
     Other(String),
@@ -71,8 +92,11 @@ pub trait Unit: Sized + Send + 'static {
 
 /// A unit's declaration, with the model description and GUID derived from it.
 pub struct Description<V> {
+    /// The unit's model-level information (names, version, default experiment).
     pub info: UnitInfo,
+    /// The unit's variables, in declaration order.
     pub table: VariableTable,
+    /// The unit's handles into the value store, returned by the table builder.
     pub vars: V,
     model_description: model_description::ModelDescription,
     xml: CString,

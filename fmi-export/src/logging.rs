@@ -27,6 +27,9 @@ pub struct Logger {
 // the importer hands over for use from whichever thread calls the instance (FMI 2.0.2 section
 // 2.1.5); we never dereference the environment ourselves.
 unsafe impl Send for Logger {}
+// SAFETY: shared use only reads the logger: `log` copies the function pointers and passes the
+// environment pointer on to the importer's callback, which FMI 2.0.2 section 2.1.5 lets any
+// thread that calls the instance invoke; no interior mutability is involved.
 unsafe impl Sync for Logger {}
 
 impl Logger {

@@ -49,8 +49,12 @@ pub struct TableBuilder {
 /// Attributes common to every `add_*` call.
 #[derive(Debug, Clone, Copy)]
 pub struct Kind {
+    /// `causality` (FMI 2.0.2 section 2.2.7): parameter, input, output, ...
     pub causality: Causality,
+    /// `variability` (FMI 2.0.2 section 2.2.7): fixed, tunable, discrete, continuous.
     pub variability: Variability,
+    /// `initial` (FMI 2.0.2 section 2.2.7): how the start value is determined; `None`
+    /// where the standard forbids the attribute (inputs).
     pub initial: Option<Initial>,
 }
 
@@ -70,6 +74,7 @@ impl Kind {
 }
 
 impl TableBuilder {
+    /// An empty table: no variables, value references start at 0 for every base type.
     pub fn new() -> Self {
         Self::default()
     }
@@ -140,34 +145,47 @@ pub struct VariableTable {
 /// Value store of one instance, indexed by value reference per base type.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Values {
+    /// Real values (in the variables' SI units), indexed by value reference.
     pub real: Vec<f64>,
+    /// Integer values, indexed by value reference.
     pub integer: Vec<i32>,
+    /// Boolean values, indexed by value reference.
     pub boolean: Vec<bool>,
+    /// String values, indexed by value reference.
     pub string: Vec<String>,
 }
 
 impl Values {
+    /// The value of the Real variable `r`. Panics if `r` is not from this store's table.
     pub fn get(&self, r: RealRef) -> f64 {
         self.real[r.0 as usize]
     }
+    /// Sets the Real variable `r` to `v`. Panics if `r` is not from this store's table.
     pub fn set(&mut self, r: RealRef, v: f64) {
         self.real[r.0 as usize] = v;
     }
+    /// The value of the Integer variable `r`. Panics if `r` is not from this store's table.
     pub fn get_int(&self, r: IntegerRef) -> i32 {
         self.integer[r.0 as usize]
     }
+    /// Sets the Integer variable `r` to `v`. Panics if `r` is not from this store's table.
     pub fn set_int(&mut self, r: IntegerRef, v: i32) {
         self.integer[r.0 as usize] = v;
     }
+    /// The value of the Boolean variable `r`. Panics if `r` is not from this store's table.
     pub fn get_bool(&self, r: BooleanRef) -> bool {
         self.boolean[r.0 as usize]
     }
+    /// Sets the Boolean variable `r` to `v`. Panics if `r` is not from this store's table.
     pub fn set_bool(&mut self, r: BooleanRef, v: bool) {
         self.boolean[r.0 as usize] = v;
     }
+    /// The value of the String variable `r`. Panics if `r` is not from this store's table.
     pub fn get_str(&self, r: StringRef) -> &str {
         &self.string[r.0 as usize]
     }
+    /// Sets the String variable `r` to a copy of `v`. Panics if `r` is not from this
+    /// store's table.
     pub fn set_str(&mut self, r: StringRef, v: &str) {
         self.string[r.0 as usize] = v.to_string();
     }
