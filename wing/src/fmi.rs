@@ -9,11 +9,17 @@ use fmi_export::{Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Va
 /// Handles of the `wing.*` geometry parameters.
 #[derive(Debug, Clone)]
 pub struct WingParams {
+    /// `wing.semi_span`: half span b/2 [m].
     pub semi_span: RealRef,
+    /// `wing.root_chord`: root chord c_r [m].
     pub root_chord: RealRef,
+    /// `wing.taper`: taper ratio λ = c_t / c_r [-].
     pub taper: RealRef,
+    /// `wing.sweep_le_deg`: leading-edge sweep Λ_LE [deg].
     pub sweep_le_deg: RealRef,
+    /// `wing.dihedral_deg`: dihedral Γ [deg].
     pub dihedral_deg: RealRef,
+    /// `wing.section`: the section name, parsed by [`Section::parse`].
     pub section: StringRef,
 }
 
@@ -66,14 +72,21 @@ impl WingParams {
 /// channel `tangent[k].Fx[i,j]`, or displacements `ux[i,j]` ...), index `i * ns + j`.
 #[derive(Debug, Clone)]
 pub struct PanelVars {
+    /// The x (streamwise, aft) components, one per panel, index `i * ns + j`.
     pub x: Vec<RealRef>,
+    /// The y (spanwise, towards the tip) components, one per panel, index `i * ns + j`.
     pub y: Vec<RealRef>,
+    /// The z (up) components, one per panel, index `i * ns + j`.
     pub z: Vec<RealRef>,
 }
 
 impl PanelVars {
     /// Declares `{prefix}{names[c]}[i,j]` for the three components c over an `nc` x `ns` grid.
     /// Inputs get start 0.
+    // Eight arguments, each a distinct attribute of the variable family. A parameter struct
+    // would read better but changes the interface the structural unit (fmu-struct) calls;
+    // kept until that crate moves with it.
+    #[allow(clippy::too_many_arguments)]
     pub fn declare(t: &mut TableBuilder, prefix: &str, names: [&str; 3], kind: Kind, unit: &str, what: &str, nc: usize, ns: usize) -> Self {
         let start = matches!(kind.causality, fmi_export::model_description::Causality::Input).then_some(0.0);
         let mut comp = |c: usize, axis: &str| {

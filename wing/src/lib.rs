@@ -25,14 +25,30 @@ use thiserror::Error;
 /// A geometry parameter that cannot describe a wing.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum GeometryError {
+    /// A planform parameter outside its physical range (see [`Planform::validate`]).
     #[error("wing parameter `{name}` = {value} is not physical: {why}")]
-    Parameter { name: &'static str, value: f64, why: &'static str },
+    Parameter {
+        /// The FMI parameter name, e.g. `wing.taper`.
+        name: &'static str,
+        /// The refused value, in the parameter's unit (m, -, deg).
+        value: f64,
+        /// The admissible range, in words.
+        why: &'static str,
+    },
+    /// A section code that is not a valid NACA 4-digit designation (the offending text).
     #[error("`{0}` is not a NACA 4-digit code (four digits, thickness > 0, e.g. 2417)")]
     Naca(String),
+    /// A `wing.section` value naming no known section (the offending text).
     #[error("`wing.section` = {0:?} is not a known section: give a NACA 4-digit code (`NACA 2417`) or `LS(1)-0417`")]
     Section(String),
+    /// A vortex-lattice size with an empty direction.
     #[error("lattice size {nc} x {ns} is not allowed: both counts must be at least 1")]
-    Lattice { nc: usize, ns: usize },
+    Lattice {
+        /// Requested number of chordwise panels.
+        nc: usize,
+        /// Requested number of spanwise panels.
+        ns: usize,
+    },
 }
 
 /// The whole wing: planform and section.
