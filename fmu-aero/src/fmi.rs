@@ -14,9 +14,14 @@ use wing::fmi::{tangent_prefix, PanelVars, WingParams, LOAD_GRID, TANGENT_PARAME
 
 /// Scalar outputs of one set of loads.
 pub struct LoadVars {
+    /// The panel forces `{prefix}Fx[i,j]`, `Fy`, `Fz` [N] on the load grid.
     pub panels: PanelVars,
+    /// `{prefix}lift`: lift of the half wing, normal to the free stream [N].
     pub lift: RealRef,
+    /// `{prefix}CL`: lift coefficient on the half-wing area [-].
     pub cl: RealRef,
+    /// `{prefix}root_bending_moment`: aerodynamic bending moment about the x axis at the
+    /// root, y = 0 [N·m].
     pub root_bending_moment: RealRef,
 }
 

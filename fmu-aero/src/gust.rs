@@ -120,6 +120,9 @@ mod tests {
     }
 
     #[test]
+    // k is the tangent lane (V_inf, gust_length, gust_peak) of both the dual number and the
+    // difference quotients, and names the failing lane.
+    #[allow(clippy::needless_range_loop)]
     fn seeded_tangents_match_finite_differences() {
         let cfg = GustConfig::default();
         let (x, t) = (0.8, 0.1);

@@ -23,8 +23,6 @@
 //! }
 //! ```
 
-#![allow(clippy::needless_range_loop)] // index loops mirror the formulas (i chordwise, j spanwise, k rows)
-
 pub mod config;
 pub mod dual;
 pub mod geometry;

@@ -52,6 +52,17 @@ pub struct FrozenWake {
     pub total_dv: Option<Mat<f64>>,
 }
 
+/// The wake as the kernels see it: the lattice (trailing-edge ring nodes Q_j, collocation
+/// points, normals), the stream direction d, the row length Δ = V_inf Δt [m] (a dual number
+/// when the kernel is differentiated in forward mode) and the number of rows W.
+#[derive(Clone, Copy)]
+struct WakeGeometry<'a, S> {
+    lat: &'a VortexLattice,
+    d: [f64; 3],
+    delta: S,
+    rows: usize,
+}
+
 /// Per-target work arrays.
 struct Scratch<S> {
     f: Vec<S>,
@@ -74,9 +85,10 @@ impl FrozenWake {
         let m = ns * rows;
         let mut blocks = vec![0.0; n * m];
         let mut total = Mat::<f64>::zeros(n, ns);
+        let geo = WakeGeometry { lat, d: dir, delta: v_inf * dt, rows };
         if !tangents {
             let mut sc = Scratch::<f64>::new(ns, rows);
-            fill_targets(lat, dir, v_inf * dt, rows, &mut sc, &mut blocks, &mut total, None);
+            fill_targets(geo, &mut sc, &mut blocks, &mut total, None);
             return FrozenWake { rows, row_length: v_inf * dt, blocks, blocks_dv: None, total, total_dv: None };
         }
         // The geometry depends on V_inf only, through Δ (dΔ/dV_inf = Δt): one derivative,
@@ -86,7 +98,7 @@ impl FrozenWake {
         let mut sc = Scratch::<f64>::new(ns, rows);
         let mut dsc = DerivScratch::new(ns, rows);
         let dv = Derivatives { blocks: &mut blocks_dv, total: &mut total_dv, dt, sc: &mut dsc };
-        fill_targets(lat, dir, v_inf * dt, rows, &mut sc, &mut blocks, &mut total, Some(dv));
+        fill_targets(geo, &mut sc, &mut blocks, &mut total, Some(dv));
         FrozenWake { rows, row_length: v_inf * dt, blocks, blocks_dv: Some(blocks_dv), total, total_dv: Some(total_dv) }
     }
 
@@ -147,29 +159,27 @@ impl DerivScratch {
 /// `dv` is given, their V_inf derivatives. The node and segment loops are compiled a second
 /// time for AVX2/FMA and that version is used when the CPU has it (Rust does not contract
 /// floating-point operations, so both give the same bits).
-#[allow(clippy::too_many_arguments)]
-fn fill_targets(lat: &VortexLattice, d: [f64; 3], delta: f64, rows: usize, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
+fn fill_targets(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU supports the features the function is compiled for (checked above).
-            unsafe { fill_targets_avx2(lat, d, delta, rows, sc, blocks, total, dv) };
+            unsafe { fill_targets_avx2(geo, sc, blocks, total, dv) };
             return;
         }
     }
-    fill_targets_portable(lat, d, delta, rows, sc, blocks, total, dv);
+    fill_targets_portable(geo, sc, blocks, total, dv);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn fill_targets_avx2(lat: &VortexLattice, d: [f64; 3], delta: f64, rows: usize, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
-    fill_targets_portable(lat, d, delta, rows, sc, blocks, total, dv);
+unsafe fn fill_targets_avx2(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
+    fill_targets_portable(geo, sc, blocks, total, dv);
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn fill_targets_portable(lat: &VortexLattice, d: [f64; 3], delta: f64, rows: usize, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, mut dv: Option<Derivatives<'_>>) {
+fn fill_targets_portable(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, mut dv: Option<Derivatives<'_>>) {
+    let WakeGeometry { lat, rows, .. } = geo;
     // Targets in tiles of TILE points, so that the column-major writes are contiguous runs.
     const TILE: usize = 8;
     let (n, ns) = (lat.panel_count(), lat.ns);
@@ -180,9 +190,9 @@ fn fill_targets_portable(lat: &VortexLattice, d: [f64; 3], delta: f64, rows: usi
         let w = TILE.min(n - p0);
         for q in 0..w {
             match dv.as_mut() {
-                None => accumulate_target(lat, d, delta, rows, p0 + q, sc),
+                None => accumulate_target(geo, p0 + q, sc),
                 Some(dv) => {
-                    accumulate_target_dv(lat, d, delta, dv.dt, rows, p0 + q, sc, dv.sc);
+                    accumulate_target_dv(geo, dv.dt, p0 + q, sc, dv.sc);
                     tile_dv[q * m..(q + 1) * m].copy_from_slice(&dv.sc.ring[..m]);
                     for j in 0..ns {
                         dv.total[(p0 + q, j)] = dv.sc.ring[m + j];
@@ -215,8 +225,12 @@ fn fill_targets_portable(lat: &VortexLattice, d: [f64; 3], delta: f64, rows: usi
 
 /// Wake influence at collocation point `p` (real and image target) into `sc.ring`:
 /// index `(W−1−k)·ns + j` for strip j of row k, then the steady sums at `W·ns + j`.
+// The node and segment loops keep the index notation of the formulas above (jl streamwise
+// line, j strip, k row) and address several arrays with it in lockstep.
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn accumulate_target<S: Real>(lat: &VortexLattice, d: [f64; 3], delta: S, rows: usize, p: usize, sc: &mut Scratch<S>) {
+fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scratch<S>) {
+    let WakeGeometry { lat, d, delta, rows } = geo;
     let ns = lat.ns;
     sc.ring.iter_mut().for_each(|v| *v = S::cst(0.0));
     if sc.kd.len() != rows + 1 {
@@ -289,9 +303,11 @@ fn accumulate_target<S: Real>(lat: &VortexLattice, d: [f64; 3], delta: S, rows: 
 /// c' = −kΔt (e × d), e·r1' = −kΔt e·d, (n·c)' = −kΔt n·(e × d), and the quotient rule for
 /// (n·c) · B / |c|² (Katz & Plotkin eq. 10.115 differentiated; forward mode by hand,
 /// Griewank & Walther ch. 3). The streamwise factors g depend on the target only.
+// Index notation of the formulas, as in `accumulate_target`.
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn accumulate_target_dv(lat: &VortexLattice, d: [f64; 3], delta: f64, dt: f64, rows: usize, p: usize, sc: &mut Scratch<f64>, dsc: &mut DerivScratch) {
+fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut Scratch<f64>, dsc: &mut DerivScratch) {
+    let WakeGeometry { lat, d, delta, rows } = geo;
     let ns = lat.ns;
     sc.ring.iter_mut().for_each(|v| *v = 0.0);
     dsc.ring.iter_mut().for_each(|v| *v = 0.0);
@@ -467,9 +483,9 @@ mod tests {
         let mut sd = Scratch::<Dual1>::new(ns, rows);
         let mut plain = Scratch::<f64>::new(ns, rows);
         for p in 0..lat.panel_count() {
-            accumulate_target_dv(&lat, d, v * dt, dt, rows, p, &mut sc, &mut dsc);
-            accumulate_target(&lat, d, Dual1::new(v * dt, dt), rows, p, &mut sd);
-            accumulate_target(&lat, d, v * dt, rows, p, &mut plain);
+            accumulate_target_dv(WakeGeometry { lat: &lat, d, delta: v * dt, rows }, dt, p, &mut sc, &mut dsc);
+            accumulate_target(WakeGeometry { lat: &lat, d, delta: Dual1::new(v * dt, dt), rows }, p, &mut sd);
+            accumulate_target(WakeGeometry { lat: &lat, d, delta: v * dt, rows }, p, &mut plain);
             let scale = dsc.ring[..m + ns].iter().fold(0.0f64, |a, x| a.max(x.abs()));
             assert!(scale > 0.0);
             for r in 0..m + ns {

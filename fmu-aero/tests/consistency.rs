@@ -1,6 +1,5 @@
 //! Consistency of the marching scheme: the gust-free steady start is a fixed point, the
 //! optimised marching equals a literal Katz & Plotkin marching, and bad input is refused.
-#![allow(clippy::needless_range_loop)]
 
 use fmu_aero::geometry::VortexLattice;
 use fmu_aero::gust::Gust;
@@ -39,6 +38,9 @@ fn zero_gust_peak_keeps_the_steady_solution() {
 
 /// Literal Katz & Plotkin marching: A Γ(n) = b0 + δb(n) − Σ_k C_k γ(n−1−k), γ(m) = PΓ(m),
 /// with the steady wake (γ(m<0) = γ_0) or no wake (γ(m<0) = 0) before the start.
+// The loops are the scheme's index notation written out (k wake row, p collocation point,
+// j strip), which is the point of a literal reference.
+#[allow(clippy::needless_range_loop)]
 fn literal_march(cfg: &AeroConfig, steps: usize) -> Vec<Vec<f64>> {
     let lat = VortexLattice::new(&cfg.wing, cfg.nc, cfg.ns).unwrap();
     let (n, ns, w) = (lat.panel_count(), cfg.ns, cfg.wake_rows);
@@ -115,8 +117,8 @@ fn optimised_marching_equals_the_literal_scheme() {
                 let st = FlowState { rho: cfg.rho, v_inf: cfg.v_inf, q_speed: cfg.v_inf, dir: cfg.stream_direction(), dt: cfg.dt, gamma: &hist[step], gamma_prev: &hist[step - 1], gust: &w };
                 let mut fz = vec![0.0; lat.panel_count()];
                 let tot = panel_loads(&lat, &st, |k, f| fz[k] = f[2]);
-                for k in 0..fz.len() {
-                    worst = worst.max((fz[k] - s.loads().fz[k]).abs() / scale);
+                for (f, g) in fz.iter().zip(&s.loads().fz) {
+                    worst = worst.max((f - g).abs() / scale);
                 }
                 worst = worst.max((tot.lift - s.loads().lift).abs() / tot.lift.abs());
             }
@@ -165,9 +167,12 @@ fn communication_step_must_be_a_multiple_of_dt() {
     assert!((s.time() - 0.03).abs() < 1e-15);
 }
 
+/// A change to a valid configuration that should make it invalid.
+type ConfigEdit = Box<dyn Fn(&mut AeroConfig)>;
+
 #[test]
 fn bad_parameters_are_refused_with_their_name() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut AeroConfig)>)> = vec![
+    let cases: Vec<(&str, ConfigEdit)> = vec![
         ("V_inf", Box::new(|c| c.v_inf = 0.0)),
         ("V_inf", Box::new(|c| c.v_inf = -3.0)),
         ("V_inf", Box::new(|c| c.v_inf = f64::NAN)),
