@@ -40,19 +40,54 @@ impl Default for ExtractLimits {
 pub enum ArchiveError {
     /// Reading the archive or writing the extracted files failed.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        /// The file or folder the failed operation was on.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// Writing an extracted entry failed (for example a file and a folder of the same name).
     #[error("{archive}: cannot unpack entry {entry:?} to {path}: {source}")]
-    Write { archive: PathBuf, entry: String, path: PathBuf, source: std::io::Error },
+    Write {
+        /// The archive being unpacked.
+        archive: PathBuf,
+        /// The entry's name in the archive.
+        entry: String,
+        /// Where it was to be written.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// The file is not a readable zip archive.
     #[error("{archive}: not a readable zip archive: {why}")]
-    Zip { archive: PathBuf, why: String },
+    Zip {
+        /// The archive being unpacked.
+        archive: PathBuf,
+        /// The zip reader's message.
+        why: String,
+    },
     /// An entry whose name or kind could write outside the extraction folder.
     #[error("{archive}: entry {entry:?} is refused: {why}")]
-    UnsafeEntry { archive: PathBuf, entry: String, why: &'static str },
+    UnsafeEntry {
+        /// The archive being unpacked.
+        archive: PathBuf,
+        /// The entry's name in the archive.
+        entry: String,
+        /// What makes it unsafe (absolute path, `..`, symbolic link, ...).
+        why: &'static str,
+    },
     /// The archive, an entry or the total is larger than the limits allow.
     #[error("{archive}: {what} is {size} bytes, more than the limit of {limit} bytes")]
-    TooLarge { archive: PathBuf, what: String, size: u64, limit: u64 },
+    TooLarge {
+        /// The archive being unpacked.
+        archive: PathBuf,
+        /// What is too large: the archive file, the number of entries, an entry, the total.
+        what: String,
+        /// Its size [bytes] (for the number of entries, the count).
+        size: u64,
+        /// The limit of [`ExtractLimits`] it exceeds, in the same unit.
+        limit: u64,
+    },
 }
 
 /// Checks one entry name: a relative path of normal components only. Returns the relative

@@ -86,42 +86,56 @@ impl Binding {
     /// Loading a shared library runs its initialisers: the binary must be trusted not to do
     /// harm at load time (an FMU is native code; there is no sandbox).
     pub unsafe fn load(library: &Path) -> Result<Binding, BindError> {
-        let lib = libloading::Library::new(library).map_err(|e| BindError::Load(e.to_string()))?;
+        // SAFETY: the caller trusts the binary's load-time initialisers (this function's
+        // contract); libloading keeps the library mapped while `lib` lives.
+        let lib = unsafe { libloading::Library::new(library) }.map_err(|e| BindError::Load(e.to_string()))?;
         let missing: Vec<String> = CO_SIMULATION_FUNCTIONS
             .iter()
-            .filter(|name| lib.get::<*const ()>(name.as_bytes()).is_err())
+            // SAFETY: only the symbol's presence is tested; the address, typed as a plain
+            // pointer, is neither dereferenced nor called.
+            .filter(|name| unsafe { lib.get::<*const ()>(name.as_bytes()) }.is_err())
             .map(|s| s.to_string())
             .collect();
         if !missing.is_empty() {
             return Err(BindError::Missing(missing));
         }
-        // SAFETY (each `sym`): the symbol exists (checked above) and has the C signature the
-        // FMI 2.0 headers give it (fmi2FunctionTypes.h), which the type alias spells out.
+        /// The symbol `name` of `lib` as a `T`.
+        ///
+        /// # Safety
+        /// `name` must be exported by `lib` and `T` must be the function pointer type of its
+        /// C signature; the pointer is valid only while `lib` stays loaded.
         unsafe fn sym<T: Copy>(lib: &libloading::Library, name: &str) -> T {
-            *lib.get::<T>(name.as_bytes()).expect("checked above")
+            // SAFETY: `T` is the symbol's type, by this function's contract.
+            *unsafe { lib.get::<T>(name.as_bytes()) }.expect("checked above")
         }
-        Ok(Binding {
-            get_types_platform: sym(&lib, "fmi2GetTypesPlatform"),
-            get_version: sym(&lib, "fmi2GetVersion"),
-            instantiate: sym(&lib, "fmi2Instantiate"),
-            free_instance: sym(&lib, "fmi2FreeInstance"),
-            set_debug_logging: sym(&lib, "fmi2SetDebugLogging"),
-            setup_experiment: sym(&lib, "fmi2SetupExperiment"),
-            enter_initialization_mode: sym(&lib, "fmi2EnterInitializationMode"),
-            exit_initialization_mode: sym(&lib, "fmi2ExitInitializationMode"),
-            terminate: sym(&lib, "fmi2Terminate"),
-            reset: sym(&lib, "fmi2Reset"),
-            get_real: sym(&lib, "fmi2GetReal"),
-            get_integer: sym(&lib, "fmi2GetInteger"),
-            get_boolean: sym(&lib, "fmi2GetBoolean"),
-            get_string: sym(&lib, "fmi2GetString"),
-            set_real: sym(&lib, "fmi2SetReal"),
-            set_integer: sym(&lib, "fmi2SetInteger"),
-            set_boolean: sym(&lib, "fmi2SetBoolean"),
-            set_string: sym(&lib, "fmi2SetString"),
-            do_step: sym(&lib, "fmi2DoStep"),
-            _library: lib,
-        })
+        // SAFETY: every symbol exists (checked above) and has the C signature the FMI 2.0
+        // headers give it (fmi2FunctionTypes.h), which the type alias of its field spells out;
+        // the library is moved into the binding, so the pointers stay valid as long as it.
+        let binding = unsafe {
+            Binding {
+                get_types_platform: sym(&lib, "fmi2GetTypesPlatform"),
+                get_version: sym(&lib, "fmi2GetVersion"),
+                instantiate: sym(&lib, "fmi2Instantiate"),
+                free_instance: sym(&lib, "fmi2FreeInstance"),
+                set_debug_logging: sym(&lib, "fmi2SetDebugLogging"),
+                setup_experiment: sym(&lib, "fmi2SetupExperiment"),
+                enter_initialization_mode: sym(&lib, "fmi2EnterInitializationMode"),
+                exit_initialization_mode: sym(&lib, "fmi2ExitInitializationMode"),
+                terminate: sym(&lib, "fmi2Terminate"),
+                reset: sym(&lib, "fmi2Reset"),
+                get_real: sym(&lib, "fmi2GetReal"),
+                get_integer: sym(&lib, "fmi2GetInteger"),
+                get_boolean: sym(&lib, "fmi2GetBoolean"),
+                get_string: sym(&lib, "fmi2GetString"),
+                set_real: sym(&lib, "fmi2SetReal"),
+                set_integer: sym(&lib, "fmi2SetInteger"),
+                set_boolean: sym(&lib, "fmi2SetBoolean"),
+                set_string: sym(&lib, "fmi2SetString"),
+                do_step: sym(&lib, "fmi2DoStep"),
+                _library: lib,
+            }
+        };
+        Ok(binding)
     }
 
     /// `fmi2GetTypesPlatform()` and `fmi2GetVersion()` as text.
@@ -132,6 +146,8 @@ impl Binding {
             if p.is_null() {
                 String::new()
             } else {
+                // SAFETY: `p` is non-null and, per FMI 2.0.2 section 2.1.4, points to a static
+                // NUL-terminated string of the library.
                 unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned()
             }
         };

@@ -63,7 +63,12 @@ pub enum RunError {
     Fmi(#[from] FmiError),
     /// The run options are unusable (no stop time, bad step, unknown recorded variable).
     #[error("{file}: {why}")]
-    Options { file: std::path::PathBuf, why: String },
+    Options {
+        /// The system file the run is of.
+        file: std::path::PathBuf,
+        /// What is wrong with the options.
+        why: String,
+    },
 }
 
 /// Counters of one run.

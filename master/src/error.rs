@@ -12,25 +12,64 @@ pub enum ImportError {
     Archive(#[from] ArchiveError),
     /// Creating the extraction folder failed.
     #[error("{fmu}: cannot create a temporary folder to unpack it: {source}")]
-    TempDir { fmu: PathBuf, source: std::io::Error },
+    TempDir {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// The I/O error of creating the folder.
+        source: std::io::Error,
+    },
     /// A file the standard requires is not in the archive.
     #[error("{fmu}: the archive has no `{entry}`{hint}")]
-    MissingEntry { fmu: PathBuf, entry: String, hint: String },
+    MissingEntry {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// Path of the missing entry inside the archive, e.g. `binaries/linux64/x.so`.
+        entry: String,
+        /// What the archive holds instead (starts with a space), or empty.
+        hint: String,
+    },
     /// `modelDescription.xml` cannot be read.
     #[error("{fmu}: modelDescription.xml: {why}")]
-    Description { fmu: PathBuf, why: String },
+    Description {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// The read or parse error, with its position where known.
+        why: String,
+    },
     /// `modelDescription.xml` breaks rules of the standard.
     #[error("{fmu}: modelDescription.xml breaks {} rule(s) of FMI 2.0: {}", .violations.len(), .violations.join("; "))]
-    Rules { fmu: PathBuf, violations: Vec<String> },
+    Rules {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// One text per broken rule, naming the element or variable.
+        violations: Vec<String>,
+    },
     /// The FMU offers no Co-Simulation interface.
     #[error("{fmu}: modelDescription.xml has no <CoSimulation> element: this master runs Co-Simulation FMUs only")]
-    NotCoSimulation { fmu: PathBuf },
+    NotCoSimulation {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+    },
     /// The shared object could not be loaded.
     #[error("{fmu}: cannot load `{binary}`: {why}")]
-    Load { fmu: PathBuf, binary: String, why: String },
+    Load {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// The shared object's path inside the archive (`binaries/<platform>/<id>.so`).
+        binary: String,
+        /// The dynamic loader's message.
+        why: String,
+    },
     /// The shared object lacks required FMI functions.
     #[error("{fmu}: `{binary}` does not export {} required FMI 2.0 function(s): {}", .symbols.len(), .symbols.join(", "))]
-    MissingSymbols { fmu: PathBuf, binary: String, symbols: Vec<String> },
+    MissingSymbols {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// The shared object's path inside the archive (`binaries/<platform>/<id>.so`).
+        binary: String,
+        /// The required `fmi2*` functions it does not export.
+        symbols: Vec<String>,
+    },
 }
 
 /// A failed call into an FMU: which instance, which function, at what time, what it said.
@@ -39,13 +78,44 @@ pub enum FmiError {
     /// A function returned `fmi2Discard`, `fmi2Error`, `fmi2Fatal` (or `fmi2Pending`, which a
     /// synchronous master cannot use).
     #[error("component `{instance}` ({fmu}): {function} returned {} at t = {time} s{}", .status.name(), quote(.messages))]
-    Call { instance: String, fmu: PathBuf, function: &'static str, status: fmi_export::abi::Fmi2Status, time: f64, messages: Vec<String> },
+    Call {
+        /// The component's instance name.
+        instance: String,
+        /// The `.fmu` archive the component was imported from.
+        fmu: PathBuf,
+        /// The FMI function called, e.g. `fmi2DoStep`.
+        function: &'static str,
+        /// The status it returned (FMI 2.0.2 section 2.1.3).
+        status: fmi_export::abi::Fmi2Status,
+        /// The instance's current communication point [s].
+        time: f64,
+        /// The last messages the FMU logged for this instance, oldest first.
+        messages: Vec<String>,
+    },
     /// `fmi2Instantiate` returned null.
     #[error("component `{instance}` ({fmu}): fmi2Instantiate failed (GUID {guid}){}", quote(.messages))]
-    Instantiate { instance: String, fmu: PathBuf, guid: String, messages: Vec<String> },
+    Instantiate {
+        /// The instance name asked for.
+        instance: String,
+        /// The `.fmu` archive the component is imported from.
+        fmu: PathBuf,
+        /// The GUID passed, from the FMU's model description.
+        guid: String,
+        /// The last messages the FMU logged during the call, oldest first.
+        messages: Vec<String>,
+    },
     /// The master refused to make a call (bad argument, a previous fatal error, ...).
     #[error("component `{instance}` ({fmu}): {function}: {why}")]
-    Refused { instance: String, fmu: PathBuf, function: &'static str, why: String },
+    Refused {
+        /// The component's instance name.
+        instance: String,
+        /// The `.fmu` archive the component was imported from.
+        fmu: PathBuf,
+        /// The FMI function the master did not call.
+        function: &'static str,
+        /// Why the call was refused.
+        why: String,
+    },
 }
 
 fn quote(messages: &[String]) -> String {

@@ -37,18 +37,25 @@ impl Default for InstanceOptions {
     }
 }
 
+/// The `allocateMemory` callback (FMI 2.0.2 section 2.1.5): the C library's `calloc`, zeroed
+/// memory for `n` objects of `size` bytes, or null.
 unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
     extern "C" {
         fn calloc(n: usize, size: usize) -> *mut c_void;
     }
-    calloc(n, size)
+    // SAFETY: `calloc` is declared with its C signature and accepts any sizes (it returns
+    // null when it cannot allocate, including on overflow of `n * size`).
+    unsafe { calloc(n, size) }
 }
 
+/// The `freeMemory` callback (FMI 2.0.2 section 2.1.5): the C library's `free`.
 unsafe extern "C" fn release(p: *mut c_void) {
     extern "C" {
         fn free(p: *mut c_void);
     }
-    free(p)
+    // SAFETY: `free` is declared with its C signature; the FMU passes null or a pointer it
+    // obtained from `allocate` (calloc) and has not freed yet, as the standard requires.
+    unsafe { free(p) }
 }
 
 /// A live FMU instance. Freed (`fmi2FreeInstance`) on drop.
@@ -160,7 +167,8 @@ impl Instance {
         let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap_or_default()).collect();
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let on = if on { FMI2_TRUE } else { FMI2_FALSE };
-        // SAFETY: `ptrs` holds `ptrs.len()` NUL-terminated strings that outlive the call.
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `ptrs` holds `ptrs.len()` NUL-terminated strings that outlive the call.
         let raw = unsafe { (self.fmu.binding.set_debug_logging)(self.component, on, ptrs.len(), ptrs.as_ptr()) };
         self.check("fmi2SetDebugLogging", raw)
     }
@@ -170,7 +178,8 @@ impl Instance {
         self.guard("fmi2SetupExperiment")?;
         self.time = start;
         let b = |x: bool| if x { FMI2_TRUE } else { FMI2_FALSE };
-        // SAFETY: plain values.
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the other arguments are plain values.
         let raw = unsafe { (self.fmu.binding.setup_experiment)(self.component, b(tolerance.is_some()), tolerance.unwrap_or(0.0), start, b(stop.is_some()), stop.unwrap_or(0.0)) };
         self.check("fmi2SetupExperiment", raw)
     }
@@ -178,6 +187,8 @@ impl Instance {
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Result<(), FmiError> {
         self.guard("fmi2EnterInitializationMode")?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the call takes no other argument.
         let raw = unsafe { (self.fmu.binding.enter_initialization_mode)(self.component) };
         self.check("fmi2EnterInitializationMode", raw)
     }
@@ -185,6 +196,8 @@ impl Instance {
     /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
         self.guard("fmi2ExitInitializationMode")?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the call takes no other argument.
         let raw = unsafe { (self.fmu.binding.exit_initialization_mode)(self.component) };
         self.check("fmi2ExitInitializationMode", raw)
     }
@@ -194,6 +207,8 @@ impl Instance {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         self.guard("fmi2DoStep")?;
         self.time = t;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the other arguments are plain values.
         let raw = unsafe { (self.fmu.binding.do_step)(self.component, t, h, FMI2_TRUE) };
         self.check("fmi2DoStep", raw)?;
         self.time = t + h;
@@ -203,6 +218,8 @@ impl Instance {
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<(), FmiError> {
         self.guard("fmi2Terminate")?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the call takes no other argument.
         let raw = unsafe { (self.fmu.binding.terminate)(self.component) };
         self.check("fmi2Terminate", raw)
     }
@@ -210,6 +227,8 @@ impl Instance {
     /// `fmi2Reset`: back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<(), FmiError> {
         self.guard("fmi2Reset")?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // the call takes no other argument.
         let raw = unsafe { (self.fmu.binding.reset)(self.component) };
         self.time = 0.0;
         self.check("fmi2Reset", raw)
@@ -218,7 +237,8 @@ impl Instance {
     /// `fmi2GetReal`: `out[k]` receives the value of `vrs[k]`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
         self.lengths("fmi2GetReal", vrs.len(), out.len())?;
-        // SAFETY: both slices hold vrs.len() elements.
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
         let raw = unsafe { (self.fmu.binding.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", raw)
     }
@@ -226,6 +246,8 @@ impl Instance {
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
         self.lengths("fmi2SetReal", vrs.len(), values.len())?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
         let raw = unsafe { (self.fmu.binding.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", raw)
     }
@@ -233,6 +255,8 @@ impl Instance {
     /// `fmi2GetInteger`.
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
         self.lengths("fmi2GetInteger", vrs.len(), out.len())?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
         let raw = unsafe { (self.fmu.binding.get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         self.check("fmi2GetInteger", raw)
     }
@@ -240,6 +264,8 @@ impl Instance {
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
         self.lengths("fmi2SetInteger", vrs.len(), values.len())?;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
         let raw = unsafe { (self.fmu.binding.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetInteger", raw)
     }
@@ -249,6 +275,8 @@ impl Instance {
         self.lengths("fmi2GetBoolean", vrs.len(), out.len())?;
         self.booleans.clear();
         self.booleans.resize(vrs.len(), FMI2_FALSE);
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `self.booleans` (resized above) both hold vrs.len() elements.
         let raw = unsafe { (self.fmu.binding.get_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.booleans.as_mut_ptr()) };
         self.check("fmi2GetBoolean", raw)?;
         for (o, &b) in out.iter_mut().zip(&self.booleans) {
@@ -262,6 +290,8 @@ impl Instance {
         self.lengths("fmi2SetBoolean", vrs.len(), values.len())?;
         self.booleans.clear();
         self.booleans.extend(values.iter().map(|&b| if b { FMI2_TRUE } else { FMI2_FALSE }));
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `self.booleans` was filled from `values`, so it holds vrs.len() elements like `vrs`.
         let raw = unsafe { (self.fmu.binding.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.booleans.as_ptr()) };
         self.check("fmi2SetBoolean", raw)
     }
@@ -272,6 +302,8 @@ impl Instance {
         self.lengths("fmi2GetString", vrs.len(), out.len())?;
         self.strings.clear();
         self.strings.resize(vrs.len(), std::ptr::null());
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `vrs` and `self.strings` (resized above) both hold vrs.len() elements.
         let raw = unsafe { (self.fmu.binding.get_string)(self.component, vrs.as_ptr(), vrs.len(), self.strings.as_mut_ptr()) };
         self.check("fmi2GetString", raw)?;
         for (k, (o, &p)) in out.iter_mut().zip(&self.strings).enumerate() {
@@ -293,6 +325,8 @@ impl Instance {
             owned.push(CString::new(v.as_ref()).map_err(|_| self.refused("fmi2SetString", format!("value {:?} contains a NUL byte", v.as_ref())))?);
         }
         let ptrs: Vec<Fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `ptrs` holds vrs.len() NUL-terminated strings owned by `owned`, alive for the call.
         let raw = unsafe { (self.fmu.binding.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
         self.check("fmi2SetString", raw)
     }

@@ -76,11 +76,17 @@ impl LogBook {
     }
 }
 
+/// A copy of the C string `p` (empty if null; invalid UTF-8 replaced).
+///
+/// # Safety
+/// A non-null `p` must point to a NUL-terminated string valid for the duration of the call.
 unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
+        // SAFETY: `p` is non-null and NUL-terminated, by this function's contract; the text
+        // is copied before returning.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
 
@@ -96,6 +102,9 @@ unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_i
         // SAFETY: the master passes the address of the instance's boxed LogBook, which lives
         // until after fmi2FreeInstance returns.
         let book = unsafe { &*(env as *const LogBook) };
+        // SAFETY: each string is null or NUL-terminated and valid during this call: the FMU
+        // passes its instance name and category (FMI 2.0.2 section 2.1.5), the shim its
+        // formatted text, which it frees only after `sink` returns.
         let msg = unsafe { LogMessage { instance: text(instance), status: Fmi2Status::from_raw(status), category: text(category), text: text(message) } };
         book.push(msg);
     });
@@ -109,11 +118,15 @@ mod tests {
     fn the_c_shim_formats_printf_arguments() {
         let book = LogBook::new(false);
         let env = &*book as *const LogBook as *mut c_void;
+        // SAFETY: `env` is the address of `book`, alive for the call; the strings are
+        // NUL-terminated literals and the variadic arguments match the format (%d a c_int,
+        // %.2f an f64, %s a C string).
         unsafe {
             gust_master_logger(env, c"inst".as_ptr(), 1, c"logStatusWarning".as_ptr(), c"x = %d, y = %.2f, s = %s".as_ptr(), 42 as c_int, 1.5f64, c"ok".as_ptr());
         }
         let long = "z".repeat(5000);
         let long_c = std::ffi::CString::new(long.clone()).unwrap();
+        // SAFETY: as above; `long_c` outlives the call and matches the one %s.
         unsafe { gust_master_logger(env, c"inst".as_ptr(), 3, c"logStatusError".as_ptr(), c"%s!".as_ptr(), long_c.as_ptr()) };
         let m = book.messages();
         assert_eq!(m[0].text, "x = 42, y = 1.50, s = ok");
@@ -128,6 +141,8 @@ mod tests {
         let book = LogBook::new(false);
         let env = &*book as *const LogBook as *mut c_void;
         for k in 0..(KEPT_MESSAGES + 10) as c_int {
+            // SAFETY: `env` is the address of `book`, alive for the call; the strings are
+            // NUL-terminated literals and `k` is the c_int the one %d reads.
             unsafe { gust_master_logger(env, c"i".as_ptr(), 0, c"logAll".as_ptr(), c"m%d".as_ptr(), k) };
         }
         let m = book.messages();

@@ -93,31 +93,128 @@ pub enum SystemError {
     Fmu(Box<ImportError>),
     /// A component's FMU cannot be imported.
     #[error("{file}:{line}: component `{component}` ({source_path}): {error}")]
-    Import { file: PathBuf, line: usize, component: String, source_path: PathBuf, error: Box<ImportError> },
+    Import {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The component's name.
+        component: String,
+        /// The FMU its `source` attribute names, resolved against the system file.
+        source_path: PathBuf,
+        /// Why the import failed.
+        error: Box<ImportError>,
+    },
     /// A connection names a component the system does not have.
     #[error("{file}:{line}: {context}: there is no component `{component}`")]
-    UnknownComponent { file: PathBuf, line: usize, context: String, component: String },
+    UnknownComponent {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection (`a.y -> b.u`) or connector the check was on.
+        context: String,
+        /// The component name (or system connector) that was not found.
+        component: String,
+    },
     /// A connection or connector names a variable the FMU does not have.
     #[error("{file}:{line}: {context}: component `{component}` ({fmu}) has no variable `{variable}`")]
-    UnknownVariable { file: PathBuf, line: usize, context: String, component: String, fmu: PathBuf, variable: String },
+    UnknownVariable {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection (`a.y -> b.u`) or connector the check was on.
+        context: String,
+        /// The component's name.
+        component: String,
+        /// The component's `.fmu` archive.
+        fmu: PathBuf,
+        /// The variable name that its model description does not declare.
+        variable: String,
+    },
     /// A connection starts at a non-output or ends at a non-input.
     #[error("{file}:{line}: connection {connection}: `{variable}` has causality {causality:?}; {expected}")]
-    Causality { file: PathBuf, line: usize, connection: String, variable: String, causality: Causality, expected: &'static str },
+    Causality {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection (`a.y -> b.u`) or connector the check was on.
+        connection: String,
+        /// The offending end, `component.variable`.
+        variable: String,
+        /// Its causality in the model description.
+        causality: Causality,
+        /// What the end must be, in words.
+        expected: &'static str,
+    },
     /// The two ends have different base types.
     #[error("{file}:{line}: {context}: type mismatch: `{start}` is {start_type} but `{end}` is {end_type}")]
-    TypeMismatch { file: PathBuf, line: usize, context: String, start: String, start_type: &'static str, end: String, end_type: &'static str },
+    TypeMismatch {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection (`a.y -> b.u`) or connector the check was on.
+        context: String,
+        /// The start of the connection (or the SSD connector).
+        start: String,
+        /// Its base type (`Real`, `Integer`, `Boolean`, `String`).
+        start_type: &'static str,
+        /// The end of the connection (or the FMU variable).
+        end: String,
+        /// Its base type.
+        end_type: &'static str,
+    },
     /// The two ends have different units.
     #[error("{file}:{line}: {context}: unit mismatch between `{start}` and `{end}`: {why}")]
-    UnitMismatch { file: PathBuf, line: usize, context: String, start: String, end: String, why: String },
+    UnitMismatch {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection (`a.y -> b.u`) or connector the check was on.
+        context: String,
+        /// The start of the connection (or the SSD connector).
+        start: String,
+        /// The end of the connection (or the FMU variable).
+        end: String,
+        /// How the units differ (see [`crate::units::same_unit`]).
+        why: String,
+    },
     /// An input fed by two connections.
     #[error("{file}:{line}: connection {connection}: input `{variable}` is already fed by {first}")]
-    DoubleInput { file: PathBuf, line: usize, connection: String, variable: String, first: String },
+    DoubleInput {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The second connection into the input, `a.y -> b.u`.
+        connection: String,
+        /// The input, `component.variable`.
+        variable: String,
+        /// The connection that already feeds it.
+        first: String,
+    },
     /// The connections form a cycle (members in order, first repeated at the end).
     #[error("{file}: the connections form a cycle through {}; run with --jacobi to step it Jacobi-style", .members.join(" -> "))]
-    Cycle { file: PathBuf, members: Vec<String> },
+    Cycle {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// The components of the cycle in order, the first repeated at the end.
+        members: Vec<String>,
+    },
     /// A parameter value that cannot be applied.
     #[error("{origin}: parameter `{name}`: {why}")]
-    Parameter { origin: String, name: String, why: String },
+    Parameter {
+        /// Where the value came from (file and line, or `--set text`).
+        origin: String,
+        /// The parameter, `component.variable`.
+        name: String,
+        /// Why it cannot be applied.
+        why: String,
+    },
 }
 
 /// The name of a base type.

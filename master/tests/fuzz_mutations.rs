@@ -43,29 +43,88 @@ pub const HUGE_NUMBERS: &[&str] = &[
 #[derive(Clone, Debug)]
 pub enum Mutation {
     /// Flip bit `bit` of the byte at `at` (positions are taken modulo the length).
-    FlipBit { at: usize, bit: u8 },
+    FlipBit {
+        /// Byte position, taken modulo the length.
+        at: usize,
+        /// Bit index in the byte, 0 (least significant) to 7.
+        bit: u8,
+    },
     /// Overwrite the byte at `at`.
-    SetByte { at: usize, byte: u8 },
+    SetByte {
+        /// Byte position, taken modulo the length.
+        at: usize,
+        /// The new byte.
+        byte: u8,
+    },
     /// Cut the file at `at`.
-    Truncate { at: usize },
+    Truncate {
+        /// New length, taken modulo (length + 1).
+        at: usize,
+    },
     /// Delete `len` bytes from `at`.
-    Delete { at: usize, len: usize },
+    Delete {
+        /// Start, taken modulo (length + 1).
+        at: usize,
+        /// Number of bytes, cut at the end of the file.
+        len: usize,
+    },
     /// Copy `len` bytes from `at` to `to`.
-    Duplicate { at: usize, len: usize, to: usize },
+    Duplicate {
+        /// Start of the copied range, taken modulo (length + 1).
+        at: usize,
+        /// Length of the copied range, cut at the end of the file.
+        len: usize,
+        /// Insertion point, taken modulo (length + 1).
+        to: usize,
+    },
     /// Insert bytes that are not UTF-8.
-    InvalidUtf8 { at: usize, which: u8 },
+    InvalidUtf8 {
+        /// Insertion point, taken modulo (length + 1).
+        at: usize,
+        /// Which of the five ill-formed sequences (modulo 5): a lone 0xFF, an overlong
+        /// NUL, a UTF-16 surrogate, a truncated sequence, a code point above U+10FFFF.
+        which: u8,
+    },
     /// Delete the `which`-th element (start tag to its end tag).
-    DeleteElement { which: usize },
+    DeleteElement {
+        /// Element index in start-tag order, taken modulo the number of elements.
+        which: usize,
+    },
     /// Repeat the `which`-th element in place.
-    DuplicateElement { which: usize, times: u8 },
+    DuplicateElement {
+        /// Element index in start-tag order, taken modulo the number of elements.
+        which: usize,
+        /// Number of extra copies.
+        times: u8,
+    },
     /// Put a hostile token at `at`.
-    Token { at: usize, which: usize },
+    Token {
+        /// Insertion point, taken modulo (length + 1).
+        at: usize,
+        /// Index into [`TOKENS`].
+        which: usize,
+    },
     /// Replace the `which`-th attribute value with a huge or odd number.
-    HugeNumber { which: usize, number: usize },
+    HugeNumber {
+        /// Attribute-value index in file order, taken modulo the number of values.
+        which: usize,
+        /// Index into [`HUGE_NUMBERS`].
+        number: usize,
+    },
     /// Insert `depth` nested elements at `at`.
-    DeepNesting { at: usize, depth: usize },
+    DeepNesting {
+        /// Insertion point, taken modulo (length + 1).
+        at: usize,
+        /// Nesting depth (`<d>` repeated, then as many `</d>`).
+        depth: usize,
+    },
     /// Replace the `which`-th attribute value by `len` copies of `x`.
-    LongValue { which: usize, len: usize },
+    LongValue {
+        /// Attribute-value index in file order, taken modulo the number of values.
+        which: usize,
+        /// Length of the new value [bytes].
+        len: usize,
+    },
 }
 
 /// Byte-level mutations only (for binary files such as zip archives).

@@ -84,7 +84,7 @@ fn ssp_corpus_replays_as_labelled() {
         let path = dir.join(name);
         // Through the file readers (UTF-8 and size checks included).
         let read = if ssv {
-            master::ssp::read::parse_ssv(&String::from_utf8_lossy(bytes), &path).map(|_| None)
+            parse_ssv(&String::from_utf8_lossy(bytes), &path).map(|_| None)
         } else {
             master::ssp::read::load_ssd(&path).map(Some)
         };

@@ -14,17 +14,23 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+// SAFETY: every method forwards to the system allocator with the caller's arguments
+// unchanged, so `Counting` keeps all of its guarantees; counting is an atomic add.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        Heap.alloc(layout)
+        // SAFETY: the caller upholds `GlobalAlloc::alloc`'s contract (non-zero size).
+        unsafe { Heap.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        Heap.dealloc(ptr, layout)
+        // SAFETY: `ptr` came from this allocator, hence from `Heap`, with this `layout`.
+        unsafe { Heap.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        Heap.realloc(ptr, layout, new_size)
+        // SAFETY: `ptr` came from `Heap` with `layout`, and the caller upholds `realloc`'s
+        // contract for `new_size`.
+        unsafe { Heap.realloc(ptr, layout, new_size) }
     }
 }
 

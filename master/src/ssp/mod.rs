@@ -239,26 +239,84 @@ impl Experiment {
 pub enum SspError {
     /// A file cannot be read.
     #[error("{file}: {source}")]
-    Io { file: PathBuf, source: std::io::Error },
+    Io {
+        /// The file or archive that could not be read (for an `.ssv`, with the SSD line
+        /// that references it).
+        file: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// The `.ssp` archive was refused.
     #[error(transparent)]
     Archive(#[from] crate::archive::ArchiveError),
     /// Not well-formed XML, or the wrong root element.
     #[error("{file}:{line}: malformed XML: {why}")]
-    Xml { file: PathBuf, line: usize, why: String },
+    Xml {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the error.
+        line: usize,
+        /// The parser's message.
+        why: String,
+    },
     /// A required attribute is missing.
     #[error("{file}:{line}: <{element}> needs the attribute `{attribute}`")]
-    MissingAttribute { file: PathBuf, line: usize, element: String, attribute: &'static str },
+    MissingAttribute {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the offending element's start tag.
+        line: usize,
+        /// The element's name, without namespace prefix.
+        element: String,
+        /// The attribute SSP 1.0 requires on it.
+        attribute: &'static str,
+    },
     /// A required child element is missing.
     #[error("{file}:{line}: <{element}> has no <{child}>")]
-    MissingElement { file: PathBuf, line: usize, element: String, child: &'static str },
+    MissingElement {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the offending element's start tag.
+        line: usize,
+        /// The element's name, without namespace prefix.
+        element: String,
+        /// The child element SSP 1.0 requires in it.
+        child: &'static str,
+    },
     /// An attribute value of the wrong form.
     #[error("{file}:{line}: <{element}> attribute `{attribute}` = {value:?}: expected {expected}")]
-    InvalidValue { file: PathBuf, line: usize, element: String, attribute: String, value: String, expected: &'static str },
+    InvalidValue {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the offending element's start tag.
+        line: usize,
+        /// The element's name, without namespace prefix.
+        element: String,
+        /// The attribute.
+        attribute: String,
+        /// Its value as written.
+        value: String,
+        /// The form it must have, in words.
+        expected: &'static str,
+    },
     /// A part of SSP 1.0 this master does not implement (refused, never ignored).
     #[error("{file}:{line}: {what} is not supported by this master")]
-    Unsupported { file: PathBuf, line: usize, what: String },
+    Unsupported {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the offending element's start tag.
+        line: usize,
+        /// The unsupported feature, in words.
+        what: String,
+    },
     /// Two components with one name.
     #[error("{file}:{line}: two components are called `{name}`")]
-    DuplicateComponent { file: PathBuf, line: usize, name: String },
+    DuplicateComponent {
+        /// The file read (`.ssd`, `.ssv`, or `<archive>.ssp!/<entry>`).
+        file: PathBuf,
+        /// 1-based line of the second component's start tag.
+        line: usize,
+        /// The shared name.
+        name: String,
+    },
 }
