@@ -24,6 +24,8 @@ pub fn embedded_description(library: &Path) -> Result<String, PackageError> {
     // SAFETY: the symbol has the signature `extern "C" fn() -> *const c_char` (export_fmu!).
     let f: libloading::Symbol<unsafe extern "C" fn() -> *const c_char> = unsafe { lib.get(symbol.as_bytes()) }
         .map_err(|_| PackageError::NoDescription { path: library.to_path_buf(), symbol })?;
+    // SAFETY: the function (export_fmu!) takes no arguments, catches panics, and returns the
+    // library's own description or null (handled below); `lib` stays loaded during the call.
     let ptr = unsafe { f() };
     if ptr.is_null() {
         return Err(PackageError::Description { path: library.to_path_buf(), why: "describing the unit failed".into() });
