@@ -12,9 +12,17 @@ use std::time::Duration;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AnalyticFunction {
     /// Ishigami & Homma (1990): sin x₁ + a sin² x₂ + b x₃⁴ sin x₁, x ~ U(−π, π)³.
-    Ishigami { a: f64, b: f64 },
+    Ishigami {
+        /// Coefficient a of the sin² x₂ term (7 in Ishigami & Homma's reference case).
+        a: f64,
+        /// Coefficient b of the x₃⁴ sin x₁ term (0.1 in the reference case).
+        b: f64,
+    },
     /// Σᵢ xᵢ with xᵢ ~ U(0, 1), d inputs.
-    SumOfUniforms { dim: usize },
+    SumOfUniforms {
+        /// Number of inputs d.
+        dim: usize,
+    },
     /// exp(x₁ + x₂ + x₃), x ~ U(0, 1)³.
     ExpSum,
     /// Additive: exp(x₁) + x₂³ − 2 x₃² + 3, x ~ U(0, 1)³ (UDR is exact for it).

@@ -122,7 +122,7 @@ mod run {
     fn load(path: &Path, spec: &CosimSpec, with_tangents: bool) -> Result<Loaded, UqError> {
         let err = |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
         let system = System::load(path).map_err(|e| err(e.to_string()))?;
-        let settings = spec.settings.iter().map(|s| system.parse_setting(s)).collect::<Result<Vec<_>, _>>().map_err(|e| err(e.to_string()))?;
+        let settings = spec.settings.iter().map(|s| system.parse_setting(s).map_err(|e| err(e.to_string()))).collect::<Result<Vec<_>, _>>()?;
         for p in &spec.parameters {
             // Checks the name and type now rather than at the first run.
             system.parse_setting(&format!("{p}=1")).map_err(|e| err(e.to_string()))?;
@@ -168,9 +168,8 @@ mod run {
                 .parameters
                 .iter()
                 .zip(x)
-                .map(|(p, v)| loaded.system.parse_setting(&format!("{p}={v:?}")))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| fail(e.to_string()))?;
+                .map(|(p, v)| loaded.system.parse_setting(&format!("{p}={v:?}")).map_err(|e| fail(e.to_string())))
+                .collect::<Result<Vec<_>, _>>()?;
             let (traj, _) = plan.run_with(&extra, &mut |_, _| {}).map_err(|e| fail(e.to_string()))?;
             let column = |n: &str| traj.real(n).ok_or_else(|| fail(format!("`{n}` was not recorded (is it a Real output?)")));
             let mut values = Vec::with_capacity(self.spec.qois.len());

@@ -13,9 +13,19 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Distribution {
     /// Uniform on [lower, upper].
-    Uniform { lower: f64, upper: f64 },
+    Uniform {
+        /// Lower bound, in the input's unit.
+        lower: f64,
+        /// Upper bound (> lower), in the input's unit.
+        upper: f64,
+    },
     /// Normal with the given mean and standard deviation.
-    Normal { mean: f64, std: f64 },
+    Normal {
+        /// Mean μ, in the input's unit.
+        mean: f64,
+        /// Standard deviation σ (> 0), in the input's unit.
+        std: f64,
+    },
 }
 
 /// A named uncertain input of a model.
@@ -171,7 +181,7 @@ pub fn standard_normal_inv_cdf(p: f64) -> f64 {
         return f64::INFINITY;
     }
     const A: [f64; 6] = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-        1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00];
+        1.38357751867269e+02, -3.066479806614716e+01, 2.506628277459239e+00];
     const B: [f64; 5] = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
         6.680131188771972e+01, -1.328068155288572e+01];
     const C: [f64; 6] = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,

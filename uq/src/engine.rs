@@ -49,6 +49,10 @@ pub struct RunRecord {
 /// The outcome of one requested point: the evaluation or the failure reason.
 pub type RunOutcome = Result<Evaluation, String>;
 
+/// The successful runs of a batch ([`Engine::evaluate_ok`]): their points (`[run][input]`),
+/// their QoI values (`[run][qoi]`) and the number of runs that failed.
+pub type SuccessfulRuns = (Vec<Vec<f64>>, Vec<Vec<f64>>, usize);
+
 /// Counters of an engine's life so far.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct EngineCounts {
@@ -361,7 +365,7 @@ impl<'m> Engine<'m> {
 
     /// Like [`Engine::evaluate`], but keeps only the successful runs: returns the points
     /// and their QoI values (`[run][qoi]`), and the number of failures.
-    pub fn evaluate_ok(&self, label: &str, points: &[Vec<f64>]) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>, usize), UqError> {
+    pub fn evaluate_ok(&self, label: &str, points: &[Vec<f64>]) -> Result<SuccessfulRuns, UqError> {
         let out = self.evaluate(label, points, false)?;
         let mut xs = Vec::with_capacity(points.len());
         let mut ys = Vec::with_capacity(points.len());

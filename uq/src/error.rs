@@ -9,19 +9,52 @@ use thiserror::Error;
 pub enum ModelError {
     /// The input vector has the wrong length.
     #[error("model `{model}` expects {expected} inputs, got {got}")]
-    Dimension { model: String, expected: usize, got: usize },
+    Dimension {
+        /// The model's name.
+        model: String,
+        /// The number of inputs it declares.
+        expected: usize,
+        /// The length of the input vector given.
+        got: usize,
+    },
     /// An input value is outside the model's domain (NaN, infinite, non-physical).
     #[error("input `{name}` = {value} is outside the domain of model `{model}`: {reason}")]
-    Domain { model: String, name: String, value: f64, reason: String },
+    Domain {
+        /// The model's name.
+        model: String,
+        /// The input's name.
+        name: String,
+        /// Its value, in the input's unit.
+        value: f64,
+        /// Why the model cannot take it.
+        reason: String,
+    },
     /// Gradients were asked of a model that cannot provide them.
     #[error("model `{model}` does not provide gradients")]
-    NoGradients { model: String },
+    NoGradients {
+        /// The model's name.
+        model: String,
+    },
     /// A QoI or gradient came out NaN or infinite.
     #[error("model `{model}` returned non-finite {what} = {value} at x = {x:?}")]
-    NonFinite { model: String, what: String, value: f64, x: Vec<f64> },
+    NonFinite {
+        /// The model's name.
+        model: String,
+        /// Which output: `QoI q` or a gradient entry.
+        what: String,
+        /// The value returned (NaN or ±∞).
+        value: f64,
+        /// The input vector of the run, in the inputs' units.
+        x: Vec<f64>,
+    },
     /// The external command could not be run or answered badly.
     #[error("external command `{command}` failed: {reason}")]
-    Command { command: String, reason: String },
+    Command {
+        /// The command line (or model name) that failed.
+        command: String,
+        /// What went wrong: exit status, stderr, or the malformed answer.
+        reason: String,
+    },
 }
 
 /// Errors of designs, methods, the engine and the study driver.
@@ -29,34 +62,92 @@ pub enum ModelError {
 pub enum UqError {
     /// A distribution parameter is invalid (for example lower ≥ upper, std ≤ 0).
     #[error("invalid distribution for `{what}`: {reason}")]
-    Distribution { what: String, reason: String },
+    Distribution {
+        /// The input (or distribution) concerned.
+        what: String,
+        /// What is wrong with its parameters.
+        reason: String,
+    },
     /// A method or design setting is out of range.
     #[error("invalid setting `{setting}` = {value}: {reason}")]
-    Setting { setting: String, value: String, reason: String },
+    Setting {
+        /// The setting's key as in the study file, e.g. `kriging.runs`.
+        setting: String,
+        /// The value given, as text.
+        value: String,
+        /// The admissible range, in words.
+        reason: String,
+    },
     /// Not enough successful runs for a fit.
     #[error("{method}: needs at least {needed} successful runs, got {got} ({failed} failed)")]
-    TooFewRuns { method: String, needed: usize, got: usize, failed: usize },
+    TooFewRuns {
+        /// The method (or the ground truth) that needed the runs, e.g. `kriging`.
+        method: String,
+        /// Successful runs the fit needs at least.
+        needed: usize,
+        /// Successful runs it has.
+        got: usize,
+        /// Runs that failed.
+        failed: usize,
+    },
     /// A run the method cannot do without (a UDR/GUDR node) failed.
     #[error("{method}: required run at x = {x:?} failed: {reason}")]
-    RequiredRunFailed { method: String, x: Vec<f64>, reason: String },
+    RequiredRunFailed {
+        /// The method whose run failed (`UDR`, `GUDR`).
+        method: String,
+        /// The input vector of the failed run, in the inputs' units.
+        x: Vec<f64>,
+        /// The run's error.
+        reason: String,
+    },
     /// A linear-algebra step failed (matrix not positive definite, rank deficient).
     #[error("{what}: {reason}")]
-    Linalg { what: String, reason: String },
+    Linalg {
+        /// The step that failed, e.g. `kriging likelihood`.
+        what: String,
+        /// Why, e.g. the matrix that is not positive definite.
+        reason: String,
+    },
     /// A file could not be read or written.
     #[error("{action} `{path}`: {source}")]
-    Io { action: String, path: PathBuf, #[source] source: std::io::Error },
+    Io {
+        /// What was being done, e.g. `reading`.
+        action: String,
+        /// The file or folder.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
     /// A line of a results file is corrupt (other than a torn last line).
     #[error("results file `{path}` line {line}: {reason}")]
-    ResultsFile { path: PathBuf, line: usize, reason: String },
+    ResultsFile {
+        /// The results file (`runs.jsonl`).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong with the line.
+        reason: String,
+    },
     /// A study file could not be parsed or is inconsistent.
     #[error("study: {0}")]
     Study(String),
     /// A JSON document could not be parsed.
     #[error("JSON `{what}`: {reason}")]
-    Json { what: String, reason: String },
+    Json {
+        /// The document, e.g. `output`.
+        what: String,
+        /// The parser's (or serialiser's) message.
+        reason: String,
+    },
     /// A figure could not be drawn.
     #[error("plot `{path}`: {reason}")]
-    Plot { path: PathBuf, reason: String },
+    Plot {
+        /// The figure file.
+        path: PathBuf,
+        /// The drawing backend's message.
+        reason: String,
+    },
     /// A model-level error outside of a recorded run (for example a bad model spec).
     #[error(transparent)]
     Model(#[from] ModelError),

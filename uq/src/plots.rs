@@ -36,7 +36,7 @@ pub fn kde(x: &[f64], grid: &[f64]) -> Vec<f64> {
 fn draw_density<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str, x: &[f64]) -> Result<(), String> {
     let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+    if hi <= lo || !lo.is_finite() || !hi.is_finite() {
         // A constant (or non-finite) sample has no density to draw.
         area.titled(&format!("{name}: constant sample, no density"), ("sans-serif", 16)).map_err(|e| e.to_string())?;
         return Ok(());

@@ -62,17 +62,42 @@ impl Measure {
 pub enum Test {
     /// At equal cost, `method` has the larger error than the other methods in most
     /// comparisons (module docs).
-    Worst { method: String },
+    Worst {
+        /// The method, by its name in the study (`monte_carlo`, `nipc`, `kriging`, `udr`, `gudr`).
+        method: String,
+    },
     /// `better` beats `worse` on `qoi` (module docs).
-    FewerRuns { better: String, worse: String, qoi: String },
+    FewerRuns {
+        /// The method said to need fewer runs, by its name in the study.
+        better: String,
+        /// The method it is compared with.
+        worse: String,
+        /// The QoI, by name.
+        qoi: String,
+    },
     /// The two methods give the same mean (relative difference ≤ 1e-6 at every shared
     /// budget, both QoIs).
-    SameMean { methods: [String; 2] },
+    SameMean {
+        /// The two methods, by their names in the study.
+        methods: [String; 2],
+    },
     /// At every shared budget, `better` has the smaller error on most of `measures` × QoIs.
-    SmallerError { better: String, worse: String, measures: Vec<Measure> },
+    SmallerError {
+        /// The method said to have the smaller error, by its name in the study.
+        better: String,
+        /// The method it is compared with.
+        worse: String,
+        /// The risk measures compared.
+        measures: Vec<Measure>,
+    },
     /// `measure` of `qoi` is the hardest: its median final error over the methods is the
     /// largest (module docs).
-    Hardest { qoi: String, measure: Measure },
+    Hardest {
+        /// The QoI, by name.
+        qoi: String,
+        /// The risk measure.
+        measure: Measure,
+    },
 }
 
 /// One finding: the published sentence and its test.
@@ -269,6 +294,8 @@ fn check<'a>(
                     let Some(a) = mine.iter().find(|a| a.runs >= b.runs) else { continue };
                     for q in 0..r.qois.len() {
                         let h = r.truth.relative_half_widths(q);
+                        // k is the risk measure (mean, std, p95) in `h` and in both errors.
+                        #[allow(clippy::needless_range_loop)]
                         for k in 0..3 {
                             let (Some(ea), Some(eb)) = (a.relative_error.get(q), b.relative_error.get(q)) else { continue };
                             let (ea, eb) = (ea.as_array()[k].max(h[k]), eb.as_array()[k].max(h[k]));

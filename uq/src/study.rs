@@ -300,6 +300,7 @@ impl Study {
             }
         }
         if let Some(n) = &self.nipc {
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // refuses NaN as well as values below 1
             if !(n.oversampling >= 1.0) {
                 return Err(UqError::setting("nipc.oversampling", n.oversampling, "must be ≥ 1"));
             }

@@ -66,6 +66,7 @@ impl GroundTruth {
         if self.replicates == 0 || (2..8).contains(&self.replicates) {
             return Err(UqError::setting("ground_truth.replicates", self.replicates, "use 1 (one design) or at least 8 scramblings"));
         }
+        #[allow(clippy::manual_is_multiple_of)] // keeps the workspace's rust-version 1.85
         if self.replicates > 1 && (self.sobol_runs % self.replicates != 0 || self.sobol_runs / self.replicates < 32) {
             return Err(UqError::setting(
                 "ground_truth.replicates",

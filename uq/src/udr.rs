@@ -79,9 +79,9 @@ pub fn univariate_runs(engine: &Engine, n: usize, want_gradient: bool, method: &
     }
     let mut pts = vec![center.clone()];
     for i in 0..d {
-        for k in 0..n {
+        for &x in &nodes[i] {
             let mut p = center.clone();
-            p[i] = nodes[i][k];
+            p[i] = x;
             pts.push(p);
         }
     }
