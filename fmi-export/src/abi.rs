@@ -45,11 +45,11 @@ pub enum Fmi2Status {
     /// step (or compute a requested value); the master may retry with a smaller step or
     /// stop. The instance stays usable.
     Discard = 2,
-    /// `fmi2Error`: the call failed and the instance cannot continue the simulation; only
-    /// `fmi2FreeInstance`, `fmi2Reset` and the getters for debugging remain allowed.
+    /// `fmi2Error`: the call failed and the simulation cannot go on with this instance; it
+    /// can only be reset or freed (or restored from a saved FMU state).
     Error = 3,
     /// `fmi2Fatal`: the model computations are irreparably corrupted, for all instances of
-    /// the FMU; only `fmi2FreeInstance` remains allowed.
+    /// the FMU; no further function of any of them may be called.
     Fatal = 4,
     /// `fmi2Pending`: an asynchronous `fmi2DoStep` is still running (Co-Simulation,
     /// `canRunAsynchronuously`); the slave calls `stepFinished` when done.
@@ -126,13 +126,13 @@ pub type Fmi2StepFinished = unsafe extern "C" fn(env: Fmi2ComponentEnvironment, 
 #[derive(Clone, Copy)]
 pub struct Fmi2CallbackFunctions {
     /// `logger`: the importer's message sink; the FMU passes `component_environment`, its
-    /// instance name, the status, a log category and a printf-style message. Required by
-    /// the standard (a null logger makes `fmi2Instantiate` fail).
+    /// instance name, the status, a log category and a printf-style message (this layer
+    /// reports nothing when it is null).
     pub logger: Option<Fmi2CallbackLogger>,
-    /// `allocateMemory`: `calloc`-like allocator (zeroed array of `nobj` objects of `size`
-    /// bytes) the FMU must use for memory it hands out; required in FMI 2.0.
+    /// `allocateMemory`: the importer's `calloc`-like allocator (a zeroed array of `nobj`
+    /// objects of `size` bytes, or null) for memory the FMU takes from the importer.
     pub allocate_memory: Option<Fmi2CallbackAllocateMemory>,
-    /// `freeMemory`: releases memory obtained from `allocate_memory`; required in FMI 2.0.
+    /// `freeMemory`: releases memory obtained from `allocate_memory`.
     pub free_memory: Option<Fmi2CallbackFreeMemory>,
     /// `stepFinished`: optional; called by a slave that runs `fmi2DoStep` asynchronously
     /// when the step has finished.
