@@ -63,7 +63,7 @@ pub enum UqError {
     /// A distribution parameter is invalid (for example lower ≥ upper, std ≤ 0).
     #[error("invalid distribution for `{what}`: {reason}")]
     Distribution {
-        /// The input (or distribution) concerned.
+        /// The name of the input whose distribution it is.
         what: String,
         /// What is wrong with its parameters.
         reason: String,
@@ -111,7 +111,7 @@ pub enum UqError {
     /// A file could not be read or written.
     #[error("{action} `{path}`: {source}")]
     Io {
-        /// What was being done, e.g. `reading`.
+        /// What was being done, e.g. `read results file`.
         action: String,
         /// The file or folder.
         path: PathBuf,
