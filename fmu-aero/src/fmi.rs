@@ -1,5 +1,5 @@
 //! The FMI 2.0 Co-Simulation adapter of the aerodynamic unit: a thin layer that maps the
-//! variable table (DESIGN.md section 3) onto [`AeroConfig`] and [`AeroSolver`].
+//! variable table (docs/design.md section 3) onto [`AeroConfig`] and [`AeroSolver`].
 //!
 //! Parameters: `V_inf`, `alpha_deg`, `rho`, `dynamic_pressure_speed`, `gust_convention`,
 //! `gust_length`, `gust_peak`, `gust_onset`, the `wing.*` geometry, `time_step` (internal step), `wake_rows`, `tangents`. Outputs: the panel
@@ -14,9 +14,14 @@ use wing::fmi::{tangent_prefix, PanelVars, WingParams, LOAD_GRID, TANGENT_PARAME
 
 /// Scalar outputs of one set of loads.
 pub struct LoadVars {
+    /// The panel forces `{prefix}Fx[i,j]`, `Fy`, `Fz` [N] on the load grid.
     pub panels: PanelVars,
+    /// `{prefix}lift`: lift of the half wing, normal to the free stream [N].
     pub lift: RealRef,
+    /// `{prefix}CL`: lift coefficient on the half-wing area [-].
     pub cl: RealRef,
+    /// `{prefix}root_bending_moment`: aerodynamic bending moment about the x axis at the
+    /// root, y = 0 [N·m].
     pub root_bending_moment: RealRef,
 }
 

@@ -1,4 +1,4 @@
-//! Vertical gust convected with the free stream (DESIGN.md section 4; Hoblit, *Gust Loads
+//! Vertical gust convected with the free stream (docs/design.md section 4; Hoblit, *Gust Loads
 //! on Aircraft*, section 2.3; Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, section 5-7
 //! for the sharp-edged gust).
 //!
@@ -120,6 +120,9 @@ mod tests {
     }
 
     #[test]
+    // k is the tangent lane (V_inf, gust_length, gust_peak) of both the dual number and the
+    // difference quotients, and names the failing lane.
+    #[allow(clippy::needless_range_loop)]
     fn seeded_tangents_match_finite_differences() {
         let cfg = GustConfig::default();
         let (x, t) = (0.8, 0.1);

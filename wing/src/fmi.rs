@@ -1,4 +1,4 @@
-//! The FMI face of the shared geometry (DESIGN.md section 3): the `wing.*` parameters and the
+//! The FMI face of the shared geometry (docs/design.md section 3): the `wing.*` parameters and the
 //! per-panel load-grid variables, declared once here so that the aerodynamic and the
 //! structural unit (and any alternative structural unit built on this crate) use the same
 //! names, units, defaults and value layout.
@@ -9,16 +9,22 @@ use fmi_export::{Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Va
 /// Handles of the `wing.*` geometry parameters.
 #[derive(Debug, Clone)]
 pub struct WingParams {
+    /// `wing.semi_span`: half span b/2 [m].
     pub semi_span: RealRef,
+    /// `wing.root_chord`: root chord c_r [m].
     pub root_chord: RealRef,
+    /// `wing.taper`: taper ratio λ = c_t / c_r [-].
     pub taper: RealRef,
+    /// `wing.sweep_le_deg`: leading-edge sweep Λ_LE [deg].
     pub sweep_le_deg: RealRef,
+    /// `wing.dihedral_deg`: dihedral Γ [deg].
     pub dihedral_deg: RealRef,
+    /// `wing.section`: the section name, parsed by [`Section::parse`].
     pub section: StringRef,
 }
 
 impl WingParams {
-    /// Declares the six parameters with the baseline-wing defaults (DESIGN.md section 4).
+    /// Declares the six parameters with the baseline-wing defaults (docs/design.md section 4).
     pub fn declare(t: &mut TableBuilder) -> Self {
         let p = Planform::default();
         WingParams {
@@ -66,14 +72,21 @@ impl WingParams {
 /// channel `tangent[k].Fx[i,j]`, or displacements `ux[i,j]` ...), index `i * ns + j`.
 #[derive(Debug, Clone)]
 pub struct PanelVars {
+    /// The x (streamwise, aft) components, one per panel, index `i * ns + j`.
     pub x: Vec<RealRef>,
+    /// The y (spanwise, towards the tip) components, one per panel, index `i * ns + j`.
     pub y: Vec<RealRef>,
+    /// The z (up) components, one per panel, index `i * ns + j`.
     pub z: Vec<RealRef>,
 }
 
 impl PanelVars {
     /// Declares `{prefix}{names[c]}[i,j]` for the three components c over an `nc` x `ns` grid.
     /// Inputs get start 0.
+    // Eight arguments, each a distinct attribute of the variable family. A parameter struct
+    // would read better but changes the interface the structural unit (fmu-struct) calls;
+    // kept until that crate moves with it.
+    #[allow(clippy::too_many_arguments)]
     pub fn declare(t: &mut TableBuilder, prefix: &str, names: [&str; 3], kind: Kind, unit: &str, what: &str, nc: usize, ns: usize) -> Self {
         let start = matches!(kind.causality, fmi_export::model_description::Causality::Input).then_some(0.0);
         let mut comp = |c: usize, axis: &str| {
@@ -109,7 +122,7 @@ impl PanelVars {
 }
 
 /// Names of the three sensitivity parameters the tangent channels k = 1..3 follow
-/// (DESIGN.md section 3).
+/// (docs/design.md section 3).
 pub const TANGENT_PARAMETERS: [&str; 3] = ["V_inf", "gust_length", "gust_peak"];
 
 /// Prefix of tangent channel `k` (0-based): `tangent[k+1].`.
@@ -117,7 +130,7 @@ pub fn tangent_prefix(k: usize) -> String {
     format!("tangent[{}].", k + 1)
 }
 
-/// The load grid of the FMU interface, chordwise x spanwise panels (DESIGN.md section 4:
+/// The load grid of the FMU interface, chordwise x spanwise panels (docs/design.md section 4:
 /// nc = 6, ns = 24). It fixes the variable list of both units, so it is a constant of the
 /// interface rather than a parameter.
 pub const LOAD_GRID: (usize, usize) = (6, 24);

@@ -1,9 +1,9 @@
-//! Wing geometry shared by the aerodynamic and the structural unit (DESIGN.md sections 3-4).
+//! Wing geometry shared by the aerodynamic and the structural unit (docs/design.md sections 3-4).
 //!
 //! One source for the planform, the section (NACA 4-digit or tabulated), the vortex-lattice
 //! grid and the load points, so that both units agree on where every load acts.
 //!
-//! Frame (DESIGN.md section 3): x aft (streamwise), y along the half span from the symmetry
+//! Frame (docs/design.md section 3): x aft (streamwise), y along the half span from the symmetry
 //! plane (root at y = 0, tip at y = b/2), z up; SI units.
 
 pub mod airfoil;
@@ -26,14 +26,30 @@ use thiserror::Error;
 /// A geometry parameter that cannot describe a wing.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum GeometryError {
+    /// A planform parameter outside its physical range (see [`Planform::validate`]).
     #[error("wing parameter `{name}` = {value} is not physical: {why}")]
-    Parameter { name: &'static str, value: f64, why: &'static str },
+    Parameter {
+        /// The FMI parameter name, e.g. `wing.taper`.
+        name: &'static str,
+        /// The refused value, in the parameter's unit (m, -, deg).
+        value: f64,
+        /// The admissible range, in words.
+        why: &'static str,
+    },
+    /// A section code that is not a valid NACA 4-digit designation (the offending text).
     #[error("`{0}` is not a NACA 4-digit code (four digits, thickness > 0, e.g. 2417)")]
     Naca(String),
+    /// A `wing.section` value naming no known section (the offending text).
     #[error("`wing.section` = {0:?} is not a known section: give a NACA 4-digit code (`NACA 2417`) or `LS(1)-0417`")]
     Section(String),
+    /// A vortex-lattice size with an empty direction.
     #[error("lattice size {nc} x {ns} is not allowed: both counts must be at least 1")]
-    Lattice { nc: usize, ns: usize },
+    Lattice {
+        /// Requested number of chordwise panels.
+        nc: usize,
+        /// Requested number of spanwise panels.
+        ns: usize,
+    },
 }
 
 /// The whole wing: planform and section.
@@ -71,7 +87,7 @@ impl Wing {
         [self.planform.x_le(y) + xc * c, y, self.planform.z_le(y) + zc * c]
     }
 
-    /// The `nc` x `ns` vortex-lattice grid on the mean camber surface (DESIGN.md section 4).
+    /// The `nc` x `ns` vortex-lattice grid on the mean camber surface (docs/design.md section 4).
     pub fn lattice(&self, nc: usize, ns: usize) -> Result<Lattice, GeometryError> {
         Lattice::new(self, nc, ns)
     }
