@@ -2,5 +2,8 @@
 
 fn main() {
     println!("cargo:rerun-if-changed=csrc/logger.c");
-    cc::Build::new().file("csrc/logger.c").warnings(true).compile("gust_master_logger");
+    cc::Build::new()
+        .file("csrc/logger.c")
+        .warnings(true)
+        .compile("gust_master_logger");
 }

@@ -26,7 +26,11 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Runs `f` on the live instance behind `c`, turning errors and panics into a logged status.
-fn with_instance<U: Unit>(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance<U>) -> CallResult) -> c_int {
+fn with_instance<U: Unit>(
+    c: Fmi2Component,
+    func: &str,
+    f: impl FnOnce(&mut Instance<U>) -> CallResult,
+) -> c_int {
     if c.is_null() || !instance::is_live(c as usize) {
         // No instance, so no logger to report through.
         return Fmi2Status::Error as c_int;
@@ -41,12 +45,20 @@ fn with_instance<U: Unit>(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Inst
     let status = match outcome {
         Ok(Ok(s)) => s,
         Ok(Err(e)) => {
-            log_guarded(&inst.ctx.logger, e.status, &format!("{func}: {}", e.message));
+            log_guarded(
+                &inst.ctx.logger,
+                e.status,
+                &format!("{func}: {}", e.message),
+            );
             e.status
         }
         Err(p) => {
             let msg = panic_text(p.as_ref());
-            log_guarded(&inst.ctx.logger, Fmi2Status::Error, &format!("{func}: internal error (panic caught): {msg}"));
+            log_guarded(
+                &inst.ctx.logger,
+                Fmi2Status::Error,
+                &format!("{func}: internal error (panic caught): {msg}"),
+            );
             inst.state = State::Error;
             Fmi2Status::Error
         }
@@ -140,15 +152,27 @@ pub unsafe fn instantiate<U: Unit>(
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
     let r = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a non-null `functions` points to the importer's `fmi2CallbackFunctions`,
-        // valid during the call (FMI 2.0.2 section 2.1.5); the struct is `Copy` and
-        // `#[repr(C)]` with the layout of the C struct, so reading it by value is sound.
-        let callbacks = if functions.is_null() { None } else { Some(unsafe { *functions }) };
+        let callbacks = if functions.is_null() {
+            None
+        } else {
+            // SAFETY: a non-null `functions` points to the importer's `fmi2CallbackFunctions`,
+            // valid during the call (FMI 2.0.2 section 2.1.5); the struct is `Copy` and
+            // `#[repr(C)]` with the layout of the C struct, so reading it by value is sound.
+            Some(unsafe { *functions })
+        };
         // SAFETY: `instanceName` is null or a NUL-terminated string valid during the call.
         let name = unsafe { opt_str(instance_name) }.unwrap_or("").to_string();
-        let logger = Logger::new(callbacks, if name.is_empty() { "?" } else { &name }, logging_on != 0);
+        let logger = Logger::new(
+            callbacks,
+            if name.is_empty() { "?" } else { &name },
+            logging_on != 0,
+        );
         let fail = |msg: String| {
-            log_guarded(&logger, Fmi2Status::Error, &format!("fmi2Instantiate: {msg}"));
+            log_guarded(
+                &logger,
+                Fmi2Status::Error,
+                &format!("fmi2Instantiate: {msg}"),
+            );
             std::ptr::null_mut()
         };
         if callbacks.is_none() {
@@ -159,12 +183,21 @@ pub unsafe fn instantiate<U: Unit>(
         }
         let desc = desc();
         if fmu_type != FMI2_CO_SIMULATION {
-            return fail(format!("fmuType {fmu_type} requested, but {} is a Co-Simulation FMU only", desc.info.model_identifier));
+            return fail(format!(
+                "fmuType {fmu_type} requested, but {} is a Co-Simulation FMU only",
+                desc.info.model_identifier
+            ));
         }
         // SAFETY: `fmuGUID` is null or a NUL-terminated string valid during the call.
         match unsafe { opt_str(guid) } {
             Some(g) if g == desc.guid() => {}
-            other => return fail(format!("GUID {:?} does not match this binary's {}", other.unwrap_or("<null>"), desc.guid())),
+            other => {
+                return fail(format!(
+                    "GUID {:?} does not match this binary's {}",
+                    other.unwrap_or("<null>"),
+                    desc.guid()
+                ))
+            }
         }
         // SAFETY: `fmuResourceLocation` is null or a NUL-terminated string valid during the call.
         let resources = match unsafe { opt_str(resource_location) } {
@@ -172,12 +205,23 @@ pub unsafe fn instantiate<U: Unit>(
             Some(uri) => match crate::resource::uri_to_path(uri) {
                 Ok(p) => Some(p),
                 Err(e) => {
-                    log_guarded(&logger, Fmi2Status::Warning, &format!("fmi2Instantiate: {e}; the unit runs without resources"));
+                    log_guarded(
+                        &logger,
+                        Fmi2Status::Warning,
+                        &format!("fmi2Instantiate: {e}; the unit runs without resources"),
+                    );
                     None
                 }
             },
         };
-        let ctx = Context { instance_name: name, resources, start_time: 0.0, stop_time: None, tolerance: None, logger };
+        let ctx = Context {
+            instance_name: name,
+            resources,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            logger,
+        };
         let boxed = Box::new(Instance::<U>::new(desc, ctx));
         let ptr = Box::into_raw(boxed) as Fmi2Component;
         instance::register(ptr as usize);
@@ -194,25 +238,34 @@ pub unsafe fn free_instance<U: Unit>(c: Fmi2Component) {
     if c.is_null() || !instance::unregister(c as usize) {
         return;
     }
-    // SAFETY: `c` was live in the registry, so it is a pointer from `Box::into_raw` of an
-    // `Instance<U>` in `instantiate::<U>` (one unit type per library); removing it from the
-    // registry above makes this the only release, and no other call may use it any more.
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c as *mut Instance<U>) })));
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` was live in the registry, so it is a pointer from `Box::into_raw` of an
+        // `Instance<U>` in `instantiate::<U>` (one unit type per library); removing it from
+        // the registry above makes this the only release, and no other call may use it.
+        drop(unsafe { Box::from_raw(c as *mut Instance<U>) })
+    }));
 }
 
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_debug_logging<U: Unit>(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> c_int {
+pub unsafe fn set_debug_logging<U: Unit>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> c_int {
     with_instance::<U>(c, "fmi2SetDebugLogging", |inst| {
         // SAFETY: FMI 2.0.2 section 2.1.5: `categories` holds `nCategories` strings, valid
         // during the call.
-        let cats = unsafe { slice(categories, n) }.ok_or_else(|| CallError::error(format!("categories is null but nCategories = {n}")))?;
+        let cats = unsafe { slice(categories, n) }
+            .ok_or_else(|| CallError::error(format!("categories is null but nCategories = {n}")))?;
         let mut names = Vec::with_capacity(n);
         for &p in cats {
             // SAFETY: each category is null or a NUL-terminated string valid during the call.
-            let name = unsafe { opt_str(p) }.ok_or_else(|| CallError::error("a category name is null or not UTF-8"))?;
+            let name = unsafe { opt_str(p) }
+                .ok_or_else(|| CallError::error("a category name is null or not UTF-8"))?;
             if !crate::logging::CATEGORIES.iter().any(|(c, _)| *c == name) {
                 return Err(CallError::error(format!("unknown log category `{name}`")));
             }
@@ -228,11 +281,20 @@ pub unsafe fn set_debug_logging<U: Unit>(c: Fmi2Component, on: Fmi2Boolean, n: u
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn setup_experiment<U: Unit>(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> c_int {
+pub unsafe fn setup_experiment<U: Unit>(
+    c: Fmi2Component,
+    tol_defined: Fmi2Boolean,
+    tol: f64,
+    start: f64,
+    stop_defined: Fmi2Boolean,
+    stop: f64,
+) -> c_int {
     with_instance::<U>(c, "fmi2SetupExperiment", |inst| {
         inst.require("fmi2SetupExperiment", &[State::Instantiated])?;
         if !start.is_finite() || (stop_defined != 0 && !(stop.is_finite() && stop >= start)) {
-            return Err(CallError::error(format!("start time {start} / stop time {stop} are not a valid interval")));
+            return Err(CallError::error(format!(
+                "start time {start} / stop time {stop} are not a valid interval"
+            )));
         }
         inst.ctx.start_time = start;
         inst.ctx.stop_time = (stop_defined != 0).then_some(stop);
@@ -297,16 +359,38 @@ pub unsafe fn reset<U: Unit>(c: Fmi2Component) -> c_int {
     })
 }
 
-const READABLE: [State; 5] = [State::Instantiated, State::InitializationMode, State::StepComplete, State::StepFailed, State::Terminated];
+const READABLE: [State; 5] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+];
 
 /// The variable of base type `slot` with value reference `vr`, or an error naming it.
-fn variable<U: Unit>(inst: &Instance<U>, s: usize, vr: u32) -> Result<&'static ScalarVariable, CallError> {
+fn variable<U: Unit>(
+    inst: &Instance<U>,
+    s: usize,
+    vr: u32,
+) -> Result<&'static ScalarVariable, CallError> {
     let desc: &'static Description<U::Vars> = inst.desc;
-    desc.table.lookup(s, vr).ok_or_else(|| CallError::error(format!("unknown {} value reference {vr}", ["Real", "Integer", "Boolean", "String"][s])))
+    desc.table.lookup(s, vr).ok_or_else(|| {
+        CallError::error(format!(
+            "unknown {} value reference {vr}",
+            ["Real", "Integer", "Boolean", "String"][s]
+        ))
+    })
 }
 
 /// Shared body of the four `fmi2Get*` functions.
-fn get<U: Unit, T>(inst: &mut Instance<U>, func: &str, s: usize, vrs: &[u32], out: &mut [T], read: impl Fn(&Instance<U>, usize) -> T) -> CallResult {
+fn get<U: Unit, T>(
+    inst: &mut Instance<U>,
+    func: &str,
+    s: usize,
+    vrs: &[u32],
+    out: &mut [T],
+    read: impl Fn(&Instance<U>, usize) -> T,
+) -> CallResult {
     inst.require(func, &READABLE)?;
     inst.ensure_initialized()?;
     for (k, &vr) in vrs.iter().enumerate() {
@@ -318,11 +402,20 @@ fn get<U: Unit, T>(inst: &mut Instance<U>, func: &str, s: usize, vrs: &[u32], ou
 
 /// Shared body of the four `fmi2Set*` functions: checks every reference and its
 /// settability first, so a refused call changes nothing.
-fn set<U: Unit, T: Copy>(inst: &mut Instance<U>, func: &str, s: usize, vrs: &[u32], vals: &[T], check: impl Fn(&ScalarVariable, T) -> Result<(), String>, write: impl Fn(&mut Instance<U>, usize, T)) -> CallResult {
+fn set<U: Unit, T: Copy>(
+    inst: &mut Instance<U>,
+    func: &str,
+    s: usize,
+    vrs: &[u32],
+    vals: &[T],
+    check: impl Fn(&ScalarVariable, T) -> Result<(), String>,
+    write: impl Fn(&mut Instance<U>, usize, T),
+) -> CallResult {
     for (&vr, &v) in vrs.iter().zip(vals) {
         let var = variable(inst, s, vr)?;
         inst.check_settable(&var.name, var.causality, var.variability)?;
-        check(var, v).map_err(|why| CallError::error(format!("{func}: variable `{}`: {why}", var.name)))?;
+        check(var, v)
+            .map_err(|why| CallError::error(format!("{func}: variable `{}`: {why}", var.name)))?;
     }
     for (&vr, &v) in vrs.iter().zip(vals) {
         write(inst, vr as usize, v);
@@ -359,8 +452,15 @@ macro_rules! getter_setter {
     };
 }
 
-getter_setter!(get_real, set_real, Fmi2Real, 0, "fmi2GetReal", "fmi2SetReal",
-    |i, k| i.values.real[k], |i, k, v| i.values.real[k] = v,
+getter_setter!(
+    get_real,
+    set_real,
+    Fmi2Real,
+    0,
+    "fmi2GetReal",
+    "fmi2SetReal",
+    |i, k| i.values.real[k],
+    |i, k, v| i.values.real[k] = v,
     |var: &ScalarVariable, v: f64| {
         if v.is_nan() {
             return Err("NaN is not a value".into());
@@ -371,9 +471,17 @@ getter_setter!(get_real, set_real, Fmi2Real, 0, "fmi2GetReal", "fmi2SetReal",
             }
         }
         Ok(())
-    });
-getter_setter!(get_integer, set_integer, Fmi2Integer, 1, "fmi2GetInteger", "fmi2SetInteger",
-    |i, k| i.values.integer[k], |i, k, v| i.values.integer[k] = v,
+    }
+);
+getter_setter!(
+    get_integer,
+    set_integer,
+    Fmi2Integer,
+    1,
+    "fmi2GetInteger",
+    "fmi2SetInteger",
+    |i, k| i.values.integer[k],
+    |i, k, v| i.values.integer[k] = v,
     |var: &ScalarVariable, v: i32| {
         if let VariableKind::Integer(a) = &var.kind {
             if a.min.is_some_and(|m| v < m) || a.max.is_some_and(|m| v > m) {
@@ -381,16 +489,30 @@ getter_setter!(get_integer, set_integer, Fmi2Integer, 1, "fmi2GetInteger", "fmi2
             }
         }
         Ok(())
-    });
-getter_setter!(get_boolean, set_boolean, Fmi2Boolean, 2, "fmi2GetBoolean", "fmi2SetBoolean",
-    |i, k| i.values.boolean[k] as Fmi2Boolean, |i, k, v| i.values.boolean[k] = v != FMI2_FALSE,
-    |_var: &ScalarVariable, _v: Fmi2Boolean| Ok(()));
+    }
+);
+getter_setter!(
+    get_boolean,
+    set_boolean,
+    Fmi2Boolean,
+    2,
+    "fmi2GetBoolean",
+    "fmi2SetBoolean",
+    |i, k| i.values.boolean[k] as Fmi2Boolean,
+    |i, k, v| i.values.boolean[k] = v != FMI2_FALSE,
+    |_var: &ScalarVariable, _v: Fmi2Boolean| Ok(())
+);
 
 /// `fmi2GetString`: the returned pointers stay valid until the next call on this instance.
 ///
 /// # Safety
 /// FMI pointers: `vr` and `value` hold `nvr` elements.
-pub unsafe fn get_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> c_int {
+pub unsafe fn get_string<U: Unit>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> c_int {
     with_instance::<U>(c, "fmi2GetString", |inst| {
         // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
         // the call.
@@ -399,8 +521,13 @@ pub unsafe fn get_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReferenc
         // nothing else accesses during the call.
         let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
         let mut texts = vec![String::new(); nvr];
-        get(inst, "fmi2GetString", 3, vrs, &mut texts, |i, k| i.values.string[k].clone())?;
-        inst.string_out = texts.into_iter().map(|t| CString::new(t.replace('\0', "?")).unwrap_or_default()).collect();
+        get(inst, "fmi2GetString", 3, vrs, &mut texts, |i, k| {
+            i.values.string[k].clone()
+        })?;
+        inst.string_out = texts
+            .into_iter()
+            .map(|t| CString::new(t.replace('\0', "?")).unwrap_or_default())
+            .collect();
         for (o, s) in out.iter_mut().zip(&inst.string_out) {
             *o = s.as_ptr();
         }
@@ -412,7 +539,12 @@ pub unsafe fn get_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReferenc
 ///
 /// # Safety
 /// FMI pointers: `vr` and `value` hold `nvr` elements, each a NUL-terminated string.
-pub unsafe fn set_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> c_int {
+pub unsafe fn set_string<U: Unit>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> c_int {
     with_instance::<U>(c, "fmi2SetString", |inst| {
         // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
         // the call.
@@ -423,10 +555,22 @@ pub unsafe fn set_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReferenc
         for &p in ptrs {
             // SAFETY: each value is null or a NUL-terminated string valid during the call;
             // it is copied before the call returns.
-            texts.push(unsafe { opt_str(p) }.ok_or_else(|| CallError::error("fmi2SetString: a value is null or not UTF-8"))?.to_string());
+            texts.push(
+                unsafe { opt_str(p) }
+                    .ok_or_else(|| CallError::error("fmi2SetString: a value is null or not UTF-8"))?
+                    .to_string(),
+            );
         }
         let idx: Vec<usize> = (0..nvr).collect();
-        set(inst, "fmi2SetString", 3, vrs, &idx, |_, _| Ok(()), |i, k, j| i.values.string[k] = texts[j].clone())
+        set(
+            inst,
+            "fmi2SetString",
+            3,
+            vrs,
+            &idx,
+            |_, _| Ok(()),
+            |i, k, j| i.values.string[k] = texts[j].clone(),
+        )
     })
 }
 
@@ -434,14 +578,23 @@ pub unsafe fn set_string<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReferenc
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn do_step<U: Unit>(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> c_int {
+pub unsafe fn do_step<U: Unit>(
+    c: Fmi2Component,
+    t: f64,
+    h: f64,
+    _no_set_prior: Fmi2Boolean,
+) -> c_int {
     with_instance::<U>(c, "fmi2DoStep", |inst| {
         inst.require("fmi2DoStep", &[State::StepComplete])?;
         if !(h > 0.0 && h.is_finite() && t.is_finite()) {
-            return Err(CallError::error(format!("communication step size {h} at t = {t} must be finite and > 0")));
+            return Err(CallError::error(format!(
+                "communication step size {h} at t = {t} must be finite and > 0"
+            )));
         }
         let Some(unit) = inst.unit.as_mut() else {
-            return Err(CallError::error("the model was not built (initialisation failed?)"));
+            return Err(CallError::error(
+                "the model was not built (initialisation failed?)",
+            ));
         };
         // A panic inside the unit leaves it in an unknown state: the guard marks the instance failed.
         inst.state = State::StepFailed;
@@ -458,7 +611,9 @@ pub unsafe fn do_step<U: Unit>(c: Fmi2Component, t: f64, h: f64, _no_set_prior: 
 /// # Safety
 /// FMI pointers.
 pub unsafe fn unsupported<U: Unit>(c: Fmi2Component, func: &str, why: &str) -> c_int {
-    with_instance::<U>(c, func, |_| Err(CallError::error(format!("not supported: {why}"))))
+    with_instance::<U>(c, func, |_| {
+        Err(CallError::error(format!("not supported: {why}")))
+    })
 }
 
 /// `fmi2GetStatus` and `fmi2Get{Integer,String}Status`: there is never an asynchronous step
@@ -467,7 +622,11 @@ pub unsafe fn unsupported<U: Unit>(c: Fmi2Component, func: &str, why: &str) -> c
 /// # Safety
 /// FMI pointers.
 pub unsafe fn get_status_discard<U: Unit>(c: Fmi2Component, func: &str) -> c_int {
-    with_instance::<U>(c, func, |_| Err(CallError::discard("no asynchronous step is pending (canRunAsynchronuously=false)")))
+    with_instance::<U>(c, func, |_| {
+        Err(CallError::discard(
+            "no asynchronous step is pending (canRunAsynchronuously=false)",
+        ))
+    })
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` gives the current communication point.
@@ -480,7 +639,9 @@ pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mu
             return Err(CallError::error("value is a null pointer"));
         }
         if kind != Fmi2StatusKind::LastSuccessfulTime as c_int {
-            return Err(CallError::discard(format!("status kind {kind} is not available")));
+            return Err(CallError::discard(format!(
+                "status kind {kind} is not available"
+            )));
         }
         // SAFETY: `value` is non-null (checked above) and, by the FMI contract, points to an
         // `fmi2Real` the caller owns for the duration of the call.
@@ -493,13 +654,19 @@ pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mu
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_boolean_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> c_int {
+pub unsafe fn get_boolean_status<U: Unit>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> c_int {
     with_instance::<U>(c, "fmi2GetBooleanStatus", |_| {
         if value.is_null() {
             return Err(CallError::error("value is a null pointer"));
         }
         if kind != Fmi2StatusKind::Terminated as c_int {
-            return Err(CallError::discard(format!("status kind {kind} is not available")));
+            return Err(CallError::discard(format!(
+                "status kind {kind} is not available"
+            )));
         }
         // SAFETY: `value` is non-null (checked above) and, by the FMI contract, points to an
         // `fmi2Boolean` the caller owns for the duration of the call.

@@ -9,12 +9,14 @@ macro_rules! export_fmu {
         #[doc(hidden)]
         pub mod __fmi2_exports {
             use super::*;
+            use std::ffi::{c_char, c_int};
             use $crate::abi::*;
             use $crate::entry;
-            use std::ffi::{c_char, c_int};
             type U = $unit;
 
-            static DESCRIPTION: std::sync::OnceLock<$crate::Description<<U as $crate::Unit>::Vars>> = std::sync::OnceLock::new();
+            static DESCRIPTION: std::sync::OnceLock<
+                $crate::Description<<U as $crate::Unit>::Vars>,
+            > = std::sync::OnceLock::new();
 
             fn description() -> &'static $crate::Description<<U as $crate::Unit>::Vars> {
                 DESCRIPTION.get_or_init(<U as $crate::Unit>::describe)
@@ -24,7 +26,8 @@ macro_rules! export_fmu {
             /// describing the unit panicked).
             #[no_mangle]
             pub extern "C" fn gust_fmu_model_description() -> *const c_char {
-                std::panic::catch_unwind(|| description().xml().as_ptr()).unwrap_or(std::ptr::null())
+                std::panic::catch_unwind(|| description().xml().as_ptr())
+                    .unwrap_or(std::ptr::null())
             }
 
             #[no_mangle]
@@ -36,7 +39,12 @@ macro_rules! export_fmu {
                 entry::get_version()
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> c_int {
                 entry::set_debug_logging::<U>(c, on, n, cats)
             }
             #[no_mangle]
@@ -49,14 +57,30 @@ macro_rules! export_fmu {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                entry::instantiate::<U>(description, name, ty, guid, res, functions, visible, logging_on)
+                entry::instantiate::<U>(
+                    description,
+                    name,
+                    ty,
+                    guid,
+                    res,
+                    functions,
+                    visible,
+                    logging_on,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
                 entry::free_instance::<U>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_def: Fmi2Boolean, tol: f64, start: f64, stop_def: Fmi2Boolean, stop: f64) -> c_int {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_def: Fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_def: Fmi2Boolean,
+                stop: f64,
+            ) -> c_int {
                 entry::setup_experiment::<U>(c, tol_def, tol, start, stop_def, stop)
             }
             #[no_mangle]
@@ -76,39 +100,82 @@ macro_rules! export_fmu {
                 entry::reset::<U>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Real,
+            ) -> c_int {
                 entry::get_real::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Integer) -> c_int {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Integer,
+            ) -> c_int {
                 entry::get_integer::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> c_int {
                 entry::get_boolean::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> c_int {
                 entry::get_string::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Real,
+            ) -> c_int {
                 entry::set_real::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Integer) -> c_int {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Integer,
+            ) -> c_int {
                 entry::set_integer::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> c_int {
                 entry::set_boolean::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> c_int {
                 entry::set_string::<U>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, _s: *mut Fmi2FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: Fmi2Component,
+                _s: *mut Fmi2FmuState,
+            ) -> c_int {
                 entry::unsupported::<U>(c, "fmi2GetFMUstate", "canGetAndSetFMUstate=\"false\"")
             }
             #[no_mangle]
@@ -116,20 +183,49 @@ macro_rules! export_fmu {
                 entry::unsupported::<U>(c, "fmi2SetFMUstate", "canGetAndSetFMUstate=\"false\"")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, _s: *mut Fmi2FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: Fmi2Component,
+                _s: *mut Fmi2FmuState,
+            ) -> c_int {
                 entry::unsupported::<U>(c, "fmi2FreeFMUstate", "canGetAndSetFMUstate=\"false\"")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, _s: Fmi2FmuState, _n: *mut usize) -> c_int {
-                entry::unsupported::<U>(c, "fmi2SerializedFMUstateSize", "canSerializeFMUstate=\"false\"")
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                _s: Fmi2FmuState,
+                _n: *mut usize,
+            ) -> c_int {
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2SerializedFMUstateSize",
+                    "canSerializeFMUstate=\"false\"",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, _s: Fmi2FmuState, _b: *mut Fmi2Byte, _n: usize) -> c_int {
-                entry::unsupported::<U>(c, "fmi2SerializeFMUstate", "canSerializeFMUstate=\"false\"")
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                _s: Fmi2FmuState,
+                _b: *mut Fmi2Byte,
+                _n: usize,
+            ) -> c_int {
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2SerializeFMUstate",
+                    "canSerializeFMUstate=\"false\"",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, _b: *const Fmi2Byte, _n: usize, _s: *mut Fmi2FmuState) -> c_int {
-                entry::unsupported::<U>(c, "fmi2DeSerializeFMUstate", "canSerializeFMUstate=\"false\"")
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                _b: *const Fmi2Byte,
+                _n: usize,
+                _s: *mut Fmi2FmuState,
+            ) -> c_int {
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2DeSerializeFMUstate",
+                    "canSerializeFMUstate=\"false\"",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -141,18 +237,47 @@ macro_rules! export_fmu {
                 _dv: *const Fmi2Real,
                 _dz: *mut Fmi2Real,
             ) -> c_int {
-                entry::unsupported::<U>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\"; use the tangent channels")
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative=\"false\"; use the tangent channels",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _o: *const Fmi2Integer, _v: *const Fmi2Real) -> c_int {
-                entry::unsupported::<U>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs=\"false\"")
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _o: *const Fmi2Integer,
+                _v: *const Fmi2Real,
+            ) -> c_int {
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2SetRealInputDerivatives",
+                    "canInterpolateInputs=\"false\"",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _o: *const Fmi2Integer, _v: *mut Fmi2Real) -> c_int {
-                entry::unsupported::<U>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=\"0\"")
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _o: *const Fmi2Integer,
+                _v: *mut Fmi2Real,
+            ) -> c_int {
+                entry::unsupported::<U>(
+                    c,
+                    "fmi2GetRealOutputDerivatives",
+                    "maxOutputDerivativeOrder=\"0\"",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_set_prior: Fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: f64,
+                h: f64,
+                no_set_prior: Fmi2Boolean,
+            ) -> c_int {
                 entry::do_step::<U>(c, t, h, no_set_prior)
             }
             #[no_mangle]
@@ -160,23 +285,43 @@ macro_rules! export_fmu {
                 entry::unsupported::<U>(c, "fmi2CancelStep", "canRunAsynchronuously=\"false\"")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, _k: c_int, _v: *mut c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                _k: c_int,
+                _v: *mut c_int,
+            ) -> c_int {
                 entry::get_status_discard::<U>(c, "fmi2GetStatus")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, k: c_int, v: *mut Fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                k: c_int,
+                v: *mut Fmi2Real,
+            ) -> c_int {
                 entry::get_real_status::<U>(c, k, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _k: c_int, _v: *mut Fmi2Integer) -> c_int {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                _k: c_int,
+                _v: *mut Fmi2Integer,
+            ) -> c_int {
                 entry::get_status_discard::<U>(c, "fmi2GetIntegerStatus")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, k: c_int, v: *mut Fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                k: c_int,
+                v: *mut Fmi2Boolean,
+            ) -> c_int {
                 entry::get_boolean_status::<U>(c, k, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, _k: c_int, _v: *mut Fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                _k: c_int,
+                _v: *mut Fmi2String,
+            ) -> c_int {
                 entry::get_status_discard::<U>(c, "fmi2GetStringStatus")
             }
         }

@@ -47,10 +47,16 @@ pub(crate) struct CallError {
 
 impl CallError {
     pub fn error(message: impl Into<String>) -> Self {
-        CallError { status: Fmi2Status::Error, message: message.into() }
+        CallError {
+            status: Fmi2Status::Error,
+            message: message.into(),
+        }
     }
     pub fn discard(message: impl Into<String>) -> Self {
-        CallError { status: Fmi2Status::Discard, message: message.into() }
+        CallError {
+            status: Fmi2Status::Discard,
+            message: message.into(),
+        }
     }
 }
 
@@ -117,7 +123,10 @@ impl<U: Unit> Instance<U> {
         if allowed.contains(&self.state) {
             Ok(())
         } else {
-            Err(CallError::error(format!("{func} is not allowed in state {:?}", self.state)))
+            Err(CallError::error(format!(
+                "{func} is not allowed in state {:?}",
+                self.state
+            )))
         }
     }
 
@@ -133,13 +142,26 @@ impl<U: Unit> Instance<U> {
 
     /// Checks that variable `name` with this causality/variability may be set now
     /// (FMI 2.0.2 section 4.2.4, table of allowed calls).
-    pub fn check_settable(&self, name: &str, causality: Causality, variability: Variability) -> Result<(), CallError> {
+    pub fn check_settable(
+        &self,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+    ) -> Result<(), CallError> {
         let before_init = matches!(self.state, State::Instantiated | State::InitializationMode);
         let ok = match (causality, variability) {
-            (Causality::Input, _) => matches!(self.state, State::Instantiated | State::InitializationMode | State::StepComplete),
-            (Causality::Parameter, Variability::Tunable) => matches!(self.state, State::Instantiated | State::InitializationMode | State::StepComplete),
+            (Causality::Input, _) => matches!(
+                self.state,
+                State::Instantiated | State::InitializationMode | State::StepComplete
+            ),
+            (Causality::Parameter, Variability::Tunable) => matches!(
+                self.state,
+                State::Instantiated | State::InitializationMode | State::StepComplete
+            ),
             (Causality::Parameter, Variability::Fixed) => before_init,
-            (Causality::Independent, _) | (Causality::Output, _) | (Causality::CalculatedParameter, _) => false,
+            (Causality::Independent, _)
+            | (Causality::Output, _)
+            | (Causality::CalculatedParameter, _) => false,
             (_, Variability::Constant) => false,
             (Causality::Local, _) => false,
             _ => before_init,

@@ -23,7 +23,10 @@ mod table;
 pub use instance::Context;
 pub use logging::Logger;
 pub use model_description;
-pub use table::{guid_of, BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitInfo, Values, VariableTable};
+pub use table::{
+    guid_of, BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitInfo, Values,
+    VariableTable,
+};
 
 use std::ffi::CString;
 
@@ -77,15 +80,28 @@ pub trait Unit: Sized + Send + 'static {
     /// Builds the model from the parameters and inputs in `values` and writes the outputs at
     /// the start time. Called when initialisation mode first needs outputs, and again if a
     /// parameter or input changed since; must refuse non-physical parameters with a reason.
-    fn initialize(vars: &Self::Vars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError>;
+    fn initialize(vars: &Self::Vars, values: &mut Values, ctx: &Context)
+        -> Result<Self, UnitError>;
 
     /// Advances from `t` to `t + h` [s]. The inputs in `values` are the latest ones set by
     /// the importer (with a Gauss-Seidel master: the upstream outputs at `t + h`); the unit
     /// writes its outputs at `t + h`.
-    fn do_step(&mut self, vars: &Self::Vars, values: &mut Values, t: f64, h: f64, ctx: &Context) -> Result<(), UnitError>;
+    fn do_step(
+        &mut self,
+        vars: &Self::Vars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        ctx: &Context,
+    ) -> Result<(), UnitError>;
 
     /// Called by `fmi2Terminate`.
-    fn terminate(&mut self, _vars: &Self::Vars, _values: &mut Values, _ctx: &Context) -> Result<(), UnitError> {
+    fn terminate(
+        &mut self,
+        _vars: &Self::Vars,
+        _values: &mut Values,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         Ok(())
     }
 }
@@ -107,7 +123,13 @@ impl<V> Description<V> {
     pub fn new(info: UnitInfo, table: VariableTable, vars: V) -> Self {
         let model_description = table.model_description(&info);
         let xml = CString::new(model_description.to_xml()).expect("XML has no NUL byte");
-        Description { info, table, vars, model_description, xml }
+        Description {
+            info,
+            table,
+            vars,
+            model_description,
+            xml,
+        }
     }
 
     /// The model description the binary implements.

@@ -5,10 +5,22 @@ use std::ffi::CString;
 
 /// Log categories every unit declares, with their descriptions.
 pub const CATEGORIES: [(&str, &str); 4] = [
-    ("logStatusWarning", "Warnings: the computation goes on, but something is off"),
-    ("logStatusError", "Errors: the call failed; the reason and the variable or time are named"),
-    ("logStatusFatal", "Fatal errors: the instance cannot be used any more"),
-    ("logAll", "Everything, including progress messages of the unit"),
+    (
+        "logStatusWarning",
+        "Warnings: the computation goes on, but something is off",
+    ),
+    (
+        "logStatusError",
+        "Errors: the call failed; the reason and the variable or time are named",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal errors: the instance cannot be used any more",
+    ),
+    (
+        "logAll",
+        "Everything, including progress messages of the unit",
+    ),
 ];
 
 /// The logger of one instance: the importer's callback, its environment and the instance
@@ -34,9 +46,18 @@ unsafe impl Sync for Logger {}
 
 impl Logger {
     /// A logger for `instance_name`; `callbacks` may be absent (nothing is reported then).
-    pub fn new(callbacks: Option<Fmi2CallbackFunctions>, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callbacks: Option<Fmi2CallbackFunctions>,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         let instance_name = CString::new(instance_name.replace('\0', "?")).unwrap_or_default();
-        Logger { callbacks, instance_name, logging_on, enabled: Vec::new() }
+        Logger {
+            callbacks,
+            instance_name,
+            logging_on,
+            enabled: Vec::new(),
+        }
     }
 
     /// The instance name this logger reports under.
@@ -45,7 +66,9 @@ impl Logger {
     }
 
     fn category_on(&self, category: &str) -> bool {
-        self.logging_on && (self.enabled.is_empty() || self.enabled.iter().any(|c| c == category || c == "logAll"))
+        self.logging_on
+            && (self.enabled.is_empty()
+                || self.enabled.iter().any(|c| c == category || c == "logAll"))
     }
 
     /// Sends `message` with `status`. Warnings and worse always go out (an importer needs
@@ -67,7 +90,14 @@ impl Logger {
         // SAFETY: `logger` is the importer's printf-style callback; we pass "%s" as the format
         // and our text as its only argument, so no '%' in the text is interpreted.
         unsafe {
-            logger(cb.component_environment, self.instance_name.as_ptr(), status as i32, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+            logger(
+                cb.component_environment,
+                self.instance_name.as_ptr(),
+                status as i32,
+                cat.as_ptr(),
+                c"%s".as_ptr(),
+                msg.as_ptr(),
+            );
         }
     }
 

@@ -17,7 +17,9 @@ pub fn uri_to_path(uri: &str) -> Result<PathBuf, String> {
         let slash = after.find('/').unwrap_or(after.len());
         let (host, p) = after.split_at(slash);
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-            return Err(format!("resource location {uri:?} names a remote host {host:?}"));
+            return Err(format!(
+                "resource location {uri:?} names a remote host {host:?}"
+            ));
         }
         p
     } else {
@@ -34,7 +36,9 @@ pub fn path_to_uri(path: &std::path::Path) -> String {
     let mut out = String::from("file://");
     for b in path.to_string_lossy().bytes() {
         match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => out.push(b as char),
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
+                out.push(b as char)
+            }
             _ => out.push_str(&format!("%{b:02X}")),
         }
     }
@@ -47,8 +51,11 @@ fn percent_decode(s: &str) -> Result<String, String> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = s.get(i + 1..i + 3).ok_or_else(|| format!("truncated percent-escape in {s:?}"))?;
-            let v = u8::from_str_radix(hex, 16).map_err(|_| format!("bad percent-escape %{hex} in {s:?}"))?;
+            let hex = s
+                .get(i + 1..i + 3)
+                .ok_or_else(|| format!("truncated percent-escape in {s:?}"))?;
+            let v = u8::from_str_radix(hex, 16)
+                .map_err(|_| format!("bad percent-escape %{hex} in {s:?}"))?;
             out.push(v);
             i += 3;
         } else {
@@ -74,12 +81,21 @@ mod tests {
             assert_eq!(uri_to_path(uri).unwrap(), want, "{uri}");
         }
         assert_eq!(uri_to_path(&path_to_uri(&want)).unwrap(), want);
-        assert_eq!(uri_to_path("file:///a/%C3%A9").unwrap(), PathBuf::from("/a/é"));
+        assert_eq!(
+            uri_to_path("file:///a/%C3%A9").unwrap(),
+            PathBuf::from("/a/é")
+        );
     }
 
     #[test]
     fn bad_forms_are_refused() {
-        for uri in ["http://x/y", "file://server/share", "file:relative/p", "file:///a/%4", "file:///a/%zz"] {
+        for uri in [
+            "http://x/y",
+            "file://server/share",
+            "file:relative/p",
+            "file:///a/%4",
+            "file:///a/%zz",
+        ] {
             assert!(uri_to_path(uri).is_err(), "{uri}");
         }
     }

@@ -60,17 +60,41 @@ pub struct Kind {
 
 impl Kind {
     /// A fixed parameter (set before initialisation, constant during the run).
-    pub const PARAMETER: Kind = Kind { causality: Causality::Parameter, variability: Variability::Fixed, initial: Some(Initial::Exact) };
+    pub const PARAMETER: Kind = Kind {
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+    };
     /// A tunable parameter (may change between steps).
-    pub const TUNABLE: Kind = Kind { causality: Causality::Parameter, variability: Variability::Tunable, initial: Some(Initial::Exact) };
+    pub const TUNABLE: Kind = Kind {
+        causality: Causality::Parameter,
+        variability: Variability::Tunable,
+        initial: Some(Initial::Exact),
+    };
     /// A continuous input.
-    pub const INPUT: Kind = Kind { causality: Causality::Input, variability: Variability::Continuous, initial: None };
+    pub const INPUT: Kind = Kind {
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+    };
     /// A continuous output computed by the unit (no start value).
-    pub const OUTPUT: Kind = Kind { causality: Causality::Output, variability: Variability::Continuous, initial: Some(Initial::Calculated) };
+    pub const OUTPUT: Kind = Kind {
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: Some(Initial::Calculated),
+    };
     /// A discrete output (Integer/Boolean/String outputs cannot be continuous).
-    pub const DISCRETE_OUTPUT: Kind = Kind { causality: Causality::Output, variability: Variability::Discrete, initial: Some(Initial::Calculated) };
+    pub const DISCRETE_OUTPUT: Kind = Kind {
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+    };
     /// A discrete input.
-    pub const DISCRETE_INPUT: Kind = Kind { causality: Causality::Input, variability: Variability::Discrete, initial: None };
+    pub const DISCRETE_INPUT: Kind = Kind {
+        causality: Causality::Input,
+        variability: Variability::Discrete,
+        initial: None,
+    };
 }
 
 impl TableBuilder {
@@ -79,7 +103,14 @@ impl TableBuilder {
         Self::default()
     }
 
-    fn push(&mut self, slot: usize, name: &str, kind: Kind, description: &str, var: VariableKind) -> u32 {
+    fn push(
+        &mut self,
+        slot: usize,
+        name: &str,
+        kind: Kind,
+        description: &str,
+        var: VariableKind,
+    ) -> u32 {
         let vr = self.counts[slot];
         self.counts[slot] += 1;
         self.vars.push(ScalarVariable {
@@ -97,29 +128,79 @@ impl TableBuilder {
 
     /// Adds a Real variable with SI `unit` (declared in UnitDefinitions automatically).
     /// `start` must be given for parameters and inputs and omitted for calculated outputs.
-    pub fn real(&mut self, name: &str, kind: Kind, start: Option<f64>, unit: &str, description: &str) -> RealRef {
+    pub fn real(
+        &mut self,
+        name: &str,
+        kind: Kind,
+        start: Option<f64>,
+        unit: &str,
+        description: &str,
+    ) -> RealRef {
         if !self.units.iter().any(|u| u == unit) {
             self.units.push(unit.to_string());
         }
-        let attrs = md::RealAttributes { unit: Some(unit.to_string()), start, ..Default::default() };
+        let attrs = md::RealAttributes {
+            unit: Some(unit.to_string()),
+            start,
+            ..Default::default()
+        };
         RealRef(self.push(0, name, kind, description, VariableKind::Real(attrs)))
     }
 
     /// Adds an Integer variable.
-    pub fn integer(&mut self, name: &str, kind: Kind, start: Option<i32>, description: &str) -> IntegerRef {
-        let attrs = md::IntegerAttributes { start, ..Default::default() };
+    pub fn integer(
+        &mut self,
+        name: &str,
+        kind: Kind,
+        start: Option<i32>,
+        description: &str,
+    ) -> IntegerRef {
+        let attrs = md::IntegerAttributes {
+            start,
+            ..Default::default()
+        };
         IntegerRef(self.push(1, name, kind, description, VariableKind::Integer(attrs)))
     }
 
     /// Adds a Boolean variable.
-    pub fn boolean(&mut self, name: &str, kind: Kind, start: Option<bool>, description: &str) -> BooleanRef {
-        BooleanRef(self.push(2, name, kind, description, VariableKind::Boolean { declared_type: None, start }))
+    pub fn boolean(
+        &mut self,
+        name: &str,
+        kind: Kind,
+        start: Option<bool>,
+        description: &str,
+    ) -> BooleanRef {
+        BooleanRef(self.push(
+            2,
+            name,
+            kind,
+            description,
+            VariableKind::Boolean {
+                declared_type: None,
+                start,
+            },
+        ))
     }
 
     /// Adds a String variable.
-    pub fn string(&mut self, name: &str, kind: Kind, start: Option<&str>, description: &str) -> StringRef {
+    pub fn string(
+        &mut self,
+        name: &str,
+        kind: Kind,
+        start: Option<&str>,
+        description: &str,
+    ) -> StringRef {
         let start = start.map(str::to_string);
-        StringRef(self.push(3, name, kind, description, VariableKind::String { declared_type: None, start }))
+        StringRef(self.push(
+            3,
+            name,
+            kind,
+            description,
+            VariableKind::String {
+                declared_type: None,
+                start,
+            },
+        ))
     }
 
     /// Freezes the table.
@@ -128,7 +209,12 @@ impl TableBuilder {
         for (k, v) in self.vars.iter().enumerate() {
             index[slot(&v.kind)].push(k);
         }
-        VariableTable { vars: self.vars, counts: self.counts, units: self.units, index }
+        VariableTable {
+            vars: self.vars,
+            counts: self.counts,
+            units: self.units,
+            index,
+        }
     }
 }
 
@@ -214,7 +300,10 @@ impl VariableTable {
 
     /// The variable of base type `slot` with value reference `vr`.
     pub fn lookup(&self, slot: usize, vr: u32) -> Option<&ScalarVariable> {
-        self.index.get(slot)?.get(vr as usize).map(|&k| &self.vars[k])
+        self.index
+            .get(slot)?
+            .get(vr as usize)
+            .map(|&k| &self.vars[k])
     }
 
     /// A value store holding every start value (zero, false or "" where there is none).
@@ -226,7 +315,9 @@ impl VariableTable {
                 VariableKind::Integer(a) => v.integer.push(a.start.unwrap_or(0)),
                 VariableKind::Enumeration(a) => v.integer.push(a.start.unwrap_or(1)),
                 VariableKind::Boolean { start, .. } => v.boolean.push(start.unwrap_or(false)),
-                VariableKind::String { start, .. } => v.string.push(start.clone().unwrap_or_default()),
+                VariableKind::String { start, .. } => {
+                    v.string.push(start.clone().unwrap_or_default())
+                }
             }
         }
         v
@@ -260,13 +351,18 @@ impl VariableTable {
             type_definitions: Vec::new(),
             log_categories: crate::logging::CATEGORIES
                 .iter()
-                .map(|(name, description)| md::Category { name: name.to_string(), description: Some(description.to_string()) })
+                .map(|(name, description)| md::Category {
+                    name: name.to_string(),
+                    description: Some(description.to_string()),
+                })
                 .collect(),
-            default_experiment: info.default_experiment.map(|(start, stop, step)| md::DefaultExperiment {
-                start_time: Some(start),
-                stop_time: Some(stop),
-                tolerance: None,
-                step_size: Some(step),
+            default_experiment: info.default_experiment.map(|(start, stop, step)| {
+                md::DefaultExperiment {
+                    start_time: Some(start),
+                    stop_time: Some(stop),
+                    tolerance: None,
+                    step_size: Some(step),
+                }
             }),
             model_variables: self.vars.clone(),
             model_structure: md::ModelStructure::derive(&self.vars),
@@ -278,7 +374,15 @@ impl VariableTable {
 
 /// SI base-unit exponents of the units this project uses (FMI 2.0.2 section 2.2.2).
 fn unit_definition(name: &str) -> md::UnitDefinition {
-    let b = |kg, m, s, rad| Some(md::BaseUnit { kg, m, s, rad, ..Default::default() });
+    let b = |kg, m, s, rad| {
+        Some(md::BaseUnit {
+            kg,
+            m,
+            s,
+            rad,
+            ..Default::default()
+        })
+    };
     let base_unit = match name {
         "m" => b(0, 1, 0, 0),
         "s" => b(0, 0, 1, 0),
@@ -291,11 +395,19 @@ fn unit_definition(name: &str) -> md::UnitDefinition {
         "N.m" | "J" => b(1, 2, -2, 0),
         "Pa" => b(1, -1, -2, 0),
         "rad" => b(0, 0, 0, 1),
-        "deg" => Some(md::BaseUnit { rad: 1, factor: std::f64::consts::PI / 180.0, ..Default::default() }),
+        "deg" => Some(md::BaseUnit {
+            rad: 1,
+            factor: std::f64::consts::PI / 180.0,
+            ..Default::default()
+        }),
         "1" => Some(md::BaseUnit::default()),
         _ => None,
     };
-    md::UnitDefinition { name: name.to_string(), base_unit, display_units: Vec::new() }
+    md::UnitDefinition {
+        name: name.to_string(),
+        base_unit,
+        display_units: Vec::new(),
+    }
 }
 
 /// A GUID derived from the description text (FNV-1a, 128 bits as two 64-bit lanes), so the
@@ -310,5 +422,12 @@ pub fn guid_of(text: &str) -> String {
     }
     let x = ((h[0] as u128) << 64) | h[1] as u128;
     let s = format!("{x:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &s[0..8], &s[8..12], &s[12..16], &s[16..20], &s[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &s[0..8],
+        &s[8..12],
+        &s[12..16],
+        &s[16..20],
+        &s[20..32]
+    )
 }

@@ -21,7 +21,13 @@ fn run(cfg: &AeroConfig) -> Vec<(f64, f64, f64, f64, [f64; 3])> {
     let rec = |s: &AeroSolver, out: &mut Vec<_>| {
         let l = s.loads();
         let t = [0, 1, 2].map(|k| s.tangent(k).map_or(0.0, |d| d.lift));
-        out.push((s.time(), l.gust_velocity_root_le, l.lift, l.root_bending_moment, t));
+        out.push((
+            s.time(),
+            l.gust_velocity_root_le,
+            l.lift,
+            l.root_bending_moment,
+            t,
+        ));
     };
     rec(&s, &mut out);
     for _ in 0..steps {
@@ -39,7 +45,14 @@ fn wake_timings(cfg: &AeroConfig, reps: usize) -> (f64, f64) {
         (0..reps)
             .map(|_| {
                 let t0 = Instant::now();
-                std::hint::black_box(FrozenWake::new(&lat, dir, cfg.v_inf, cfg.dt, cfg.wake_rows, tangents));
+                std::hint::black_box(FrozenWake::new(
+                    &lat,
+                    dir,
+                    cfg.v_inf,
+                    cfg.dt,
+                    cfg.wake_rows,
+                    tangents,
+                ));
                 t0.elapsed().as_secs_f64() * 1e3
             })
             .fold(f64::INFINITY, f64::min)
@@ -84,13 +97,27 @@ fn main() {
     println!("  without tangents {plain:.2} ms ({plain_min:.2} ms)   [target < 20 ms]; of which set-up (lattice, influence, t = 0) {setup:.2} ms ({setup_min:.2} ms)");
     println!("  with tangents    {tang:.2} ms ({tang_min:.2} ms); of which set-up {setup_t:.2} ms ({setup_t_min:.2} ms)");
     println!("  frozen-wake build (minimum): {wake_plain:.2} ms values only, {wake_dv:.2} ms with the V_inf derivative blocks");
-    println!("  ratio with/without tangents {:.2} (medians), {:.2} (minima)", tang / plain, tang_min / plain_min);
+    println!(
+        "  ratio with/without tangents {:.2} (medians), {:.2} (minima)",
+        tang / plain,
+        tang_min / plain_min
+    );
 
     let hist = run(&cfg_t);
     println!("\n  t [s]   Vg_rootLE [m/s]   lift [N]   M_root [N m]   dL/dV_inf [N s/m]   dL/dl_g [N/m]   dL/dVp [N s/m]");
     for (t, g, l, m, d) in &hist {
-        println!("{t:7.2} {g:12.3} {l:14.1} {m:14.1} {:16.2} {:16.2} {:16.2}", d[0], d[1], d[2]);
+        println!(
+            "{t:7.2} {g:12.3} {l:14.1} {m:14.1} {:16.2} {:16.2} {:16.2}",
+            d[0], d[1], d[2]
+        );
     }
-    let (imax, max) = hist.iter().enumerate().fold((0, f64::MIN), |a, (i, h)| if h.2 > a.1 { (i, h.2) } else { a });
-    println!("\nsteady lift at t = 0: {:.1} N (half wing); peak lift {max:.1} N at t = {:.2} s", hist[0].2, hist[imax].0);
+    let (imax, max) =
+        hist.iter().enumerate().fold(
+            (0, f64::MIN),
+            |a, (i, h)| if h.2 > a.1 { (i, h.2) } else { a },
+        );
+    println!(
+        "\nsteady lift at t = 0: {:.1} N (half wing); peak lift {max:.1} N at t = {:.2} s",
+        hist[0].2, hist[imax].0
+    );
 }

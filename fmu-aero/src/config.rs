@@ -63,7 +63,13 @@ pub struct GustConfig {
 impl Default for GustConfig {
     /// The nominal gust of docs/design.md section 4: 1-cos, l_g = 6 m, Vp = 10 m/s, T0 = 0.05 s.
     fn default() -> Self {
-        GustConfig { profile: GustProfile::OneMinusCosine, convention: GustConvention::Paper, length: 6.0, peak: 10.0, onset: 0.05 }
+        GustConfig {
+            profile: GustProfile::OneMinusCosine,
+            convention: GustConvention::Paper,
+            length: 6.0,
+            peak: 10.0,
+            onset: 0.05,
+        }
     }
 }
 
@@ -141,19 +147,29 @@ impl AeroConfig {
 
     /// Refuses non-physical input with the FMI name of the parameter.
     pub fn validate(&self) -> Result<(), AeroError> {
-        let bad = |name: &'static str, value: f64, why: &'static str| Err(AeroError::Parameter { name, value, why });
+        let bad = |name: &'static str, value: f64, why: &'static str| {
+            Err(AeroError::Parameter { name, value, why })
+        };
         if !(self.v_inf.is_finite() && self.v_inf > 0.0) {
             return bad("V_inf", self.v_inf, "must be finite and > 0 m/s");
         }
         if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 30.0) {
-            return bad("alpha_deg", self.alpha_deg, "must be finite and within [-30, 30] deg (attached flow)");
+            return bad(
+                "alpha_deg",
+                self.alpha_deg,
+                "must be finite and within [-30, 30] deg (attached flow)",
+            );
         }
         if !(self.rho.is_finite() && self.rho > 0.0) {
             return bad("rho", self.rho, "must be finite and > 0 kg/m3");
         }
         if let Some(vq) = self.dynamic_pressure_speed {
             if !(vq.is_finite() && vq > 0.0) {
-                return bad("dynamic_pressure_speed", vq, "must be finite and > 0 m/s (0 in the FMU means V_inf)");
+                return bad(
+                    "dynamic_pressure_speed",
+                    vq,
+                    "must be finite and > 0 m/s (0 in the FMU means V_inf)",
+                );
             }
         }
         if !(self.gust.length.is_finite() && self.gust.length > 0.0) {
@@ -163,7 +179,11 @@ impl AeroConfig {
             return bad("gust_peak", self.gust.peak, "must be finite");
         }
         if !(self.gust.onset.is_finite() && self.gust.onset >= 0.0) {
-            return bad("gust_onset", self.gust.onset, "must be finite and >= 0 s (the run starts gust-free)");
+            return bad(
+                "gust_onset",
+                self.gust.onset,
+                "must be finite and >= 0 s (the run starts gust-free)",
+            );
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return bad("dt", self.dt, "must be finite and > 0 s");
@@ -179,7 +199,11 @@ impl AeroConfig {
         }
         let n = self.nc.saturating_mul(self.ns);
         if n.saturating_mul(self.ns).saturating_mul(self.wake_rows) > MAX_WAKE_COEFFICIENTS {
-            return bad("wake_rows", self.wake_rows as f64, "too many wake influence coefficients (nc*ns*ns*wake_rows > 1.5e8)");
+            return bad(
+                "wake_rows",
+                self.wake_rows as f64,
+                "too many wake influence coefficients (nc*ns*ns*wake_rows > 1.5e8)",
+            );
         }
         self.wing.validate()?;
         Ok(())

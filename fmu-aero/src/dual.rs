@@ -104,14 +104,20 @@ impl Dual3 {
 
     #[inline(always)]
     fn chain(self, f: f64, df: f64) -> Self {
-        Dual3 { v: f, d: [df * self.d[0], df * self.d[1], df * self.d[2]] }
+        Dual3 {
+            v: f,
+            d: [df * self.d[0], df * self.d[1], df * self.d[2]],
+        }
     }
 }
 
 impl Real for Dual3 {
     #[inline(always)]
     fn cst(x: f64) -> Self {
-        Dual3 { v: x, d: [0.0; TANGENT_LANES] }
+        Dual3 {
+            v: x,
+            d: [0.0; TANGENT_LANES],
+        }
     }
     #[inline(always)]
     fn value(self) -> f64 {
@@ -141,14 +147,20 @@ impl Add for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        Dual3 { v: self.v + o.v, d: [self.d[0] + o.d[0], self.d[1] + o.d[1], self.d[2] + o.d[2]] }
+        Dual3 {
+            v: self.v + o.v,
+            d: [self.d[0] + o.d[0], self.d[1] + o.d[1], self.d[2] + o.d[2]],
+        }
     }
 }
 impl Sub for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
-        Dual3 { v: self.v - o.v, d: [self.d[0] - o.d[0], self.d[1] - o.d[1], self.d[2] - o.d[2]] }
+        Dual3 {
+            v: self.v - o.v,
+            d: [self.d[0] - o.d[0], self.d[1] - o.d[1], self.d[2] - o.d[2]],
+        }
     }
 }
 impl Mul for Dual3 {
@@ -173,7 +185,11 @@ impl Div for Dual3 {
         let q = self.v * r;
         Dual3 {
             v: q,
-            d: [(self.d[0] - q * o.d[0]) * r, (self.d[1] - q * o.d[1]) * r, (self.d[2] - q * o.d[2]) * r],
+            d: [
+                (self.d[0] - q * o.d[0]) * r,
+                (self.d[1] - q * o.d[1]) * r,
+                (self.d[2] - q * o.d[2]) * r,
+            ],
         }
     }
 }
@@ -181,28 +197,40 @@ impl Neg for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Dual3 { v: -self.v, d: [-self.d[0], -self.d[1], -self.d[2]] }
+        Dual3 {
+            v: -self.v,
+            d: [-self.d[0], -self.d[1], -self.d[2]],
+        }
     }
 }
 impl Add<f64> for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: f64) -> Self {
-        Dual3 { v: self.v + o, d: self.d }
+        Dual3 {
+            v: self.v + o,
+            d: self.d,
+        }
     }
 }
 impl Sub<f64> for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: f64) -> Self {
-        Dual3 { v: self.v - o, d: self.d }
+        Dual3 {
+            v: self.v - o,
+            d: self.d,
+        }
     }
 }
 impl Mul<f64> for Dual3 {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: f64) -> Self {
-        Dual3 { v: self.v * o, d: [self.d[0] * o, self.d[1] * o, self.d[2] * o] }
+        Dual3 {
+            v: self.v * o,
+            d: [self.d[0] * o, self.d[1] * o, self.d[2] * o],
+        }
     }
 }
 impl Div<f64> for Dual3 {
@@ -250,7 +278,10 @@ impl Dual1 {
 
     #[inline(always)]
     fn chain(self, f: f64, df: f64) -> Self {
-        Dual1 { v: f, d: df * self.d }
+        Dual1 {
+            v: f,
+            d: df * self.d,
+        }
     }
 }
 
@@ -288,21 +319,30 @@ impl Add for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        Dual1 { v: self.v + o.v, d: self.d + o.d }
+        Dual1 {
+            v: self.v + o.v,
+            d: self.d + o.d,
+        }
     }
 }
 impl Sub for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
-        Dual1 { v: self.v - o.v, d: self.d - o.d }
+        Dual1 {
+            v: self.v - o.v,
+            d: self.d - o.d,
+        }
     }
 }
 impl Mul for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
-        Dual1 { v: self.v * o.v, d: self.d * o.v + self.v * o.d }
+        Dual1 {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+        }
     }
 }
 impl Div for Dual1 {
@@ -311,35 +351,50 @@ impl Div for Dual1 {
     fn div(self, o: Self) -> Self {
         let r = 1.0 / o.v;
         let q = self.v * r;
-        Dual1 { v: q, d: (self.d - q * o.d) * r }
+        Dual1 {
+            v: q,
+            d: (self.d - q * o.d) * r,
+        }
     }
 }
 impl Neg for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Dual1 { v: -self.v, d: -self.d }
+        Dual1 {
+            v: -self.v,
+            d: -self.d,
+        }
     }
 }
 impl Add<f64> for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: f64) -> Self {
-        Dual1 { v: self.v + o, d: self.d }
+        Dual1 {
+            v: self.v + o,
+            d: self.d,
+        }
     }
 }
 impl Sub<f64> for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: f64) -> Self {
-        Dual1 { v: self.v - o, d: self.d }
+        Dual1 {
+            v: self.v - o,
+            d: self.d,
+        }
     }
 }
 impl Mul<f64> for Dual1 {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: f64) -> Self {
-        Dual1 { v: self.v * o, d: self.d * o }
+        Dual1 {
+            v: self.v * o,
+            d: self.d * o,
+        }
     }
 }
 impl Div<f64> for Dual1 {
@@ -379,7 +434,13 @@ mod tests {
     #[test]
     fn dual_matches_finite_differences() {
         let (x0, y0) = (0.7, 1.3);
-        let r = f(Dual3::variable(x0, 0), Dual3 { v: y0, d: [0.0, 1.0, 0.0] });
+        let r = f(
+            Dual3::variable(x0, 0),
+            Dual3 {
+                v: y0,
+                d: [0.0, 1.0, 0.0],
+            },
+        );
         assert!((r.v - f(x0, y0)).abs() < 1e-15);
         let h = 1e-6;
         let fx = (f(x0 + h, y0) - f(x0 - h, y0)) / (2.0 * h);

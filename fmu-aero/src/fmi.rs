@@ -8,9 +8,14 @@
 //! `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1: V_inf,
 //! 2: gust_length, 3: gust_peak), each the derivative per unit change of that parameter.
 
-use crate::{AeroConfig, AeroError, AeroSolver, GustConfig, GustConvention, GustProfile, Loads, Start};
-use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, Values};
-use wing::fmi::{tangent_prefix, PanelVars, WingParams, LOAD_GRID, TANGENT_PARAMETERS, unit_info};
+use crate::{
+    AeroConfig, AeroError, AeroSolver, GustConfig, GustConvention, GustProfile, Loads, Start,
+};
+use fmi_export::{
+    BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit,
+    UnitError, Values,
+};
+use wing::fmi::{tangent_prefix, unit_info, PanelVars, WingParams, LOAD_GRID, TANGENT_PARAMETERS};
 
 /// Scalar outputs of one set of loads.
 pub struct LoadVars {
@@ -29,9 +34,30 @@ impl LoadVars {
     fn declare(t: &mut TableBuilder, prefix: &str, what: &str) -> Self {
         let (nc, ns) = LOAD_GRID;
         LoadVars {
-            panels: PanelVars::declare(t, prefix, ["Fx", "Fy", "Fz"], Kind::OUTPUT, "N", &format!("{what}panel force"), nc, ns),
-            lift: t.real(&format!("{prefix}lift"), Kind::OUTPUT, None, "N", &format!("{what}lift of the half wing, normal to the free stream")),
-            cl: t.real(&format!("{prefix}CL"), Kind::OUTPUT, None, "1", &format!("{what}lift coefficient on the half-wing area")),
+            panels: PanelVars::declare(
+                t,
+                prefix,
+                ["Fx", "Fy", "Fz"],
+                Kind::OUTPUT,
+                "N",
+                &format!("{what}panel force"),
+                nc,
+                ns,
+            ),
+            lift: t.real(
+                &format!("{prefix}lift"),
+                Kind::OUTPUT,
+                None,
+                "N",
+                &format!("{what}lift of the half wing, normal to the free stream"),
+            ),
+            cl: t.real(
+                &format!("{prefix}CL"),
+                Kind::OUTPUT,
+                None,
+                "1",
+                &format!("{what}lift coefficient on the half-wing area"),
+            ),
             root_bending_moment: t.real(
                 &format!("{prefix}root_bending_moment"),
                 Kind::OUTPUT,
@@ -110,7 +136,11 @@ pub fn coarsen(fine: &Loads, r: usize, nc: usize, ns: usize, out: &mut Loads) {
 
 fn refuse(e: AeroError) -> UnitError {
     match e {
-        AeroError::Parameter { name, value, why } => UnitError::Parameter { name: name.into(), value: value.to_string(), reason: why.into() },
+        AeroError::Parameter { name, value, why } => UnitError::Parameter {
+            name: name.into(),
+            value: value.to_string(),
+            reason: why.into(),
+        },
         other => UnitError::Other(other.to_string()),
     }
 }
@@ -147,8 +177,20 @@ impl Unit for AeroUnit {
         let r = AeroConfig::reference();
         let mut t = TableBuilder::new();
         let p = Kind::PARAMETER;
-        let v_inf = t.real("V_inf", p, Some(r.v_inf), "m/s", "Free-stream speed (tangent channel 1)");
-        let alpha_deg = t.real("alpha_deg", p, Some(r.alpha_deg), "deg", "Angle of attack of the free stream");
+        let v_inf = t.real(
+            "V_inf",
+            p,
+            Some(r.v_inf),
+            "m/s",
+            "Free-stream speed (tangent channel 1)",
+        );
+        let alpha_deg = t.real(
+            "alpha_deg",
+            p,
+            Some(r.alpha_deg),
+            "deg",
+            "Angle of attack of the free stream",
+        );
         let rho = t.real("rho", p, Some(r.rho), "kg/m3", "Air density");
         let dynamic_pressure_speed = t.real(
             "dynamic_pressure_speed",
@@ -163,25 +205,88 @@ impl Unit for AeroUnit {
             Some("paper"),
             "1-cos gust amplitude: 'paper' Vg = 1/2 Vp (1 - cos) (peak Vp), 'script' Vg = Vp (1 - cos) (peak 2 Vp)",
         );
-        let gust_length = t.real("gust_length", p, Some(r.gust.length), "m", "Length l_g of the 1-cos gust (tangent channel 2)");
-        let gust_peak = t.real("gust_peak", p, Some(r.gust.peak), "m/s", "Peak vertical velocity Vp of the gust, positive up (tangent channel 3)");
-        let gust_onset = t.real("gust_onset", p, Some(r.gust.onset), "s", "Time T0 at which the gust front reaches the root leading edge");
+        let gust_length = t.real(
+            "gust_length",
+            p,
+            Some(r.gust.length),
+            "m",
+            "Length l_g of the 1-cos gust (tangent channel 2)",
+        );
+        let gust_peak = t.real(
+            "gust_peak",
+            p,
+            Some(r.gust.peak),
+            "m/s",
+            "Peak vertical velocity Vp of the gust, positive up (tangent channel 3)",
+        );
+        let gust_onset = t.real(
+            "gust_onset",
+            p,
+            Some(r.gust.onset),
+            "s",
+            "Time T0 at which the gust front reaches the root leading edge",
+        );
         let wing = WingParams::declare(&mut t);
-        let time_step = t.real("time_step", p, Some(r.dt), "s", "Internal time step; the communication step must be a whole multiple of it");
-        let wake_rows = t.integer("wake_rows", p, Some(r.wake_rows as i32), "Rows of the frozen wake (its length is wake_rows * V_inf * time_step)");
+        let time_step = t.real(
+            "time_step",
+            p,
+            Some(r.dt),
+            "s",
+            "Internal time step; the communication step must be a whole multiple of it",
+        );
+        let wake_rows = t.integer(
+            "wake_rows",
+            p,
+            Some(r.wake_rows as i32),
+            "Rows of the frozen wake (its length is wake_rows * V_inf * time_step)",
+        );
         let refine = t.integer(
             "lattice.refine",
             p,
             Some(1),
             "Lattice refinement r: the solver uses (6 r) x (24 r) panels and sums their forces onto the 6 x 24 load grid (reduce time_step by r too)",
         );
-        let tangents = t.boolean("tangents", p, Some(false), "Compute the tangent channels (derivatives w.r.t. V_inf, gust_length, gust_peak)");
+        let tangents = t.boolean(
+            "tangents",
+            p,
+            Some(false),
+            "Compute the tangent channels (derivatives w.r.t. V_inf, gust_length, gust_peak)",
+        );
         let loads = LoadVars::declare(&mut t, "", "");
-        let gust_velocity = t.real("gust_velocity", Kind::OUTPUT, None, "m/s", "Gust velocity at the root leading edge");
+        let gust_velocity = t.real(
+            "gust_velocity",
+            Kind::OUTPUT,
+            None,
+            "m/s",
+            "Gust velocity at the root leading edge",
+        );
         let tangent = (0..3)
-            .map(|k| LoadVars::declare(&mut t, &tangent_prefix(k), &format!("d/d{} (per unit of it) of the ", TANGENT_PARAMETERS[k])))
+            .map(|k| {
+                LoadVars::declare(
+                    &mut t,
+                    &tangent_prefix(k),
+                    &format!("d/d{} (per unit of it) of the ", TANGENT_PARAMETERS[k]),
+                )
+            })
             .collect();
-        let vars = AeroVars { v_inf, alpha_deg, rho, dynamic_pressure_speed, gust_convention, gust_length, gust_peak, gust_onset, wing, time_step, wake_rows, refine, tangents, loads, gust_velocity, tangent };
+        let vars = AeroVars {
+            v_inf,
+            alpha_deg,
+            rho,
+            dynamic_pressure_speed,
+            gust_convention,
+            gust_length,
+            gust_peak,
+            gust_onset,
+            wing,
+            time_step,
+            wake_rows,
+            refine,
+            tangents,
+            loads,
+            gust_velocity,
+            tangent,
+        };
         let info = unit_info("GustAero", "gust_aero", "Unsteady vortex-lattice wing (Katz & Plotkin ring vortices, frozen wake, symmetry plane) in a convected 1-cos gust; per-panel loads on the 6 x 24 grid");
         Description::new(info, t.finish(), vars)
     }
@@ -190,11 +295,19 @@ impl Unit for AeroUnit {
         let (nc, ns) = LOAD_GRID;
         let rows = values.get_int(v.wake_rows);
         if rows < 1 {
-            return Err(UnitError::Parameter { name: "wake_rows".into(), value: rows.to_string(), reason: "must be at least 1".into() });
+            return Err(UnitError::Parameter {
+                name: "wake_rows".into(),
+                value: rows.to_string(),
+                reason: "must be at least 1".into(),
+            });
         }
         let refine = values.get_int(v.refine);
         if !(1..=MAX_REFINE).contains(&refine) {
-            return Err(UnitError::Parameter { name: "lattice.refine".into(), value: refine.to_string(), reason: format!("must be 1 to {MAX_REFINE}") });
+            return Err(UnitError::Parameter {
+                name: "lattice.refine".into(),
+                value: refine.to_string(),
+                reason: format!("must be 1 to {MAX_REFINE}"),
+            });
         }
         let r = refine as usize;
         let convention = values.get_str(v.gust_convention);
@@ -225,14 +338,32 @@ impl Unit for AeroUnit {
             tangents: values.get_bool(v.tangents),
         };
         let solver = AeroSolver::new(cfg).map_err(refuse)?;
-        ctx.logger.info(&format!("steady solution: lift {:.6e} N, CL {:.6}", solver.loads().lift, solver.loads().cl));
-        let mut unit = AeroUnit { solver, refine: r, coarse: Loads::zeros(nc * ns) };
+        ctx.logger.info(&format!(
+            "steady solution: lift {:.6e} N, CL {:.6}",
+            solver.loads().lift,
+            solver.loads().cl
+        ));
+        let mut unit = AeroUnit {
+            solver,
+            refine: r,
+            coarse: Loads::zeros(nc * ns),
+        };
         unit.write_outputs(v, values);
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &AeroVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
-        self.solver.advance(h).map_err(|e| UnitError::Step { time: t, reason: e.to_string() })?;
+    fn do_step(
+        &mut self,
+        v: &AeroVars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
+        self.solver.advance(h).map_err(|e| UnitError::Step {
+            time: t,
+            reason: e.to_string(),
+        })?;
         self.write_outputs(v, values);
         Ok(())
     }
@@ -251,7 +382,10 @@ mod tests {
             let fine = w.lattice(r * nc, r * ns).unwrap();
             // Every coarse grid line is a fine one (uniform chordwise, sine-clustered spanwise).
             for j in 0..=ns {
-                assert!((fine.y[r * j] - coarse.y[j]).abs() <= 1e-12, "spanwise line {j} at r = {r}");
+                assert!(
+                    (fine.y[r * j] - coarse.y[j]).abs() <= 1e-12,
+                    "spanwise line {j} at r = {r}"
+                );
             }
             for i in 0..=nc {
                 assert!((fine.xc[r * i] - coarse.xc[i]).abs() <= 1e-15);
@@ -260,18 +394,38 @@ mod tests {
             for (p, lp) in fine.load_points.iter().enumerate() {
                 let (i, j) = (p / (r * ns), p % (r * ns));
                 let (ci, cj) = (i / r, j / r);
-                assert!(lp[1] > coarse.y[cj] && lp[1] < coarse.y[cj + 1], "fine point {p} outside coarse strip {cj}");
+                assert!(
+                    lp[1] > coarse.y[cj] && lp[1] < coarse.y[cj + 1],
+                    "fine point {p} outside coarse strip {cj}"
+                );
                 let c = w.planform.chord(lp[1]);
                 let xc = (lp[0] - w.planform.x_le(lp[1])) / c;
-                assert!(xc > coarse.xc[ci] && xc < coarse.xc[ci + 1], "fine point {p} outside coarse row {ci}");
+                assert!(
+                    xc > coarse.xc[ci] && xc < coarse.xc[ci + 1],
+                    "fine point {p} outside coarse row {ci}"
+                );
             }
             // Forces are summed: totals are conserved exactly for any loads.
             let n = r * r * nc * ns;
-            let f = |k: usize| (0..n).map(|p| ((p * 7 + k) % 13) as f64 - 6.0).collect::<Vec<_>>();
-            let fine_loads = Loads { fx: f(1), fy: f(2), fz: f(3), lift: 1.5, ..Loads::default() };
+            let f = |k: usize| {
+                (0..n)
+                    .map(|p| ((p * 7 + k) % 13) as f64 - 6.0)
+                    .collect::<Vec<_>>()
+            };
+            let fine_loads = Loads {
+                fx: f(1),
+                fy: f(2),
+                fz: f(3),
+                lift: 1.5,
+                ..Loads::default()
+            };
             let mut out = Loads::default();
             coarsen(&fine_loads, r, nc, ns, &mut out);
-            for (a, b) in [(&out.fx, &fine_loads.fx), (&out.fy, &fine_loads.fy), (&out.fz, &fine_loads.fz)] {
+            for (a, b) in [
+                (&out.fx, &fine_loads.fx),
+                (&out.fy, &fine_loads.fy),
+                (&out.fz, &fine_loads.fz),
+            ] {
                 assert_eq!(a.len(), nc * ns);
                 assert_eq!(a.iter().sum::<f64>(), b.iter().sum::<f64>());
             }

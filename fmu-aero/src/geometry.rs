@@ -72,12 +72,20 @@ impl VortexLattice {
             let te = lat.corner(nc, j);
             let before = lat.corner(nc - 1, j);
             let d = sub(te, before);
-            ring_nodes.push([te[0] + 0.25 * d[0], te[1] + 0.25 * d[1], te[2] + 0.25 * d[2]]);
+            ring_nodes.push([
+                te[0] + 0.25 * d[0],
+                te[1] + 0.25 * d[1],
+                te[2] + 0.25 * d[2],
+            ]);
         }
         let node = |i: usize, j: usize| ring_nodes[i * n1 + j];
         let n = nc * ns;
         let (mut collocation, mut normals) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        let (mut area, mut tau_chord, mut chord_len) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut area, mut tau_chord, mut chord_len) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         let (mut tau_span, mut span_len) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for i in 0..nc {
             let x34 = lat.xc[i] + 0.75 * (lat.xc[i + 1] - lat.xc[i]);
@@ -86,16 +94,28 @@ impl VortexLattice {
                 collocation.push(wing.camber_point(x34, ym));
                 // Ring diagonals (K&P eq. 12.24): n = (C − A) × (B − D) / |…| with A front-root,
                 // B front-tip, C rear-tip, D rear-root.
-                let nv = cross(sub(node(i + 1, j + 1), node(i, j)), sub(node(i, j + 1), node(i + 1, j)));
+                let nv = cross(
+                    sub(node(i + 1, j + 1), node(i, j)),
+                    sub(node(i, j + 1), node(i + 1, j)),
+                );
                 let l = norm(nv);
                 if !(l.is_finite() && l > 0.0) {
                     return Err(AeroError::Geometry(wing::GeometryError::Lattice { nc, ns }));
                 }
                 normals.push([nv[0] / l, nv[1] / l, nv[2] / l]);
                 // Panel (not ring) area and chordwise tangent from the lattice corners.
-                let (a, b, c, d) = (lat.corner(i, j), lat.corner(i, j + 1), lat.corner(i + 1, j + 1), lat.corner(i + 1, j));
+                let (a, b, c, d) = (
+                    lat.corner(i, j),
+                    lat.corner(i, j + 1),
+                    lat.corner(i + 1, j + 1),
+                    lat.corner(i + 1, j),
+                );
                 area.push(0.5 * norm(cross(sub(c, a), sub(b, d))));
-                let tc = [0.5 * (c[0] + d[0] - a[0] - b[0]), 0.5 * (c[1] + d[1] - a[1] - b[1]), 0.5 * (c[2] + d[2] - a[2] - b[2])];
+                let tc = [
+                    0.5 * (c[0] + d[0] - a[0] - b[0]),
+                    0.5 * (c[1] + d[1] - a[1] - b[1]),
+                    0.5 * (c[2] + d[2] - a[2] - b[2]),
+                ];
                 let lc = norm(tc);
                 tau_chord.push([tc[0] / lc, tc[1] / lc, tc[2] / lc]);
                 chord_len.push(lc);
@@ -145,7 +165,13 @@ mod tests {
     #[test]
     fn flat_rectangular_lattice() {
         let w = wing::Wing {
-            planform: wing::Planform { semi_span: 2.0, root_chord: 1.0, taper: 1.0, sweep_le_deg: 0.0, dihedral_deg: 0.0 },
+            planform: wing::Planform {
+                semi_span: 2.0,
+                root_chord: 1.0,
+                taper: 1.0,
+                sweep_le_deg: 0.0,
+                dihedral_deg: 0.0,
+            },
             airfoil: wing::Section::parse("NACA 0012").unwrap(),
         };
         let l = VortexLattice::new(&w, 4, 6).unwrap();
@@ -160,7 +186,10 @@ mod tests {
         // The bound segment midpoint is the shared load point.
         for (k, p) in l.load_points.iter().enumerate() {
             let (i, j) = (k / 6, k % 6);
-            let m = [0.5 * (l.node(i, j)[0] + l.node(i, j + 1)[0]), 0.5 * (l.node(i, j)[1] + l.node(i, j + 1)[1])];
+            let m = [
+                0.5 * (l.node(i, j)[0] + l.node(i, j + 1)[0]),
+                0.5 * (l.node(i, j)[1] + l.node(i, j + 1)[1]),
+            ];
             assert!((m[0] - p[0]).abs() < 1e-14 && (m[1] - p[1]).abs() < 1e-14);
         }
     }

@@ -39,7 +39,15 @@ pub struct Gust<S> {
 impl Gust<f64> {
     /// Plain-valued gust.
     pub fn new(g: &GustConfig, v_inf: f64, x_le_root: f64) -> Self {
-        Gust { profile: g.profile, convention: g.convention, v_inf, length: g.length, peak: g.peak, onset: g.onset, x_le_root }
+        Gust {
+            profile: g.profile,
+            convention: g.convention,
+            v_inf,
+            length: g.length,
+            peak: g.peak,
+            onset: g.onset,
+            x_le_root,
+        }
     }
 }
 
@@ -106,16 +114,27 @@ mod tests {
     fn the_convention_sets_the_peak_to_vp_or_twice_vp() {
         // Peak of Vg at the middle of the window: Vp for ½ Vp (1 − cos), 2 Vp for Vp (1 − cos);
         // the cosine term's amplitude is Vp/2 or Vp.
-        for (convention, peak) in [(GustConvention::Paper, 10.0), (GustConvention::Script, 20.0)] {
-            let cfg = GustConfig { convention, ..GustConfig::default() };
+        for (convention, peak) in [
+            (GustConvention::Paper, 10.0),
+            (GustConvention::Script, 20.0),
+        ] {
+            let cfg = GustConfig {
+                convention,
+                ..GustConfig::default()
+            };
             let g = Gust::new(&cfg, 50.0, 0.0);
-            let samples: Vec<f64> = (0..=12_000).map(|k| g.velocity(0.0, 0.05 + k as f64 * 1e-5)).collect();
+            let samples: Vec<f64> = (0..=12_000)
+                .map(|k| g.velocity(0.0, 0.05 + k as f64 * 1e-5))
+                .collect();
             let max = samples.iter().cloned().fold(0.0, f64::max);
             assert!((max - peak).abs() < 1e-12, "{convention:?}: max {max}");
             assert_eq!(convention.amplitude() * cfg.peak, peak / 2.0);
             assert!(samples.iter().all(|v| *v >= 0.0));
         }
-        assert_eq!(GustConvention::parse("script"), Some(GustConvention::Script));
+        assert_eq!(
+            GustConvention::parse("script"),
+            Some(GustConvention::Script)
+        );
         assert_eq!(GustConvention::parse("half"), None);
     }
 
@@ -128,14 +147,30 @@ mod tests {
         let (x, t) = (0.8, 0.1);
         let d = Gust::seeded(&cfg, 50.0, 0.0).velocity(x, t);
         let h = 1e-6;
-        let f = |v: f64, l: f64, p: f64| Gust::new(&GustConfig { length: l, peak: p, ..cfg }, v, 0.0).velocity(x, t);
+        let f = |v: f64, l: f64, p: f64| {
+            Gust::new(
+                &GustConfig {
+                    length: l,
+                    peak: p,
+                    ..cfg
+                },
+                v,
+                0.0,
+            )
+            .velocity(x, t)
+        };
         let fd = [
             (f(50.0 + h, 6.0, 10.0) - f(50.0 - h, 6.0, 10.0)) / (2.0 * h),
             (f(50.0, 6.0 + h, 10.0) - f(50.0, 6.0 - h, 10.0)) / (2.0 * h),
             (f(50.0, 6.0, 10.0 + h) - f(50.0, 6.0, 10.0 - h)) / (2.0 * h),
         ];
         for k in 0..3 {
-            assert!((d.d[k] - fd[k]).abs() < 1e-6 * (1.0 + fd[k].abs()), "{k}: {} {}", d.d[k], fd[k]);
+            assert!(
+                (d.d[k] - fd[k]).abs() < 1e-6 * (1.0 + fd[k].abs()),
+                "{k}: {} {}",
+                d.d[k],
+                fd[k]
+            );
         }
     }
 }

@@ -29,7 +29,11 @@ pub fn segment_velocity<S: Real>(p: [S; 3], a: [S; 3], b: [S; 3]) -> [S; 3] {
     let r1 = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
     let r2 = [p[0] - b[0], p[1] - b[1], p[2] - b[2]];
     let r0 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let c = [r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2], r1[0] * r2[1] - r1[1] * r2[0]];
+    let c = [
+        r1[1] * r2[2] - r1[2] * r2[1],
+        r1[2] * r2[0] - r1[0] * r2[2],
+        r1[0] * r2[1] - r1[1] * r2[0],
+    ];
     let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     let l2 = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
     if c2.value() <= CORE_CUTOFF * CORE_CUTOFF * l2.value() * l2.value() {
@@ -37,7 +41,9 @@ pub fn segment_velocity<S: Real>(p: [S; 3], a: [S; 3], b: [S; 3]) -> [S; 3] {
     }
     let n1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
     let n2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
-    let k = (r0[0] * (r1[0] / n1 - r2[0] / n2) + r0[1] * (r1[1] / n1 - r2[1] / n2) + r0[2] * (r1[2] / n1 - r2[2] / n2))
+    let k = (r0[0] * (r1[0] / n1 - r2[0] / n2)
+        + r0[1] * (r1[1] / n1 - r2[1] / n2)
+        + r0[2] * (r1[2] / n1 - r2[2] / n2))
         / c2
         * INV_FOUR_PI;
     [c[0] * k, c[1] * k, c[2] * k]
@@ -55,7 +61,9 @@ fn segment_normal(ra: [f64; 3], ia: f64, rb: [f64; 3], ib: f64, n: [f64; 3]) -> 
     if c2 <= CORE_CUTOFF * CORE_CUTOFF * l2 * l2 {
         return 0.0;
     }
-    let k = r0[0] * (ra[0] * ia - rb[0] * ib) + r0[1] * (ra[1] * ia - rb[1] * ib) + r0[2] * (ra[2] * ia - rb[2] * ib);
+    let k = r0[0] * (ra[0] * ia - rb[0] * ib)
+        + r0[1] * (ra[1] * ia - rb[1] * ib)
+        + r0[2] * (ra[2] * ia - rb[2] * ib);
     dot(n, c) * k / c2 * INV_FOUR_PI
 }
 
@@ -75,7 +83,11 @@ pub fn bound_influence(lat: &VortexLattice) -> Mat<f64> {
     let mut stream = vec![0.0; nc * n1];
     for p in 0..n {
         for image in [false, true] {
-            let (x, nv) = if image { (mirror(lat.collocation[p]), mirror(lat.normals[p])) } else { (lat.collocation[p], lat.normals[p]) };
+            let (x, nv) = if image {
+                (mirror(lat.collocation[p]), mirror(lat.normals[p]))
+            } else {
+                (lat.collocation[p], lat.normals[p])
+            };
             for (k, node) in lat.ring_nodes.iter().enumerate() {
                 r[k] = sub(x, *node);
                 let l = dot(r[k], r[k]).sqrt();
@@ -96,7 +108,9 @@ pub fn bound_influence(lat: &VortexLattice) -> Mat<f64> {
             for i in 0..nc {
                 for j in 0..ns {
                     // Ring A(i,j) -> B(i,j+1) -> C(i+1,j+1) -> D(i+1,j) -> A.
-                    let v = span[i * ns + j] + stream[i * n1 + j + 1] - span[(i + 1) * ns + j] - stream[i * n1 + j];
+                    let v = span[i * ns + j] + stream[i * n1 + j + 1]
+                        - span[(i + 1) * ns + j]
+                        - stream[i * n1 + j];
                     a[(p, i * ns + j)] += v;
                 }
             }
@@ -112,7 +126,12 @@ mod tests {
     /// Ring influence straight from eq. 10.115, segment by segment, with explicit image rings.
     fn ring_normal_direct(lat: &VortexLattice, p: usize, q: usize) -> f64 {
         let (i, j) = (q / lat.ns, q % lat.ns);
-        let c = [lat.node(i, j), lat.node(i, j + 1), lat.node(i + 1, j + 1), lat.node(i + 1, j)];
+        let c = [
+            lat.node(i, j),
+            lat.node(i, j + 1),
+            lat.node(i + 1, j + 1),
+            lat.node(i + 1, j),
+        ];
         let x = lat.collocation[p];
         let mut v = [0.0; 3];
         for s in 0..4 {
@@ -134,7 +153,11 @@ mod tests {
         for p in 0..15 {
             for q in 0..15 {
                 let d = ring_normal_direct(&lat, p, q);
-                assert!((a[(p, q)] - d).abs() < 1e-12 * (1.0 + d.abs()), "{p} {q} {} {d}", a[(p, q)]);
+                assert!(
+                    (a[(p, q)] - d).abs() < 1e-12 * (1.0 + d.abs()),
+                    "{p} {q} {} {d}",
+                    a[(p, q)]
+                );
             }
         }
         // A ring induces downwash inside itself: the diagonal is negative.
@@ -145,7 +168,10 @@ mod tests {
     fn infinite_line_limit() {
         // A long segment approaches the 2-D vortex Γ/(2π h) at its middle.
         let v = segment_velocity([0.0, 0.0, 1.0], [0.0, -1e6, 0.0], [0.0, 1e6, 0.0]);
-        assert!((v[0] - 1.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9, "{v:?}");
+        assert!(
+            (v[0] - 1.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9,
+            "{v:?}"
+        );
         // On the line's extension: zero, no NaN.
         let v = segment_velocity([0.0, 2.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]);
         assert_eq!(v, [0.0; 3]);

@@ -48,7 +48,12 @@ pub struct Loads {
 impl Loads {
     /// All-zero loads for `n` panels.
     pub fn zeros(n: usize) -> Self {
-        Loads { fx: vec![0.0; n], fy: vec![0.0; n], fz: vec![0.0; n], ..Default::default() }
+        Loads {
+            fx: vec![0.0; n],
+            fy: vec![0.0; n],
+            fz: vec![0.0; n],
+            ..Default::default()
+        }
     }
 }
 
@@ -83,7 +88,11 @@ pub struct Totals<S> {
 }
 
 /// Evaluates K&P eq. 13.37 panel by panel; `put(k, F)` receives the force of panel k [N].
-pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put: impl FnMut(usize, [S; 3])) -> Totals<S> {
+pub fn panel_loads<S: Real>(
+    lat: &VortexLattice,
+    st: &FlowState<'_, S>,
+    mut put: impl FnMut(usize, [S; 3]),
+) -> Totals<S> {
     let (nc, ns) = (lat.nc, lat.ns);
     let d = st.dir;
     let scale = (st.q_speed / st.v_inf) * (st.q_speed / st.v_inf);
@@ -92,14 +101,25 @@ pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put:
         for j in 0..ns {
             let k = i * ns + j;
             let g = st.gamma[k];
-            let g_front = if i == 0 { S::cst(0.0) } else { st.gamma[k - ns] };
+            let g_front = if i == 0 {
+                S::cst(0.0)
+            } else {
+                st.gamma[k - ns]
+            };
             let g_root = if j == 0 { g } else { st.gamma[k - 1] };
             // Q = V_inf d + w e_z.
-            let q = [st.v_inf * d[0], st.v_inf * d[1], st.v_inf * d[2] + st.gust[k]];
+            let q = [
+                st.v_inf * d[0],
+                st.v_inf * d[1],
+                st.v_inf * d[2] + st.gust[k],
+            ];
             let (tc, ts) = (lat.tau_chord[k], lat.tau_span[k]);
             let qc = q[0] * tc[0] + q[1] * tc[1] + q[2] * tc[2];
             let qs = q[0] * ts[0] + q[1] * ts[1] + q[2] * ts[2];
-            let dp = (qc * (g - g_front) / lat.chord_len[k] + qs * (g - g_root) / lat.span_len[k] + (g - st.gamma_prev[k]) / st.dt) * st.rho;
+            let dp = (qc * (g - g_front) / lat.chord_len[k]
+                + qs * (g - g_root) / lat.span_len[k]
+                + (g - st.gamma_prev[k]) / st.dt)
+                * st.rho;
             let f = dp * scale * lat.area[k];
             let n = lat.normals[k];
             let force = [f * n[0], f * n[1], f * n[2]];
@@ -110,5 +130,9 @@ pub fn panel_loads<S: Real>(lat: &VortexLattice, st: &FlowState<'_, S>, mut put:
         }
     }
     let q_dyn = st.q_speed * st.q_speed * (0.5 * st.rho * lat.half_area);
-    Totals { lift, cl: lift / q_dyn, root_bending_moment: rbm }
+    Totals {
+        lift,
+        cl: lift / q_dyn,
+        root_bending_moment: rbm,
+    }
 }

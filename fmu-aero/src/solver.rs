@@ -126,7 +126,9 @@ impl AeroSolver {
         let mut probe = Mat::<f64>::from_fn(n, 1, |p, _| 1.0 + p as f64);
         lu.solve_in_place(probe.as_mut());
         if !all_finite(probe.as_ref()) {
-            return Err(AeroError::Singular { what: "bound influence matrix" });
+            return Err(AeroError::Singular {
+                what: "bound influence matrix",
+            });
         }
 
         let wake = FrozenWake::new(&lat, dir, cfg.v_inf, cfg.dt, w, cfg.tangents);
@@ -134,7 +136,9 @@ impl AeroSolver {
         // Free-stream term b0 = −V_inf d·n and its V_inf derivative.
         let mut b0 = Mat::<f64>::zeros(n, lanes);
         for p in 0..n {
-            let dn = dir[0] * lat.normals[p][0] + dir[1] * lat.normals[p][1] + dir[2] * lat.normals[p][2];
+            let dn = dir[0] * lat.normals[p][0]
+                + dir[1] * lat.normals[p][1]
+                + dir[2] * lat.normals[p][2];
             b0[(p, 0)] = -cfg.v_inf * dn;
             if lanes > 1 {
                 b0[(p, V_LANE)] = -dn;
@@ -173,7 +177,9 @@ impl AeroSolver {
             }
         };
         if !all_finite(gamma_init.as_ref()) {
-            return Err(AeroError::Singular { what: "steady vortex-lattice system" });
+            return Err(AeroError::Singular {
+                what: "steady vortex-lattice system",
+            });
         }
 
         let cap = w + PASS_STEPS.min(w) + 1;
@@ -203,7 +209,11 @@ impl AeroSolver {
             gust,
             gust_seeded,
             loads: Loads::zeros(n),
-            tangent_loads: if cfg.tangents { vec![Loads::zeros(n); TANGENT_LANES] } else { Vec::new() },
+            tangent_loads: if cfg.tangents {
+                vec![Loads::zeros(n); TANGENT_LANES]
+            } else {
+                Vec::new()
+            },
             scratch: vec![0.0; 3 * n],
             scratch_dual: vec![Dual3::default(); 3 * n],
             windows: vec![0.0; (lanes - 1) * ns * w * PASS_STEPS.min(w)],
@@ -260,7 +270,9 @@ impl AeroSolver {
 
     /// Initial ring circulations Γ_0 [m²/s] (value lane), index `i * ns + j`.
     pub fn initial_circulation(&self) -> Vec<f64> {
-        (0..self.lat.panel_count()).map(|p| self.gamma_init[(p, 0)]).collect()
+        (0..self.lat.panel_count())
+            .map(|p| self.gamma_init[(p, 0)])
+            .collect()
     }
 
     /// Advances by `dt_comm` [s], a whole positive multiple k of the internal step `dt`:
@@ -270,7 +282,11 @@ impl AeroSolver {
         let ratio = dt_comm / dt;
         let k = ratio.round();
         if !(dt_comm.is_finite() && k >= 1.0 && (ratio - k).abs() <= 1e-9 * k) {
-            return Err(AeroError::CommunicationStep { dt_comm, dt, time: self.time() });
+            return Err(AeroError::CommunicationStep {
+                dt_comm,
+                dt,
+                time: self.time(),
+            });
         }
         for _ in 0..k as usize {
             self.march();
@@ -284,7 +300,12 @@ impl AeroSolver {
         if self.pending == 0 {
             self.known_wake_sums();
         }
-        let (np, ns, w, lanes) = (self.lat.panel_count(), self.cfg.ns, self.cfg.wake_rows, self.lanes);
+        let (np, ns, w, lanes) = (
+            self.lat.panel_count(),
+            self.cfg.ns,
+            self.cfg.wake_rows,
+            self.lanes,
+        );
         let (m, cols) = (ns * w, self.pass);
         let te0 = (self.cfg.nc - 1) * ns;
         let q = cols - self.pending;
@@ -307,23 +328,48 @@ impl AeroSolver {
             for r in n0 + 1..n {
                 let b = w - 1 - (n - 1 - r);
                 let row = (r % self.cap) * ns;
-                let blk = MatRef::from_column_major_slice(&self.wake.blocks, np, m).subcols(b * ns, ns);
+                let blk =
+                    MatRef::from_column_major_slice(&self.wake.blocks, np, m).subcols(b * ns, ns);
                 for l in 0..lanes {
-                    let h = MatRef::from_column_major_slice(&self.hist[l * hl + row..l * hl + row + ns], ns, 1);
-                    matmul(sol.as_mut().subcols_mut(l, 1), Accum::Add, blk, h, -1.0, Par::Seq);
+                    let h = MatRef::from_column_major_slice(
+                        &self.hist[l * hl + row..l * hl + row + ns],
+                        ns,
+                        1,
+                    );
+                    matmul(
+                        sol.as_mut().subcols_mut(l, 1),
+                        Accum::Add,
+                        blk,
+                        h,
+                        -1.0,
+                        Par::Seq,
+                    );
                 }
                 if let Some(dv) = &self.wake.blocks_dv {
                     let blk = MatRef::from_column_major_slice(dv, np, m).subcols(b * ns, ns);
                     let h = MatRef::from_column_major_slice(&self.hist[row..row + ns], ns, 1);
-                    matmul(sol.as_mut().subcols_mut(V_LANE, 1), Accum::Add, blk, h, -1.0, Par::Seq);
+                    matmul(
+                        sol.as_mut().subcols_mut(V_LANE, 1),
+                        Accum::Add,
+                        blk,
+                        h,
+                        -1.0,
+                        Par::Seq,
+                    );
                 }
             }
         }
-        self.lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut self.sol, np, lanes));
+        self.lu.solve_in_place(MatMut::from_column_major_slice_mut(
+            &mut self.sol,
+            np,
+            lanes,
+        ));
         // Keep δΓ of the last two steps: columns 2l (n − 1) and 2l + 1 (n).
         for l in 0..lanes {
-            self.rhs.copy_within((2 * l + 1) * np..(2 * l + 2) * np, 2 * l * np);
-            self.rhs[(2 * l + 1) * np..(2 * l + 2) * np].copy_from_slice(&self.sol[l * np..(l + 1) * np]);
+            self.rhs
+                .copy_within((2 * l + 1) * np..(2 * l + 2) * np, 2 * l * np);
+            self.rhs[(2 * l + 1) * np..(2 * l + 2) * np]
+                .copy_from_slice(&self.sol[l * np..(l + 1) * np]);
             for j in 0..ns {
                 self.te[l * ns + j] = self.sol[l * np + te0 + j] + self.offset[(j, l)];
             }
@@ -342,7 +388,12 @@ impl AeroSolver {
         let cols = self.pass;
         self.pass_base = n0;
         self.pending = cols;
-        let (np, ns, w, lanes) = (self.lat.panel_count(), self.cfg.ns, self.cfg.wake_rows, self.lanes);
+        let (np, ns, w, lanes) = (
+            self.lat.panel_count(),
+            self.cfg.ns,
+            self.cfg.wake_rows,
+            self.lanes,
+        );
         self.acc.iter_mut().for_each(|v| *v = 0.0);
         let Some(fa) = self.first_active else { return };
         let m = ns * w;
@@ -351,15 +402,29 @@ impl AeroSolver {
         // Rows before the first deviating one are zero: skip their blocks.
         let b0 = (fa + w).saturating_sub(n0 + cols).min(b1);
         let start = self.slot(b0 as i64 + n0 as i64 + 1 - w as i64) * ns;
-        let slots: Vec<usize> = (0..cols).map(|d| self.slot(n0 as i64 - d as i64) * ns).collect();
+        let slots: Vec<usize> = (0..cols)
+            .map(|d| self.slot(n0 as i64 - d as i64) * ns)
+            .collect();
         let mut acc = MatMut::from_column_major_slice_mut(&mut self.acc, np, cols * lanes);
         if b0 < b1 {
             let len = (b1 - b0) * ns;
             let c = MatRef::from_column_major_slice(&self.wake.blocks, np, m).subcols(b0 * ns, len);
             let span = len + (cols - 1) * ns;
             // Value lane: the same product as without tangents (so the same bits).
-            let h = MatRef::from_column_major_slice_with_stride(&self.hist[start..start + span], len, cols, ns);
-            matmul(acc.as_mut().subcols_mut(0, cols), Accum::Replace, c, h, 1.0, Par::Seq);
+            let h = MatRef::from_column_major_slice_with_stride(
+                &self.hist[start..start + span],
+                len,
+                cols,
+                ns,
+            );
+            matmul(
+                acc.as_mut().subcols_mut(0, cols),
+                Accum::Replace,
+                c,
+                h,
+                1.0,
+                Par::Seq,
+            );
             if lanes > 1 {
                 // Tangent lanes: their windows side by side in one contiguous matrix, so that
                 // one product (one pass over the blocks) serves all of them.
@@ -372,27 +437,65 @@ impl AeroSolver {
                     }
                 }
                 let h = MatRef::from_column_major_slice(&self.windows[..len * tc], len, tc);
-                matmul(acc.as_mut().subcols_mut(cols, tc), Accum::Replace, c, h, 1.0, Par::Seq);
+                matmul(
+                    acc.as_mut().subcols_mut(cols, tc),
+                    Accum::Replace,
+                    c,
+                    h,
+                    1.0,
+                    Par::Seq,
+                );
             }
             if let Some(dv) = &self.wake.blocks_dv {
                 let c = MatRef::from_column_major_slice(dv, np, m).subcols(b0 * ns, len);
-                let h = MatRef::from_column_major_slice_with_stride(&self.hist[start..start + span], len, cols, ns);
-                matmul(acc.as_mut().subcols_mut(V_LANE * cols, cols), Accum::Add, c, h, 1.0, Par::Seq);
+                let h = MatRef::from_column_major_slice_with_stride(
+                    &self.hist[start..start + span],
+                    len,
+                    cols,
+                    ns,
+                );
+                matmul(
+                    acc.as_mut().subcols_mut(V_LANE * cols, cols),
+                    Accum::Add,
+                    c,
+                    h,
+                    1.0,
+                    Par::Seq,
+                );
             }
         }
         // Column q also needs blocks b1 ..= W − 1 − q on rows n0 − (W − 1 − q − b).
         for q in 0..cols {
             for b in b1..w - q {
                 let row = slots[w - 1 - q - b];
-                let blk = MatRef::from_column_major_slice(&self.wake.blocks, np, m).subcols(b * ns, ns);
+                let blk =
+                    MatRef::from_column_major_slice(&self.wake.blocks, np, m).subcols(b * ns, ns);
                 for l in 0..lanes {
-                    let h = MatRef::from_column_major_slice(&self.hist[l * hl + row..l * hl + row + ns], ns, 1);
-                    matmul(acc.as_mut().subcols_mut(l * cols + q, 1), Accum::Add, blk, h, 1.0, Par::Seq);
+                    let h = MatRef::from_column_major_slice(
+                        &self.hist[l * hl + row..l * hl + row + ns],
+                        ns,
+                        1,
+                    );
+                    matmul(
+                        acc.as_mut().subcols_mut(l * cols + q, 1),
+                        Accum::Add,
+                        blk,
+                        h,
+                        1.0,
+                        Par::Seq,
+                    );
                 }
                 if let Some(dv) = &self.wake.blocks_dv {
                     let blk = MatRef::from_column_major_slice(dv, np, m).subcols(b * ns, ns);
                     let h = MatRef::from_column_major_slice(&self.hist[row..row + ns], ns, 1);
-                    matmul(acc.as_mut().subcols_mut(V_LANE * cols + q, 1), Accum::Add, blk, h, 1.0, Par::Seq);
+                    matmul(
+                        acc.as_mut().subcols_mut(V_LANE * cols + q, 1),
+                        Accum::Add,
+                        blk,
+                        h,
+                        1.0,
+                        Par::Seq,
+                    );
                 }
             }
         }
@@ -453,7 +556,16 @@ impl AeroSolver {
                 gust[p] = self.gust.velocity(self.lat.collocation[p][0], t);
             }
             let q_speed = self.cfg.dynamic_pressure_speed.unwrap_or(self.cfg.v_inf);
-            let st = FlowState { rho: self.cfg.rho, v_inf: self.cfg.v_inf, q_speed, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
+            let st = FlowState {
+                rho: self.cfg.rho,
+                v_inf: self.cfg.v_inf,
+                q_speed,
+                dir: self.dir,
+                dt,
+                gamma: gam,
+                gamma_prev: prev,
+                gust,
+            };
             let loads = &mut self.loads;
             let tot = panel_loads(&self.lat, &st, |k, f| {
                 loads.fx[k] = f[0];
@@ -470,19 +582,42 @@ impl AeroSolver {
             let (prev, gust) = rest.split_at_mut(n);
             // Column c of the column-major N x lanes (or N x 2·lanes) storage starts at c·N.
             let lane = |m: &[f64], p: usize, off: usize, stride: usize| {
-                Dual3::new(m[off * n + p], [m[(off + stride) * n + p], m[(off + 2 * stride) * n + p], m[(off + 3 * stride) * n + p]])
+                Dual3::new(
+                    m[off * n + p],
+                    [
+                        m[(off + stride) * n + p],
+                        m[(off + 2 * stride) * n + p],
+                        m[(off + 3 * stride) * n + p],
+                    ],
+                )
             };
             let g_init = self.gamma_init.as_ref();
             for p in 0..n {
-                let g0 = Dual3::new(g_init[(p, 0)], [g_init[(p, 1)], g_init[(p, 2)], g_init[(p, 3)]]);
+                let g0 = Dual3::new(
+                    g_init[(p, 0)],
+                    [g_init[(p, 1)], g_init[(p, 2)], g_init[(p, 3)]],
+                );
                 gam[p] = g0 + lane(&self.rhs, p, 1, 2);
                 prev[p] = g0 + lane(&self.rhs, p, 0, 2);
                 gust[p] = self.gust_seeded.velocity(self.lat.collocation[p][0], t);
             }
             let v = Dual3::variable(self.cfg.v_inf, crate::dual::LANE_V_INF);
             // V_q is a constant when given (no V_inf derivative), else V_inf itself.
-            let q_speed = self.cfg.dynamic_pressure_speed.map(<Dual3 as crate::dual::Real>::cst).unwrap_or(v);
-            let st = FlowState { rho: self.cfg.rho, v_inf: v, q_speed, dir: self.dir, dt, gamma: gam, gamma_prev: prev, gust };
+            let q_speed = self
+                .cfg
+                .dynamic_pressure_speed
+                .map(<Dual3 as crate::dual::Real>::cst)
+                .unwrap_or(v);
+            let st = FlowState {
+                rho: self.cfg.rho,
+                v_inf: v,
+                q_speed,
+                dir: self.dir,
+                dt,
+                gamma: gam,
+                gamma_prev: prev,
+                gust,
+            };
             let (loads, tans) = (&mut self.loads, &mut self.tangent_loads);
             let tot = panel_loads(&self.lat, &st, |k, f| {
                 loads.fx[k] = f[0].v;
@@ -508,9 +643,14 @@ impl AeroSolver {
                 tl.time = t;
             }
         }
-        let finite = |l: &Loads| l.lift.is_finite() && l.fx.iter().chain(&l.fy).chain(&l.fz).all(|v| v.is_finite());
+        let finite = |l: &Loads| {
+            l.lift.is_finite() && l.fx.iter().chain(&l.fy).chain(&l.fz).all(|v| v.is_finite())
+        };
         if !finite(&self.loads) || !self.tangent_loads.iter().all(finite) {
-            return Err(AeroError::NonFinite { what: "loads", time: t });
+            return Err(AeroError::NonFinite {
+                what: "loads",
+                time: t,
+            });
         }
         Ok(())
     }
@@ -519,4 +659,3 @@ impl AeroSolver {
 fn all_finite(m: MatRef<'_, f64>) -> bool {
     (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()))
 }
-

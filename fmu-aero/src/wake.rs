@@ -79,17 +79,36 @@ struct Scratch<S> {
 impl FrozenWake {
     /// Builds the wake influence for free-stream direction `dir`, row length
     /// Δ = `v_inf` · `dt` and `rows` rows, with the ∂/∂V_inf blocks when `tangents`.
-    pub fn new(lat: &VortexLattice, dir: [f64; 3], v_inf: f64, dt: f64, rows: usize, tangents: bool) -> Self {
+    pub fn new(
+        lat: &VortexLattice,
+        dir: [f64; 3],
+        v_inf: f64,
+        dt: f64,
+        rows: usize,
+        tangents: bool,
+    ) -> Self {
         let n = lat.panel_count();
         let ns = lat.ns;
         let m = ns * rows;
         let mut blocks = vec![0.0; n * m];
         let mut total = Mat::<f64>::zeros(n, ns);
-        let geo = WakeGeometry { lat, d: dir, delta: v_inf * dt, rows };
+        let geo = WakeGeometry {
+            lat,
+            d: dir,
+            delta: v_inf * dt,
+            rows,
+        };
         if !tangents {
             let mut sc = Scratch::<f64>::new(ns, rows);
             fill_targets(geo, &mut sc, &mut blocks, &mut total, None);
-            return FrozenWake { rows, row_length: v_inf * dt, blocks, blocks_dv: None, total, total_dv: None };
+            return FrozenWake {
+                rows,
+                row_length: v_inf * dt,
+                blocks,
+                blocks_dv: None,
+                total,
+                total_dv: None,
+            };
         }
         // The geometry depends on V_inf only, through Δ (dΔ/dV_inf = Δt): one derivative,
         // hand-derived alongside the values (see `accumulate_target_dv`).
@@ -97,9 +116,21 @@ impl FrozenWake {
         let mut total_dv = Mat::<f64>::zeros(n, ns);
         let mut sc = Scratch::<f64>::new(ns, rows);
         let mut dsc = DerivScratch::new(ns, rows);
-        let dv = Derivatives { blocks: &mut blocks_dv, total: &mut total_dv, dt, sc: &mut dsc };
+        let dv = Derivatives {
+            blocks: &mut blocks_dv,
+            total: &mut total_dv,
+            dt,
+            sc: &mut dsc,
+        };
         fill_targets(geo, &mut sc, &mut blocks, &mut total, Some(dv));
-        FrozenWake { rows, row_length: v_inf * dt, blocks, blocks_dv: Some(blocks_dv), total, total_dv: Some(total_dv) }
+        FrozenWake {
+            rows,
+            row_length: v_inf * dt,
+            blocks,
+            blocks_dv: Some(blocks_dv),
+            total,
+            total_dv: Some(total_dv),
+        }
     }
 
     /// Number of columns ns·W of `blocks`.
@@ -151,7 +182,12 @@ struct DerivScratch {
 impl DerivScratch {
     fn new(ns: usize, rows: usize) -> Self {
         let nodes = (ns + 1) * (rows + 1);
-        DerivScratch { f: vec![0.0; nodes], inv: vec![0.0; nodes], span: vec![0.0; ns * (rows + 1)], ring: vec![0.0; ns * (rows + 1)] }
+        DerivScratch {
+            f: vec![0.0; nodes],
+            inv: vec![0.0; nodes],
+            span: vec![0.0; ns * (rows + 1)],
+            ring: vec![0.0; ns * (rows + 1)],
+        }
     }
 }
 
@@ -159,10 +195,17 @@ impl DerivScratch {
 /// `dv` is given, their V_inf derivatives. The node and segment loops are compiled a second
 /// time for AVX2/FMA and that version is used when the CPU has it (Rust does not contract
 /// floating-point operations, so both give the same bits).
-fn fill_targets(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
+fn fill_targets(
+    geo: WakeGeometry<'_, f64>,
+    sc: &mut Scratch<f64>,
+    blocks: &mut [f64],
+    total: &mut Mat<f64>,
+    dv: Option<Derivatives<'_>>,
+) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU supports the features the function is compiled for (checked above).
             unsafe { fill_targets_avx2(geo, sc, blocks, total, dv) };
             return;
@@ -173,19 +216,35 @@ fn fill_targets(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut 
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn fill_targets_avx2(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, dv: Option<Derivatives<'_>>) {
+unsafe fn fill_targets_avx2(
+    geo: WakeGeometry<'_, f64>,
+    sc: &mut Scratch<f64>,
+    blocks: &mut [f64],
+    total: &mut Mat<f64>,
+    dv: Option<Derivatives<'_>>,
+) {
     fill_targets_portable(geo, sc, blocks, total, dv);
 }
 
 #[inline(always)]
-fn fill_targets_portable(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, blocks: &mut [f64], total: &mut Mat<f64>, mut dv: Option<Derivatives<'_>>) {
+fn fill_targets_portable(
+    geo: WakeGeometry<'_, f64>,
+    sc: &mut Scratch<f64>,
+    blocks: &mut [f64],
+    total: &mut Mat<f64>,
+    mut dv: Option<Derivatives<'_>>,
+) {
     let WakeGeometry { lat, rows, .. } = geo;
     // Targets in tiles of TILE points, so that the column-major writes are contiguous runs.
     const TILE: usize = 8;
     let (n, ns) = (lat.panel_count(), lat.ns);
     let m = rows * ns;
     let mut tile = vec![0.0; TILE * m];
-    let mut tile_dv = if dv.is_some() { vec![0.0; TILE * m] } else { Vec::new() };
+    let mut tile_dv = if dv.is_some() {
+        vec![0.0; TILE * m]
+    } else {
+        Vec::new()
+    };
     for p0 in (0..n).step_by(TILE) {
         let w = TILE.min(n - p0);
         for q in 0..w {
@@ -230,7 +289,12 @@ fn fill_targets_portable(geo: WakeGeometry<'_, f64>, sc: &mut Scratch<f64>, bloc
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scratch<S>) {
-    let WakeGeometry { lat, d, delta, rows } = geo;
+    let WakeGeometry {
+        lat,
+        d,
+        delta,
+        rows,
+    } = geo;
     let ns = lat.ns;
     sc.ring.iter_mut().for_each(|v| *v = S::cst(0.0));
     if sc.kd.len() != rows + 1 {
@@ -241,19 +305,34 @@ fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scrat
     let nk = rows + 1;
     let dv = delta.value();
     for image in [false, true] {
-        let (x, nv) = if image { (mirror(lat.collocation[p]), mirror(lat.normals[p])) } else { (lat.collocation[p], lat.normals[p]) };
+        let (x, nv) = if image {
+            (mirror(lat.collocation[p]), mirror(lat.normals[p]))
+        } else {
+            (lat.collocation[p], lat.normals[p])
+        };
         // Node data of the streamwise lines.
         for jl in 0..=ns {
             let a = sub(x, q[jl]);
             let s = dot(a, d);
             let hv = [a[0] - s * d[0], a[1] - s * d[1], a[2] - s * d[2]];
             let h2 = dot(hv, hv);
-            sc.g[jl] = if h2 > CORE_CUTOFF * CORE_CUTOFF * dv * dv { dot(nv, cross(d, a)) * INV_FOUR_PI / h2 } else { 0.0 };
-            let (f, inv) = (&mut sc.f[jl * nk..(jl + 1) * nk], &mut sc.inv[jl * nk..(jl + 1) * nk]);
+            sc.g[jl] = if h2 > CORE_CUTOFF * CORE_CUTOFF * dv * dv {
+                dot(nv, cross(d, a)) * INV_FOUR_PI / h2
+            } else {
+                0.0
+            };
+            let (f, inv) = (
+                &mut sc.f[jl * nk..(jl + 1) * nk],
+                &mut sc.inv[jl * nk..(jl + 1) * nk],
+            );
             for k in 0..nk {
                 let sk = -kd[k] + s;
                 let r2 = sk * sk + h2;
-                let ir = if r2.value() > 0.0 { r2.sqrt().recip() } else { S::cst(0.0) };
+                let ir = if r2.value() > 0.0 {
+                    r2.sqrt().recip()
+                } else {
+                    S::cst(0.0)
+                };
                 inv[k] = ir;
                 f[k] = sk * ir;
             }
@@ -267,11 +346,18 @@ fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scrat
             let (nca, ncd) = (dot(nv, ca), dot(nv, cd));
             let (ea, ed) = (dot(e, a), dot(e, d));
             let cut = CORE_CUTOFF * CORE_CUTOFF * e2 * e2;
-            let (inv1, inv2) = (&sc.inv[j * nk..(j + 1) * nk], &sc.inv[(j + 1) * nk..(j + 2) * nk]);
+            let (inv1, inv2) = (
+                &sc.inv[j * nk..(j + 1) * nk],
+                &sc.inv[(j + 1) * nk..(j + 2) * nk],
+            );
             let span = &mut sc.span[j * nk..(j + 1) * nk];
             for k in 0..nk {
                 let kd = kd[k];
-                let c = [kd * (-cd[0]) + ca[0], kd * (-cd[1]) + ca[1], kd * (-cd[2]) + ca[2]];
+                let c = [
+                    kd * (-cd[0]) + ca[0],
+                    kd * (-cd[1]) + ca[1],
+                    kd * (-cd[2]) + ca[2],
+                ];
                 let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
                 span[k] = if c2.value() > cut {
                     let er1 = kd * (-ed) + ea;
@@ -285,13 +371,18 @@ fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scrat
         // Rings: A(j,k) -> B(j+1,k) -> C(j+1,k+1) -> D(j,k+1) -> A.
         for j in 0..ns {
             let span = &sc.span[j * nk..(j + 1) * nk];
-            let (f1, f2) = (&sc.f[j * nk..(j + 1) * nk], &sc.f[(j + 1) * nk..(j + 2) * nk]);
+            let (f1, f2) = (
+                &sc.f[j * nk..(j + 1) * nk],
+                &sc.f[(j + 1) * nk..(j + 2) * nk],
+            );
             let (g1, g2) = (sc.g[j], sc.g[j + 1]);
             let ring = &mut sc.ring[j * rows..(j + 1) * rows];
             for k in 0..rows {
-                ring[rows - 1 - k] += span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
+                ring[rows - 1 - k] +=
+                    span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
             }
-            sc.ring[rows * ns + j] += span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
+            sc.ring[rows * ns + j] +=
+                span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
         }
     }
 }
@@ -306,8 +397,19 @@ fn accumulate_target<S: Real>(geo: WakeGeometry<'_, S>, p: usize, sc: &mut Scrat
 // Index notation of the formulas, as in `accumulate_target`.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut Scratch<f64>, dsc: &mut DerivScratch) {
-    let WakeGeometry { lat, d, delta, rows } = geo;
+fn accumulate_target_dv(
+    geo: WakeGeometry<'_, f64>,
+    dt: f64,
+    p: usize,
+    sc: &mut Scratch<f64>,
+    dsc: &mut DerivScratch,
+) {
+    let WakeGeometry {
+        lat,
+        d,
+        delta,
+        rows,
+    } = geo;
     let ns = lat.ns;
     sc.ring.iter_mut().for_each(|v| *v = 0.0);
     dsc.ring.iter_mut().for_each(|v| *v = 0.0);
@@ -318,16 +420,30 @@ fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut 
     let q = lat.wake_attachment();
     let nk = rows + 1;
     for image in [false, true] {
-        let (x, nv) = if image { (mirror(lat.collocation[p]), mirror(lat.normals[p])) } else { (lat.collocation[p], lat.normals[p]) };
+        let (x, nv) = if image {
+            (mirror(lat.collocation[p]), mirror(lat.normals[p]))
+        } else {
+            (lat.collocation[p], lat.normals[p])
+        };
         // Node data of the streamwise lines.
         for jl in 0..=ns {
             let a = sub(x, q[jl]);
             let s = dot(a, d);
             let hv = [a[0] - s * d[0], a[1] - s * d[1], a[2] - s * d[2]];
             let h2 = dot(hv, hv);
-            sc.g[jl] = if h2 > CORE_CUTOFF * CORE_CUTOFF * delta * delta { dot(nv, cross(d, a)) * INV_FOUR_PI / h2 } else { 0.0 };
-            let (f, inv) = (&mut sc.f[jl * nk..(jl + 1) * nk], &mut sc.inv[jl * nk..(jl + 1) * nk]);
-            let (df, dinv) = (&mut dsc.f[jl * nk..(jl + 1) * nk], &mut dsc.inv[jl * nk..(jl + 1) * nk]);
+            sc.g[jl] = if h2 > CORE_CUTOFF * CORE_CUTOFF * delta * delta {
+                dot(nv, cross(d, a)) * INV_FOUR_PI / h2
+            } else {
+                0.0
+            };
+            let (f, inv) = (
+                &mut sc.f[jl * nk..(jl + 1) * nk],
+                &mut sc.inv[jl * nk..(jl + 1) * nk],
+            );
+            let (df, dinv) = (
+                &mut dsc.f[jl * nk..(jl + 1) * nk],
+                &mut dsc.inv[jl * nk..(jl + 1) * nk],
+            );
             for k in 0..nk {
                 let sk = -kd[k] + s;
                 let dsk = -(k as f64) * dt;
@@ -353,14 +469,24 @@ fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut 
             let (nca, ncd) = (dot(nv, ca), dot(nv, cd));
             let (ea, ed) = (dot(e, a), dot(e, d));
             let cut = CORE_CUTOFF * CORE_CUTOFF * e2 * e2;
-            let (inv1, inv2) = (&sc.inv[j * nk..(j + 1) * nk], &sc.inv[(j + 1) * nk..(j + 2) * nk]);
-            let (dinv1, dinv2) = (&dsc.inv[j * nk..(j + 1) * nk], &dsc.inv[(j + 1) * nk..(j + 2) * nk]);
+            let (inv1, inv2) = (
+                &sc.inv[j * nk..(j + 1) * nk],
+                &sc.inv[(j + 1) * nk..(j + 2) * nk],
+            );
+            let (dinv1, dinv2) = (
+                &dsc.inv[j * nk..(j + 1) * nk],
+                &dsc.inv[(j + 1) * nk..(j + 2) * nk],
+            );
             let span = &mut sc.span[j * nk..(j + 1) * nk];
             let dspan = &mut dsc.span[j * nk..(j + 1) * nk];
             for k in 0..nk {
                 let kdk = kd[k];
                 let dkd = (k as f64) * dt;
-                let c = [kdk * (-cd[0]) + ca[0], kdk * (-cd[1]) + ca[1], kdk * (-cd[2]) + ca[2]];
+                let c = [
+                    kdk * (-cd[0]) + ca[0],
+                    kdk * (-cd[1]) + ca[1],
+                    kdk * (-cd[2]) + ca[2],
+                ];
                 let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
                 if c2 > cut {
                     let er1 = kdk * (-ed) + ea;
@@ -372,9 +498,12 @@ fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut 
                     let dc2 = -2.0 * dkd * (c[0] * cd[0] + c[1] * cd[1] + c[2] * cd[2]);
                     let der1 = -dkd * ed;
                     let dnum = -dkd * ncd;
-                    let dbracket = der1 * inv1[k] + er1 * dinv1[k] - der1 * inv2[k] - er2 * dinv2[k];
+                    let dbracket =
+                        der1 * inv1[k] + er1 * dinv1[k] - der1 * inv2[k] - er2 * dinv2[k];
                     let ic2 = 1.0 / c2;
-                    dspan[k] = ((dnum * bracket + num * dbracket) - num * bracket * ic2 * dc2) * ic2 * INV_FOUR_PI;
+                    dspan[k] = ((dnum * bracket + num * dbracket) - num * bracket * ic2 * dc2)
+                        * ic2
+                        * INV_FOUR_PI;
                 } else {
                     span[k] = 0.0;
                     dspan[k] = 0.0;
@@ -385,19 +514,29 @@ fn accumulate_target_dv(geo: WakeGeometry<'_, f64>, dt: f64, p: usize, sc: &mut 
         for j in 0..ns {
             let (g1, g2) = (sc.g[j], sc.g[j + 1]);
             let span = &sc.span[j * nk..(j + 1) * nk];
-            let (f1, f2) = (&sc.f[j * nk..(j + 1) * nk], &sc.f[(j + 1) * nk..(j + 2) * nk]);
+            let (f1, f2) = (
+                &sc.f[j * nk..(j + 1) * nk],
+                &sc.f[(j + 1) * nk..(j + 2) * nk],
+            );
             let ring = &mut sc.ring[j * rows..(j + 1) * rows];
             for k in 0..rows {
-                ring[rows - 1 - k] += span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
+                ring[rows - 1 - k] +=
+                    span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
             }
-            sc.ring[rows * ns + j] += span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
+            sc.ring[rows * ns + j] +=
+                span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
             let span = &dsc.span[j * nk..(j + 1) * nk];
-            let (f1, f2) = (&dsc.f[j * nk..(j + 1) * nk], &dsc.f[(j + 1) * nk..(j + 2) * nk]);
+            let (f1, f2) = (
+                &dsc.f[j * nk..(j + 1) * nk],
+                &dsc.f[(j + 1) * nk..(j + 2) * nk],
+            );
             let ring = &mut dsc.ring[j * rows..(j + 1) * rows];
             for k in 0..rows {
-                ring[rows - 1 - k] += span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
+                ring[rows - 1 - k] +=
+                    span[k] - span[k + 1] + (f2[k] - f2[k + 1]) * g2 - (f1[k] - f1[k + 1]) * g1;
             }
-            dsc.ring[rows * ns + j] += span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
+            dsc.ring[rows * ns + j] +=
+                span[0] - span[rows] + (f2[0] - f2[rows]) * g2 - (f1[0] - f1[rows]) * g1;
         }
     }
 }
@@ -430,13 +569,27 @@ mod tests {
         let (rows, delta) = (7, 0.3);
         let wk = FrozenWake::new(&lat, d, 60.0, delta / 60.0, rows, false);
         let q = lat.wake_attachment();
-        let at = |j: usize, k: usize| [q[j][0] + k as f64 * delta * d[0], q[j][1], q[j][2] + k as f64 * delta * d[2]];
+        let at = |j: usize, k: usize| {
+            [
+                q[j][0] + k as f64 * delta * d[0],
+                q[j][1],
+                q[j][2] + k as f64 * delta * d[2],
+            ]
+        };
         for k in 0..rows {
             let b = wk.block(k);
             for p in 0..12 {
                 for j in 0..4 {
-                    let r = ring_normal(lat.collocation[p], lat.normals[p], [at(j, k), at(j + 1, k), at(j + 1, k + 1), at(j, k + 1)]);
-                    assert!((b[(p, j)] - r).abs() < 1e-13, "k {k} p {p} j {j}: {} vs {r}", b[(p, j)]);
+                    let r = ring_normal(
+                        lat.collocation[p],
+                        lat.normals[p],
+                        [at(j, k), at(j + 1, k), at(j + 1, k + 1), at(j, k + 1)],
+                    );
+                    assert!(
+                        (b[(p, j)] - r).abs() < 1e-13,
+                        "k {k} p {p} j {j}: {} vs {r}",
+                        b[(p, j)]
+                    );
                 }
             }
         }
@@ -455,14 +608,21 @@ mod tests {
         let d = [1.0, 0.0, 0.0];
         let (v, dt, h) = (50.0, 0.004, 1e-4);
         let w = FrozenWake::new(&lat, d, v, dt, 5, true);
-        let (wp, wm) = (FrozenWake::new(&lat, d, v + h, dt, 5, false), FrozenWake::new(&lat, d, v - h, dt, 5, false));
+        let (wp, wm) = (
+            FrozenWake::new(&lat, d, v + h, dt, 5, false),
+            FrozenWake::new(&lat, d, v - h, dt, 5, false),
+        );
         let dv = w.blocks_dv.as_ref().unwrap();
         for r in 0..15 {
             for p in 0..6 {
                 let m = w.columns();
                 let _ = m;
                 let fd = (wp.blocks[r * 6 + p] - wm.blocks[r * 6 + p]) / (2.0 * h);
-                assert!((dv[r * 6 + p] - fd).abs() < 1e-7 * (1.0 + fd.abs()), "{} {fd}", dv[r * 6 + p]);
+                assert!(
+                    (dv[r * 6 + p] - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                    "{} {fd}",
+                    dv[r * 6 + p]
+                );
             }
         }
     }
@@ -483,14 +643,50 @@ mod tests {
         let mut sd = Scratch::<Dual1>::new(ns, rows);
         let mut plain = Scratch::<f64>::new(ns, rows);
         for p in 0..lat.panel_count() {
-            accumulate_target_dv(WakeGeometry { lat: &lat, d, delta: v * dt, rows }, dt, p, &mut sc, &mut dsc);
-            accumulate_target(WakeGeometry { lat: &lat, d, delta: Dual1::new(v * dt, dt), rows }, p, &mut sd);
-            accumulate_target(WakeGeometry { lat: &lat, d, delta: v * dt, rows }, p, &mut plain);
-            let scale = dsc.ring[..m + ns].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            accumulate_target_dv(
+                WakeGeometry {
+                    lat: &lat,
+                    d,
+                    delta: v * dt,
+                    rows,
+                },
+                dt,
+                p,
+                &mut sc,
+                &mut dsc,
+            );
+            accumulate_target(
+                WakeGeometry {
+                    lat: &lat,
+                    d,
+                    delta: Dual1::new(v * dt, dt),
+                    rows,
+                },
+                p,
+                &mut sd,
+            );
+            accumulate_target(
+                WakeGeometry {
+                    lat: &lat,
+                    d,
+                    delta: v * dt,
+                    rows,
+                },
+                p,
+                &mut plain,
+            );
+            let scale = dsc.ring[..m + ns]
+                .iter()
+                .fold(0.0f64, |a, x| a.max(x.abs()));
             assert!(scale > 0.0);
             for r in 0..m + ns {
                 assert_eq!(sc.ring[r], plain.ring[r], "value p {p} r {r}");
-                assert!((dsc.ring[r] - sd.ring[r].d).abs() <= 1e-12 * scale, "p {p} r {r}: {} vs {}", dsc.ring[r], sd.ring[r].d);
+                assert!(
+                    (dsc.ring[r] - sd.ring[r].d).abs() <= 1e-12 * scale,
+                    "p {p} r {r}: {} vs {}",
+                    dsc.ring[r],
+                    sd.ring[r].d
+                );
             }
         }
     }

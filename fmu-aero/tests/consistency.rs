@@ -1,18 +1,26 @@
 //! Consistency of the marching scheme: the gust-free steady start is a fixed point, the
 //! optimised marching equals a literal Katz & Plotkin marching, and bad input is refused.
 
+use faer::linalg::solvers::Solve;
+use faer::Mat;
 use fmu_aero::geometry::VortexLattice;
 use fmu_aero::gust::Gust;
 use fmu_aero::influence::bound_influence;
 use fmu_aero::loads::{panel_loads, FlowState};
 use fmu_aero::wake::FrozenWake;
 use fmu_aero::{AeroConfig, AeroError, AeroSolver, GustProfile, Start};
-use faer::linalg::solvers::Solve;
-use faer::Mat;
 
 /// A small version of the reference case (tapered, cambered wing).
 fn small(start: Start) -> AeroConfig {
-    AeroConfig { nc: 4, ns: 8, dt: 0.01, wake_rows: 12, start, alpha_deg: 3.0, ..AeroConfig::reference() }
+    AeroConfig {
+        nc: 4,
+        ns: 8,
+        dt: 0.01,
+        wake_rows: 12,
+        start,
+        alpha_deg: 3.0,
+        ..AeroConfig::reference()
+    }
 }
 
 #[test]
@@ -28,7 +36,10 @@ fn zero_gust_peak_keeps_the_steady_solution() {
         s.advance(0.01).unwrap();
         let l = s.loads();
         for k in 0..l.fz.len() {
-            worst = worst.max((l.fx[k] - l0.fx[k]).abs()).max((l.fy[k] - l0.fy[k]).abs()).max((l.fz[k] - l0.fz[k]).abs());
+            worst = worst
+                .max((l.fx[k] - l0.fx[k]).abs())
+                .max((l.fy[k] - l0.fy[k]).abs())
+                .max((l.fz[k] - l0.fz[k]).abs());
         }
         worst = worst.max((l.lift - l0.lift).abs() / l0.lift.abs().max(1.0));
     }
@@ -49,7 +60,9 @@ fn literal_march(cfg: &AeroConfig, steps: usize) -> Vec<Vec<f64>> {
     let wake = FrozenWake::new(&lat, d, cfg.v_inf, cfg.dt, w, false);
     let blocks: Vec<Mat<f64>> = (0..w).map(|k| wake.block(k)).collect();
     let te = (cfg.nc - 1) * ns;
-    let b0: Vec<f64> = (0..n).map(|p| -cfg.v_inf * (d[0] * lat.normals[p][0] + d[2] * lat.normals[p][2])).collect();
+    let b0: Vec<f64> = (0..n)
+        .map(|p| -cfg.v_inf * (d[0] * lat.normals[p][0] + d[2] * lat.normals[p][2]))
+        .collect();
     // Initial state.
     let gamma0: Vec<f64> = match cfg.start {
         Start::SteadyWake => {
@@ -80,10 +93,16 @@ fn literal_march(cfg: &AeroConfig, steps: usize) -> Vec<Vec<f64>> {
     let mut hist: Vec<Vec<f64>> = vec![gamma0.clone()];
     for step in 1..=steps {
         let t = step as f64 * cfg.dt;
-        let mut r = Mat::from_fn(n, 1, |p, _| b0[p] - gust.velocity(lat.collocation[p][0], t) * lat.normals[p][2]);
+        let mut r = Mat::from_fn(n, 1, |p, _| {
+            b0[p] - gust.velocity(lat.collocation[p][0], t) * lat.normals[p][2]
+        });
         for k in 0..w {
             let m = step as i64 - 1 - k as i64;
-            let g: Vec<f64> = if m >= 0 { (0..ns).map(|j| hist[m as usize][te + j]).collect() } else { before.clone() };
+            let g: Vec<f64> = if m >= 0 {
+                (0..ns).map(|j| hist[m as usize][te + j]).collect()
+            } else {
+                before.clone()
+            };
             for p in 0..n {
                 for j in 0..ns {
                     r[(p, 0)] -= blocks[k][(p, j)] * g[j];
@@ -113,8 +132,19 @@ fn optimised_marching_equals_the_literal_scheme() {
                 s.advance(per as f64 * cfg.dt).unwrap();
                 assert_eq!(s.steps(), step);
                 let t = step as f64 * cfg.dt;
-                let w: Vec<f64> = (0..lat.panel_count()).map(|p| gust.velocity(lat.collocation[p][0], t)).collect();
-                let st = FlowState { rho: cfg.rho, v_inf: cfg.v_inf, q_speed: cfg.v_inf, dir: cfg.stream_direction(), dt: cfg.dt, gamma: &hist[step], gamma_prev: &hist[step - 1], gust: &w };
+                let w: Vec<f64> = (0..lat.panel_count())
+                    .map(|p| gust.velocity(lat.collocation[p][0], t))
+                    .collect();
+                let st = FlowState {
+                    rho: cfg.rho,
+                    v_inf: cfg.v_inf,
+                    q_speed: cfg.v_inf,
+                    dir: cfg.stream_direction(),
+                    dt: cfg.dt,
+                    gamma: &hist[step],
+                    gamma_prev: &hist[step - 1],
+                    gust: &w,
+                };
                 let mut fz = vec![0.0; lat.panel_count()];
                 let tot = panel_loads(&lat, &st, |k, f| fz[k] = f[2]);
                 for (f, g) in fz.iter().zip(&s.loads().fz) {
@@ -187,11 +217,23 @@ fn bad_parameters_are_refused_with_their_name() {
         ("ns", Box::new(|c| c.ns = 0)),
         ("wake_rows", Box::new(|c| c.wake_rows = 0)),
         ("wake_rows", Box::new(|c| c.wake_rows = usize::MAX)),
-        ("wing.semi_span", Box::new(|c| c.wing.planform.semi_span = -7.0)),
-        ("wing.root_chord", Box::new(|c| c.wing.planform.root_chord = f64::NAN)),
+        (
+            "wing.semi_span",
+            Box::new(|c| c.wing.planform.semi_span = -7.0),
+        ),
+        (
+            "wing.root_chord",
+            Box::new(|c| c.wing.planform.root_chord = f64::NAN),
+        ),
         ("wing.taper", Box::new(|c| c.wing.planform.taper = 0.0)),
-        ("wing.sweep_le_deg", Box::new(|c| c.wing.planform.sweep_le_deg = 90.0)),
-        ("wing.dihedral_deg", Box::new(|c| c.wing.planform.dihedral_deg = 60.0)),
+        (
+            "wing.sweep_le_deg",
+            Box::new(|c| c.wing.planform.sweep_le_deg = 90.0),
+        ),
+        (
+            "wing.dihedral_deg",
+            Box::new(|c| c.wing.planform.dihedral_deg = 60.0),
+        ),
     ];
     for (name, f) in cases {
         let mut c = AeroConfig::reference();
@@ -205,7 +247,11 @@ fn bad_parameters_are_refused_with_their_name() {
     let mut c = AeroConfig::reference();
     c.gust.profile = GustProfile::Step;
     c.gust.length = -1.0;
-    assert!(AeroSolver::new(c).err().unwrap().to_string().contains("gust_length"));
+    assert!(AeroSolver::new(c)
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("gust_length"));
 }
 
 #[test]

@@ -6,19 +6,31 @@ use common::*;
 
 fn check(ar: f64, reference: f64) {
     let meshes = [(4, 8), (8, 16), (16, 32)];
-    let slopes: Vec<f64> = meshes.iter().map(|&(nc, ns)| lift_slope(flat_rectangular(ar), nc, ns)).collect();
+    let slopes: Vec<f64> = meshes
+        .iter()
+        .map(|&(nc, ns)| lift_slope(flat_rectangular(ar), nc, ns))
+        .collect();
     for (m, s) in meshes.iter().zip(&slopes) {
-        println!("AR {ar}: {m:?} lattice: CL_alpha = {s:.4} (reference {reference}, {:+.2} %)", 100.0 * (s / reference - 1.0));
+        println!(
+            "AR {ar}: {m:?} lattice: CL_alpha = {s:.4} (reference {reference}, {:+.2} %)",
+            100.0 * (s / reference - 1.0)
+        );
     }
     let order = ((slopes[0] - reference) / (slopes[1] - reference)).log2();
     println!("AR {ar}: observed convergence order toward the reference {order:.2}");
     // Within 2 % on the finest mesh, approaching from above, monotonically.
     let fine = *slopes.last().unwrap();
-    assert!((fine / reference - 1.0).abs() < 0.02, "AR {ar}: {fine} vs {reference}");
+    assert!(
+        (fine / reference - 1.0).abs() < 0.02,
+        "AR {ar}: {fine} vs {reference}"
+    );
     for w in slopes.windows(2) {
         assert!(w[1] < w[0], "AR {ar}: not monotone {slopes:?}");
     }
-    assert!(slopes.iter().all(|&s| s > reference), "AR {ar}: not from above {slopes:?}");
+    assert!(
+        slopes.iter().all(|&s| s > reference),
+        "AR {ar}: not from above {slopes:?}"
+    );
 }
 
 #[test]

@@ -6,12 +6,29 @@ use fmu_aero::{AeroConfig, AeroSolver, GustConvention, Loads, Start};
 
 /// A small tapered, cambered wing at 3° in the nominal gust; wake shorter than the run.
 fn small(start: Start) -> AeroConfig {
-    AeroConfig { nc: 4, ns: 8, dt: 0.005, wake_rows: 40, alpha_deg: 3.0, start, ..AeroConfig::reference() }
+    AeroConfig {
+        nc: 4,
+        ns: 8,
+        dt: 0.005,
+        wake_rows: 40,
+        alpha_deg: 3.0,
+        start,
+        ..AeroConfig::reference()
+    }
 }
 
 /// The compared outputs: lift, root bending moment, CL, and three panel forces.
 fn outputs(l: &Loads) -> Vec<f64> {
-    vec![l.lift, l.root_bending_moment, l.cl, l.fz[0], l.fz[13], l.fx[5], l.fz[27], l.gust_velocity_root_le]
+    vec![
+        l.lift,
+        l.root_bending_moment,
+        l.cl,
+        l.fz[0],
+        l.fz[13],
+        l.fx[5],
+        l.fz[27],
+        l.gust_velocity_root_le,
+    ]
 }
 
 fn run(cfg: &AeroConfig) -> (Vec<Vec<f64>>, Vec<[Vec<f64>; 3]>) {
@@ -62,7 +79,9 @@ fn check(start: Start, tweak: impl Fn(&mut AeroConfig)) {
         let nout = vu[0].len();
         let mut worst: f64 = 0.0;
         for q in 0..nout {
-            let fd: Vec<f64> = (0..vu.len()).map(|t| (vu[t][q] - vd[t][q]) / (2.0 * h)).collect();
+            let fd: Vec<f64> = (0..vu.len())
+                .map(|t| (vu[t][q] - vd[t][q]) / (2.0 * h))
+                .collect();
             let scale = fd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if scale < 1e-9 {
                 continue; // e.g. the gust velocity at the root LE after the gust has passed
@@ -74,7 +93,10 @@ fn check(start: Start, tweak: impl Fn(&mut AeroConfig)) {
                 worst = worst.max(e);
             }
         }
-        println!("{start:?}: d/d{}: max relative difference AD vs central FD (h = {h}) = {worst:e}", names[k]);
+        println!(
+            "{start:?}: d/d{}: max relative difference AD vs central FD (h = {h}) = {worst:e}",
+            names[k]
+        );
         assert!(worst < 1e-5, "{}: {worst}", names[k]);
     }
 }

@@ -31,7 +31,11 @@ fn wagner_impulsive_start() {
     for s in [5.0, 7.5, 10.0, 12.5, 15.0, 17.5, 20.0] {
         let r = interp(&h, s / 2.0) / cl_ss;
         let e = r / wagner(s) - 1.0;
-        println!("Wagner s = {s:5.1}: CL/CL_ss = {r:.4}, phi = {:.4}, error {:+.2} %", wagner(s), 100.0 * e);
+        println!(
+            "Wagner s = {s:5.1}: CL/CL_ss = {r:.4}, phi = {:.4}, error {:+.2} %",
+            wagner(s),
+            100.0 * e
+        );
         worst = worst.max(e.abs());
     }
     assert!(worst < 0.03, "worst relative error {worst}");
@@ -45,7 +49,13 @@ fn kussner_sharp_edged_gust() {
     let k = lift_slope(flat_rectangular(AR), NC, NS);
     let mut cfg = base(flat_rectangular(AR), NC, NS);
     let w0 = 0.01;
-    cfg.gust = GustConfig { profile: GustProfile::Step, length: 1.0, peak: w0, onset: 0.0, ..GustConfig::default() };
+    cfg.gust = GustConfig {
+        profile: GustProfile::Step,
+        length: 1.0,
+        peak: w0,
+        onset: 0.0,
+        ..GustConfig::default()
+    };
     cfg.wake_rows = 170; // covers the run (160 steps)
     let cl_ss = k * w0 / cfg.v_inf;
     let h = cl_history(cfg.clone(), cfg.dt, 10.0);
@@ -53,7 +63,10 @@ fn kussner_sharp_edged_gust() {
     for (s, psi) in [(5.0, 0.7396), (10.0, 0.8564), (20.0, 0.9308)] {
         let r = interp(&h, s / 2.0) / cl_ss;
         let e = r / psi - 1.0;
-        println!("Kussner s = {s:5.1}: CL/CL_ss = {r:.4}, psi = {psi:.4}, error {:+.2} %", 100.0 * e);
+        println!(
+            "Kussner s = {s:5.1}: CL/CL_ss = {r:.4}, psi = {psi:.4}, error {:+.2} %",
+            100.0 * e
+        );
         worst = worst.max(e.abs());
     }
     assert!(worst < 0.03, "worst relative error {worst}");
@@ -64,7 +77,13 @@ fn gust_peak(lg: f64, nc: usize) -> f64 {
     let k = lift_slope(flat_rectangular(AR), nc, NS);
     let mut cfg = base(flat_rectangular(AR), nc, NS);
     let w0 = 0.01;
-    cfg.gust = GustConfig { profile: GustProfile::OneMinusCosine, length: lg, peak: w0, onset: 0.0, ..GustConfig::default() };
+    cfg.gust = GustConfig {
+        profile: GustProfile::OneMinusCosine,
+        length: lg,
+        peak: w0,
+        onset: 0.0,
+        ..GustConfig::default()
+    };
     // The peak comes before the gust has fully passed (s < 2 L_g / c).
     let t_end = 0.8 * lg + 1.5;
     cfg.wake_rows = (t_end / cfg.dt).ceil() as usize + 2;
@@ -85,7 +104,14 @@ fn one_minus_cosine_gust_peak() {
         println!("1-cos L_g = {lg}c: observed order {order:.2}, extrapolated limit {limit:.4} ({:+.2} %)", 100.0 * (limit / reference - 1.0));
         assert!(p[0] > p[1] && p[1] > p[2], "not monotone: {p:?}");
         assert!((0.7..1.5).contains(&order), "order {order}");
-        assert!((p[2] / reference - 1.0).abs() < 0.03, "L_g {lg}: {} vs {reference}", p[2]);
-        assert!((limit / reference - 1.0).abs() < 0.03, "L_g {lg}: limit {limit} vs {reference}");
+        assert!(
+            (p[2] / reference - 1.0).abs() < 0.03,
+            "L_g {lg}: {} vs {reference}",
+            p[2]
+        );
+        assert!(
+            (limit / reference - 1.0).abs() < 0.03,
+            "L_g {lg}: limit {limit} vs {reference}"
+        );
     }
 }

@@ -33,6 +33,9 @@ fn the_lattice_zero_lift_angle_is_the_sections() {
         let fine = lattice_zero_lift_angle(section, 48);
         println!("{section}: α_L0 thin airfoil {thin:.3}°, lattice nc 6: {coarse:.3}° ({:+.2} %), nc 48: {fine:.3}° ({:+.2} %)",
             100.0 * (coarse / thin - 1.0), 100.0 * (fine / thin - 1.0));
-        assert!((fine / thin - 1.0).abs() < 0.02, "{section}: {fine} vs {thin}");
+        assert!(
+            (fine / thin - 1.0).abs() < 0.02,
+            "{section}: {fine} vs {thin}"
+        );
     }
 }

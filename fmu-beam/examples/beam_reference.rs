@@ -20,8 +20,18 @@ fn main() {
     let n = cfg.nc * cfg.ns;
     let run = || -> Result<(f64, f64, f64), fmu_beam::BeamError> {
         let mut model = BeamModel::new(cfg)?;
-        model.initialize(&PanelLoads { fz: vec![fz; n], ..PanelLoads::zeros(n) }, &[])?;
-        Ok((model.outputs().tip_dz, model.outputs().strain_energy, model.mass()))
+        model.initialize(
+            &PanelLoads {
+                fz: vec![fz; n],
+                ..PanelLoads::zeros(n)
+            },
+            &[],
+        )?;
+        Ok((
+            model.outputs().tip_dz,
+            model.outputs().strain_energy,
+            model.mass(),
+        ))
     };
     match run() {
         Ok((tip, se, mass)) => println!("{tip:?} {se:?} {mass:?}"),

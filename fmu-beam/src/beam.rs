@@ -3,7 +3,7 @@
 //! u_z, θ_x, θ_y, θ_z in the global frame, the convention of the shell unit), and the box beam
 //! of the wing.
 //!
-//! The box beam (DESIGN.md sections 4 and 6, the same `WingBoxConfig` and `Wing` as the
+//! The box beam (docs/design.md sections 4 and 6, the same `WingBoxConfig` and `Wing` as the
 //! shell): `n_e` equal elements in span from the root (y = 0, clamped: the six dofs of node 0)
 //! to the tip (y = b/2). Node i lies at y_i = (b/2) i/n_e on the reference axis, chordwise at
 //! the shear centre and in height at the centroid of its section ([`crate::section`]), so that
@@ -70,7 +70,6 @@ pub struct Beam {
     pub fixed: Vec<usize>,
 }
 
-
 /// The element frame of the axis `from` → `to` with e₃ the part of `up` normal to the axis.
 pub fn element_axes(from: [f64; 3], to: [f64; 3], up: [f64; 3]) -> [[f64; 3]; 3] {
     let e1 = normalise([to[0] - from[0], to[1] - from[1], to[2] - from[2]]);
@@ -83,7 +82,12 @@ impl Beam {
     /// Assembles K and M (element matrices rotated to the global frame, T_eᵀ k T_e), adds the
     /// point masses (rigid-body mass matrix [m I, −m[e]×; m[e]×, J_c − m[e]×[e]×]) and
     /// clamps `fixed`.
-    pub fn assemble(nodes: Vec<[f64; 3]>, elements: Vec<Element>, point_masses: Vec<PointMass>, mut fixed: Vec<usize>) -> Self {
+    pub fn assemble(
+        nodes: Vec<[f64; 3]>,
+        elements: Vec<Element>,
+        point_masses: Vec<PointMass>,
+        mut fixed: Vec<usize>,
+    ) -> Self {
         let n = 6 * nodes.len();
         let mut k = Mat::<f64>::zeros(n, n);
         let mut m = Mat::<f64>::zeros(n, n);
@@ -118,7 +122,14 @@ impl Beam {
         }
         fixed.sort_unstable();
         fixed.dedup();
-        Beam { nodes, elements, point_masses, k, m, fixed }
+        Beam {
+            nodes,
+            elements,
+            point_masses,
+            k,
+            m,
+            fixed,
+        }
     }
 
     /// Number of dofs 6 n_nodes.
@@ -128,7 +139,9 @@ impl Beam {
 
     /// The free dofs (all but the clamped ones), in increasing order.
     pub fn free_dofs(&self) -> Vec<usize> {
-        (0..self.dof_count()).filter(|d| self.fixed.binary_search(d).is_err()).collect()
+        (0..self.dof_count())
+            .filter(|d| self.fixed.binary_search(d).is_err())
+            .collect()
     }
 
     /// Total mass [kg]: e_xᵀ M e_x with e_x the rigid translation along x.
@@ -170,16 +183,30 @@ impl BoxBeam {
         wing.validate()?;
         cfg.validate()?;
         if !(1..=MAX_ELEMENTS).contains(&n_elements) {
-            return Err(BeamError::Parameter { name: "beam.elements", value: n_elements as f64, why: "must be 1 to 500" });
+            return Err(BeamError::Parameter {
+                name: "beam.elements",
+                value: n_elements as f64,
+                why: "must be 1 to 500",
+            });
         }
         let half = wing.planform.semi_span;
-        let y_node = |i: usize| if i == n_elements { half } else { half * i as f64 / n_elements as f64 };
-        let node_sections = (0..=n_elements).map(|i| box_section(wing, cfg, y_node(i))).collect::<Result<Vec<_>, _>>()?;
+        let y_node = |i: usize| {
+            if i == n_elements {
+                half
+            } else {
+                half * i as f64 / n_elements as f64
+            }
+        };
+        let node_sections = (0..=n_elements)
+            .map(|i| box_section(wing, cfg, y_node(i)))
+            .collect::<Result<Vec<_>, _>>()?;
         let element_sections = (0..n_elements)
             .map(|e| box_section(wing, cfg, 0.5 * (y_node(e) + y_node(e + 1))))
             .collect::<Result<Vec<_>, _>>()?;
-        let nodes: Vec<[f64; 3]> =
-            node_sections.iter().map(|s| [s.cell.shear_centre[0], s.y, s.cell.centroid[1]]).collect();
+        let nodes: Vec<[f64; 3]> = node_sections
+            .iter()
+            .map(|s| [s.cell.shear_centre[0], s.y, s.cell.centroid[1]])
+            .collect();
         let elements = element_sections
             .iter()
             .enumerate()
@@ -187,8 +214,16 @@ impl BoxBeam {
                 let (a, b) = (nodes[e], nodes[e + 1]);
                 let phi = s.cell.principal_angle;
                 let axes = element_axes(a, b, [-phi.sin(), 0.0, phi.cos()]);
-                let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])];
-                let off = [s.cell.centroid[0] - mid[0], 0.0, s.cell.centroid[1] - mid[2]];
+                let mid = [
+                    0.5 * (a[0] + b[0]),
+                    0.5 * (a[1] + b[1]),
+                    0.5 * (a[2] + b[2]),
+                ];
+                let off = [
+                    s.cell.centroid[0] - mid[0],
+                    0.0,
+                    s.cell.centroid[1] - mid[2],
+                ];
                 let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
                 let properties = ElementProperties {
                     ea: s.ea,
@@ -203,7 +238,11 @@ impl BoxBeam {
                     rotary_2: s.lag_rotary_inertia,
                     mass_offset: [dot(off, axes[1]), dot(off, axes[2])],
                 };
-                Element { nodes: [e, e + 1], axes, properties }
+                Element {
+                    nodes: [e, e + 1],
+                    axes,
+                    properties,
+                }
             })
             .collect();
         let ribs: Vec<(usize, RibMass)> = (0..cfg.ribs)
@@ -230,7 +269,13 @@ impl BoxBeam {
         // (θ × r)_z = θ_x r_y − θ_y r_x with r_y = 0.
         let tip_functional = vec![(6 * tip + 2, 1.0), (6 * tip + 4, -r[0])];
         let beam = Beam::assemble(nodes, elements, point_masses, (0..6).collect());
-        Ok(BoxBeam { beam, node_sections, element_sections, ribs, tip_functional })
+        Ok(BoxBeam {
+            beam,
+            node_sections,
+            element_sections,
+            ribs,
+            tip_functional,
+        })
     }
 
     /// tip_dz [m] of a full dof vector `u`.

@@ -33,7 +33,11 @@ pub fn quadratic(a: &Mat<f64>, x: &[f64], y: &[f64]) -> f64 {
     for (j, &yj) in y.iter().enumerate() {
         if yj != 0.0 {
             let col = a.col(j);
-            s += yj * x.iter().enumerate().map(|(i, &xi)| xi * col[i]).sum::<f64>();
+            s += yj
+                * x.iter()
+                    .enumerate()
+                    .map(|(i, &xi)| xi * col[i])
+                    .sum::<f64>();
         }
     }
     s
@@ -49,8 +53,12 @@ pub struct Cholesky {
 impl Cholesky {
     /// Factorises `a`; `what` names the matrix in the error.
     pub fn new(a: &Mat<f64>, what: &'static str) -> Result<Self, BeamError> {
-        let llt = a.llt(Side::Lower).map_err(|_| BeamFailure::NotPositiveDefinite { what })?;
-        Ok(Cholesky { l: llt.L().to_owned() })
+        let llt = a
+            .llt(Side::Lower)
+            .map_err(|_| BeamFailure::NotPositiveDefinite { what })?;
+        Ok(Cholesky {
+            l: llt.L().to_owned(),
+        })
     }
 
     /// The lower factor L.
@@ -87,7 +95,8 @@ pub fn to_sparse(a: &Mat<f64>) -> SparseColMat<usize, f64> {
             }
         }
     }
-    SparseColMat::try_new_from_triplets(a.nrows(), a.ncols(), &t).expect("indices within the matrix")
+    SparseColMat::try_new_from_triplets(a.nrows(), a.ncols(), &t)
+        .expect("indices within the matrix")
 }
 
 /// Natural modes of K_ff φ = ω² M_ff φ, increasing ω.
@@ -121,7 +130,9 @@ pub fn modes(k: &Mat<f64>, m: &Mat<f64>) -> Result<Modes, BeamError> {
     let x = forward(k);
     let a = forward(&x.transpose().to_owned());
     let a = Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let eig = a.self_adjoint_eigen(Side::Lower).map_err(|_| BeamFailure::Eigen { n })?;
+    let eig = a
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| BeamFailure::Eigen { n })?;
     let (s, u) = (eig.S(), eig.U());
     let mut omega = Vec::with_capacity(n);
     let mut shapes = Vec::with_capacity(n);

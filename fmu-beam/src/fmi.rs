@@ -26,12 +26,21 @@ impl StructuralUnit for BeamModel {
     const STRUCTURE: &'static str = "box beam";
 
     fn declare(t: &mut TableBuilder) -> (UnitInfo, IntegerRef) {
-        let elements = t.integer("beam.elements", Kind::PARAMETER, Some(DEFAULT_ELEMENTS as i32), "Timoshenko beam elements from root to tip (the beam ignores mesh.*)");
+        let elements = t.integer(
+            "beam.elements",
+            Kind::PARAMETER,
+            Some(DEFAULT_ELEMENTS as i32),
+            "Timoshenko beam elements from root to tip (the beam ignores mesh.*)",
+        );
         let info = unit_info("GustBeam", "gust_beam", "Thin-walled box beam of the wing box (Timoshenko elements on the shear-centre axis, clamped root) with Newmark average-acceleration dynamics; the interface of gust_struct");
         (info, elements)
     }
 
-    fn build(elements: &IntegerRef, values: &Values, settings: Settings) -> Result<Self, UnitError> {
+    fn build(
+        elements: &IntegerRef,
+        values: &Values,
+        settings: Settings,
+    ) -> Result<Self, UnitError> {
         let elements = count(values, *elements, "beam.elements", 1)?;
         BeamModel::new(unit_config!(BeamConfig, settings, elements)).map_err(refuse)
     }

@@ -1,5 +1,5 @@
 //! fmu-beam: a box-beam structural unit of gust-uq with the structural interface of the
-//! shell unit `gust_struct` (same inputs, outputs and parameters; DESIGN.md sections 3, 4 and
+//! shell unit `gust_struct` (same inputs, outputs and parameters; docs/design.md sections 3, 4 and
 //! 6), so that a system file swaps one for the other by changing the FMU source of its
 //! structural component. It depends on the interface (`struct_interface`), not on the shell.
 //!

@@ -29,7 +29,6 @@ pub struct LoadMap {
     pub n_dof: usize,
 }
 
-
 impl LoadMap {
     /// The map of `load_points` [m] onto the beam with nodes `nodes` [m] (increasing y).
     pub fn new(nodes: &[[f64; 3]], load_points: &[[f64; 3]]) -> Result<Self, BeamError> {
@@ -41,16 +40,26 @@ impl LoadMap {
             .map(|(index, p)| {
                 let y = p[1];
                 if !(y >= y0 - tol && y <= y1 + tol) || nodes.len() < 2 {
-                    return Err(BeamError::from(BeamFailure::LoadPointOutside { index, y, span: y1 }));
+                    return Err(BeamError::from(BeamFailure::LoadPointOutside {
+                        index,
+                        y,
+                        span: y1,
+                    }));
                 }
-                let e = nodes.windows(2).position(|w| y <= w[1][1]).unwrap_or(nodes.len() - 2);
+                let e = nodes
+                    .windows(2)
+                    .position(|w| y <= w[1][1])
+                    .unwrap_or(nodes.len() - 2);
                 let (a, b) = (nodes[e], nodes[e + 1]);
                 let eta = ((y - a[1]) / (b[1] - a[1])).clamp(0.0, 1.0);
                 let axis = [0, 1, 2].map(|d| (1.0 - eta) * a[d] + eta * b[d]);
                 Ok((e, e + 1, eta, [0, 1, 2].map(|d| p[d] - axis[d])))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(LoadMap { points, n_dof: 6 * nodes.len() })
+        Ok(LoadMap {
+            points,
+            n_dof: 6 * nodes.len(),
+        })
     }
 
     /// f = G F: nodal forces and moments (full length) of the load-point forces `f_lp`

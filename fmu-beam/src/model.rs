@@ -1,5 +1,5 @@
 //! The box-beam structural model behind the FMU: panel loads in; the outputs of the
-//! structural interface out (`struct_interface::StructOutputs`, DESIGN.md section 3), defined
+//! structural interface out (`struct_interface::StructOutputs`, docs/design.md section 3), defined
 //! as the shell unit defines them:
 //!
 //! - `tip_dz` [m]: vertical displacement of the rigid tip section at the box centre (mid-way
@@ -20,14 +20,19 @@
 //! K_eff and K_ff factorised once), the states full length (zero on the root dofs).
 
 // The interface types the model speaks (shared with the shell unit), re-exported for its users.
-pub use struct_interface::{PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS};
+pub use struct_interface::{
+    PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS,
+};
 
 use crate::beam::BoxBeam;
 use crate::dynamics::to_sparse;
 use crate::error::{BeamError, BeamFailure};
 use crate::loadmap::LoadMap;
 use faer::Mat;
-use struct_interface::{check_settings, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, LoadVectors, Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig};
+use struct_interface::{
+    check_settings, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, LoadVectors,
+    Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig,
+};
 use wing::Wing;
 
 /// Default number of beam elements (`beam.elements`): 5 per rib bay of the reference box.
@@ -62,7 +67,7 @@ pub struct BeamConfig {
 }
 
 impl Default for BeamConfig {
-    /// The reference case of DESIGN.md section 4 (`struct_interface::Settings::default`) with
+    /// The reference case of docs/design.md section 4 (`struct_interface::Settings::default`) with
     /// 40 elements.
     fn default() -> Self {
         unit_config!(BeamConfig, Settings::default(), elements: DEFAULT_ELEMENTS)
@@ -74,9 +79,20 @@ impl BeamConfig {
     pub fn validate(&self) -> Result<(), BeamError> {
         self.wing.validate()?;
         self.wing_box.validate()?;
-        check_settings(self.nc, self.ns, self.dt, self.rayleigh_alpha, self.rayleigh_beta, self.tangent_channels)?;
+        check_settings(
+            self.nc,
+            self.ns,
+            self.dt,
+            self.rayleigh_alpha,
+            self.rayleigh_beta,
+            self.tangent_channels,
+        )?;
         if !(1..=crate::beam::MAX_ELEMENTS).contains(&self.elements) {
-            return Err(BeamError::Parameter { name: "beam.elements", value: self.elements as f64, why: "must be 1 to 500" });
+            return Err(BeamError::Parameter {
+                name: "beam.elements",
+                value: self.elements as f64,
+                why: "must be 1 to 500",
+            });
         }
         Ok(())
     }
@@ -103,7 +119,11 @@ impl RootMoment {
     /// with Rayleigh (α, β).
     fn of_state(&self, s: &NewmarkState, f_root: f64, (alpha, beta): (f64, f64)) -> f64 {
         let dot = |row: &[(usize, f64)], x: &[f64]| row.iter().map(|&(d, c)| c * x[d]).sum::<f64>();
-        f_root - dot(&self.k_row, &s.u) - dot(&self.m_row, &s.a) - alpha * dot(&self.m_row, &s.v) - beta * dot(&self.k_row, &s.v)
+        f_root
+            - dot(&self.k_row, &s.u)
+            - dot(&self.m_row, &s.a)
+            - alpha * dot(&self.m_row, &s.v)
+            - beta * dot(&self.k_row, &s.v)
     }
 }
 
@@ -140,13 +160,31 @@ impl BeamModel {
         let load_map = LoadMap::new(&beam.nodes, &load_points)?;
         let n = beam.dof_count();
         let dofs = DofMap::new(n, &beam.fixed)?;
-        let system = Assembled { k: to_sparse(&beam.k), m: to_sparse(&beam.m) };
+        let system = Assembled {
+            k: to_sparse(&beam.k),
+            m: to_sparse(&beam.m),
+        };
         let statics = StaticSolver::new(&system.k, &dofs)?;
-        let newmark = Newmark::new(&system, &dofs, cfg.dt, cfg.rayleigh_alpha, cfg.rayleigh_beta)?;
+        let newmark = Newmark::new(
+            &system,
+            &dofs,
+            cfg.dt,
+            cfg.rayleigh_alpha,
+            cfg.rayleigh_beta,
+        )?;
         let x0 = beam.nodes[0];
         let rho_root = [0.0, -x0[2], x0[1], 1.0, 0.0, 0.0];
-        let row = |a: &Mat<f64>| dofs.free_dofs().iter().map(|&d| (d, (0..6).map(|c| a[(d, c)] * rho_root[c]).sum())).collect();
-        let root = RootMoment { k_row: row(&beam.k), m_row: row(&beam.m), rho_root };
+        let row = |a: &Mat<f64>| {
+            dofs.free_dofs()
+                .iter()
+                .map(|&d| (d, (0..6).map(|c| a[(d, c)] * rho_root[c]).sum()))
+                .collect()
+        };
+        let root = RootMoment {
+            k_row: row(&beam.k),
+            m_row: row(&beam.m),
+            rho_root,
+        };
         let mass = beam.total_mass();
         let n_lp = cfg.nc * cfg.ns;
         let k = cfg.tangent_channels;
@@ -216,8 +254,14 @@ impl BeamModel {
 
     /// Gathers and maps the loads (physical and per channel) to full-length nodal loads; returns
     /// ρᵀ f on the root dofs of each: the physical first, then the channels.
-    fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<[f64; 1 + MAX_TANGENT_CHANNELS], BeamError> {
-        self.loads.gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
+    fn take_loads(
+        &mut self,
+        loads: &PanelLoads,
+        tangents: &[PanelLoads],
+        time: f64,
+    ) -> Result<[f64; 1 + MAX_TANGENT_CHANNELS], BeamError> {
+        self.loads
+            .gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
         let map = &self.load_map;
         self.loads.spread(|f_lp, f| map.spread(f_lp, f));
         let mut roots = [0.0; 1 + MAX_TANGENT_CHANNELS];
@@ -237,7 +281,9 @@ impl BeamModel {
     }
 
     fn update_outputs(&mut self, roots: [f64; 1 + MAX_TANGENT_CHANNELS]) {
-        let Some((phys, tan)) = &self.state else { return };
+        let Some((phys, tan)) = &self.state else {
+            return;
+        };
         let rayleigh = (self.cfg.rayleigh_alpha, self.cfg.rayleigh_beta);
         let m = &self.system.m;
         let tip = |u: &[f64]| self.structure.tip_dz(u);
@@ -270,7 +316,12 @@ impl StructuralModel for BeamModel {
     fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), BeamError> {
         let roots = self.take_loads(loads, tangents, 0.0)?;
         let phys = self.start_state(&self.loads.f_full)?;
-        let tan = self.loads.df_full.iter().map(|df| self.start_state(df)).collect::<Result<_, _>>()?;
+        let tan = self
+            .loads
+            .df_full
+            .iter()
+            .map(|df| self.start_state(df))
+            .collect::<Result<_, _>>()?;
         self.state = Some((phys, tan));
         self.outputs.time = 0.0;
         self.update_outputs(roots);
@@ -278,13 +329,19 @@ impl StructuralModel for BeamModel {
     }
 
     /// Advances one step Δt to the loads at t + Δt (and their tangents).
-    fn step(&mut self, loads_next: &PanelLoads, tangents_next: &[PanelLoads]) -> Result<(), BeamError> {
+    fn step(
+        &mut self,
+        loads_next: &PanelLoads,
+        tangents_next: &[PanelLoads],
+    ) -> Result<(), BeamError> {
         if self.state.is_none() {
             return Err(BeamError::NotInitialized);
         }
         let time = self.outputs.time + self.cfg.dt;
         let roots = self.take_loads(loads_next, tangents_next, time)?;
-        let Some((phys, tan)) = self.state.as_mut() else { return Err(BeamError::NotInitialized) };
+        let Some((phys, tan)) = self.state.as_mut() else {
+            return Err(BeamError::NotInitialized);
+        };
         self.newmark.step(phys, &self.loads.f_full)?;
         for (s, df) in tan.iter_mut().zip(&self.loads.df_full) {
             self.newmark.step(s, df)?;

@@ -104,7 +104,12 @@ const GAUSS3: [(f64, f64); 3] = [
 /// resultant R (ξ, ζ) [N], its moment about the centroid M [N·m] and ∮ q²/t ds [N²/m].
 /// `coord(p)` is the section coordinate (ξ or ζ) whose first moment drives the flow, `inertia`
 /// the matching principal second moment; `pts` are wall end points in principal coordinates.
-fn unit_shear_flow(walls: &[Wall], pts: &[([f64; 2], [f64; 2])], coord: usize, inertia: f64) -> ([f64; 2], f64, f64) {
+fn unit_shear_flow(
+    walls: &[Wall],
+    pts: &[([f64; 2], [f64; 2])],
+    coord: usize,
+    inertia: f64,
+) -> ([f64; 2], f64, f64) {
     // Open-section flow at the start of each wall, and ∫ q_b dτ per wall.
     let mut q_start = Vec::with_capacity(walls.len());
     let mut q = 0.0;
@@ -129,8 +134,15 @@ fn unit_shear_flow(walls: &[Wall], pts: &[([f64; 2], [f64; 2])], coord: usize, i
     for (k, w) in walls.iter().enumerate() {
         let (a, b) = pts[k];
         let l = w.length();
-        let int_q = l * GAUSS3.iter().map(|&(tau, g)| g * (qb(k, tau) + q0)).sum::<f64>();
-        let int_q2 = l / w.t * GAUSS3.iter().map(|&(tau, g)| g * (qb(k, tau) + q0).powi(2)).sum::<f64>();
+        let int_q = l * GAUSS3
+            .iter()
+            .map(|&(tau, g)| g * (qb(k, tau) + q0))
+            .sum::<f64>();
+        let int_q2 = l / w.t
+            * GAUSS3
+                .iter()
+                .map(|&(tau, g)| g * (qb(k, tau) + q0).powi(2))
+                .sum::<f64>();
         let tangent = [(b[0] - a[0]) / l, (b[1] - a[1]) / l];
         r[0] += int_q * tangent[0];
         r[1] += int_q * tangent[1];
@@ -144,10 +156,21 @@ fn unit_shear_flow(walls: &[Wall], pts: &[([f64; 2], [f64; 2])], coord: usize, i
 /// contour, end to end (module docs). `y` only labels errors.
 pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamError> {
     if walls.len() < 3 {
-        return Err(BeamFailure::Section { y, why: "a closed cell needs at least three walls" }.into());
+        return Err(BeamFailure::Section {
+            y,
+            why: "a closed cell needs at least three walls",
+        }
+        .into());
     }
-    if walls.iter().any(|w| !(w.t > 0.0 && w.length() > 0.0 && w.length().is_finite())) {
-        return Err(BeamFailure::Section { y, why: "every wall needs a positive thickness and length" }.into());
+    if walls
+        .iter()
+        .any(|w| !(w.t > 0.0 && w.length() > 0.0 && w.length().is_finite()))
+    {
+        return Err(BeamFailure::Section {
+            y,
+            why: "every wall needs a positive thickness and length",
+        }
+        .into());
     }
     // Area and centroid.
     let (mut area, mut sx, mut sz) = (0.0, 0.0, 0.0);
@@ -164,7 +187,9 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
         let a = [w.a[0] - c[0], w.a[1] - c[1]];
         let d = [w.b[0] - w.a[0], w.b[1] - w.a[1]];
         let tl = w.t * w.length();
-        let m = |i: usize, j: usize| a[i] * a[j] + 0.5 * (a[i] * d[j] + d[i] * a[j]) + d[i] * d[j] / 3.0;
+        let m = |i: usize, j: usize| {
+            a[i] * a[j] + 0.5 * (a[i] * d[j] + d[i] * a[j]) + d[i] * d[j] / 3.0
+        };
         ixx += tl * m(1, 1);
         izz += tl * m(0, 0);
         ixz += tl * m(0, 1);
@@ -175,7 +200,10 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
         let (x, z) = (p[0] - c[0], p[1] - c[1]);
         [cs * x + sn * z, -sn * x + cs * z]
     };
-    let pts: Vec<([f64; 2], [f64; 2])> = walls.iter().map(|w| (to_principal(w.a), to_principal(w.b))).collect();
+    let pts: Vec<([f64; 2], [f64; 2])> = walls
+        .iter()
+        .map(|w| (to_principal(w.a), to_principal(w.b)))
+        .collect();
     let (mut i_flap, mut i_lag) = (0.0, 0.0);
     for (w, (a, b)) in walls.iter().zip(&pts) {
         let tl = w.t * w.length();
@@ -187,7 +215,11 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
     let enclosed = 0.5 * walls.iter().map(|w| cross2(w.a, w.b)).sum::<f64>().abs();
     let ds_over_t: f64 = walls.iter().map(|w| w.length() / w.t).sum();
     if !(enclosed > 0.0 && i_flap > 0.0 && i_lag > 0.0) {
-        return Err(BeamFailure::Section { y, why: "the wall contour encloses no area" }.into());
+        return Err(BeamFailure::Section {
+            y,
+            why: "the wall contour encloses no area",
+        }
+        .into());
     }
     let torsion_constant = 4.0 * enclosed * enclosed / ds_over_t;
     // Shear centre and shear areas from unit shear forces along ζ and ξ.
@@ -195,7 +227,10 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
     let (r_x, m_x, e_x) = unit_shear_flow(walls, &pts, 0, i_lag);
     let xi_sc = m_z / r_z[1];
     let zeta_sc = -m_x / r_x[0];
-    let shear_centre = [c[0] + cs * xi_sc - sn * zeta_sc, c[1] + sn * xi_sc + cs * zeta_sc];
+    let shear_centre = [
+        c[0] + cs * xi_sc - sn * zeta_sc,
+        c[1] + sn * xi_sc + cs * zeta_sc,
+    ];
     let shear_area_flap = (r_z[0] * r_z[0] + r_z[1] * r_z[1]) / e_z;
     let shear_area_lag = (r_x[0] * r_x[0] + r_x[1] * r_x[1]) / e_x;
     Ok(CellProperties {
@@ -226,13 +261,29 @@ pub fn box_walls(wing: &Wing, cfg: &WingBoxConfig, y: f64, skin_pieces: usize) -
     let xi = |i: usize| cfg.front_spar + (cfg.rear_spar - cfg.front_spar) * i as f64 / n as f64;
     let mut walls = Vec::with_capacity(2 * n + 2);
     for i in 0..n {
-        walls.push(Wall { a: point(xi(i), false), b: point(xi(i + 1), false), t: cfg.skin_thickness });
+        walls.push(Wall {
+            a: point(xi(i), false),
+            b: point(xi(i + 1), false),
+            t: cfg.skin_thickness,
+        });
     }
-    walls.push(Wall { a: point(cfg.rear_spar, false), b: point(cfg.rear_spar, true), t: cfg.spar_thickness });
+    walls.push(Wall {
+        a: point(cfg.rear_spar, false),
+        b: point(cfg.rear_spar, true),
+        t: cfg.spar_thickness,
+    });
     for i in (0..n).rev() {
-        walls.push(Wall { a: point(xi(i + 1), true), b: point(xi(i), true), t: cfg.skin_thickness });
+        walls.push(Wall {
+            a: point(xi(i + 1), true),
+            b: point(xi(i), true),
+            t: cfg.skin_thickness,
+        });
     }
-    walls.push(Wall { a: point(cfg.front_spar, true), b: point(cfg.front_spar, false), t: cfg.spar_thickness });
+    walls.push(Wall {
+        a: point(cfg.front_spar, true),
+        b: point(cfg.front_spar, false),
+        t: cfg.spar_thickness,
+    });
     walls
 }
 
@@ -325,18 +376,33 @@ pub fn polygon_moments(p: &[[f64; 2]]) -> (f64, [f64; 2], [f64; 3]) {
     let s = a.signum();
     let (a, cx, cz, ixx, izz, ixz) = (a * s, cx * s, cz * s, ixx * s, izz * s, ixz * s);
     let c = [cx / a, cz / a];
-    (a, c, [izz - a * c[0] * c[0], ixx - a * c[1] * c[1], ixz - a * c[0] * c[1]])
+    (
+        a,
+        c,
+        [
+            izz - a * c[0] * c[0],
+            ixx - a * c[1] * c[1],
+            ixz - a * c[0] * c[1],
+        ],
+    )
 }
 
 /// The rib at span station `y` [m] of the box of `wing` and `cfg`.
 pub fn rib_mass(wing: &Wing, cfg: &WingBoxConfig, y: f64) -> RibMass {
-    let poly: Vec<[f64; 2]> = box_walls(wing, cfg, y, SKIN_PIECES).iter().map(|w| w.a).collect();
+    let poly: Vec<[f64; 2]> = box_walls(wing, cfg, y, SKIN_PIECES)
+        .iter()
+        .map(|w| w.a)
+        .collect();
     let (area, centroid, [ix2, iz2, ixz]) = polygon_moments(&poly);
     let rt = cfg.material.rho * cfg.rib_thickness;
     RibMass {
         y,
         mass: rt * area,
         centroid,
-        inertia: [[rt * iz2, 0.0, -rt * ixz], [0.0, rt * (ix2 + iz2), 0.0], [-rt * ixz, 0.0, rt * ix2]],
+        inertia: [
+            [rt * iz2, 0.0, -rt * ixz],
+            [0.0, rt * (ix2 + iz2), 0.0],
+            [-rt * ixz, 0.0, rt * ix2],
+        ],
     }
 }

@@ -16,12 +16,12 @@
 //!   in that mode with the discrete frequency of the trapezoidal rule, ω̄Δt = 2 atan(ωΔt/2)
 //!   (Hughes, *The Finite Element Method*, section 9.3; period elongation ≈ (ωΔt)²/12).
 
+use faer::Mat;
 use fmu_beam::beam::{element_axes, Beam, Element};
 use fmu_beam::dynamics::{matvec, modes, Cholesky};
 use fmu_beam::element::ElementProperties;
 use fmu_beam::section::{box_section, box_walls, cell_properties, Wall};
 use fmu_beam::{BeamConfig, BeamModel};
-use faer::Mat;
 use struct_interface::{PanelLoads, Start, StructuralModel, WingBoxConfig};
 use wing::Wing;
 
@@ -45,9 +45,15 @@ fn props(gas: f64) -> ElementProperties {
 
 /// A straight cantilever along global y (root node 0 clamped) of `n` elements.
 fn cantilever(n: usize, p: ElementProperties) -> Beam {
-    let nodes: Vec<[f64; 3]> = (0..=n).map(|i| [0.2, L * i as f64 / n as f64, -0.1]).collect();
+    let nodes: Vec<[f64; 3]> = (0..=n)
+        .map(|i| [0.2, L * i as f64 / n as f64, -0.1])
+        .collect();
     let elements = (0..n)
-        .map(|e| Element { nodes: [e, e + 1], axes: element_axes(nodes[e], nodes[e + 1], [0.0, 0.0, 1.0]), properties: p })
+        .map(|e| Element {
+            nodes: [e, e + 1],
+            axes: element_axes(nodes[e], nodes[e + 1], [0.0, 0.0, 1.0]),
+            properties: p,
+        })
         .collect();
     Beam::assemble(nodes, elements, vec![], (0..6).collect())
 }
@@ -108,11 +114,20 @@ fn cantilever_first_frequency_converges_to_euler_bernoulli() {
         // Lowest flap mode: the first mode with a z tip motion.
         let free = beam.free_dofs();
         let iz = free.iter().position(|&d| d == 6 * n + 2).unwrap();
-        let k = (0..m.omega.len()).find(|&k| m.shapes[k][iz].abs() > 1e-6).unwrap();
+        let k = (0..m.omega.len())
+            .find(|&k| m.shapes[k][iz].abs() > 1e-6)
+            .unwrap();
         errs.push((m.omega[k] - exact) / exact);
-        println!("{n} elements: omega_1 {:.9} rad/s, exact {exact:.9}, rel. error {:.3e}", m.omega[k], errs.last().unwrap());
+        println!(
+            "{n} elements: omega_1 {:.9} rad/s, exact {exact:.9}, rel. error {:.3e}",
+            m.omega[k],
+            errs.last().unwrap()
+        );
     }
-    assert!(errs.iter().all(|&e| e > 0.0), "consistent mass approaches from above: {errs:?}");
+    assert!(
+        errs.iter().all(|&e| e > 0.0),
+        "consistent mass approaches from above: {errs:?}"
+    );
     assert!(errs[2].abs() < 1e-6, "{errs:?}");
     let rate = (errs[1] / errs[2]).log2();
     assert!(rate > 3.5, "convergence rate {rate}");
@@ -123,13 +138,29 @@ fn rectangle(b: f64, h: f64, ts: f64, t1: f64, t2: f64) -> Vec<Wall> {
     let n = 7;
     let mut w = Vec::new();
     for i in 0..n {
-        w.push(Wall { a: [b * i as f64 / n as f64, 0.0], b: [b * (i + 1) as f64 / n as f64, 0.0], t: ts });
+        w.push(Wall {
+            a: [b * i as f64 / n as f64, 0.0],
+            b: [b * (i + 1) as f64 / n as f64, 0.0],
+            t: ts,
+        });
     }
-    w.push(Wall { a: [b, 0.0], b: [b, h], t: t2 });
+    w.push(Wall {
+        a: [b, 0.0],
+        b: [b, h],
+        t: t2,
+    });
     for i in (0..n).rev() {
-        w.push(Wall { a: [b * (i + 1) as f64 / n as f64, h], b: [b * i as f64 / n as f64, h], t: ts });
+        w.push(Wall {
+            a: [b * (i + 1) as f64 / n as f64, h],
+            b: [b * i as f64 / n as f64, h],
+            t: ts,
+        });
     }
-    w.push(Wall { a: [0.0, h], b: [0.0, 0.0], t: t1 });
+    w.push(Wall {
+        a: [0.0, h],
+        b: [0.0, 0.0],
+        t: t1,
+    });
     w
 }
 
@@ -146,16 +177,28 @@ fn rectangular_box_has_the_closed_form_properties() {
     assert!(rel(c.area, 2.0 * b * ts + 2.0 * h * tw) < 1e-12);
     assert!(rel(c.i_xx, i_xx) < 1e-12 && rel(c.i_zz, i_zz) < 1e-12 && c.i_xz.abs() < 1e-15);
     assert!(rel(c.torsion_constant, j) < 1e-12);
-    assert!((c.shear_centre[0] - b / 2.0).abs() < 1e-12 && (c.shear_centre[1] - h / 2.0).abs() < 1e-12);
+    assert!(
+        (c.shear_centre[0] - b / 2.0).abs() < 1e-12 && (c.shear_centre[1] - h / 2.0).abs() < 1e-12
+    );
     // Shear area in closed form: by symmetry q = 0 at the skin midpoints; skins q = S t_s (h/2) s / I,
     // webs q = (S/I) (t_s h b/4 + t_w (h s − s²)/2); A_s = S² / ∮ q²/t ds.
     let (a, bb) = (ts * h * b / 4.0, tw / 2.0);
-    let energy = (h * h * ts * b.powi(3) / 24.0 + 2.0 / tw * (a * a * h + a * bb * h.powi(3) / 3.0 + bb * bb * h.powi(5) / 30.0)) / (i_xx * i_xx);
+    let energy = (h * h * ts * b.powi(3) / 24.0
+        + 2.0 / tw * (a * a * h + a * bb * h.powi(3) / 3.0 + bb * bb * h.powi(5) / 30.0))
+        / (i_xx * i_xx);
     println!("A_s flap closed form {:.6e}", 1.0 / energy);
-    assert!(rel(c.shear_area_flap, 1.0 / energy) < 1e-12, "{} vs {}", c.shear_area_flap, 1.0 / energy);
+    assert!(
+        rel(c.shear_area_flap, 1.0 / energy) < 1e-12,
+        "{} vs {}",
+        c.shear_area_flap,
+        1.0 / energy
+    );
     // Thicker rear web: the shear centre moves toward it.
     let d = cell_properties(&rectangle(b, h, ts, tw, 3.0 * tw), 0.0).unwrap();
-    println!("rear web 3x thicker: shear centre x {:.6} m", d.shear_centre[0]);
+    println!(
+        "rear web 3x thicker: shear centre x {:.6} m",
+        d.shear_centre[0]
+    );
     assert!(d.shear_centre[0] > b / 2.0 + 0.01 && d.shear_centre[0] < b);
 }
 
@@ -166,25 +209,46 @@ fn wing_box_section_is_converged_in_the_skin_pieces_and_scales_with_the_chord() 
     let fine = cell_properties(&box_walls(&wing, &cfg, 0.0, 800), 0.0).unwrap();
     let s = box_section(&wing, &cfg, 0.0).unwrap().cell;
     let rel = |a: f64, e: f64| ((a - e) / e).abs();
-    let errs = [rel(s.i_flap, fine.i_flap), rel(s.torsion_constant, fine.torsion_constant), rel(s.shear_area_flap, fine.shear_area_flap)];
+    let errs = [
+        rel(s.i_flap, fine.i_flap),
+        rel(s.torsion_constant, fine.torsion_constant),
+        rel(s.shear_area_flap, fine.shear_area_flap),
+    ];
     println!("root section (100 vs 800 skin pieces): rel. differences I_flap, J, A_s {errs:?}");
     assert!(errs.iter().all(|&e| e < 1e-4), "{errs:?}");
     // Same box with all thicknesses scaled with the chord: I ∝ c⁴ (tip/root).
     let tip_y = wing.planform.semi_span;
     let lam = wing.planform.taper;
-    let scaled = WingBoxConfig { skin_thickness: cfg.skin_thickness * lam, spar_thickness: cfg.spar_thickness * lam, ..cfg };
+    let scaled = WingBoxConfig {
+        skin_thickness: cfg.skin_thickness * lam,
+        spar_thickness: cfg.spar_thickness * lam,
+        ..cfg
+    };
     let t = cell_properties(&box_walls(&wing, &scaled, tip_y, 100), tip_y).unwrap();
-    assert!(rel(t.i_flap / s.i_flap, lam.powi(4)) < 1e-9, "{}", t.i_flap / s.i_flap);
+    assert!(
+        rel(t.i_flap / s.i_flap, lam.powi(4)) < 1e-9,
+        "{}",
+        t.i_flap / s.i_flap
+    );
     assert!(rel(t.torsion_constant / s.torsion_constant, lam.powi(4)) < 1e-9);
 }
 
 #[test]
 fn newmark_conserves_energy_undamped_and_dissipates_with_rayleigh_damping() {
     let n = 144;
-    let lift = PanelLoads { fz: vec![100.0; n], fx: vec![5.0; n], ..PanelLoads::zeros(n) };
+    let lift = PanelLoads {
+        fz: vec![100.0; n],
+        fx: vec![5.0; n],
+        ..PanelLoads::zeros(n)
+    };
     let zero = PanelLoads::zeros(n);
     for (alpha, beta) in [(0.0, 0.0), (0.5, 1e-4)] {
-        let cfg = BeamConfig { start: Start::StaticEquilibrium, rayleigh_alpha: alpha, rayleigh_beta: beta, ..Default::default() };
+        let cfg = BeamConfig {
+            start: Start::StaticEquilibrium,
+            rayleigh_alpha: alpha,
+            rayleigh_beta: beta,
+            ..Default::default()
+        };
         let mut m = BeamModel::new(cfg).unwrap();
         m.initialize(&lift, &[]).unwrap();
         // The load drops to zero during the first step (external work ½ Δuᵀ f₀): the free
@@ -222,7 +286,9 @@ fn newmark_vibrates_a_single_mode_at_the_discrete_trapezoidal_frequency() {
     // Released from the mode shape at rest, with the consistent acceleration a₀ = −M⁻¹Kφ ≈ −ω²φ
     // (the states are full length, zero on the root dofs).
     let zero = vec![0.0; beam.dof_count()];
-    let mut s = nm.initial_state(&dofs.expand(&phi).unwrap(), &zero, &zero).unwrap();
+    let mut s = nm
+        .initial_state(&dofs.expand(&phi).unwrap(), &zero, &zero)
+        .unwrap();
     let mut mphi = vec![0.0; n];
     matvec(&m_ff, &phi, &mut mphi);
     // Modal coordinate q = φᵀ M u; its upward zero crossings, linearly interpolated.
@@ -232,7 +298,11 @@ fn newmark_vibrates_a_single_mode_at_the_discrete_trapezoidal_frequency() {
         nm.step(&mut s, &zero).unwrap();
         let u = dofs.reduce(&s.u).unwrap();
         let q: f64 = mphi.iter().zip(&u).map(|(x, y)| x * y).sum();
-        let rest: f64 = u.iter().zip(&phi).map(|(u, p)| (u - q * p).abs()).fold(0.0, f64::max);
+        let rest: f64 = u
+            .iter()
+            .zip(&phi)
+            .map(|(u, p)| (u - q * p).abs())
+            .fold(0.0, f64::max);
         leak = leak.max(rest / phi.iter().map(|p| p.abs()).fold(0.0, f64::max));
         if prev < 0.0 && q >= 0.0 {
             crossings.push(dt * ((k - 1) as f64 + prev / (prev - q)));
@@ -246,7 +316,10 @@ fn newmark_vibrates_a_single_mode_at_the_discrete_trapezoidal_frequency() {
         w / std::f64::consts::TAU, 100.0 * (discrete / exact - 1.0), 100.0 * (w * dt).powi(2) / 12.0, crossings.len() - 1);
     // Linear interpolation of the crossings is accurate to O(ω²Δt²) of the ~1e-2 s step per crossing,
     // averaged over the cycles: 1e-4 relative.
-    assert!((measured / discrete - 1.0).abs() < 1e-4, "{measured} vs {discrete}");
+    assert!(
+        (measured / discrete - 1.0).abs() < 1e-4,
+        "{measured} vs {discrete}"
+    );
     // The other modes are excited only by the eigensolver's error in φ (the dense solver on a
     // problem with ω² from 3e3 to 1e12 rad²/s² gives φ to about 1e-7): they stay small.
     assert!(leak < 1e-5, "{leak}");
@@ -254,9 +327,16 @@ fn newmark_vibrates_a_single_mode_at_the_discrete_trapezoidal_frequency() {
 
 #[test]
 fn box_beam_tip_deflection_converges_with_the_element_count() {
-    let lift = PanelLoads { fz: vec![100.0; 144], ..PanelLoads::zeros(144) };
+    let lift = PanelLoads {
+        fz: vec![100.0; 144],
+        ..PanelLoads::zeros(144)
+    };
     let tip = |n: usize| {
-        let mut m = BeamModel::new(BeamConfig { elements: n, ..Default::default() }).unwrap();
+        let mut m = BeamModel::new(BeamConfig {
+            elements: n,
+            ..Default::default()
+        })
+        .unwrap();
         m.initialize(&lift, &[]).unwrap();
         m.outputs().tip_dz
     };
@@ -282,10 +362,20 @@ fn element_mass_with_offset_gives_the_rigid_body_kinetic_energy() {
     p.mass_offset = [0.07, -0.03];
     let l = 0.8;
     let m = local_mass(&p, l);
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let e = [0.0, p.mass_offset[0], p.mass_offset[1]];
-    for (t, w) in [([1.0, -0.5, 0.3], [0.2, -0.7, 0.4]), ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]), ([0.0, 0.0, 1.0], [0.0, 0.3, 0.0])] {
+    for (t, w) in [
+        ([1.0, -0.5, 0.3], [0.2, -0.7, 0.4]),
+        ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ([0.0, 0.0, 1.0], [0.0, 0.3, 0.0]),
+    ] {
         let mut u = [0.0; 12];
         for (n, s) in [(0, 0.0), (1, l)] {
             let r = cross(w, [s, 0.0, 0.0]);
@@ -294,7 +384,9 @@ fn element_mass_with_offset_gives_the_rigid_body_kinetic_energy() {
                 u[6 * n + 3 + d] = w[d];
             }
         }
-        let fe: f64 = (0..12).map(|i| (0..12).map(|j| u[i] * m[i][j] * u[j]).sum::<f64>()).sum();
+        let fe: f64 = (0..12)
+            .map(|i| (0..12).map(|j| u[i] * m[i][j] * u[j]).sum::<f64>())
+            .sum();
         let c = [0, 1, 2].map(|d| t[d] + cross(w, e)[d]);
         let dd = cross(w, [1.0, 0.0, 0.0]);
         let exact = p.mu * (l * dot(c, c) + l * l * dot(c, dd) + l.powi(3) / 3.0 * dot(dd, dd))

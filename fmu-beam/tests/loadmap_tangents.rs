@@ -19,16 +19,34 @@ fn loads(n: usize, seed: f64) -> PanelLoads {
 
 #[test]
 fn load_map_preserves_force_and_moment_and_its_transpose_is_rigid() {
-    let cfg = BeamConfig { wing: wing::Wing { planform: wing::Planform { sweep_le_deg: 10.0, dihedral_deg: 3.0, ..Default::default() }, ..Default::default() }, ..Default::default() };
+    let cfg = BeamConfig {
+        wing: wing::Wing {
+            planform: wing::Planform {
+                sweep_le_deg: 10.0,
+                dihedral_deg: 3.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     let m = BeamModel::new(cfg.clone()).unwrap();
     let lp = cfg.wing.lattice(cfg.nc, cfg.ns).unwrap().load_points;
     let nodes = &m.structure().beam.nodes;
     let map = m.load_map();
     let l = loads(lp.len(), 0.3);
-    let f_lp: Vec<f64> = (0..lp.len()).flat_map(|p| [l.fx[p], l.fy[p], l.fz[p]]).collect();
+    let f_lp: Vec<f64> = (0..lp.len())
+        .flat_map(|p| [l.fx[p], l.fy[p], l.fz[p]])
+        .collect();
     let mut f = vec![0.0; map.n_dof];
     map.spread(&f_lp, &mut f);
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
     let o = [0.3, -1.0, 0.2]; // any reference point
     let (mut fa, mut ma, mut fn_, mut mn) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
     for p in 0..lp.len() {
@@ -69,39 +87,66 @@ fn load_map_preserves_force_and_moment_and_its_transpose_is_rigid() {
     let err = (0..lp.len())
         .map(|p| {
             let r = cross(w, lp[p]);
-            (0..3).map(|d| (u_lp[3 * p + d] - t[d] - r[d]).abs()).fold(0.0, f64::max)
+            (0..3)
+                .map(|d| (u_lp[3 * p + d] - t[d] - r[d]).abs())
+                .fold(0.0, f64::max)
         })
         .fold(0.0, f64::max);
     println!("rigid motion at the load points: max error {err:.2e} m");
     assert!(err < 1e-15);
     // Virtual work: F·(Gᵀu) = (G F)·u for any u.
-    let uu: Vec<f64> = (0..map.n_dof).map(|k| ((k * 7 % 13) as f64 - 6.0) * 1e-3).collect();
+    let uu: Vec<f64> = (0..map.n_dof)
+        .map(|k| ((k * 7 % 13) as f64 - 6.0) * 1e-3)
+        .collect();
     map.gather(&uu, &mut u_lp);
     let lhs: f64 = f_lp.iter().zip(&u_lp).map(|(a, b)| a * b).sum();
     let rhs: f64 = f.iter().zip(&uu).map(|(a, b)| a * b).sum();
-    assert!((lhs - rhs).abs() < 1e-12 * lhs.abs().max(rhs.abs()), "{lhs} {rhs}");
+    assert!(
+        (lhs - rhs).abs() < 1e-12 * lhs.abs().max(rhs.abs()),
+        "{lhs} {rhs}"
+    );
 }
 
 #[test]
 fn static_root_bending_moment_is_the_moment_of_the_applied_loads() {
-    let swept = wing::Wing { planform: wing::Planform { sweep_le_deg: 15.0, dihedral_deg: 5.0, ..Default::default() }, ..Default::default() };
+    let swept = wing::Wing {
+        planform: wing::Planform {
+            sweep_le_deg: 15.0,
+            dihedral_deg: 5.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     for w in [wing::Wing::default(), swept] {
-        let cfg = BeamConfig { wing: w, ..Default::default() };
+        let cfg = BeamConfig {
+            wing: w,
+            ..Default::default()
+        };
         let lp = cfg.wing.lattice(cfg.nc, cfg.ns).unwrap().load_points;
         let l = loads(lp.len(), 1.1);
         let mut m = BeamModel::new(cfg.clone()).unwrap();
         m.initialize(&l, &[]).unwrap();
-        let applied: f64 = (0..lp.len()).map(|p| lp[p][1] * l.fz[p] - lp[p][2] * l.fy[p]).sum();
+        let applied: f64 = (0..lp.len())
+            .map(|p| lp[p][1] * l.fz[p] - lp[p][2] * l.fy[p])
+            .sum();
         let got = m.outputs().root_bending_moment;
         let p = cfg.wing.planform;
         println!("sweep {} deg, dihedral {} deg: root bending moment {got:.6} N.m, sum (y F_z - z F_y) {applied:.6} N.m, tip_dz {:.6} m",
             p.sweep_le_deg, p.dihedral_deg, m.outputs().tip_dz);
-        assert!((got - applied).abs() < 1e-10 * applied.abs(), "{got} vs {applied}");
+        assert!(
+            (got - applied).abs() < 1e-10 * applied.abs(),
+            "{got} vs {applied}"
+        );
     }
 }
 
 fn scalars(o: &StructOutputs) -> [f64; 4] {
-    [o.tip_dz, o.strain_energy, o.kinetic_energy, o.root_bending_moment]
+    [
+        o.tip_dz,
+        o.strain_energy,
+        o.kinetic_energy,
+        o.root_bending_moment,
+    ]
 }
 
 #[test]
@@ -109,7 +154,13 @@ fn tangent_outputs_equal_finite_differences_of_the_load_perturbation() {
     let n = 144;
     let base = loads(n, 0.0);
     let dirs: Vec<PanelLoads> = (0..3).map(|k| loads(n, 2.0 + k as f64)).collect();
-    let pulse = |t: f64| if t < 0.12 { 0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.12).cos()) } else { 0.0 };
+    let pulse = |t: f64| {
+        if t < 0.12 {
+            0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.12).cos())
+        } else {
+            0.0
+        }
+    };
     let scaled = |l: &PanelLoads, s: f64| PanelLoads {
         fx: l.fx.iter().map(|v| v * s).collect(),
         fy: l.fy.iter().map(|v| v * s).collect(),
@@ -121,14 +172,29 @@ fn tangent_outputs_equal_finite_differences_of_the_load_perturbation() {
         fz: a.fz.iter().zip(&b.fz).map(|(x, y)| x + e * y).collect(),
     };
     for start in [Start::StaticEquilibrium, Start::Rest] {
-        let cfg = BeamConfig { start, tangent_channels: 3, rayleigh_alpha: 0.2, rayleigh_beta: 2e-4, ..Default::default() };
+        let cfg = BeamConfig {
+            start,
+            tangent_channels: 3,
+            rayleigh_alpha: 0.2,
+            rayleigh_beta: 2e-4,
+            ..Default::default()
+        };
         let at = |t: f64| scaled(&base, 1.0 + pulse(t));
-        let dat = |t: f64| -> Vec<PanelLoads> { dirs.iter().map(|d| scaled(d, 0.5 + pulse(t))).collect() };
+        let dat = |t: f64| -> Vec<PanelLoads> {
+            dirs.iter().map(|d| scaled(d, 0.5 + pulse(t))).collect()
+        };
         let mut m = BeamModel::new(cfg.clone()).unwrap();
         let eps = 1e-3;
-        let plain = BeamConfig { tangent_channels: 0, ..cfg };
-        let mut plus: Vec<BeamModel> = (0..3).map(|_| BeamModel::new(plain.clone()).unwrap()).collect();
-        let mut minus: Vec<BeamModel> = (0..3).map(|_| BeamModel::new(plain.clone()).unwrap()).collect();
+        let plain = BeamConfig {
+            tangent_channels: 0,
+            ..cfg
+        };
+        let mut plus: Vec<BeamModel> = (0..3)
+            .map(|_| BeamModel::new(plain.clone()).unwrap())
+            .collect();
+        let mut minus: Vec<BeamModel> = (0..3)
+            .map(|_| BeamModel::new(plain.clone()).unwrap())
+            .collect();
         let mut worst = 0.0f64;
         for step in 0..=30 {
             let t = step as f64 * 0.01;
@@ -149,7 +215,12 @@ fn tangent_outputs_equal_finite_differences_of_the_load_perturbation() {
                 }
                 let (sp, sm) = (scalars(plus[k].outputs()), scalars(minus[k].outputs()));
                 let tg = m.outputs().tangents[k];
-                let tan = [tg.tip_dz, tg.strain_energy, tg.kinetic_energy, tg.root_bending_moment];
+                let tan = [
+                    tg.tip_dz,
+                    tg.strain_energy,
+                    tg.kinetic_energy,
+                    tg.root_bending_moment,
+                ];
                 // Scale of each output's tangent over the run: its value scale.
                 let scale = [1e-3, 10.0, 1.0, 1e3];
                 for q in 0..4 {

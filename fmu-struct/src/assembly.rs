@@ -57,7 +57,12 @@ fn check_mesh(mesh: &Mesh) -> Result<(), StructError> {
 /// Corner coordinates of cell `c` [m].
 pub fn cell_coordinates(mesh: &Mesh, c: usize) -> [[f64; 3]; 4] {
     let q = mesh.quads[c];
-    [mesh.nodes[q[0]], mesh.nodes[q[1]], mesh.nodes[q[2]], mesh.nodes[q[3]]]
+    [
+        mesh.nodes[q[0]],
+        mesh.nodes[q[1]],
+        mesh.nodes[q[2]],
+        mesh.nodes[q[3]],
+    ]
 }
 
 /// Global dof indices of the 24 element dofs of cell `c`.
@@ -82,7 +87,8 @@ pub fn assemble(mesh: &Mesh, opts: &AssemblyOptions) -> Result<Assembled, Struct
     for c in 0..mesh.quads.len() {
         let x = cell_coordinates(mesh, c);
         let sec = &mesh.sections[mesh.cell_section[c]];
-        let ke = element::stiffness(&x, sec).map_err(|source| StructError::Element { cell: c, source })?;
+        let ke = element::stiffness(&x, sec)
+            .map_err(|source| StructError::Element { cell: c, source })?;
         let me = element::mass(&x, sec, opts.lumped_mass)
             .map_err(|source| StructError::Element { cell: c, source })?;
         let dofs = cell_dofs(mesh, c);
@@ -97,14 +103,21 @@ pub fn assemble(mesh: &Mesh, opts: &AssemblyOptions) -> Result<Assembled, Struct
             }
         }
     }
-    let k = SparseColMat::try_new_from_triplets(n, n, &tk)
-        .map_err(|e| StructError::Sparse { context: "assembling K", message: format!("{e:?}") })?;
-    let m = SparseColMat::try_new_from_triplets(n, n, &tm)
-        .map_err(|e| StructError::Sparse { context: "assembling M", message: format!("{e:?}") })?;
+    let k = SparseColMat::try_new_from_triplets(n, n, &tk).map_err(|e| StructError::Sparse {
+        context: "assembling K",
+        message: format!("{e:?}"),
+    })?;
+    let m = SparseColMat::try_new_from_triplets(n, n, &tm).map_err(|e| StructError::Sparse {
+        context: "assembling M",
+        message: format!("{e:?}"),
+    })?;
     Ok(Assembled { k, m })
 }
 
 /// Model dofs of all six components of the given nodes (e.g. a clamped edge).
 pub fn node_dofs(nodes: &[usize]) -> Vec<usize> {
-    nodes.iter().flat_map(|&n| (0..6).map(move |d| 6 * n + d)).collect()
+    nodes
+        .iter()
+        .flat_map(|&n| (0..6).map(move |d| 6 * n + d))
+        .collect()
 }

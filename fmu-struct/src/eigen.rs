@@ -19,13 +19,13 @@
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use struct_interface::{sparse_matvec, Assembled, DofMap};
-use struct_interface::StructError;
-use struct_interface::SparseCholesky;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::MatMut;
 use nalgebra::{DMatrix, SymmetricEigen};
+use struct_interface::SparseCholesky;
+use struct_interface::StructError;
+use struct_interface::{sparse_matvec, Assembled, DofMap};
 
 /// Natural modes, sorted by increasing frequency.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,7 +41,10 @@ pub struct Modes {
 impl Modes {
     /// Frequencies f = ω / 2π [Hz].
     pub fn frequencies_hz(&self) -> Vec<f64> {
-        self.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
+        self.omega
+            .iter()
+            .map(|w| w / (2.0 * std::f64::consts::PI))
+            .collect()
     }
 }
 
@@ -76,9 +79,18 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// `shift` = σ [rad²/s²]. σ must lie below the lowest eigenvalue (0 for a supported
 /// structure; a small negative value such as −1 for a free-free one), otherwise K − σM is
 /// indefinite and [`StructError::Singular`] is returned.
-pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Result<Modes, StructError> {
+pub fn lowest_modes(
+    asm: &Assembled,
+    dofs: &DofMap,
+    m: usize,
+    shift: f64,
+) -> Result<Modes, StructError> {
     if !shift.is_finite() {
-        return Err(StructError::InvalidParameter { name: "shift", value: shift, reason: "must be finite" });
+        return Err(StructError::InvalidParameter {
+            name: "shift",
+            value: shift,
+            reason: "must be finite",
+        });
     }
     let nf = dofs.free_count();
     if m == 0 || m > nf {
@@ -90,14 +102,22 @@ pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Res
     }
     let kff = dofs.reduce_matrix(&asm.k)?;
     let mff = dofs.reduce_matrix(&asm.m)?;
-    let shifted = if shift == 0.0 { kff.clone() } else { combine(&kff, &mff, -shift)? };
-    let chol = SparseCholesky::factorize(&shifted, "shifted stiffness K - shift*M", dofs.free_dofs())?;
+    let shifted = if shift == 0.0 {
+        kff.clone()
+    } else {
+        combine(&kff, &mff, -shift)?
+    };
+    let chol =
+        SparseCholesky::factorize(&shifted, "shifted stiffness K - shift*M", dofs.free_dofs())?;
     let mut mem = MemBuffer::new(chol.solve_scratch(1));
     // op(x) = (K − σM)⁻¹ M x; returns (op x, M x).
     let mut apply = |x: &[f64], mx: &mut Vec<f64>, out: &mut Vec<f64>| {
         sparse_matvec(&mff, x, mx);
         out.copy_from_slice(mx);
-        chol.solve_with_stack(MatMut::from_column_major_slice_mut(out, nf, 1), MemStack::new(&mut mem));
+        chol.solve_with_stack(
+            MatMut::from_column_major_slice_mut(out, nf, 1),
+            MemStack::new(&mut mem),
+        );
     };
 
     let max_steps = nf.min((4 * m + 60).max(2 * m + 20)).max(m);
@@ -113,7 +133,11 @@ pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Res
     let mut result: Option<(Vec<f64>, DMatrix<f64>)> = None;
 
     // Start (or restart after an invariant subspace) from a purified random vector.
-    let new_start = |q: &Vec<Vec<f64>>, mq: &Vec<Vec<f64>>, seed: &mut u64, apply: &mut Operator| -> Option<(Vec<f64>, Vec<f64>)> {
+    let new_start = |q: &Vec<Vec<f64>>,
+                     mq: &Vec<Vec<f64>>,
+                     seed: &mut u64,
+                     apply: &mut Operator|
+     -> Option<(Vec<f64>, Vec<f64>)> {
         for _ in 0..5 {
             let x = start_vector(nf, *seed);
             *seed += 1;
@@ -138,8 +162,9 @@ pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Res
         None
     };
 
-    let (q0, mq0) = new_start(&q, &mq, &mut seed, &mut apply)
-        .ok_or_else(|| StructError::EigenNotConverged("could not build a start vector (M = 0?)".into()))?;
+    let (q0, mq0) = new_start(&q, &mq, &mut seed, &mut apply).ok_or_else(|| {
+        StructError::EigenNotConverged("could not build a start vector (M = 0?)".into())
+    })?;
     q.push(q0);
     mq.push(mq0);
     loop {
@@ -227,8 +252,18 @@ pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Res
         let mut kx = vec![0.0; nf];
         sparse_matvec(&kff, &x, &mut kx);
         sparse_matvec(&mff, &x, &mut mx);
-        let num = kx.iter().zip(&mx).map(|(k, m)| (k - lambda * m).powi(2)).sum::<f64>().sqrt();
-        let den = kx.iter().map(|k| k * k).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
+        let num = kx
+            .iter()
+            .zip(&mx)
+            .map(|(k, m)| (k - lambda * m).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let den = kx
+            .iter()
+            .map(|k| k * k)
+            .sum::<f64>()
+            .sqrt()
+            .max(f64::MIN_POSITIVE);
         if !(num <= RESIDUAL_CHECK * den) {
             return Err(StructError::EigenNotConverged(format!(
                 "mode {} (omega^2 = {lambda:e}) has relative residual {:e} after {steps} Lanczos steps",
@@ -240,7 +275,11 @@ pub fn lowest_modes(asm: &Assembled, dofs: &DofMap, m: usize, shift: f64) -> Res
         shapes.push(dofs.expand(&x)?);
     }
     let omega = omega_squared.iter().map(|&l| l.max(0.0).sqrt()).collect();
-    Ok(Modes { omega, omega_squared, shapes })
+    Ok(Modes {
+        omega,
+        omega_squared,
+        shapes,
+    })
 }
 
 /// Symmetric tridiagonal matrix with diagonal `alpha` and off-diagonal `beta`.
@@ -271,6 +310,10 @@ fn combine(
             }
         }
     }
-    SparseColMat::try_new_from_triplets(a.nrows(), a.ncols(), &trip)
-        .map_err(|e| StructError::Sparse { context: "K - shift*M", message: format!("{e:?}") })
+    SparseColMat::try_new_from_triplets(a.nrows(), a.ncols(), &trip).map_err(|e| {
+        StructError::Sparse {
+            context: "K - shift*M",
+            message: format!("{e:?}"),
+        }
+    })
 }

@@ -35,8 +35,8 @@
 // reject NaN as well.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use struct_interface::{add_congruence, ElementError};
 use crate::mesh::Section;
+use struct_interface::{add_congruence, ElementError};
 use wing::vec3::{cross, dot, norm, scale};
 
 /// Drilling penalty relative to the smallest nodal bending-rotation stiffness of the element
@@ -54,7 +54,6 @@ const NODE_R: [f64; 4] = [-1.0, 1.0, 1.0, -1.0];
 const NODE_S: [f64; 4] = [-1.0, -1.0, 1.0, 1.0];
 
 type V3 = [f64; 3];
-
 
 /// Bilinear shape functions and their r, s derivatives at (r, s) ([FEP] section 5.3.1, four-node element).
 fn shape(r: f64, s: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
@@ -103,7 +102,11 @@ impl Geometry {
             }
         }
         let size2 = (0..4).map(|k| {
-            let d = [x[(k + 1) % 4][0] - x[k][0], x[(k + 1) % 4][1] - x[k][1], x[(k + 1) % 4][2] - x[k][2]];
+            let d = [
+                x[(k + 1) % 4][0] - x[k][0],
+                x[(k + 1) % 4][1] - x[k][1],
+                x[(k + 1) % 4][2] - x[k][2],
+            ];
             dot(d, d)
         });
         let size2 = size2.fold(0.0, f64::max);
@@ -120,7 +123,11 @@ impl Geometry {
             let n = cross(gr, gs);
             let len = norm(n);
             if !(len > 1e-10 * size2) {
-                return Err(ElementError::DegenerateGeometry { r: NODE_R[k], s: NODE_S[k], det_j: len });
+                return Err(ElementError::DegenerateGeometry {
+                    r: NODE_R[k],
+                    s: NODE_S[k],
+                    det_j: len,
+                });
             }
             v[k] = scale(n, 1.0 / len);
         }
@@ -139,10 +146,18 @@ impl Geometry {
         for k in 0..4 {
             let cosang = if lc > 0.0 { dot(v[k], nc) / lc } else { -1.0 };
             if !(cosang > 0.5) {
-                return Err(ElementError::DegenerateGeometry { r: NODE_R[k], s: NODE_S[k], det_j: cosang * lc });
+                return Err(ElementError::DegenerateGeometry {
+                    r: NODE_R[k],
+                    s: NODE_S[k],
+                    det_j: cosang * lc,
+                });
             }
         }
-        Ok(Geometry { x: *x, v, a: s.thickness })
+        Ok(Geometry {
+            x: *x,
+            v,
+            a: s.thickness,
+        })
     }
 
     /// Covariant base vectors g_r, g_s, g_t at (r, s, t) ([FEP] section 5.4.2).
@@ -300,7 +315,13 @@ fn b_matrix_tied(
     }
     // Full symmetric tensor index → row of `e`.
     let idx = [[0, 3, 4], [3, 1, 5], [4, 5, 2]];
-    let comps = [(0, 0, 1.0), (1, 1, 1.0), (0, 1, 2.0), (0, 2, 2.0), (1, 2, 2.0)];
+    let comps = [
+        (0, 0, 1.0),
+        (1, 1, 1.0),
+        (0, 1, 2.0),
+        (0, 2, 2.0),
+        (1, 2, 2.0),
+    ];
     let mut b = [[0.0; 24]; 5];
     for (row, &(l, m, f)) in comps.iter().enumerate() {
         for i in 0..3 {
@@ -384,7 +405,11 @@ fn add_drilling(geo: &Geometry, k: &mut Matrix24) {
     let mut kb_min = f64::INFINITY;
     for n in 0..4 {
         let v = geo.v[n];
-        let helper = if v[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        let helper = if v[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
         let t1 = cross(v, helper);
         let t1 = scale(t1, 1.0 / norm(t1));
         let t2 = cross(v, t1);
@@ -448,7 +473,11 @@ pub fn mass(x: &[[f64; 3]; 4], s: &Section, lumped: bool) -> Result<Matrix24, El
             let g = geo.basis(r, ss, 0.0);
             let da = norm(cross(g[0], g[1]));
             if !(da > 0.0) {
-                return Err(ElementError::DegenerateGeometry { r, s: ss, det_j: da });
+                return Err(ElementError::DegenerateGeometry {
+                    r,
+                    s: ss,
+                    det_j: da,
+                });
             }
             let (sh, _, _) = shape(r, ss);
             for i in 0..4 {
@@ -540,5 +569,8 @@ pub fn stress_at(
     for i in 0..5 {
         stress[i] = (0..5).map(|j| d[i][j] * eps[j]).sum();
     }
-    Ok(PointStress { frame: frame_e, stress })
+    Ok(PointStress {
+        frame: frame_e,
+        stress,
+    })
 }

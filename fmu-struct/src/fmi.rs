@@ -1,5 +1,5 @@
 //! The FMI 2.0 Co-Simulation adapter of the structural unit (`modelIdentifier`
-//! `gust_struct`): a thin layer that maps the variable table (DESIGN.md section 3) onto
+//! `gust_struct`): a thin layer that maps the variable table (docs/design.md section 3) onto
 //! [`StructConfig`](crate::model::StructConfig) and [`StructModel`](crate::model::StructModel).
 //!
 //! The interface (load inputs, outputs, tangent channels), the parameters every structural
@@ -7,8 +7,12 @@
 //! the FMU body are those of `struct_interface::fmi`, shared with the beam unit; this adapter
 //! adds the shell's own parameters `modes`, `lumped_mass`, `vtk_dir`, `gravity` and `booms.*`.
 
-use crate::model::{Gravity, PointWeight, SolverKind, StructConfig, StructModel, DEFAULT_MODES, LPC_BOOMS};
-use fmi_export::{BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Values};
+use crate::model::{
+    Gravity, PointWeight, SolverKind, StructConfig, StructModel, DEFAULT_MODES, LPC_BOOMS,
+};
+use fmi_export::{
+    BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Values,
+};
 use struct_interface::fmi::{count, refuse, Running, StructuralUnit};
 use struct_interface::{unit_config, Settings};
 use wing::fmi::unit_info;
@@ -51,25 +55,47 @@ impl GravityVars {
 
     /// Reads and checks the gravity parameters (the names in errors are the FMI names).
     pub fn read(&self, v: &Values, semi_span: f64) -> Result<Gravity, UnitError> {
-        let bad = |name: &str, value: f64, reason: &str| Err(UnitError::Parameter { name: name.into(), value: value.to_string(), reason: reason.into() });
+        let bad = |name: &str, value: f64, reason: &str| {
+            Err(UnitError::Parameter {
+                name: name.into(),
+                value: value.to_string(),
+                reason: reason.into(),
+            })
+        };
         let g = v.get(self.g);
         if !(g.is_finite() && g >= 0.0) {
             return bad("gravity", g, "must be finite and >= 0 m/s2");
         }
         let chord_fraction = v.get(self.chord_fraction);
         if !(chord_fraction.is_finite() && (0.0..=1.0).contains(&chord_fraction)) {
-            return bad("booms.chord_fraction", chord_fraction, "must be a chord fraction in [0, 1]");
+            return bad(
+                "booms.chord_fraction",
+                chord_fraction,
+                "must be a chord fraction in [0, 1]",
+            );
         }
         let mut points = Vec::new();
         for (k, which) in ["inner", "outer"].iter().enumerate() {
             let (mass, y) = (v.get(self.masses[k]), v.get(self.stations[k]));
             if !(mass.is_finite() && mass >= 0.0) {
-                return bad(&format!("booms.{which}_mass"), mass, "must be finite and >= 0 kg");
+                return bad(
+                    &format!("booms.{which}_mass"),
+                    mass,
+                    "must be finite and >= 0 kg",
+                );
             }
             if !(y.is_finite() && (0.0..=semi_span).contains(&y)) {
-                return bad(&format!("booms.{which}_y"), y, "must lie on the span, 0 to wing.semi_span");
+                return bad(
+                    &format!("booms.{which}_y"),
+                    y,
+                    "must lie on the span, 0 to wing.semi_span",
+                );
             }
-            points.push(PointWeight { mass, y, chord_fraction });
+            points.push(PointWeight {
+                mass,
+                y,
+                chord_fraction,
+            });
         }
         Ok(Gravity { g, points })
     }

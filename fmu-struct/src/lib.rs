@@ -24,7 +24,9 @@ pub mod wingbox;
 pub use assembly::{assemble, Assembled, AssemblyOptions, DofMap};
 pub use eigen::{lowest_modes, Modes};
 pub use mesh::{Material, Mesh, Section};
-pub use struct_interface::{ElementError, Newmark, NewmarkState, SparseCholesky, StaticSolver, StructError};
+pub use struct_interface::{
+    ElementError, Newmark, NewmarkState, SparseCholesky, StaticSolver, StructError,
+};
 
 /// The FMI 2.0 Co-Simulation adapter (its `fmi2` symbols are exported by the cdylib crate
 /// `fmu-struct/fmu`), with the feature `fmi`.

@@ -1,5 +1,5 @@
 //! Load mapping from the aerodynamic load points to the wing-box nodes in the manner of an
-//! RBE3 interpolation element (MSC Nastran Quick Reference Guide, RBE3; DESIGN.md section 6).
+//! RBE3 interpolation element (MSC Nastran Quick Reference Guide, RBE3; docs/design.md section 6).
 //!
 //! Each load point p (the reference, "dependent" point) is connected to the ring nodes of the
 //! two box stations that bracket it in span, with weights w_i = 1 − η on the inboard ring and
@@ -35,7 +35,9 @@ pub enum LoadMapError {
         span: f64,
     },
     /// The connected nodes are (nearly) collinear, so the moment cannot be distributed.
-    #[error("load point {index}: the connected box nodes cannot carry a moment (singular polar tensor)")]
+    #[error(
+        "load point {index}: the connected box nodes cannot carry a moment (singular polar tensor)"
+    )]
     Singular {
         /// Load point index.
         index: usize,
@@ -56,7 +58,6 @@ pub struct LoadMap {
     /// Value of each entry [N per N].
     pub val: Vec<f64>,
 }
-
 
 /// Inverse of a symmetric 3x3 matrix by cofactors; `None` when its determinant is below
 /// `1e-12` times the cube of its largest diagonal entry (relative singularity).
@@ -125,7 +126,8 @@ impl LoadMap {
                 let mut e = [0.0; 3];
                 e[comp] = 1.0;
                 let m = cross(arm, e);
-                let b = [0, 1, 2].map(|a| jinv[a][0] * m[0] + jinv[a][1] * m[1] + jinv[a][2] * m[2]);
+                let b =
+                    [0, 1, 2].map(|a| jinv[a][0] * m[0] + jinv[a][1] * m[1] + jinv[a][2] * m[2]);
                 let mut entries: Vec<(usize, f64)> = Vec::with_capacity(3 * conn.len());
                 for &(n, w) in &conn {
                     let r = [nodes[n][0] - c[0], nodes[n][1] - c[1], nodes[n][2] - c[2]];
@@ -142,7 +144,13 @@ impl LoadMap {
                 col_ptr.push(row.len());
             }
         }
-        Ok(LoadMap { n_dof: wb.mesh.dof_count(), n_points: load_points.len(), col_ptr, row, val })
+        Ok(LoadMap {
+            n_dof: wb.mesh.dof_count(),
+            n_points: load_points.len(),
+            col_ptr,
+            row,
+            val,
+        })
     }
 
     /// Nodal forces f = G F [N]: `loads` holds (F_x, F_y, F_z) of each load point in turn
@@ -162,7 +170,9 @@ impl LoadMap {
     /// the full displacement vector `u`; `u_lp` is overwritten.
     pub fn gather(&self, u: &[f64], u_lp: &mut [f64]) {
         for (col, out) in u_lp.iter_mut().enumerate().take(3 * self.n_points) {
-            *out = (self.col_ptr[col]..self.col_ptr[col + 1]).map(|e| self.val[e] * u[self.row[e]]).sum();
+            *out = (self.col_ptr[col]..self.col_ptr[col + 1])
+                .map(|e| self.val[e] * u[self.row[e]])
+                .sum();
         }
     }
 

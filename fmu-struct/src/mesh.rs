@@ -12,6 +12,7 @@ pub use struct_interface::config::Material;
 pub struct Section {
     /// Shell thickness h [m].
     pub thickness: f64,
+    /// The section's material.
     pub material: Material,
 }
 

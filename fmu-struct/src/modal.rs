@@ -25,13 +25,13 @@
 //!
 //! Kinetic energy T = ½ q̇ᵀq̇ (the quasi-static correction carries no velocity in this method).
 
-use struct_interface::{Assembled, DofMap};
 use crate::eigen::lowest_modes;
-use struct_interface::StructError;
 use crate::loadmap::LoadMap;
-use struct_interface::StaticSolver;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
+use struct_interface::StaticSolver;
+use struct_interface::StructError;
+use struct_interface::{Assembled, DofMap};
 
 /// Number of load-point columns solved together when forming K⁻¹G.
 const BATCH: usize = 48;
@@ -75,7 +75,11 @@ impl ModalBasis {
         let n = dofs.dof_count();
         let n_f = 3 * map.n_points;
         let omega = modes.omega.clone();
-        if let Some((i, w)) = omega.iter().enumerate().find(|(_, w)| !(w.is_finite() && **w > 0.0)) {
+        if let Some((i, w)) = omega
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && **w > 0.0))
+        {
             return Err(StructError::EigenNotConverged(format!(
                 "mode {i} has ω = {w}: the structure is not supported"
             )));
@@ -113,7 +117,9 @@ impl ModalBasis {
         let w2inv: Vec<f64> = omega.iter().map(|w| 1.0 / (w * w)).collect();
         for a in 0..n_f {
             for b in 0..=a {
-                let s: f64 = (0..m).map(|i| phi_g[a * m + i] * w2inv[i] * phi_g[b * m + i]).sum();
+                let s: f64 = (0..m)
+                    .map(|i| phi_g[a * m + i] * w2inv[i] * phi_g[b * m + i])
+                    .sum();
                 let v = 0.5 * (r_g[a * n_f + b] + r_g[b * n_f + a]) - s;
                 r_g[a * n_f + b] = v;
                 r_g[b * n_f + a] = v;
@@ -134,11 +140,21 @@ impl ModalBasis {
             let mut on_f = vec![0.0; n_f];
             map.gather(&kc, &mut on_f);
             for (a, v) in on_f.iter_mut().enumerate() {
-                *v -= (0..m).map(|i| on_q[i] * w2inv[i] * phi_g[a * m + i]).sum::<f64>();
+                *v -= (0..m)
+                    .map(|i| on_q[i] * w2inv[i] * phi_g[a * m + i])
+                    .sum::<f64>();
             }
             projected.push((on_q, on_f));
         }
-        Ok(ModalBasis { m, n_f, omega, shapes, phi_g, r_g, functionals: projected })
+        Ok(ModalBasis {
+            m,
+            n_f,
+            omega,
+            shapes,
+            phi_g,
+            r_g,
+            functionals: projected,
+        })
     }
 
     /// Φ_Gᵀ as a column-major m × 3 n_lp matrix (the row-major Φ_G read column by column).
@@ -149,7 +165,14 @@ impl ModalBasis {
     /// Modal forces p = Φ_Gᵀ F [√kg·m/s²] of the load-point forces `f_lp` (3 n_lp) into `p`.
     pub fn modal_force(&self, f_lp: &[f64], p: &mut [f64]) {
         let f = MatRef::from_column_major_slice(f_lp, self.n_f, 1);
-        matmul(MatMut::from_column_major_slice_mut(p, self.m, 1), Accum::Replace, self.phi_g_t(), f, 1.0, Par::Seq);
+        matmul(
+            MatMut::from_column_major_slice_mut(p, self.m, 1),
+            Accum::Replace,
+            self.phi_g_t(),
+            f,
+            1.0,
+            Par::Seq,
+        );
     }
 
     /// Static-correction displacements of the load points w = R_G F [m] into `w`.
@@ -158,14 +181,28 @@ impl ModalBasis {
         // R_G is symmetric, so its row-major storage read column-major is R_G itself.
         let r = MatRef::from_column_major_slice(&self.r_g, n, n);
         let f = MatRef::from_column_major_slice(f_lp, n, 1);
-        matmul(MatMut::from_column_major_slice_mut(w, n, 1), Accum::Replace, r, f, 1.0, Par::Seq);
+        matmul(
+            MatMut::from_column_major_slice_mut(w, n, 1),
+            Accum::Replace,
+            r,
+            f,
+            1.0,
+            Par::Seq,
+        );
     }
 
     /// Load-point displacements u_lp = Φ_G q + w [m] (w from [`ModalBasis::residual`]).
     pub fn load_point_displacements(&self, q: &[f64], w: &[f64], u_lp: &mut [f64]) {
         u_lp.copy_from_slice(w);
         let q = MatRef::from_column_major_slice(q, self.m, 1);
-        matmul(MatMut::from_column_major_slice_mut(u_lp, self.n_f, 1), Accum::Add, self.phi_g_t().transpose(), q, 1.0, Par::Seq);
+        matmul(
+            MatMut::from_column_major_slice_mut(u_lp, self.n_f, 1),
+            Accum::Add,
+            self.phi_g_t().transpose(),
+            q,
+            1.0,
+            Par::Seq,
+        );
     }
 
     /// Strain energy U = ½ qᵀΩ²q + ½ Fᵀw [J] with w = R_G F (module docs).
@@ -177,7 +214,9 @@ impl ModalBasis {
     /// Its derivative along a tangent direction: dU = qᵀΩ²dq + Fᵀ R_G dF = qᵀΩ²dq + dFᵀ w [J]
     /// (R_G symmetric), with `w` = R_G F of the physical load, so no second product is needed.
     pub fn strain_energy_tangent(&self, q: &[f64], dq: &[f64], df_lp: &[f64], w: &[f64]) -> f64 {
-        let modal: f64 = (0..self.m).map(|i| self.omega[i] * self.omega[i] * q[i] * dq[i]).sum();
+        let modal: f64 = (0..self.m)
+            .map(|i| self.omega[i] * self.omega[i] * q[i] * dq[i])
+            .sum();
         modal + dot(df_lp, w)
     }
 
@@ -189,7 +228,12 @@ impl ModalBasis {
 
     /// The full displacement u = Φq + K⁻¹f − ΦΩ⁻²Φᵀf [m, rad] for the nodal load `f_full`
     /// (one sparse solve; for pictures, not for stepping).
-    pub fn displacement(&self, solver: &StaticSolver, q: &[f64], f_full: &[f64]) -> Result<Vec<f64>, StructError> {
+    pub fn displacement(
+        &self,
+        solver: &StaticSolver,
+        q: &[f64],
+        f_full: &[f64],
+    ) -> Result<Vec<f64>, StructError> {
         let mut u = solver.solve(f_full)?;
         for (i, phi) in self.shapes.iter().enumerate() {
             let c = q[i] - dot(phi, f_full) / (self.omega[i] * self.omega[i]);
@@ -226,20 +270,37 @@ impl ModalNewmark {
     pub fn new(omega: &[f64], dt: f64, alpha: f64, beta: f64) -> Self {
         let omega2: Vec<f64> = omega.iter().map(|w| w * w).collect();
         let damp: Vec<f64> = omega2.iter().map(|w2| alpha + beta * w2).collect();
-        let keff_inv = omega2.iter().zip(&damp).map(|(w2, c)| 1.0 / (w2 + 4.0 / (dt * dt) + 2.0 / dt * c)).collect();
-        ModalNewmark { dt, omega2, damp, keff_inv }
+        let keff_inv = omega2
+            .iter()
+            .zip(&damp)
+            .map(|(w2, c)| 1.0 / (w2 + 4.0 / (dt * dt) + 2.0 / dt * c))
+            .collect();
+        ModalNewmark {
+            dt,
+            omega2,
+            damp,
+            keff_inv,
+        }
     }
 
     /// Rest state q = q̇ = 0 with the consistent acceleration q̈ = p₀ (mass-normalised modes).
     pub fn at_rest(&self, p0: &[f64]) -> ModalState {
         let m = self.omega2.len();
-        ModalState { q: vec![0.0; m], v: vec![0.0; m], a: p0.to_vec() }
+        ModalState {
+            q: vec![0.0; m],
+            v: vec![0.0; m],
+            a: p0.to_vec(),
+        }
     }
 
     /// Static equilibrium q_i = p_i / ω_i², q̇ = q̈ = 0.
     pub fn static_equilibrium(&self, p0: &[f64]) -> ModalState {
         let m = self.omega2.len();
-        ModalState { q: p0.iter().zip(&self.omega2).map(|(p, w2)| p / w2).collect(), v: vec![0.0; m], a: vec![0.0; m] }
+        ModalState {
+            q: p0.iter().zip(&self.omega2).map(|(p, w2)| p / w2).collect(),
+            v: vec![0.0; m],
+            a: vec![0.0; m],
+        }
     }
 
     /// One step Δt to the modal force `p_next`.
@@ -249,7 +310,8 @@ impl ModalNewmark {
         let (c0, c1, c2) = (4.0 / (dt * dt), 2.0 / dt, 4.0 / dt);
         for i in 0..self.omega2.len() {
             let (q, v, a) = (s.q[i], s.v[i], s.a[i]);
-            let q1 = (p_next[i] + c0 * q + c2 * v + a + self.damp[i] * (c1 * q + v)) * self.keff_inv[i];
+            let q1 =
+                (p_next[i] + c0 * q + c2 * v + a + self.damp[i] * (c1 * q + v)) * self.keff_inv[i];
             let a1 = c0 * (q1 - q) - c2 * v - a;
             s.v[i] = v + 0.5 * dt * (a + a1);
             s.a[i] = a1;

@@ -1,5 +1,5 @@
 //! The structural model the FMU wraps: panel loads in; tip deflection, energies, root bending
-//! moment, load-point displacements and their tangents out (DESIGN.md sections 3, 4, 6).
+//! moment, load-point displacements and their tangents out (docs/design.md sections 3, 4, 6).
 //!
 //! A [`StructModel`] holds only its time-stepping state. The expensive part (mesh, assembly,
 //! factorisations, modes, load map) is a [`Prepared`] shared through a small process-wide
@@ -29,10 +29,14 @@ mod prepared;
 
 pub use energy::{Energies, EnergyForms};
 pub use gravity::{Gravity, ModalConstant, PointWeight, LPC_BOOMS};
-pub use prepared::{clear_cache, factorisation_count, prepare, Integrator, Prepared, RootMoment, CACHE_CAPACITY};
+pub use prepared::{
+    clear_cache, factorisation_count, prepare, Integrator, Prepared, RootMoment, CACHE_CAPACITY,
+};
 
 // The interface types the model speaks (shared with the beam unit), re-exported for its users.
-pub use struct_interface::{PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS};
+pub use struct_interface::{
+    PanelLoads, ScalarTangents, Start, StructOutputs, StructuralModel, MAX_TANGENT_CHANNELS,
+};
 
 use crate::loadmap::LoadMapError;
 use crate::modal::ModalState;
@@ -123,7 +127,7 @@ pub struct StructConfig {
 }
 
 impl Default for StructConfig {
-    /// The reference case of DESIGN.md section 4 (`struct_interface::Settings::default`: 6 x 24
+    /// The reference case of docs/design.md section 4 (`struct_interface::Settings::default`: 6 x 24
     /// load grid, reference box, undamped, static-equilibrium start, Δt = 0.01 s, no
     /// tangents), full model, no gravity.
     fn default() -> Self {
@@ -137,7 +141,14 @@ impl StructConfig {
         let bad = |name, value: f64, why| Err(ModelError::Parameter { name, value, why });
         self.wing.validate()?;
         self.wing_box.validate()?;
-        check_settings(self.nc, self.ns, self.dt, self.rayleigh_alpha, self.rayleigh_beta, self.tangent_channels)?;
+        check_settings(
+            self.nc,
+            self.ns,
+            self.dt,
+            self.rayleigh_alpha,
+            self.rayleigh_beta,
+            self.tangent_channels,
+        )?;
         if let Err((name, value, why)) = self.gravity.validate(self.wing.planform.semi_span) {
             return bad(name, value, why);
         }
@@ -158,14 +169,44 @@ impl StructConfig {
             SolverKind::Full => 0,
             SolverKind::Modal { modes } => modes as u64,
         };
-        let mut k: Vec<u64> = [p.semi_span, p.root_chord, p.taper, p.sweep_le_deg, p.dihedral_deg]
-            .iter()
-            .chain(&[b.front_spar, b.rear_spar, b.skin_thickness, b.spar_thickness, b.rib_thickness])
-            .chain(&[b.material.e, b.material.nu, b.material.rho, self.dt, self.rayleigh_alpha, self.rayleigh_beta])
-            .map(|x| x.to_bits())
-            .collect();
+        let mut k: Vec<u64> = [
+            p.semi_span,
+            p.root_chord,
+            p.taper,
+            p.sweep_le_deg,
+            p.dihedral_deg,
+        ]
+        .iter()
+        .chain(&[
+            b.front_spar,
+            b.rear_spar,
+            b.skin_thickness,
+            b.spar_thickness,
+            b.rib_thickness,
+        ])
+        .chain(&[
+            b.material.e,
+            b.material.nu,
+            b.material.rho,
+            self.dt,
+            self.rayleigh_alpha,
+            self.rayleigh_beta,
+        ])
+        .map(|x| x.to_bits())
+        .collect();
         k.extend(self.wing.airfoil.fingerprint());
-        k.extend([b.ribs, b.chord_cells, b.height_cells, b.bay_cells, b.refine, self.nc, self.ns].map(|n| n as u64));
+        k.extend(
+            [
+                b.ribs,
+                b.chord_cells,
+                b.height_cells,
+                b.bay_cells,
+                b.refine,
+                self.nc,
+                self.ns,
+            ]
+            .map(|n| n as u64),
+        );
         k.extend([self.lumped_mass as u64, modes]);
         k.extend(self.gravity.key());
         k
@@ -179,8 +220,13 @@ enum State {
     Empty,
     /// The physical state first, then one tangent state per channel (contiguous, so that one
     /// `Newmark::step_batch` advances them all with one multi-right-hand-side solve).
-    Full { states: Vec<NewmarkState> },
-    Modal { phys: ModalState, tan: Vec<ModalState> },
+    Full {
+        states: Vec<NewmarkState>,
+    },
+    Modal {
+        phys: ModalState,
+        tan: Vec<ModalState>,
+    },
 }
 
 /// The structural model: one instance per simulation (FMU instance).
@@ -282,13 +328,23 @@ impl StructModel {
         self.outputs.time = 0.0;
     }
 
-    fn take_loads(&mut self, loads: &PanelLoads, tangents: &[PanelLoads], time: f64) -> Result<(), ModelError> {
-        self.loads.gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
+    fn take_loads(
+        &mut self,
+        loads: &PanelLoads,
+        tangents: &[PanelLoads],
+        time: f64,
+    ) -> Result<(), ModelError> {
+        self.loads
+            .gather(loads, tangents, self.cfg.nc, self.cfg.ns, time)?;
         if let Integrator::Full(_) = self.prep.integrator {
             let map = &self.prep.load_map;
             self.loads.spread(|f_lp, f| map.spread(f_lp, f));
             if let Some(fc) = &self.prep.gravity_load {
-                self.loads.f_full.iter_mut().zip(fc).for_each(|(f, c)| *f += c);
+                self.loads
+                    .f_full
+                    .iter_mut()
+                    .zip(fc)
+                    .for_each(|(f, c)| *f += c);
             }
         }
         Ok(())
@@ -304,33 +360,61 @@ impl StructModel {
                     Some(st) => st,
                     None => return Ok(()),
                 };
-                let (mut du, mut dv): ([&[f64]; MAX_TANGENT_CHANNELS], [&[f64]; MAX_TANGENT_CHANNELS]) = ([&[]; MAX_TANGENT_CHANNELS], [&[]; MAX_TANGENT_CHANNELS]);
+                let (mut du, mut dv): (
+                    [&[f64]; MAX_TANGENT_CHANNELS],
+                    [&[f64]; MAX_TANGENT_CHANNELS],
+                ) = ([&[]; MAX_TANGENT_CHANNELS], [&[]; MAX_TANGENT_CHANNELS]);
                 for (c, s) in tan.iter().enumerate().take(MAX_TANGENT_CHANNELS) {
                     (du[c], dv[c]) = (&s.u, &s.v);
                 }
                 let nt = tan.len().min(MAX_TANGENT_CHANNELS);
-                prep.energy_forms.evaluate(&phys.u, &phys.v, &du[..nt], &dv[..nt], &mut self.energies);
+                prep.energy_forms.evaluate(
+                    &phys.u,
+                    &phys.v,
+                    &du[..nt],
+                    &dv[..nt],
+                    &mut self.energies,
+                );
                 out.tip_dz = wb.tip_dz(&phys.u);
                 out.strain_energy = self.energies.strain;
                 out.kinetic_energy = self.energies.kinetic;
-                out.root_bending_moment = prep.root_bending_moment(&phys.u, &phys.v, &phys.a, &self.loads.f_full);
+                out.root_bending_moment =
+                    prep.root_bending_moment(&phys.u, &phys.v, &phys.a, &self.loads.f_full);
                 prep.load_map.gather(&phys.u, &mut self.u_lp);
                 for (k, s) in tan.iter().enumerate() {
                     out.tangents[k] = ScalarTangents {
                         tip_dz: wb.tip_dz(&s.u),
                         strain_energy: self.energies.strain_tangent[k],
                         kinetic_energy: self.energies.kinetic_tangent[k],
-                        root_bending_moment: prep.root_bending_moment(&s.u, &s.v, &s.a, &self.loads.df_full[k]),
+                        root_bending_moment: prep.root_bending_moment(
+                            &s.u,
+                            &s.v,
+                            &s.a,
+                            &self.loads.df_full[k],
+                        ),
                     };
                 }
                 if let Some(series) = &mut self.vtk {
                     series.write(out.time, &wb.mesh, &phys.u)?;
                 }
             }
-            (Integrator::Modal { basis, rbm_q, rbm_v, rbm_a, rbm_f, constant, .. }, State::Modal { phys, tan }) => {
-                let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
-                let rbm =
-                    |s: &ModalState, f: &[f64]| dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f);
+            (
+                Integrator::Modal {
+                    basis,
+                    rbm_q,
+                    rbm_v,
+                    rbm_a,
+                    rbm_f,
+                    constant,
+                    ..
+                },
+                State::Modal { phys, tan },
+            ) => {
+                let dot =
+                    |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
+                let rbm = |s: &ModalState, f: &[f64]| {
+                    dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f)
+                };
                 basis.residual(&self.loads.f_lp, &mut self.w);
                 out.tip_dz = basis.functional(0, &phys.q, &self.loads.f_lp);
                 out.strain_energy = basis.strain_energy(&phys.q, &self.loads.f_lp, &self.w);
@@ -357,7 +441,8 @@ impl StructModel {
                     };
                 }
                 if let Some(series) = &mut self.vtk {
-                    prep.load_map.spread(&self.loads.f_lp, &mut self.loads.f_full);
+                    prep.load_map
+                        .spread(&self.loads.f_lp, &mut self.loads.f_full);
                     let u = basis.displacement(&prep.statics, &phys.q, &self.loads.f_full)?;
                     series.write(out.time, &wb.mesh, &u)?;
                 }
@@ -374,7 +459,11 @@ impl StructuralModel for StructModel {
 
     /// Sets the state at t = 0 under `loads` (and the tangent states under `tangents`, one
     /// per channel) according to `start`, and computes the outputs.
-    fn initialize(&mut self, loads: &PanelLoads, tangents: &[PanelLoads]) -> Result<(), ModelError> {
+    fn initialize(
+        &mut self,
+        loads: &PanelLoads,
+        tangents: &[PanelLoads],
+    ) -> Result<(), ModelError> {
         self.take_loads(loads, tangents, 0.0)?;
         let prep = self.prep.clone();
         let start = self.cfg.start;
@@ -382,7 +471,9 @@ impl StructuralModel for StructModel {
             Integrator::Full(_) => {
                 let one = |f: &[f64]| -> Result<NewmarkState, ModelError> {
                     Ok(match start {
-                        Start::StaticEquilibrium => NewmarkState::static_equilibrium(&prep.statics, f)?,
+                        Start::StaticEquilibrium => {
+                            NewmarkState::static_equilibrium(&prep.statics, f)?
+                        }
                         Start::Rest => {
                             let mut s = NewmarkState::at_rest(f.len());
                             s.a = prep.rest_acceleration(f)?;
@@ -397,7 +488,12 @@ impl StructuralModel for StructModel {
                 }
                 State::Full { states }
             }
-            Integrator::Modal { basis, integrator, constant, .. } => {
+            Integrator::Modal {
+                basis,
+                integrator,
+                constant,
+                ..
+            } => {
                 let mut one = |f: &[f64], c: Option<&ModalConstant>| {
                     basis.modal_force(f, &mut self.p);
                     add_constant(&mut self.p, c);
@@ -407,7 +503,13 @@ impl StructuralModel for StructModel {
                     }
                 };
                 let phys = one(&self.loads.f_lp, constant.as_ref());
-                let tan = self.loads.df_lp.clone().iter().map(|df| one(df, None)).collect();
+                let tan = self
+                    .loads
+                    .df_lp
+                    .clone()
+                    .iter()
+                    .map(|df| one(df, None))
+                    .collect();
                 State::Modal { phys, tan }
             }
         };
@@ -420,7 +522,11 @@ impl StructuralModel for StructModel {
     }
 
     /// Advances one step Δt to the loads at t + Δt (and their tangents).
-    fn step(&mut self, loads_next: &PanelLoads, tangents_next: &[PanelLoads]) -> Result<(), ModelError> {
+    fn step(
+        &mut self,
+        loads_next: &PanelLoads,
+        tangents_next: &[PanelLoads],
+    ) -> Result<(), ModelError> {
         if let State::Empty = self.state {
             return Err(ModelError::NotInitialized);
         }
@@ -437,7 +543,15 @@ impl StructuralModel for StructModel {
                 }
                 nm.step_batch(states, &loads[..1 + self.loads.df_full.len()])?;
             }
-            (Integrator::Modal { basis, integrator, constant, .. }, State::Modal { phys, tan }) => {
+            (
+                Integrator::Modal {
+                    basis,
+                    integrator,
+                    constant,
+                    ..
+                },
+                State::Modal { phys, tan },
+            ) => {
                 basis.modal_force(&self.loads.f_lp, &mut self.p);
                 add_constant(&mut self.p, constant.as_ref());
                 integrator.step(phys, &self.p);

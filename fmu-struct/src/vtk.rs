@@ -33,36 +33,60 @@ pub enum VtkError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> VtkError + '_ {
-    move |source| VtkError::Io { path: path.to_path_buf(), source }
+    move |source| VtkError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// The `.vtu` document of `mesh` with the displacement and rotation fields of `u` (or zeros).
 pub fn vtu_string(mesh: &Mesh, u: Option<&[f64]>) -> Result<String, VtkError> {
     if let Some(u) = u {
         if u.len() != mesh.dof_count() {
-            return Err(VtkError::Length { got: u.len(), expected: mesh.dof_count() });
+            return Err(VtkError::Length {
+                got: u.len(),
+                expected: mesh.dof_count(),
+            });
         }
     }
     let (np, nc) = (mesh.nodes.len(), mesh.quads.len());
     let mut s = String::with_capacity(200 * np + 100 * nc);
     // Writing into a String cannot fail; the results are ignored deliberately.
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(s, "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">");
-    let _ = writeln!(s, "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">");
-    let _ = writeln!(s, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">"
+    );
+    let _ = writeln!(
+        s,
+        "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">"
+    );
+    let _ = writeln!(
+        s,
+        "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">"
+    );
     for p in &mesh.nodes {
         let _ = writeln!(s, "{:e} {:e} {:e}", p[0], p[1], p[2]);
     }
     let _ = writeln!(s, "</DataArray>\n</Points>\n<Cells>");
-    let _ = writeln!(s, "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">"
+    );
     for q in &mesh.quads {
         let _ = writeln!(s, "{} {} {} {}", q[0], q[1], q[2], q[3]);
     }
-    let _ = writeln!(s, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">"
+    );
     for c in 0..nc {
         let _ = write!(s, "{} ", 4 * (c + 1));
     }
-    let _ = writeln!(s, "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">"
+    );
     for _ in 0..nc {
         s.push_str("9 ");
     }
@@ -77,15 +101,24 @@ pub fn vtu_string(mesh: &Mesh, u: Option<&[f64]>) -> Result<String, VtkError> {
         let _ = writeln!(s, "</DataArray>");
     }
     let _ = writeln!(s, "</PointData>\n<CellData Scalars=\"section_id\">");
-    let _ = writeln!(s, "<DataArray type=\"Int32\" Name=\"section_id\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<DataArray type=\"Int32\" Name=\"section_id\" format=\"ascii\">"
+    );
     for &c in &mesh.cell_section {
         let _ = write!(s, "{c} ");
     }
-    let _ = writeln!(s, "\n</DataArray>\n<DataArray type=\"Float64\" Name=\"thickness\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "\n</DataArray>\n<DataArray type=\"Float64\" Name=\"thickness\" format=\"ascii\">"
+    );
     for &c in &mesh.cell_section {
         let _ = write!(s, "{:e} ", mesh.sections[c].thickness);
     }
-    let _ = writeln!(s, "\n</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>");
+    let _ = writeln!(
+        s,
+        "\n</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>"
+    );
     Ok(s)
 }
 
@@ -107,7 +140,10 @@ impl VtkSeries {
     /// Creates the folder `dir` (and its parents) for a new series.
     pub fn new(dir: &Path) -> Result<Self, VtkError> {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-        Ok(VtkSeries { dir: dir.to_path_buf(), entries: Vec::new() })
+        Ok(VtkSeries {
+            dir: dir.to_path_buf(),
+            entries: Vec::new(),
+        })
     }
 
     /// The folder of the series.
@@ -134,7 +170,10 @@ impl VtkSeries {
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
         );
         for (t, f) in &self.entries {
-            let _ = writeln!(s, "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+            let _ = writeln!(
+                s,
+                "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>"
+            );
         }
         s.push_str("</Collection>\n</VTKFile>\n");
         let pvd = self.dir.join("series.pvd");

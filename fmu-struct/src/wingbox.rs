@@ -1,5 +1,5 @@
 //! Wing-box shell mesher: upper and lower skins between the spars, two spar webs and the
-//! ribs, generated from the shared wing geometry (DESIGN.md sections 4 and 6).
+//! ribs, generated from the shared wing geometry (docs/design.md sections 4 and 6).
 //!
 //! The box is a structured grid in three logical coordinates: `i` = 0..=nx chordwise from the
 //! front spar (chord fraction `x_f`) to the rear spar (`x_r`), `j` = 0..=ny spanwise from the
@@ -72,16 +72,20 @@ impl WingBox {
         let (nx, nz, ny) = cfg.cells();
         let nb = cfg.bay_cells * cfg.refine;
         let half = wing.planform.semi_span;
-        #[allow(clippy::manual_is_multiple_of)] // keeps the workspace's rust-version 1.85
-        let on_rib = |j: usize| j % nb == 0;
-        let exists = |i: usize, j: usize, k: usize| k == 0 || k == nz || i == 0 || i == nx || on_rib(j);
+        let on_rib = |j: usize| j.is_multiple_of(nb);
+        let exists =
+            |i: usize, j: usize, k: usize| k == 0 || k == nz || i == 0 || i == nx || on_rib(j);
         let slot = |i: usize, j: usize, k: usize| (j * (nx + 1) + i) * (nz + 1) + k;
 
         let mut index = vec![usize::MAX; (nx + 1) * (ny + 1) * (nz + 1)];
         let mut nodes = Vec::new();
         for j in 0..=ny {
             // Exact end stations, so that root and tip nodes have y = 0 and y = b/2 exactly.
-            let y = if j == ny { half } else { half * j as f64 / ny as f64 };
+            let y = if j == ny {
+                half
+            } else {
+                half * j as f64 / ny as f64
+            };
             for i in 0..=nx {
                 let xc = cfg.front_spar + (cfg.rear_spar - cfg.front_spar) * i as f64 / nx as f64;
                 let (zl, zu) = (wing.airfoil.lower_z(xc), wing.airfoil.upper_z(xc));
@@ -109,34 +113,77 @@ impl WingBox {
         };
         for j in 0..ny {
             for i in 0..nx {
-                push([n(i, j, nz), n(i + 1, j, nz), n(i + 1, j + 1, nz), n(i, j + 1, nz)], UPPER_SKIN);
+                push(
+                    [
+                        n(i, j, nz),
+                        n(i + 1, j, nz),
+                        n(i + 1, j + 1, nz),
+                        n(i, j + 1, nz),
+                    ],
+                    UPPER_SKIN,
+                );
             }
         }
         for j in 0..ny {
             for i in 0..nx {
-                push([n(i, j, 0), n(i, j + 1, 0), n(i + 1, j + 1, 0), n(i + 1, j, 0)], LOWER_SKIN);
+                push(
+                    [
+                        n(i, j, 0),
+                        n(i, j + 1, 0),
+                        n(i + 1, j + 1, 0),
+                        n(i + 1, j, 0),
+                    ],
+                    LOWER_SKIN,
+                );
             }
         }
         for j in 0..ny {
             for k in 0..nz {
-                push([n(0, j, k), n(0, j, k + 1), n(0, j + 1, k + 1), n(0, j + 1, k)], FRONT_SPAR);
+                push(
+                    [
+                        n(0, j, k),
+                        n(0, j, k + 1),
+                        n(0, j + 1, k + 1),
+                        n(0, j + 1, k),
+                    ],
+                    FRONT_SPAR,
+                );
             }
         }
         for j in 0..ny {
             for k in 0..nz {
-                push([n(nx, j, k), n(nx, j + 1, k), n(nx, j + 1, k + 1), n(nx, j, k + 1)], REAR_SPAR);
+                push(
+                    [
+                        n(nx, j, k),
+                        n(nx, j + 1, k),
+                        n(nx, j + 1, k + 1),
+                        n(nx, j, k + 1),
+                    ],
+                    REAR_SPAR,
+                );
             }
         }
         for r in 0..cfg.ribs {
             let j = r * nb;
             for i in 0..nx {
                 for k in 0..nz {
-                    push([n(i, j, k), n(i, j, k + 1), n(i + 1, j, k + 1), n(i + 1, j, k)], FIRST_RIB + r);
+                    push(
+                        [
+                            n(i, j, k),
+                            n(i, j, k + 1),
+                            n(i + 1, j, k + 1),
+                            n(i + 1, j, k),
+                        ],
+                        FIRST_RIB + r,
+                    );
                 }
             }
         }
 
-        let section = |thickness| Section { thickness, material: cfg.material };
+        let section = |thickness| Section {
+            thickness,
+            material: cfg.material,
+        };
         let mut sections = vec![
             section(cfg.skin_thickness),
             section(cfg.skin_thickness),
@@ -144,7 +191,10 @@ impl WingBox {
             section(cfg.spar_thickness),
         ];
         let mut section_names: Vec<String> =
-            ["upper_skin", "lower_skin", "front_spar", "rear_spar"].iter().map(|s| s.to_string()).collect();
+            ["upper_skin", "lower_skin", "front_spar", "rear_spar"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
         for r in 0..cfg.ribs {
             sections.push(section(cfg.rib_thickness));
             section_names.push(format!("rib_{}", r + 1));
@@ -156,28 +206,53 @@ impl WingBox {
                 ring.extend((1..nz).map(|k| n(nx, j, k)));
                 ring.extend((0..=nx).rev().map(|i| n(i, j, nz)));
                 ring.extend((1..nz).rev().map(|k| n(0, j, k)));
-                Station { y: nodes[ring[0]][1], ring, rib: on_rib(j) }
+                Station {
+                    y: nodes[ring[0]][1],
+                    ring,
+                    rib: on_rib(j),
+                }
             })
             .collect();
         let plane = |j: usize| -> Vec<usize> {
-            let mut v: Vec<usize> =
-                (0..=nx).flat_map(|i| (0..=nz).map(move |k| (i, k))).map(|(i, k)| n(i, j, k)).collect();
+            let mut v: Vec<usize> = (0..=nx)
+                .flat_map(|i| (0..=nz).map(move |k| (i, k)))
+                .map(|(i, k)| n(i, j, k))
+                .collect();
             v.sort_unstable();
             v
         };
-        let mesh = Mesh { nodes, quads, cell_section, sections, section_names };
-        Ok(WingBox { mesh, stations, root_nodes: plane(0), tip_rib_nodes: plane(ny), cells: (nx, nz, ny) })
+        let mesh = Mesh {
+            nodes,
+            quads,
+            cell_section,
+            sections,
+            section_names,
+        };
+        Ok(WingBox {
+            mesh,
+            stations,
+            root_nodes: plane(0),
+            tip_rib_nodes: plane(ny),
+            cells: (nx, nz, ny),
+        })
     }
 
-    /// The clamped dofs: all six dofs of every root node (DESIGN.md section 4).
+    /// The clamped dofs: all six dofs of every root node (docs/design.md section 4).
     pub fn fixed_dofs(&self) -> Vec<usize> {
-        self.root_nodes.iter().flat_map(|&n| (0..6).map(move |d| 6 * n + d)).collect()
+        self.root_nodes
+            .iter()
+            .flat_map(|&n| (0..6).map(move |d| 6 * n + d))
+            .collect()
     }
 
     /// Mean vertical displacement of the tip-rib nodes [m] from a full dof vector `u`
     /// (node n's u_z is `u[6 n + 2]`).
     pub fn tip_dz(&self, u: &[f64]) -> f64 {
-        self.tip_rib_nodes.iter().map(|&n| u[6 * n + 2]).sum::<f64>() / self.tip_rib_nodes.len() as f64
+        self.tip_rib_nodes
+            .iter()
+            .map(|&n| u[6 * n + 2])
+            .sum::<f64>()
+            / self.tip_rib_nodes.len() as f64
     }
 
     /// Structural mass from the mesh geometry, Σ ρ h A over the cells [kg]; each cell's area
@@ -211,7 +286,11 @@ pub fn quad_area(x: [[f64; 3]; 4]) -> f64 {
                 b[d] += 0.25 * dn_deta[c] * x[c][d];
             }
         }
-        let cr = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let cr = [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ];
         area += (cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]).sqrt();
     }
     area

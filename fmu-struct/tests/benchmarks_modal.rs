@@ -7,19 +7,29 @@
 mod common;
 
 use common::{gid, grid, section};
-use fmu_struct::assembly::{assemble, sparse_matvec, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
+use fmu_struct::assembly::{
+    assemble, sparse_matvec, sparse_quadratic, Assembled, AssemblyOptions, DofMap,
+};
 use fmu_struct::eigen::lowest_modes;
 use fmu_struct::mesh::Mesh;
 
 /// FV16: a 10 m, h 0.05 m, E 200 GPa, ν 0.3, ρ 8000 kg/m³, clamped along x = 0.
 fn fv16(n: usize, lumped: bool) -> (Mesh, Assembled, DofMap) {
-    let mesh = grid(n, n, section(0.05, 200e9, 0.3, 8000.0), |x, y| [10.0 * x, 10.0 * y, 0.0]);
+    let mesh = grid(n, n, section(0.05, 200e9, 0.3, 8000.0), |x, y| {
+        [10.0 * x, 10.0 * y, 0.0]
+    });
     let mut fixed = Vec::new();
     for j in 0..=n {
         let node = gid(n, 0, j);
         fixed.extend((0..6).map(|d| 6 * node + d));
     }
-    let asm = assemble(&mesh, &AssemblyOptions { lumped_mass: lumped }).unwrap();
+    let asm = assemble(
+        &mesh,
+        &AssemblyOptions {
+            lumped_mass: lumped,
+        },
+    )
+    .unwrap();
     let dofs = DofMap::new(mesh.dof_count(), &fixed).unwrap();
     (mesh, asm, dofs)
 }
@@ -32,7 +42,11 @@ fn nafems_fv16_cantilever_plate() {
     let modes = lowest_modes(&asm, &dofs, 5, 0.0).unwrap();
     let f = modes.frequencies_hz();
     for (i, (&got, &reference)) in f.iter().zip(&FV16_HZ).enumerate() {
-        println!("FV16 16x16 consistent mass, mode {}: {got:.4} Hz (reference {reference}), ratio {:.4}", i + 1, got / reference);
+        println!(
+            "FV16 16x16 consistent mass, mode {}: {got:.4} Hz (reference {reference}), ratio {:.4}",
+            i + 1,
+            got / reference
+        );
     }
     for (&got, &reference) in f.iter().zip(&FV16_HZ) {
         assert!((got / reference - 1.0).abs() < 0.01, "{got} vs {reference}");
@@ -49,8 +63,18 @@ fn nafems_fv16_cantilever_plate() {
         sparse_matvec(&asm.k, &modes.shapes[i], &mut kp);
         sparse_matvec(&asm.m, &modes.shapes[i], &mut mp);
         let l = modes.omega_squared[i];
-        let num = dofs.free_dofs().iter().map(|&d| (kp[d] - l * mp[d]).powi(2)).sum::<f64>().sqrt();
-        let den = dofs.free_dofs().iter().map(|&d| kp[d].powi(2)).sum::<f64>().sqrt();
+        let num = dofs
+            .free_dofs()
+            .iter()
+            .map(|&d| (kp[d] - l * mp[d]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let den = dofs
+            .free_dofs()
+            .iter()
+            .map(|&d| kp[d].powi(2))
+            .sum::<f64>()
+            .sqrt();
         assert!(num < 1e-7 * den, "mode {i} residual {:e}", num / den);
     }
 }
@@ -61,7 +85,11 @@ fn fv16_lumped_mass_and_shift_invariance() {
     let modes = lowest_modes(&asm, &dofs, 5, 0.0).unwrap();
     let f = modes.frequencies_hz();
     for (i, (&got, &reference)) in f.iter().zip(&FV16_HZ).enumerate() {
-        println!("FV16 16x16 lumped mass, mode {}: {got:.4} Hz (reference {reference}), ratio {:.4}", i + 1, got / reference);
+        println!(
+            "FV16 16x16 lumped mass, mode {}: {got:.4} Hz (reference {reference}), ratio {:.4}",
+            i + 1,
+            got / reference
+        );
         assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
     }
     // A negative shift finds the same eigenvalues.
@@ -108,10 +136,18 @@ fn double_eigenvalues_of_a_square_plate_are_both_found() {
     let w0 = std::f64::consts::PI.powi(2) / (a * a) * (d / (rho * h)).sqrt();
     let reference = [2.0 * w0, 5.0 * w0, 5.0 * w0, 8.0 * w0];
     for (i, (&got, &r)) in modes.omega.iter().zip(&reference).enumerate() {
-        println!("SS square plate 16x16, mode {}: omega {got:.3} rad/s, Kirchhoff {r:.3}, ratio {:.4}", i + 1, got / r);
+        println!(
+            "SS square plate 16x16, mode {}: omega {got:.3} rad/s, Kirchhoff {r:.3}, ratio {:.4}",
+            i + 1,
+            got / r
+        );
     }
     for (&got, &r) in modes.omega.iter().zip(&reference) {
         assert!((got / r - 1.0).abs() < 0.03, "{got} vs {r}");
     }
-    assert!((modes.omega[1] / modes.omega[2] - 1.0).abs() < 1e-8, "double eigenvalue split: {:?}", modes.omega);
+    assert!(
+        (modes.omega[1] / modes.omega[2] - 1.0).abs() < 1e-8,
+        "double eigenvalue split: {:?}",
+        modes.omega
+    );
 }

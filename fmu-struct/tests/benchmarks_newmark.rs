@@ -10,13 +10,15 @@ mod common;
 use common::{gid, grid, section};
 use fmu_struct::assembly::{assemble, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
 use fmu_struct::eigen::{lowest_modes, Modes};
-use struct_interface::{Newmark, NewmarkState, StaticSolver};
 use std::sync::Arc;
+use struct_interface::{Newmark, NewmarkState, StaticSolver};
 
 /// Cantilever strip L 10, b 1, h 0.5, E 1e7, ν 0.3, ρ 1, 10 × 2 MITC4 cells, clamped at x = 0.
 fn strip() -> (Assembled, DofMap, usize) {
     let (nx, ny) = (10, 2);
-    let mesh = grid(nx, ny, section(0.5, 1.0e7, 0.3, 1.0), |x, y| [10.0 * x, y, 0.0]);
+    let mesh = grid(nx, ny, section(0.5, 1.0e7, 0.3, 1.0), |x, y| {
+        [10.0 * x, y, 0.0]
+    });
     let mut fixed = Vec::new();
     for j in 0..=ny {
         fixed.extend((0..6).map(|d| 6 * gid(nx, 0, j) + d));
@@ -55,7 +57,10 @@ fn undamped_free_vibration_conserves_energy() {
         worst = worst.max((nm.total_energy(&s) - e0).abs() / e0);
         max_ke = max_ke.max(nm.kinetic_energy(&s.v));
     }
-    println!("free vibration: max |E - E0|/E0 over 1000 steps = {worst:e} (max kinetic/E0 {:.3})", max_ke / e0);
+    println!(
+        "free vibration: max |E - E0|/E0 over 1000 steps = {worst:e} (max kinetic/E0 {:.3})",
+        max_ke / e0
+    );
     assert!(worst < 1e-9);
     assert!(max_ke > 0.5 * e0, "the structure must actually vibrate");
 }
@@ -133,7 +138,10 @@ fn period_elongation_matches_theory() {
     let t_exact = 2.0 * std::f64::consts::PI / w;
     let measured = t_num / t_exact - 1.0;
     let theory = (w * dt).powi(2) / 12.0;
-    println!("period error: measured {measured:.5e}, (w dt)^2/12 = {theory:.5e}, ratio {:.4}", measured / theory);
+    println!(
+        "period error: measured {measured:.5e}, (w dt)^2/12 = {theory:.5e}, ratio {:.4}",
+        measured / theory
+    );
     assert!((measured / theory - 1.0).abs() < 0.1);
 }
 
@@ -159,7 +167,9 @@ fn second_order_convergence() {
         let mut err2 = 0.0;
         let mut ref2 = 0.0;
         for d in 0..n {
-            let exact: f64 = (0..2).map(|i| amps[i] * m.shapes[i][d] * (m.omega[i] * t_end).cos()).sum();
+            let exact: f64 = (0..2)
+                .map(|i| amps[i] * m.shapes[i][d] * (m.omega[i] * t_end).cos())
+                .sum();
             err2 += (s.u[d] - exact).powi(2);
             ref2 += exact * exact;
         }
@@ -208,8 +218,16 @@ fn shared_integrator_and_bad_input() {
     }
     for c in 0..2 {
         let scale = sep[c].u.iter().map(|v| v.abs()).fold(0.0, f64::max);
-        let diff = sep[c].u.iter().zip(&bat[c].u).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        assert!(diff <= 1e-12 * scale, "batch vs separate: {diff:e} of {scale:e}");
+        let diff = sep[c]
+            .u
+            .iter()
+            .zip(&bat[c].u)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            diff <= 1e-12 * scale,
+            "batch vs separate: {diff:e} of {scale:e}"
+        );
         assert_eq!(sep[c].steps, bat[c].steps);
     }
     assert!(Newmark::new(&asm, &dofs, 0.0, 0.0, 0.0).is_err());

@@ -25,14 +25,32 @@ fn patch_plane() -> (Vec<[f64; 2]>, Vec<[usize; 4]>) {
         [0.16, 0.08],
         [0.08, 0.08],
     ];
-    let q = vec![[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7], [4, 5, 6, 7]];
+    let q = vec![
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [2, 3, 7, 6],
+        [3, 0, 4, 7],
+        [4, 5, 6, 7],
+    ];
     (p, q)
 }
 
 /// Rotation matrix from Euler-like angles (a proper rotation).
 fn rotation(a: f64, b: f64, c: f64) -> [[f64; 3]; 3] {
-    let rz = |t: f64| [[t.cos(), -t.sin(), 0.0], [t.sin(), t.cos(), 0.0], [0.0, 0.0, 1.0]];
-    let rx = |t: f64| [[1.0, 0.0, 0.0], [0.0, t.cos(), -t.sin()], [0.0, t.sin(), t.cos()]];
+    let rz = |t: f64| {
+        [
+            [t.cos(), -t.sin(), 0.0],
+            [t.sin(), t.cos(), 0.0],
+            [0.0, 0.0, 1.0],
+        ]
+    };
+    let rx = |t: f64| {
+        [
+            [1.0, 0.0, 0.0],
+            [0.0, t.cos(), -t.sin()],
+            [0.0, t.sin(), t.cos()],
+        ]
+    };
     let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| {
         let mut m = [[0.0; 3]; 3];
         for i in 0..3 {
@@ -96,10 +114,16 @@ fn run_patch(rot: &[[f64; 3]; 3], exact: impl Fn(f64, f64) -> ([f64; 3], [f64; 3
     let w = |d: usize| if d % 6 < 3 { 1.0 } else { len };
     let scale = (0..n).map(|d| w(d) * u_exact[d].abs()).fold(0.0, f64::max);
     for d in 0..6 {
-        let e = (4..8).map(|i| w(d) * (uf[6 * i + d] - u_exact[6 * i + d]).abs()).fold(0.0, f64::max) / scale;
+        let e = (4..8)
+            .map(|i| w(d) * (uf[6 * i + d] - u_exact[6 * i + d]).abs())
+            .fold(0.0, f64::max)
+            / scale;
         println!("  component {d}: {e:e}");
     }
-    (24..n).map(|d| w(d) * (uf[d] - u_exact[d]).abs()).fold(0.0, f64::max) / scale
+    (24..n)
+        .map(|d| w(d) * (uf[d] - u_exact[d]).abs())
+        .fold(0.0, f64::max)
+        / scale
 }
 
 fn membrane(x: f64, y: f64) -> ([f64; 3], [f64; 3]) {
@@ -109,7 +133,10 @@ fn membrane(x: f64, y: f64) -> ([f64; 3], [f64; 3]) {
 /// w = 10⁻³ (x² + xy + y²)/2, θx = ∂w/∂y, θy = −∂w/∂x (Kirchhoff, zero transverse shear).
 fn bending(x: f64, y: f64) -> ([f64; 3], [f64; 3]) {
     let w = 1e-3 * (x * x + x * y + y * y) / 2.0;
-    ([0.0, 0.0, w], [1e-3 * (0.5 * x + y), -1e-3 * (x + 0.5 * y), 0.0])
+    (
+        [0.0, 0.0, w],
+        [1e-3 * (0.5 * x + y), -1e-3 * (x + 0.5 * y), 0.0],
+    )
 }
 
 #[test]
@@ -130,7 +157,11 @@ fn membrane_patch_stresses_are_constant() {
     let s = section(0.001, 1.0e6, 0.25, 1.0);
     let (e, nu) = (1.0e6, 0.25);
     let c = e / (1.0 - nu * nu);
-    let expect = [c * (1.0 + nu) * 1e-3, c * (1.0 + nu) * 1e-3, c * (1.0 - nu) / 2.0 * 1e-3];
+    let expect = [
+        c * (1.0 + nu) * 1e-3,
+        c * (1.0 + nu) * 1e-3,
+        c * (1.0 - nu) / 2.0 * 1e-3,
+    ];
     let g = 1.0 / 3f64.sqrt();
     let mut worst: f64 = 0.0;
     for q in &quads {
@@ -150,7 +181,10 @@ fn membrane_patch_stresses_are_constant() {
             let mut sg = [[0.0; 2]; 2];
             for i in 0..2 {
                 for j in 0..2 {
-                    sg[i][j] = (0..2).flat_map(|k| (0..2).map(move |l| (k, l))).map(|(k, l)| r2[i][k] * sl[k][l] * r2[j][l]).sum();
+                    sg[i][j] = (0..2)
+                        .flat_map(|k| (0..2).map(move |l| (k, l)))
+                        .map(|(k, l)| r2[i][k] * sl[k][l] * r2[j][l])
+                        .sum();
                 }
             }
             worst = worst
@@ -161,7 +195,10 @@ fn membrane_patch_stresses_are_constant() {
                 .max(st.stress[4].abs());
         }
     }
-    println!("membrane patch stresses: max error {:e} of {:e}", worst, expect[0]);
+    println!(
+        "membrane patch stresses: max error {:e} of {:e}",
+        worst, expect[0]
+    );
     assert!(worst < 1e-10 * expect[0]);
 }
 
@@ -179,7 +216,12 @@ fn bending_patch_test_is_exact() {
 /// element mass ρ h A on every translation.
 #[test]
 fn element_rigid_body_modes_symmetry_and_mass() {
-    let x = [[0.0, 0.0, 0.0], [1.1, 0.1, 0.05], [1.0, 0.9, -0.04], [-0.1, 1.0, 0.03]];
+    let x = [
+        [0.0, 0.0, 0.0],
+        [1.1, 0.1, 0.05],
+        [1.0, 0.9, -0.04],
+        [-0.1, 1.0, 0.03],
+    ];
     let s = section(0.02, 7.0e10, 0.3, 2700.0);
     let k = element::stiffness(&x, &s).unwrap();
     let kmax = k.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
@@ -200,7 +242,11 @@ fn element_rigid_body_modes_symmetry_and_mass() {
                 let mut om = [0.0; 3];
                 om[mode - 3] = 1.0;
                 let p = x[n];
-                let u = [om[1] * p[2] - om[2] * p[1], om[2] * p[0] - om[0] * p[2], om[0] * p[1] - om[1] * p[0]];
+                let u = [
+                    om[1] * p[2] - om[2] * p[1],
+                    om[2] * p[0] - om[0] * p[2],
+                    om[0] * p[1] - om[1] * p[0],
+                ];
                 for d in 0..3 {
                     q[6 * n + d] = u[d];
                     q[6 * n + 3 + d] = om[d];
@@ -213,27 +259,56 @@ fn element_rigid_body_modes_symmetry_and_mass() {
         }
     }
     println!("rigid-body force / max K entry: {:e}", worst / kmax);
-    assert!(worst < 1e-11 * kmax, "rigid-body forces {worst:e} vs {kmax:e}");
+    assert!(
+        worst < 1e-11 * kmax,
+        "rigid-body forces {worst:e} vs {kmax:e}"
+    );
     let area = element::area(&x);
     for lumped in [false, true] {
         let m = element::mass(&x, &s, lumped).unwrap();
-        let total: f64 = (0..4).flat_map(|a| (0..4).map(move |b| (a, b))).map(|(a, b)| m[6 * a][6 * b]).sum();
+        let total: f64 = (0..4)
+            .flat_map(|a| (0..4).map(move |b| (a, b)))
+            .map(|(a, b)| m[6 * a][6 * b])
+            .sum();
         let expect = 2700.0 * 0.02 * area;
-        assert!((total - expect).abs() < 1e-12 * expect, "mass {total} vs {expect}");
+        assert!(
+            (total - expect).abs() < 1e-12 * expect,
+            "mass {total} vs {expect}"
+        );
     }
 }
 
 #[test]
 fn element_rejects_bad_input() {
-    let x = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
+    let x = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     assert!(element::stiffness(&x, &section(0.0, 1.0, 0.3, 1.0)).is_err());
     assert!(element::stiffness(&x, &section(0.1, 1.0, 0.5, 1.0)).is_err());
     assert!(element::stiffness(&x, &section(0.1, f64::NAN, 0.3, 1.0)).is_err());
-    let collapsed = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    let collapsed = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     assert!(element::stiffness(&collapsed, &section(0.1, 1.0, 0.3, 1.0)).is_err());
-    let inverted = [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0]];
+    let inverted = [
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 0.0, 0.0],
+    ];
     // Clockwise about +z is a valid element with normal −z, but a bow-tie is not.
     assert!(element::stiffness(&inverted, &section(0.1, 1.0, 0.3, 1.0)).is_ok());
-    let bowtie = [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    let bowtie = [
+        [0.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     assert!(element::stiffness(&bowtie, &section(0.1, 1.0, 0.3, 1.0)).is_err());
 }

@@ -51,7 +51,10 @@ fn square_plate(n: usize, clamped: bool) -> f64 {
 fn simply_supported_square_plate() {
     let w = square_plate(16, false);
     let reference = 0.00406;
-    println!("SS plate 16x16: w_c D/(q a^4) = {w:.6} (reference {reference}), ratio {:.4}", w / reference);
+    println!(
+        "SS plate 16x16: w_c D/(q a^4) = {w:.6} (reference {reference}), ratio {:.4}",
+        w / reference
+    );
     assert!((w / reference - 1.0).abs() < 0.02);
 }
 
@@ -59,7 +62,10 @@ fn simply_supported_square_plate() {
 fn clamped_square_plate() {
     let w = square_plate(16, true);
     let reference = 0.00126;
-    println!("clamped plate 16x16: w_c D/(q a^4) = {w:.6} (reference {reference}), ratio {:.4}", w / reference);
+    println!(
+        "clamped plate 16x16: w_c D/(q a^4) = {w:.6} (reference {reference}), ratio {:.4}",
+        w / reference
+    );
     assert!((w / reference - 1.0).abs() < 0.02);
 }
 
@@ -87,6 +93,9 @@ fn cantilever_strip_tip_deflection() {
     let i = b * h * h * h / 12.0;
     let g = e / 2.0;
     let reference = p * l.powi(3) / (3.0 * e * i) + p * l / (5.0 / 6.0 * g * b * h);
-    println!("cantilever strip 20x2: tip {tip:.6e}, reference {reference:.6e}, ratio {:.5}", tip / reference);
+    println!(
+        "cantilever strip 20x2: tip {tip:.6e}, reference {reference:.6e}, ratio {:.5}",
+        tip / reference
+    );
     assert!((tip / reference - 1.0).abs() < 0.01);
 }

@@ -40,7 +40,10 @@ fn scordelis_lo(n: usize) -> f64 {
 fn scordelis_lo_roof() {
     let w = scordelis_lo(16);
     let reference = 0.3024;
-    println!("Scordelis-Lo 16x16: w = {w:.5} (reference {reference}), ratio {:.4}", w / reference);
+    println!(
+        "Scordelis-Lo 16x16: w = {w:.5} (reference {reference}), ratio {:.4}",
+        w / reference
+    );
     assert!((w / reference - 1.0).abs() < 0.02);
 }
 
@@ -54,7 +57,11 @@ fn pinched_hemisphere(n: usize) -> f64 {
     let mesh = grid(n, n, section(t, e, nu, 1.0), |xi, eta| {
         let lam = std::f64::consts::FRAC_PI_2 * xi;
         let beta = beta_max * eta;
-        [r * beta.cos() * lam.cos(), r * beta.cos() * lam.sin(), r * beta.sin()]
+        [
+            r * beta.cos() * lam.cos(),
+            r * beta.cos() * lam.sin(),
+            r * beta.sin(),
+        ]
     });
     let mut fixed = Vec::new();
     for k in 0..=n {
@@ -77,6 +84,9 @@ fn pinched_hemisphere(n: usize) -> f64 {
 fn pinched_hemisphere_with_hole() {
     let w = pinched_hemisphere(16);
     let reference = 0.094;
-    println!("pinched hemisphere 16x16: u = {w:.5} (reference {reference}), ratio {:.4}", w / reference);
+    println!(
+        "pinched hemisphere 16x16: u = {w:.5} (reference {reference}), ratio {:.4}",
+        w / reference
+    );
     assert!((w / reference - 1.0).abs() < 0.03);
 }

@@ -3,14 +3,21 @@
 //! displacement field against the full one.
 
 use fmu_struct::assembly::sparse_matvec;
-use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel};
+use fmu_struct::model::{
+    PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel,
+};
 use fmu_struct::wingbox::WingBoxConfig;
 
 fn coarse(solver: SolverKind) -> StructConfig {
     StructConfig {
         nc: 3,
         ns: 8,
-        wing_box: WingBoxConfig { chord_cells: 4, height_cells: 2, bay_cells: 2, ..Default::default() },
+        wing_box: WingBoxConfig {
+            chord_cells: 4,
+            height_cells: 2,
+            bay_cells: 2,
+            ..Default::default()
+        },
         solver,
         ..Default::default()
     }
@@ -54,7 +61,10 @@ fn free_vibration_conserves_energy() {
 /// moment of the inertia forces, ρᵀf − ρᵀMa (K annihilates the rigid rotation ρ).
 #[test]
 fn dynamic_root_moment_includes_inertia() {
-    let cfg = StructConfig { start: Start::Rest, ..coarse(SolverKind::Full) };
+    let cfg = StructConfig {
+        start: Start::Rest,
+        ..coarse(SolverKind::Full)
+    };
     let n = cfg.nc * cfg.ns;
     let mut m = StructModel::new(cfg.clone()).unwrap();
     m.initialize(&PanelLoads::zeros(n), &[]).unwrap();
@@ -76,14 +86,19 @@ fn dynamic_root_moment_includes_inertia() {
         let mut ma = vec![0.0; s.a.len()];
         sparse_matvec(&prep.assembled.m, &s.a, &mut ma);
         let inertia: f64 = rho.iter().zip(&ma).map(|(r, f)| r * f).sum();
-        let applied: f64 = (0..n).map(|p| lp[p][1] * l.fz[p] - lp[p][2] * l.fy[p]).sum();
+        let applied: f64 = (0..n)
+            .map(|p| lp[p][1] * l.fz[p] - lp[p][2] * l.fy[p])
+            .sum();
         let rbm = m.outputs().root_bending_moment;
         let scale = applied.abs().max(inertia.abs());
         worst = worst.max((rbm - (applied - inertia)).abs() / scale);
         inertia_share = inertia_share.max(inertia.abs() / scale);
     }
     println!("root moment vs loads − inertia: worst relative difference {worst:.2e}; inertia forces up to {:.0} % of the larger of the two moments", 100.0 * inertia_share);
-    assert!(inertia_share > 0.05, "the check must exercise the inertia term");
+    assert!(
+        inertia_share > 0.05,
+        "the check must exercise the inertia term"
+    );
     assert!(worst < 1e-8, "{worst}");
 }
 
@@ -112,7 +127,9 @@ fn modal_displacement_field_matches_full() {
     let mut ulp = vec![0.0; 3 * n];
     modal.prepared().load_map.gather(&um, &mut ulp);
     let o = modal.outputs();
-    let lp_err = (0..n).map(|p| (ulp[3 * p + 2] - o.uz[p]).abs() + (ulp[3 * p] - o.ux[p]).abs()).fold(0.0, f64::max);
+    let lp_err = (0..n)
+        .map(|p| (ulp[3 * p + 2] - o.uz[p]).abs() + (ulp[3 * p] - o.ux[p]).abs())
+        .fold(0.0, f64::max);
     println!("modal vs full displacement field: relative L2 difference {rel:.2e}; Gᵀu vs uz outputs {lp_err:.2e} m");
     assert!(rel < 5e-3, "{rel}");
     assert!(lp_err < 1e-12 * norm(&um), "{lp_err}");

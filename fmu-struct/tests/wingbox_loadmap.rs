@@ -8,7 +8,11 @@ use rand_chacha::ChaCha8Rng;
 use wing::Wing;
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn setup() -> (WingBox, Vec<[f64; 3]>, LoadMap) {
@@ -26,7 +30,9 @@ fn nodal_forces_and_moments_equal_the_applied_ones() {
     let o = [0.3, -1.0, 0.2]; // an arbitrary moment centre
     let mut f = vec![0.0; wb.mesh.dof_count()];
     for trial in 0..5 {
-        let loads: Vec<f64> = (0..3 * lp.len()).map(|_| rng.random_range(-100.0..100.0)).collect();
+        let loads: Vec<f64> = (0..3 * lp.len())
+            .map(|_| rng.random_range(-100.0..100.0))
+            .collect();
         g.spread(&loads, &mut f);
         let (mut fa, mut ma, mut fn_, mut mn) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
         for (p, x) in lp.iter().enumerate() {
@@ -39,7 +45,11 @@ fn nodal_forces_and_moments_equal_the_applied_ones() {
         }
         for (n, x) in wb.mesh.nodes.iter().enumerate() {
             let fi = [f[6 * n], f[6 * n + 1], f[6 * n + 2]];
-            assert_eq!([f[6 * n + 3], f[6 * n + 4], f[6 * n + 5]], [0.0; 3], "no nodal moments");
+            assert_eq!(
+                [f[6 * n + 3], f[6 * n + 4], f[6 * n + 5]],
+                [0.0; 3],
+                "no nodal moments"
+            );
             let m = cross([x[0] - o[0], x[1] - o[1], x[2] - o[2]], fi);
             for d in 0..3 {
                 fn_[d] += fi[d];
@@ -52,7 +62,7 @@ fn nodal_forces_and_moments_equal_the_applied_ones() {
         let merr = (0..3).map(|d| (mn[d] - ma[d]).abs()).fold(0.0, f64::max) / mscale;
         println!("trial {trial}: force error {ferr:.2e}, moment error {merr:.2e} (relative)");
         assert!(ferr < 1e-10 && merr < 1e-10, "{ferr} {merr}");
-        // Each single load point also has zero moment about itself (DESIGN.md section 6).
+        // Each single load point also has zero moment about itself (docs/design.md section 6).
     }
     let p = 37;
     let mut one = vec![0.0; 3 * lp.len()];
@@ -60,7 +70,10 @@ fn nodal_forces_and_moments_equal_the_applied_ones() {
     g.spread(&one, &mut f);
     let mut m = [0.0; 3];
     for (n, x) in wb.mesh.nodes.iter().enumerate() {
-        let mi = cross([x[0] - lp[p][0], x[1] - lp[p][1], x[2] - lp[p][2]], [f[6 * n], f[6 * n + 1], f[6 * n + 2]]);
+        let mi = cross(
+            [x[0] - lp[p][0], x[1] - lp[p][1], x[2] - lp[p][2]],
+            [f[6 * n], f[6 * n + 1], f[6 * n + 2]],
+        );
         (0..3).for_each(|d| m[d] += mi[d]);
     }
     assert!(m.iter().all(|v| v.abs() < 1e-12), "{m:?}");
@@ -96,5 +109,8 @@ fn transpose_recovers_rigid_body_motion() {
 fn load_points_outside_the_box_are_refused() {
     let (wb, _, _) = setup();
     let e = LoadMap::rbe3(&wb, &[[0.5, 1.0, 0.0], [0.5, 9.0, 0.0]]).unwrap_err();
-    assert!(matches!(e, LoadMapError::OutsideSpan { index: 1, .. }), "{e}");
+    assert!(
+        matches!(e, LoadMapError::OutsideSpan { index: 1, .. }),
+        "{e}"
+    );
 }

@@ -1,7 +1,9 @@
 //! The wing-box mesh: size, conformity (no hanging nodes), consistent normals, node sets,
 //! parameter validation, VTK output.
 
-use fmu_struct::wingbox::{WingBox, WingBoxConfig, WingBoxError, FIRST_RIB, LOWER_SKIN, UPPER_SKIN};
+use fmu_struct::wingbox::{
+    WingBox, WingBoxConfig, WingBoxError, FIRST_RIB, LOWER_SKIN, UPPER_SKIN,
+};
 use std::collections::HashMap;
 use wing::Wing;
 
@@ -12,7 +14,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 #[test]
@@ -20,18 +26,33 @@ fn default_mesh_size_and_node_sets() {
     let wing = Wing::default();
     let wb = WingBox::new(&wing, &WingBoxConfig::default()).unwrap();
     let nq = wb.mesh.quads.len();
-    println!("default mesh: {nq} quads, {} nodes, {} dofs", wb.mesh.nodes.len(), wb.mesh.dof_count());
+    println!(
+        "default mesh: {nq} quads, {} nodes, {} dofs",
+        wb.mesh.nodes.len(),
+        wb.mesh.dof_count()
+    );
     assert!((2000..=2500).contains(&nq), "{nq} cells");
     assert_eq!(wb.mesh.sections.len(), 4 + 9);
     assert_eq!(wb.mesh.section_names[FIRST_RIB + 8], "rib_9");
     // Root nodes are exactly the nodes at y = 0, tip-rib nodes exactly those at y = b/2.
     let half = wing.planform.semi_span;
-    let at = |y: f64| -> Vec<usize> { (0..wb.mesh.nodes.len()).filter(|&n| wb.mesh.nodes[n][1] == y).collect() };
+    let at = |y: f64| -> Vec<usize> {
+        (0..wb.mesh.nodes.len())
+            .filter(|&n| wb.mesh.nodes[n][1] == y)
+            .collect()
+    };
     assert_eq!(wb.root_nodes, at(0.0));
     assert_eq!(wb.tip_rib_nodes, at(half));
     assert_eq!(wb.fixed_dofs().len(), 6 * wb.root_nodes.len());
     // Refining by 2 multiplies the cell count by 4.
-    let fine = WingBox::new(&wing, &WingBoxConfig { refine: 2, ..Default::default() }).unwrap();
+    let fine = WingBox::new(
+        &wing,
+        &WingBoxConfig {
+            refine: 2,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!(fine.mesh.quads.len(), 4 * nq);
     // Mass from the geometry: a plausible aluminium box (skins dominate: 2 x 10 mm over the box
     // planform of about 0.5 c x b/2).
@@ -60,7 +81,13 @@ fn mesh_is_conforming() {
         parts.sort_unstable();
         parts.dedup();
         if parts.len() == 1 {
-            assert_eq!(cells.len(), 2, "edge {e:?} of part {} has {} cells", parts[0], cells.len());
+            assert_eq!(
+                cells.len(),
+                2,
+                "edge {e:?} of part {} has {} cells",
+                parts[0],
+                cells.len()
+            );
             interior += 1;
         } else {
             assert!(cells.len() >= 2, "edge {e:?}");
@@ -89,7 +116,11 @@ fn mesh_is_conforming() {
     }
     assert_eq!(hanging, 0);
     // No duplicate nodes either (coincident nodes would disconnect the parts).
-    let mut keys: Vec<[i64; 3]> = mesh.nodes.iter().map(|p| p.map(|x| (x * 1e9).round() as i64)).collect();
+    let mut keys: Vec<[i64; 3]> = mesh
+        .nodes
+        .iter()
+        .map(|p| p.map(|x| (x * 1e9).round() as i64))
+        .collect();
     keys.sort_unstable();
     keys.dedup();
     assert_eq!(keys.len(), mesh.nodes.len());
@@ -110,14 +141,21 @@ fn normals_are_consistent_per_part() {
         let x = q.map(|n| mesh.nodes[n]);
         let nrm = cross(sub(x[2], x[0]), sub(x[3], x[1]));
         let cosang = dot(nrm, expected(mesh.cell_section[c])) / dot(nrm, nrm).sqrt();
-        assert!(cosang > 0.9, "cell {c} section {} normal {nrm:?}", mesh.cell_section[c]);
+        assert!(
+            cosang > 0.9,
+            "cell {c} section {} normal {nrm:?}",
+            mesh.cell_section[c]
+        );
     }
     // Within a part, neighbouring cells traverse their shared edge in opposite directions.
     let mut directed: HashMap<(usize, usize, usize), usize> = HashMap::new();
     for (c, q) in mesh.quads.iter().enumerate() {
         for e in 0..4 {
             let k = (mesh.cell_section[c], q[e], q[(e + 1) % 4]);
-            assert!(directed.insert(k, c).is_none(), "edge {k:?} traversed twice in the same direction");
+            assert!(
+                directed.insert(k, c).is_none(),
+                "edge {k:?} traversed twice in the same direction"
+            );
         }
     }
 }
@@ -126,12 +164,48 @@ fn normals_are_consistent_per_part() {
 fn bad_parameters_are_named() {
     let wing = Wing::default();
     let cases: Vec<(WingBoxConfig, &str)> = vec![
-        (WingBoxConfig { skin_thickness: 0.0, ..Default::default() }, "box.skin_thickness"),
-        (WingBoxConfig { spar_thickness: f64::NAN, ..Default::default() }, "box.spar_thickness"),
-        (WingBoxConfig { rear_spar: 0.1, ..Default::default() }, "box.rear_spar"),
-        (WingBoxConfig { ribs: 1, ..Default::default() }, "box.ribs"),
-        (WingBoxConfig { chord_cells: 0, ..Default::default() }, "mesh.chord_cells"),
-        (WingBoxConfig { refine: 100_000, ..Default::default() }, "mesh.refine"),
+        (
+            WingBoxConfig {
+                skin_thickness: 0.0,
+                ..Default::default()
+            },
+            "box.skin_thickness",
+        ),
+        (
+            WingBoxConfig {
+                spar_thickness: f64::NAN,
+                ..Default::default()
+            },
+            "box.spar_thickness",
+        ),
+        (
+            WingBoxConfig {
+                rear_spar: 0.1,
+                ..Default::default()
+            },
+            "box.rear_spar",
+        ),
+        (
+            WingBoxConfig {
+                ribs: 1,
+                ..Default::default()
+            },
+            "box.ribs",
+        ),
+        (
+            WingBoxConfig {
+                chord_cells: 0,
+                ..Default::default()
+            },
+            "mesh.chord_cells",
+        ),
+        (
+            WingBoxConfig {
+                refine: 100_000,
+                ..Default::default()
+            },
+            "mesh.refine",
+        ),
     ];
     for (cfg, name) in cases {
         let e = WingBox::new(&wing, &cfg).unwrap_err();
@@ -139,13 +213,26 @@ fn bad_parameters_are_named() {
     }
     let mut cfg = WingBoxConfig::default();
     cfg.material.e = -1.0;
-    assert!(matches!(cfg.validate(), Err(WingBoxError::Parameter { name: "material.E", .. })));
+    assert!(matches!(
+        cfg.validate(),
+        Err(WingBoxError::Parameter {
+            name: "material.E",
+            ..
+        })
+    ));
     cfg.material.e = 69e9;
     cfg.material.nu = 0.5;
-    assert!(cfg.validate().unwrap_err().to_string().contains("material.nu"));
+    assert!(cfg
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("material.nu"));
     let mut w = Wing::default();
     w.planform.root_chord = -2.0;
-    assert!(WingBox::new(&w, &WingBoxConfig::default()).unwrap_err().to_string().contains("wing.root_chord"));
+    assert!(WingBox::new(&w, &WingBoxConfig::default())
+        .unwrap_err()
+        .to_string()
+        .contains("wing.root_chord"));
 }
 
 #[test]
@@ -153,7 +240,12 @@ fn vtk_series_is_written() {
     use fmu_struct::vtk::{vtu_string, VtkSeries};
     let wb = WingBox::new(
         &Wing::default(),
-        &WingBoxConfig { chord_cells: 2, height_cells: 1, bay_cells: 1, ..Default::default() },
+        &WingBoxConfig {
+            chord_cells: 2,
+            height_cells: 1,
+            bay_cells: 1,
+            ..Default::default()
+        },
     )
     .unwrap();
     let u: Vec<f64> = (0..wb.mesh.dof_count()).map(|k| k as f64 * 1e-3).collect();

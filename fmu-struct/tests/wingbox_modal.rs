@@ -1,9 +1,11 @@
-//! Modal solver with static correction against the full model: the two QoIs of DESIGN.md
+//! Modal solver with static correction against the full model: the two QoIs of docs/design.md
 //! section 4 (maximum tip_dz, mean strain_energy over the communication points) of a
 //! gust-like load history, on the reference wing box, at the default number of modes.
-//! Target (DESIGN.md section 10): within 0.5 %.
+//! Target (docs/design.md section 10): within 0.5 %.
 
-use fmu_struct::model::{PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, DEFAULT_MODES};
+use fmu_struct::model::{
+    PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, DEFAULT_MODES,
+};
 use wing::Wing;
 
 /// Vertical panel forces of a uniform pressure `p` [Pa] (the static lift distribution).
@@ -12,7 +14,12 @@ fn uniform_lift(wing: &Wing, nc: usize, ns: usize, p: f64) -> PanelLoads {
     let mut loads = PanelLoads::zeros(nc * ns);
     for i in 0..nc {
         for j in 0..ns {
-            let (a, b, c, d) = (l.corner(i, j), l.corner(i + 1, j), l.corner(i + 1, j + 1), l.corner(i, j + 1));
+            let (a, b, c, d) = (
+                l.corner(i, j),
+                l.corner(i + 1, j),
+                l.corner(i + 1, j + 1),
+                l.corner(i, j + 1),
+            );
             let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
             loads.fz[l.panel_index(i, j)] = p * area;
             // A small drag so that all three components are exercised.
@@ -54,9 +61,17 @@ fn qois(cfg: StructConfig, base: &PanelLoads, steady: f64) -> (f64, f64) {
 }
 
 fn compare(start: Start, steady: f64) {
-    let full_cfg = StructConfig { start, ..Default::default() };
+    let full_cfg = StructConfig {
+        start,
+        ..Default::default()
+    };
     let base = uniform_lift(&full_cfg.wing, full_cfg.nc, full_cfg.ns, 1000.0);
-    let modal_cfg = StructConfig { solver: SolverKind::Modal { modes: DEFAULT_MODES }, ..full_cfg.clone() };
+    let modal_cfg = StructConfig {
+        solver: SolverKind::Modal {
+            modes: DEFAULT_MODES,
+        },
+        ..full_cfg.clone()
+    };
     let (dz_f, se_f) = qois(full_cfg, &base, steady);
     let (dz_m, se_m) = qois(modal_cfg, &base, steady);
     let (e_dz, e_se) = ((dz_m / dz_f - 1.0).abs(), (se_m / se_f - 1.0).abs());

@@ -1,14 +1,22 @@
 //! The paper case's structural options: the start at rest under the full load (a step load on
 //! the undamped box) and gravity (self-weight and boom weights as constant loads).
 
-use fmu_struct::model::{Gravity, PanelLoads, PointWeight, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS};
+use fmu_struct::model::{
+    Gravity, PanelLoads, PointWeight, SolverKind, Start, StructConfig, StructModel,
+    StructuralModel, LPC_BOOMS,
+};
 use fmu_struct::wingbox::WingBoxConfig;
 
 fn coarse(solver: SolverKind, start: Start) -> StructConfig {
     StructConfig {
         nc: 3,
         ns: 8,
-        wing_box: WingBoxConfig { chord_cells: 4, height_cells: 2, bay_cells: 2, ..Default::default() },
+        wing_box: WingBoxConfig {
+            chord_cells: 4,
+            height_cells: 2,
+            bay_cells: 2,
+            ..Default::default()
+        },
         solver,
         start,
         ..Default::default()
@@ -34,9 +42,15 @@ fn at_rest_the_state_at_t0_is_zero() {
     full.initialize(&lift(n), &[]).unwrap();
     let s = full.full_state().unwrap();
     assert!(s.u.iter().chain(&s.v).all(|&x| x == 0.0));
-    assert!(s.a.iter().any(|&x| x != 0.0), "the consistent acceleration M⁻¹f₀ is not zero");
+    assert!(
+        s.a.iter().any(|&x| x != 0.0),
+        "the consistent acceleration M⁻¹f₀ is not zero"
+    );
     let o = full.outputs();
-    assert_eq!((o.tip_dz, o.strain_energy, o.kinetic_energy), (0.0, 0.0, 0.0));
+    assert_eq!(
+        (o.tip_dz, o.strain_energy, o.kinetic_energy),
+        (0.0, 0.0, 0.0)
+    );
 
     let mut modal = StructModel::new(coarse(SolverKind::Modal { modes: 6 }, Start::Rest)).unwrap();
     modal.initialize(&lift(n), &[]).unwrap();
@@ -58,7 +72,9 @@ fn a_single_mode_follows_the_closed_form_newmark_step_response() {
     let loads = lift(n);
     m.initialize(&loads, &[]).unwrap();
     let fundamental = m.prepared().clone();
-    let fmu_struct::model::Integrator::Modal { basis, .. } = &fundamental.integrator else { panic!("modal engine") };
+    let fmu_struct::model::Integrator::Modal { basis, .. } = &fundamental.integrator else {
+        panic!("modal engine")
+    };
     let w = basis.omega[0];
     let p = m.modal_state().unwrap().a[0];
     let q_static = p / (w * w);
@@ -67,7 +83,10 @@ fn a_single_mode_follows_the_closed_form_newmark_step_response() {
     m.step(&loads, &[]).unwrap();
     let q1 = m.modal_state().unwrap().q[0];
     let first = 0.5 * dt * dt * p / (1.0 + (w * dt / 2.0).powi(2));
-    assert!((q1 - first).abs() <= 1e-13 * first.abs(), "first step {q1} vs {first}");
+    assert!(
+        (q1 - first).abs() <= 1e-13 * first.abs(),
+        "first step {q1} vs {first}"
+    );
     let mut worst: f64 = 0.0;
     for k in 2..=200 {
         m.step(&loads, &[]).unwrap();
@@ -79,7 +98,10 @@ fn a_single_mode_follows_the_closed_form_newmark_step_response() {
 }
 
 fn gravity() -> Gravity {
-    Gravity { g: 9.80665, points: LPC_BOOMS.to_vec() }
+    Gravity {
+        g: 9.80665,
+        points: LPC_BOOMS.to_vec(),
+    }
 }
 
 /// ∫ y dA over the bilinear cell with corners `x` by 2x2 Gauss points: y and the surface
@@ -88,7 +110,13 @@ fn first_moment(x: [[f64; 3]; 4]) -> f64 {
     let g = 1.0 / 3f64.sqrt();
     let mut s = 0.0;
     for (xi, eta) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
-        let n = [(1.0 - xi) * (1.0 - eta), (1.0 + xi) * (1.0 - eta), (1.0 + xi) * (1.0 + eta), (1.0 - xi) * (1.0 + eta)].map(|v| 0.25 * v);
+        let n = [
+            (1.0 - xi) * (1.0 - eta),
+            (1.0 + xi) * (1.0 - eta),
+            (1.0 + xi) * (1.0 + eta),
+            (1.0 - xi) * (1.0 + eta),
+        ]
+        .map(|v| 0.25 * v);
         let dn_dxi = [-(1.0 - eta), 1.0 - eta, 1.0 + eta, -(1.0 + eta)].map(|v| 0.25 * v);
         let dn_deta = [-(1.0 - xi), -(1.0 + xi), 1.0 + xi, 1.0 - xi].map(|v| 0.25 * v);
         let (mut a, mut b, mut y) = ([0.0; 3], [0.0; 3], 0.0);
@@ -99,7 +127,11 @@ fn first_moment(x: [[f64; 3]; 4]) -> f64 {
                 b[d] += dn_deta[c] * x[c][d];
             }
         }
-        let cr = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let cr = [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ];
         s += y * (cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]).sqrt();
     }
     s
@@ -110,7 +142,10 @@ fn first_moment(x: [[f64; 3]; 4]) -> f64 {
 /// quadrature.
 #[test]
 fn the_gravity_load_is_the_weight_of_box_and_booms() {
-    let cfg = StructConfig { gravity: gravity(), ..coarse(SolverKind::Full, Start::StaticEquilibrium) };
+    let cfg = StructConfig {
+        gravity: gravity(),
+        ..coarse(SolverKind::Full, Start::StaticEquilibrium)
+    };
     let model = StructModel::new(cfg).unwrap();
     let prep = model.prepared();
     let f = prep.gravity_load.as_ref().expect("gravity on");
@@ -133,7 +168,9 @@ fn the_gravity_load_is_the_weight_of_box_and_booms() {
     let g = 9.80665;
     let expect_fz = -g * (model.mass() + booms);
     let expect_mx = -g * (first_moment + LPC_BOOMS.iter().map(|b| b.mass * b.y).sum::<f64>());
-    println!("weight {fz:.6} N (expected {expect_fz:.6}), moment {mx:.6} N m (expected {expect_mx:.6})");
+    println!(
+        "weight {fz:.6} N (expected {expect_fz:.6}), moment {mx:.6} N m (expected {expect_mx:.6})"
+    );
     assert!((fz / expect_fz - 1.0).abs() < 1e-12, "{fz} vs {expect_fz}");
     assert!((mx / expect_mx - 1.0).abs() < 1e-12, "{mx} vs {expect_mx}");
 }
@@ -145,17 +182,34 @@ fn the_gravity_load_is_the_weight_of_box_and_booms() {
 fn gravity_in_the_modal_model_matches_the_full_model() {
     let n = 24;
     let run = |solver, gravity: Gravity| {
-        let mut m = StructModel::new(StructConfig { gravity, ..coarse(solver, Start::StaticEquilibrium) }).unwrap();
+        let mut m = StructModel::new(StructConfig {
+            gravity,
+            ..coarse(solver, Start::StaticEquilibrium)
+        })
+        .unwrap();
         m.initialize(&lift(n), &[]).unwrap();
         m.outputs().clone()
     };
     let full = run(SolverKind::Full, gravity());
     let modal = run(SolverKind::Modal { modes: 8 }, gravity());
-    println!("tip full {:.9e} modal {:.9e}; SE {:.9e} {:.9e}", full.tip_dz, modal.tip_dz, full.strain_energy, modal.strain_energy);
+    println!(
+        "tip full {:.9e} modal {:.9e}; SE {:.9e} {:.9e}",
+        full.tip_dz, modal.tip_dz, full.strain_energy, modal.strain_energy
+    );
     assert!((full.tip_dz - modal.tip_dz).abs() < 1e-9 * full.tip_dz.abs());
     assert!((full.strain_energy / modal.strain_energy - 1.0).abs() < 1e-9);
     assert!((full.root_bending_moment / modal.root_bending_moment - 1.0).abs() < 1e-9);
-    let off = run(SolverKind::Full, Gravity { g: 0.0, points: vec![PointWeight { mass: 1e3, y: 1.0, chord_fraction: 0.3 }] });
+    let off = run(
+        SolverKind::Full,
+        Gravity {
+            g: 0.0,
+            points: vec![PointWeight {
+                mass: 1e3,
+                y: 1.0,
+                chord_fraction: 0.3,
+            }],
+        },
+    );
     let plain = run(SolverKind::Full, Gravity::default());
     assert_eq!(off, plain);
     assert!(full.tip_dz < plain.tip_dz, "the weight lowers the tip");

@@ -3,7 +3,10 @@
 //! changed thickness factors again. One test function, because the factorisation counter is
 //! process-wide.
 
-use fmu_struct::model::{factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, StructOutputs, StructuralModel};
+use fmu_struct::model::{
+    factorisation_count, PanelLoads, SolverKind, StructConfig, StructModel, StructOutputs,
+    StructuralModel,
+};
 use fmu_struct::wingbox::WingBoxConfig;
 use std::sync::Arc;
 
@@ -11,7 +14,12 @@ fn cfg(solver: SolverKind) -> StructConfig {
     StructConfig {
         nc: 4,
         ns: 10,
-        wing_box: WingBoxConfig { chord_cells: 4, height_cells: 2, bay_cells: 2, ..Default::default() },
+        wing_box: WingBoxConfig {
+            chord_cells: 4,
+            height_cells: 2,
+            bay_cells: 2,
+            ..Default::default()
+        },
         solver,
         tangent_channels: 2,
         ..Default::default()
@@ -19,8 +27,16 @@ fn cfg(solver: SolverKind) -> StructConfig {
 }
 
 fn loads(n: usize, t: f64, s: f64) -> PanelLoads {
-    let f = |c: f64| (0..n).map(|p| s * c * (1.0 + 0.1 * p as f64) * (1.0 + (7.0 * t).sin())).collect();
-    PanelLoads { fx: f(0.5), fy: f(-0.2), fz: f(10.0) }
+    let f = |c: f64| {
+        (0..n)
+            .map(|p| s * c * (1.0 + 0.1 * p as f64) * (1.0 + (7.0 * t).sin()))
+            .collect()
+    };
+    PanelLoads {
+        fx: f(0.5),
+        fy: f(-0.2),
+        fz: f(10.0),
+    }
 }
 
 fn run(model: &mut StructModel) -> Vec<StructOutputs> {
@@ -45,7 +61,11 @@ fn prepared_structures_are_reused_and_results_bit_identical() {
         assert!(c1 > c0, "the first model factors");
         let ra = run(&mut a);
         let mut b = StructModel::new(cfg(solver)).unwrap();
-        assert_eq!(factorisation_count(), c1, "{solver:?}: second model of the same structure factors nothing");
+        assert_eq!(
+            factorisation_count(),
+            c1,
+            "{solver:?}: second model of the same structure factors nothing"
+        );
         assert!(Arc::ptr_eq(a.prepared(), b.prepared()));
         let rb = run(&mut b);
         assert_eq!(ra, rb, "bit-identical outputs");
@@ -63,7 +83,11 @@ fn prepared_structures_are_reused_and_results_bit_identical() {
         for h in handles {
             assert_eq!(h.join().unwrap(), ra, "thread results");
         }
-        assert_eq!(factorisation_count(), c1, "{solver:?}: no factorisation in the threads either");
+        assert_eq!(
+            factorisation_count(),
+            c1,
+            "{solver:?}: no factorisation in the threads either"
+        );
         // A different thickness is a different structure.
         let mut thick = cfg(solver);
         thick.wing_box.skin_thickness = 0.012;

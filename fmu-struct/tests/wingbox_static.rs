@@ -30,7 +30,12 @@ fn uniform_lift(wing: &Wing, nc: usize, ns: usize, p: f64) -> PanelLoads {
     let mut loads = PanelLoads::zeros(nc * ns);
     for i in 0..nc {
         for j in 0..ns {
-            let (a, b, c, d) = (l.corner(i, j), l.corner(i + 1, j), l.corner(i + 1, j + 1), l.corner(i, j + 1));
+            let (a, b, c, d) = (
+                l.corner(i, j),
+                l.corner(i + 1, j),
+                l.corner(i + 1, j + 1),
+                l.corner(i, j + 1),
+            );
             let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
             loads.fz[l.panel_index(i, j)] = p * area;
         }
@@ -47,7 +52,10 @@ fn box_inertia(wing: &Wing, c: f64, xf: f64, xr: f64, ts: f64, tw: f64) -> f64 {
     for surf in [true, false] {
         let z = |xi: f64| c * if surf { a.upper_z(xi) } else { a.lower_z(xi) };
         for k in 0..n {
-            let (x0, x1) = (xf + (xr - xf) * k as f64 / n as f64, xf + (xr - xf) * (k + 1) as f64 / n as f64);
+            let (x0, x1) = (
+                xf + (xr - xf) * k as f64 / n as f64,
+                xf + (xr - xf) * (k + 1) as f64 / n as f64,
+            );
             let (z0, z1) = (z(x0), z(x1));
             let ds = ((c * (x1 - x0)).powi(2) + (z1 - z0).powi(2)).sqrt();
             pieces.push((0.5 * (z0 + z1), ts * ds));
@@ -84,16 +92,34 @@ fn static_tip_deflection_matches_box_beam_theory() {
     let q: Vec<f64> = ys.iter().map(|&y| p * pl.chord(y)).collect();
     // M(y) = ∫_y^{b/2} (η − y) q(η) dη, trapezoidal.
     let moment = |k0: usize| -> f64 {
-        (k0..n).map(|k| 0.5 * h * ((ys[k] - ys[k0]) * q[k] + (ys[k + 1] - ys[k0]) * q[k + 1])).sum()
+        (k0..n)
+            .map(|k| 0.5 * h * ((ys[k] - ys[k0]) * q[k] + (ys[k + 1] - ys[k0]) * q[k + 1]))
+            .sum()
     };
     let kappa: Vec<f64> = (0..=n)
         .map(|k| {
-            let i = box_inertia(&wing, pl.chord(ys[k]), b.front_spar, b.rear_spar, b.skin_thickness, b.spar_thickness);
+            let i = box_inertia(
+                &wing,
+                pl.chord(ys[k]),
+                b.front_spar,
+                b.rear_spar,
+                b.skin_thickness,
+                b.spar_thickness,
+            );
             moment(k) / (b.material.e * i)
         })
         .collect();
-    let hand: f64 = (0..n).map(|k| 0.5 * h * ((half - ys[k]) * kappa[k] + (half - ys[k + 1]) * kappa[k + 1])).sum();
-    let i_root = box_inertia(&wing, pl.root_chord, b.front_spar, b.rear_spar, b.skin_thickness, b.spar_thickness);
+    let hand: f64 = (0..n)
+        .map(|k| 0.5 * h * ((half - ys[k]) * kappa[k] + (half - ys[k + 1]) * kappa[k + 1]))
+        .sum();
+    let i_root = box_inertia(
+        &wing,
+        pl.root_chord,
+        b.front_spar,
+        b.rear_spar,
+        b.skin_thickness,
+        b.spar_thickness,
+    );
     let total: f64 = lift.fz.iter().sum();
     let rbm_hand = moment(0);
     println!(
@@ -101,8 +127,14 @@ fn static_tip_deflection_matches_box_beam_theory() {
         model.mass(),
         model.prepared().wing_box.mesh.quads.len()
     );
-    println!("uniform lift {p} Pa: total {total:.1} N (exact p S/2 = {:.1} N)", p * pl.half_area());
-    println!("root I = {i_root:.4e} m^4; hand tip deflection {hand:.5} m, shell {fe:.5} m, ratio {:.4}", fe / hand);
+    println!(
+        "uniform lift {p} Pa: total {total:.1} N (exact p S/2 = {:.1} N)",
+        p * pl.half_area()
+    );
+    println!(
+        "root I = {i_root:.4e} m^4; hand tip deflection {hand:.5} m, shell {fe:.5} m, ratio {:.4}",
+        fe / hand
+    );
     println!(
         "root bending moment: shell {:.1} N·m, hand ∫ y q dy {rbm_hand:.1} N·m",
         model.outputs().root_bending_moment
@@ -110,5 +142,9 @@ fn static_tip_deflection_matches_box_beam_theory() {
     assert!((fe / hand - 1.0).abs() < 0.10, "shell {fe} vs hand {hand}");
     // Mass: aluminium box of the reference (mesh geometry Σ ρ h A), 1ᵀM1 of the assembled M.
     let mesh_mass = model.prepared().wing_box.mesh_mass();
-    assert!((model.mass() / mesh_mass - 1.0).abs() < 1e-10, "{} vs {mesh_mass}", model.mass());
+    assert!(
+        (model.mass() / mesh_mass - 1.0).abs() < 1e-10,
+        "{} vs {mesh_mass}",
+        model.mass()
+    );
 }

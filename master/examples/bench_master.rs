@@ -23,7 +23,10 @@ use std::time::Instant;
 fn gain_fmu() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/gain.fmu");
     if !p.is_file() {
-        eprintln!("{} is missing: run `cargo xtask package --fixtures` first", p.display());
+        eprintln!(
+            "{} is missing: run `cargo xtask package --fixtures` first",
+            p.display()
+        );
         std::process::exit(2);
     }
     p
@@ -35,7 +38,10 @@ fn chain_ssd(dir: &Path, m: usize) -> PathBuf {
     let mut con = String::new();
     let src = gain_fmu().canonicalize().unwrap();
     for j in 1..=m {
-        el.push_str(&format!("<ssd:Component name=\"g{j}\" source=\"{}\"/>\n", src.display()));
+        el.push_str(&format!(
+            "<ssd:Component name=\"g{j}\" source=\"{}\"/>\n",
+            src.display()
+        ));
         if j > 1 {
             con.push_str(&format!("<ssd:Connection startElement=\"g{}\" startConnector=\"y\" endElement=\"g{j}\" endConnector=\"u\"/>\n", j - 1));
         }
@@ -55,7 +61,14 @@ const U0: f64 = 1.0;
 fn direct(m: usize, steps: usize, h: f64) -> (f64, f64) {
     let desc = Gain::describe();
     let v = &desc.vars;
-    let ctx = Context { instance_name: "g".into(), resources: None, start_time: 0.0, stop_time: None, tolerance: None, logger: Logger::new(None, "g", false) };
+    let ctx = Context {
+        instance_name: "g".into(),
+        resources: None,
+        start_time: 0.0,
+        stop_time: None,
+        tolerance: None,
+        logger: Logger::new(None, "g", false),
+    };
     let mut values: Vec<_> = (0..m).map(|_| desc.table.start_values()).collect();
     let mut units = Vec::with_capacity(m);
     for (j, vals) in values.iter_mut().enumerate() {
@@ -90,13 +103,29 @@ fn direct(m: usize, steps: usize, h: f64) -> (f64, f64) {
 
 /// The master: returns (stepping seconds, last output, wall seconds of the whole run).
 fn through_master(system: &System, m: usize, steps: usize, h: f64) -> (f64, f64, f64) {
-    let mut settings: Vec<_> = (1..=m).map(|j| system.parse_setting(&format!("g{j}.k={K}")).unwrap()).collect();
+    let mut settings: Vec<_> = (1..=m)
+        .map(|j| system.parse_setting(&format!("g{j}.k={K}")).unwrap())
+        .collect();
     settings.push(system.parse_setting(&format!("g1.u={U0}")).unwrap());
     let last = format!("g{m}.y");
-    let plan = Plan::new(system, &RunOptions { stop: Some(steps as f64 * h), step: Some(h), settings, record: Some(vec![last.clone()]), ..Default::default() }).unwrap();
+    let plan = Plan::new(
+        system,
+        &RunOptions {
+            stop: Some(steps as f64 * h),
+            step: Some(h),
+            settings,
+            record: Some(vec![last.clone()]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let (t, stats) = plan.run_with(&[], &mut |_, _| {}).unwrap();
     assert_eq!(stats.steps, steps);
-    (stats.stepping.as_secs_f64(), *t.real(&last).unwrap().last().unwrap(), stats.wall.as_secs_f64())
+    (
+        stats.stepping.as_secs_f64(),
+        *t.real(&last).unwrap().last().unwrap(),
+        stats.wall.as_secs_f64(),
+    )
 }
 
 fn main() {
@@ -104,7 +133,16 @@ fn main() {
     let h = 0.01;
     let steps = 100_000;
     println!("master vs direct in-process loop, chain of M gain units, {steps} steps of h = {h} s (release, one thread)\n");
-    println!("{:>4} {:>9} {:>14} {:>14} {:>8} {:>16} {:>18}", "M", "scalars", "master ns/step", "direct ns/step", "ratio", "overhead ns/step", "ns/exchanged scalar");
+    println!(
+        "{:>4} {:>9} {:>14} {:>14} {:>8} {:>16} {:>18}",
+        "M",
+        "scalars",
+        "master ns/step",
+        "direct ns/step",
+        "ratio",
+        "overhead ns/step",
+        "ns/exchanged scalar"
+    );
     for m in [2usize, 8, 32] {
         let system = System::load(&chain_ssd(dir.path(), m)).unwrap();
         // Warm up, then take the best of three of each.
@@ -115,7 +153,10 @@ fn main() {
         for _ in 0..3 {
             let (s, y_master, _) = through_master(&system, m, steps, h);
             let (d, y_direct) = direct(m, steps, h);
-            assert_eq!(y_master, y_direct, "the master and the direct loop compute the same chain");
+            assert_eq!(
+                y_master, y_direct,
+                "the master and the direct loop compute the same chain"
+            );
             best_master = best_master.min(s);
             best_direct = best_direct.min(d);
         }

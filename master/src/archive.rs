@@ -31,7 +31,12 @@ pub struct ExtractLimits {
 
 impl Default for ExtractLimits {
     fn default() -> Self {
-        ExtractLimits { max_archive_bytes: 2 << 30, max_entries: 4096, max_entry_bytes: 1 << 30, max_total_bytes: 4 << 30 }
+        ExtractLimits {
+            max_archive_bytes: 2 << 30,
+            max_entries: 4096,
+            max_entry_bytes: 1 << 30,
+            max_total_bytes: 4 << 30,
+        }
     }
 }
 
@@ -113,7 +118,9 @@ pub fn safe_entry_path(name: &str) -> Result<PathBuf, &'static str> {
         match part {
             Component::Normal(p) => out.push(p),
             Component::CurDir => {}
-            Component::ParentDir => return Err("the path contains `..`, which could leave the extraction folder"),
+            Component::ParentDir => {
+                return Err("the path contains `..`, which could leave the extraction folder")
+            }
             Component::RootDir | Component::Prefix(_) => return Err("absolute path"),
         }
     }
@@ -145,17 +152,29 @@ fn listed_entries(archive: &Path) -> Option<u64> {
 /// Extracts `archive` into the existing folder `dest`, refusing unsafe entries and
 /// anything beyond `limits`. Nothing outside `dest` is ever written. Returns the relative
 /// paths of the files written.
-pub fn extract(archive: &Path, dest: &Path, limits: &ExtractLimits) -> Result<Vec<PathBuf>, ArchiveError> {
+pub fn extract(
+    archive: &Path,
+    dest: &Path,
+    limits: &ExtractLimits,
+) -> Result<Vec<PathBuf>, ArchiveError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| ArchiveError::Io { path, source }
     };
     let meta = fs::metadata(archive).map_err(io(archive))?;
     if meta.len() > limits.max_archive_bytes {
-        return Err(ArchiveError::TooLarge { archive: archive.into(), what: "the archive file".into(), size: meta.len(), limit: limits.max_archive_bytes });
+        return Err(ArchiveError::TooLarge {
+            archive: archive.into(),
+            what: "the archive file".into(),
+            size: meta.len(),
+            limit: limits.max_archive_bytes,
+        });
     }
     let file = fs::File::open(archive).map_err(io(archive))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| ArchiveError::Zip { archive: archive.into(), why: e.to_string() })?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| ArchiveError::Zip {
+        archive: archive.into(),
+        why: e.to_string(),
+    })?;
     if let Some(listed) = listed_entries(archive) {
         if listed != zip.len() as u64 {
             return Err(ArchiveError::Zip {
@@ -165,28 +184,58 @@ pub fn extract(archive: &Path, dest: &Path, limits: &ExtractLimits) -> Result<Ve
         }
     }
     if zip.len() > limits.max_entries {
-        return Err(ArchiveError::TooLarge { archive: archive.into(), what: "the number of entries".into(), size: zip.len() as u64, limit: limits.max_entries as u64 });
+        return Err(ArchiveError::TooLarge {
+            archive: archive.into(),
+            what: "the number of entries".into(),
+            size: zip.len() as u64,
+            limit: limits.max_entries as u64,
+        });
     }
     // First pass: names, kinds and declared sizes, so a bad archive writes nothing at all.
     let mut plan = Vec::with_capacity(zip.len());
     let mut declared_total = 0u64;
     let mut seen = std::collections::HashSet::new();
     for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i).map_err(|e| ArchiveError::Zip { archive: archive.into(), why: e.to_string() })?;
+        let entry = zip.by_index_raw(i).map_err(|e| ArchiveError::Zip {
+            archive: archive.into(),
+            why: e.to_string(),
+        })?;
         let name = entry.name().to_string();
-        let rel = safe_entry_path(&name).map_err(|why| ArchiveError::UnsafeEntry { archive: archive.into(), entry: name.clone(), why })?;
+        let rel = safe_entry_path(&name).map_err(|why| ArchiveError::UnsafeEntry {
+            archive: archive.into(),
+            entry: name.clone(),
+            why,
+        })?;
         if entry.is_symlink() {
-            return Err(ArchiveError::UnsafeEntry { archive: archive.into(), entry: name, why: "symbolic links are not extracted" });
+            return Err(ArchiveError::UnsafeEntry {
+                archive: archive.into(),
+                entry: name,
+                why: "symbolic links are not extracted",
+            });
         }
         if entry.size() > limits.max_entry_bytes {
-            return Err(ArchiveError::TooLarge { archive: archive.into(), what: format!("entry {name:?}"), size: entry.size(), limit: limits.max_entry_bytes });
+            return Err(ArchiveError::TooLarge {
+                archive: archive.into(),
+                what: format!("entry {name:?}"),
+                size: entry.size(),
+                limit: limits.max_entry_bytes,
+            });
         }
         declared_total = declared_total.saturating_add(entry.size());
         if declared_total > limits.max_total_bytes {
-            return Err(ArchiveError::TooLarge { archive: archive.into(), what: "the unpacked archive".into(), size: declared_total, limit: limits.max_total_bytes });
+            return Err(ArchiveError::TooLarge {
+                archive: archive.into(),
+                what: "the unpacked archive".into(),
+                size: declared_total,
+                limit: limits.max_total_bytes,
+            });
         }
         if !seen.insert(rel.clone()) {
-            return Err(ArchiveError::UnsafeEntry { archive: archive.into(), entry: name, why: "a second entry with the same path (it would overwrite the first)" });
+            return Err(ArchiveError::UnsafeEntry {
+                archive: archive.into(),
+                entry: name,
+                why: "a second entry with the same path (it would overwrite the first)",
+            });
         }
         plan.push((rel, entry.is_dir()));
     }
@@ -195,7 +244,12 @@ pub fn extract(archive: &Path, dest: &Path, limits: &ExtractLimits) -> Result<Ve
     let mut written = Vec::new();
     for (i, (rel, is_dir)) in plan.into_iter().enumerate() {
         let target = dest.join(&rel);
-        let write = |path: &Path, source: std::io::Error| ArchiveError::Write { archive: archive.into(), entry: rel.display().to_string(), path: path.into(), source };
+        let write = |path: &Path, source: std::io::Error| ArchiveError::Write {
+            archive: archive.into(),
+            entry: rel.display().to_string(),
+            path: path.into(),
+            source,
+        };
         if is_dir {
             fs::create_dir_all(&target).map_err(|e| write(&target, e))?;
             continue;
@@ -203,24 +257,40 @@ pub fn extract(archive: &Path, dest: &Path, limits: &ExtractLimits) -> Result<Ve
         if let Some(parent) = target.parent() {
             fs::create_dir_all(parent).map_err(|e| write(parent, e))?;
         }
-        let mut entry = zip.by_index(i).map_err(|e| ArchiveError::Zip { archive: archive.into(), why: e.to_string() })?;
+        let mut entry = zip.by_index(i).map_err(|e| ArchiveError::Zip {
+            archive: archive.into(),
+            why: e.to_string(),
+        })?;
         let name = entry.name().to_string();
         let mut out = fs::File::create(&target).map_err(|e| write(&target, e))?;
         let mut limited = (&mut entry).take(limits.max_entry_bytes + 1);
         let mut buf = [0u8; 64 * 1024];
         let mut size = 0u64;
         loop {
-            let n = limited.read(&mut buf).map_err(|e| ArchiveError::Zip { archive: archive.into(), why: format!("entry {name:?}: {e}") })?;
+            let n = limited.read(&mut buf).map_err(|e| ArchiveError::Zip {
+                archive: archive.into(),
+                why: format!("entry {name:?}: {e}"),
+            })?;
             if n == 0 {
                 break;
             }
             size += n as u64;
             total += n as u64;
             if size > limits.max_entry_bytes {
-                return Err(ArchiveError::TooLarge { archive: archive.into(), what: format!("entry {name:?} (decompressed)"), size, limit: limits.max_entry_bytes });
+                return Err(ArchiveError::TooLarge {
+                    archive: archive.into(),
+                    what: format!("entry {name:?} (decompressed)"),
+                    size,
+                    limit: limits.max_entry_bytes,
+                });
             }
             if total > limits.max_total_bytes {
-                return Err(ArchiveError::TooLarge { archive: archive.into(), what: "the unpacked archive (decompressed)".into(), size: total, limit: limits.max_total_bytes });
+                return Err(ArchiveError::TooLarge {
+                    archive: archive.into(),
+                    what: "the unpacked archive (decompressed)".into(),
+                    size: total,
+                    limit: limits.max_total_bytes,
+                });
             }
             out.write_all(&buf[..n]).map_err(|e| write(&target, e))?;
         }
@@ -235,11 +305,29 @@ mod tests {
 
     #[test]
     fn entry_names_that_could_escape_are_refused() {
-        for bad in ["../x", "a/../../x", "/etc/passwd", "C:/x", "a\\..\\x", "", "a/\0b", "./.."] {
+        for bad in [
+            "../x",
+            "a/../../x",
+            "/etc/passwd",
+            "C:/x",
+            "a\\..\\x",
+            "",
+            "a/\0b",
+            "./..",
+        ] {
             assert!(safe_entry_path(bad).is_err(), "{bad:?}");
         }
-        assert_eq!(safe_entry_path("binaries/linux64/a.so").unwrap(), PathBuf::from("binaries/linux64/a.so"));
-        assert_eq!(safe_entry_path("./resources/t.txt").unwrap(), PathBuf::from("resources/t.txt"));
-        assert_eq!(safe_entry_path("resources/").unwrap(), PathBuf::from("resources"));
+        assert_eq!(
+            safe_entry_path("binaries/linux64/a.so").unwrap(),
+            PathBuf::from("binaries/linux64/a.so")
+        );
+        assert_eq!(
+            safe_entry_path("./resources/t.txt").unwrap(),
+            PathBuf::from("resources/t.txt")
+        );
+        assert_eq!(
+            safe_entry_path("resources/").unwrap(),
+            PathBuf::from("resources")
+        );
     }
 }

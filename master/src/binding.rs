@@ -3,26 +3,47 @@
 //! call, so a binary that lacks one is refused up front with the complete list of what is
 //! missing, instead of failing halfway through a run.
 
-use fmi_export::abi::{Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Integer, Fmi2Real, Fmi2String, Fmi2ValueReference, CO_SIMULATION_FUNCTIONS};
+use fmi_export::abi::{
+    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Integer, Fmi2Real, Fmi2String,
+    Fmi2ValueReference, CO_SIMULATION_FUNCTIONS,
+};
 use std::ffi::{c_char, c_int};
 use std::path::Path;
 
 /// `fmi2GetTypesPlatform`, `fmi2GetVersion`.
 pub type GetTextFn = unsafe extern "C" fn() -> *const c_char;
 /// `fmi2Instantiate`.
-pub type InstantiateFn = unsafe extern "C" fn(Fmi2String, c_int, Fmi2String, Fmi2String, *const Fmi2CallbackFunctions, Fmi2Boolean, Fmi2Boolean) -> Fmi2Component;
+pub type InstantiateFn = unsafe extern "C" fn(
+    Fmi2String,
+    c_int,
+    Fmi2String,
+    Fmi2String,
+    *const Fmi2CallbackFunctions,
+    Fmi2Boolean,
+    Fmi2Boolean,
+) -> Fmi2Component;
 /// `fmi2FreeInstance`.
 pub type FreeInstanceFn = unsafe extern "C" fn(Fmi2Component);
 /// `fmi2SetDebugLogging`.
-pub type SetDebugLoggingFn = unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> c_int;
+pub type SetDebugLoggingFn =
+    unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> c_int;
 /// `fmi2SetupExperiment`.
-pub type SetupExperimentFn = unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, Fmi2Real, Fmi2Real, Fmi2Boolean, Fmi2Real) -> c_int;
+pub type SetupExperimentFn = unsafe extern "C" fn(
+    Fmi2Component,
+    Fmi2Boolean,
+    Fmi2Real,
+    Fmi2Real,
+    Fmi2Boolean,
+    Fmi2Real,
+) -> c_int;
 /// `fmi2EnterInitializationMode`, `fmi2ExitInitializationMode`, `fmi2Terminate`, `fmi2Reset`.
 pub type ComponentFn = unsafe extern "C" fn(Fmi2Component) -> c_int;
 /// `fmi2Get<T>`.
-pub type GetFn<T> = unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut T) -> c_int;
+pub type GetFn<T> =
+    unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut T) -> c_int;
 /// `fmi2Set<T>`.
-pub type SetFn<T> = unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const T) -> c_int;
+pub type SetFn<T> =
+    unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const T) -> c_int;
 /// `fmi2DoStep`.
 pub type DoStepFn = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> c_int;
 
@@ -88,7 +109,8 @@ impl Binding {
     pub unsafe fn load(library: &Path) -> Result<Binding, BindError> {
         // SAFETY: the caller trusts the binary's load-time initialisers (this function's
         // contract); libloading keeps the library mapped while `lib` lives.
-        let lib = unsafe { libloading::Library::new(library) }.map_err(|e| BindError::Load(e.to_string()))?;
+        let lib = unsafe { libloading::Library::new(library) }
+            .map_err(|e| BindError::Load(e.to_string()))?;
         let missing: Vec<String> = CO_SIMULATION_FUNCTIONS
             .iter()
             // SAFETY: only the symbol's presence is tested; the address, typed as a plain
@@ -148,7 +170,9 @@ impl Binding {
             } else {
                 // SAFETY: `p` is non-null and, per FMI 2.0.2 section 2.1.4, points to a static
                 // NUL-terminated string of the library.
-                unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned()
+                unsafe { std::ffi::CStr::from_ptr(p) }
+                    .to_string_lossy()
+                    .into_owned()
             }
         };
         (text(self.get_types_platform), text(self.get_version))

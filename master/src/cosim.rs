@@ -167,34 +167,55 @@ pub fn communication_points(start: f64, stop: f64, h: f64, variable: bool) -> Ve
 impl<'s> Plan<'s> {
     /// Resolves `options` against `system`.
     pub fn new(system: &'s System, options: &RunOptions) -> Result<Plan<'s>, RunError> {
-        let opt_err = |why: String| RunError::Options { file: system.file.clone(), why };
+        let opt_err = |why: String| RunError::Options {
+            file: system.file.clone(),
+            why,
+        };
         if !options.jacobi {
             system.require_acyclic()?;
         }
         let start = options.start.or(system.experiment.start).unwrap_or(0.0);
-        let stop = options.stop.or(system.experiment.stop).ok_or_else(|| opt_err("no stop time: give --stop or a DefaultExperiment stopTime".into()))?;
+        let stop = options.stop.or(system.experiment.stop).ok_or_else(|| {
+            opt_err("no stop time: give --stop or a DefaultExperiment stopTime".into())
+        })?;
         let step = options.step.or(system.experiment.step).ok_or_else(|| opt_err("no communication step size: give --step, a stepSize annotation, or a DefaultExperiment stepSize in the first FMU".into()))?;
         if !(start.is_finite() && stop.is_finite() && stop >= start) {
-            return Err(opt_err(format!("start time {start} s and stop time {stop} s do not form an interval")));
+            return Err(opt_err(format!(
+                "start time {start} s and stop time {stop} s do not form an interval"
+            )));
         }
         if !(step.is_finite() && step > 0.0) {
-            return Err(opt_err(format!("communication step size {step} s must be finite and > 0")));
+            return Err(opt_err(format!(
+                "communication step size {step} s must be finite and > 0"
+            )));
         }
-        let variable = system.components.iter().all(|c| c.fmu.description().co_simulation.as_ref().is_some_and(|cs| cs.can_handle_variable_communication_step_size));
+        let variable = system.components.iter().all(|c| {
+            c.fmu
+                .description()
+                .co_simulation
+                .as_ref()
+                .is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+        });
         let times = communication_points(start, stop, step, variable);
         if times.len() > 100_000_000 {
-            return Err(opt_err(format!("{} communication points are too many (step {step} s over {} s)", times.len(), stop - start)));
+            return Err(opt_err(format!(
+                "{} communication points are too many (step {step} s over {} s)",
+                times.len(),
+                stop - start
+            )));
         }
 
         let n = system.components.len();
         let mut io = vec![Io::default(); n];
         let mut out_index: Vec<HashMap<(ValueKind, u32), usize>> = vec![HashMap::new(); n];
         let mut read = |io: &mut Vec<Io>, v: VarRef| -> usize {
-            *out_index[v.component].entry((v.kind, v.vr)).or_insert_with(|| {
-                let list = &mut io[v.component].out_vrs[slot(v.kind)];
-                list.push(v.vr);
-                list.len() - 1
-            })
+            *out_index[v.component]
+                .entry((v.kind, v.vr))
+                .or_insert_with(|| {
+                    let list = &mut io[v.component].out_vrs[slot(v.kind)];
+                    list.push(v.vr);
+                    list.len() - 1
+                })
         };
         for l in &system.links {
             let i = read(&mut io, l.from);
@@ -208,16 +229,42 @@ impl<'s> Plan<'s> {
             None => system
                 .components
                 .iter()
-                .flat_map(|c| c.fmu.description().model_variables.iter().filter(|v| v.causality == Causality::Output).map(move |v| format!("{}.{}", c.name, v.name)))
+                .flat_map(|c| {
+                    c.fmu
+                        .description()
+                        .model_variables
+                        .iter()
+                        .filter(|v| v.causality == Causality::Output)
+                        .map(move |v| format!("{}.{}", c.name, v.name))
+                })
                 .collect(),
         };
         for name in names {
-            let (k, var) = system.split_name(&name).ok_or_else(|| opt_err(format!("cannot record `{name}`: no component starts this name")))?;
+            let (k, var) = system.split_name(&name).ok_or_else(|| {
+                opt_err(format!(
+                    "cannot record `{name}`: no component starts this name"
+                ))
+            })?;
             let md = system.components[k].fmu.description();
-            let v = md.variable(var).ok_or_else(|| opt_err(format!("cannot record `{name}`: component `{}` has no variable `{var}`", system.components[k].name)))?;
-            let r = VarRef { component: k, kind: v.value_kind(), vr: v.value_reference };
+            let v = md.variable(var).ok_or_else(|| {
+                opt_err(format!(
+                    "cannot record `{name}`: component `{}` has no variable `{var}`",
+                    system.components[k].name
+                ))
+            })?;
+            let r = VarRef {
+                component: k,
+                kind: v.value_kind(),
+                vr: v.value_reference,
+            };
             let index = read(&mut io, r);
-            recorded.push(Recorded { name, unit: md.effective_unit(v).map(str::to_string), component: k, kind: r.kind, index });
+            recorded.push(Recorded {
+                name,
+                unit: md.effective_unit(v).map(str::to_string),
+                component: k,
+                kind: r.kind,
+                index,
+            });
         }
         for b in &mut io {
             b.out_real = vec![0.0; b.out_vrs[0].len()];
@@ -231,8 +278,25 @@ impl<'s> Plan<'s> {
         }
         let mut settings = system.settings.clone();
         settings.extend(options.settings.iter().cloned());
-        let groups = system.schedule.groups.iter().cloned().zip(system.schedule.cyclic.iter().copied()).collect();
-        Ok(Plan { system, times, start, stop, tolerance: options.tolerance, settings, io, recorded, groups, instance: options.instance })
+        let groups = system
+            .schedule
+            .groups
+            .iter()
+            .cloned()
+            .zip(system.schedule.cyclic.iter().copied())
+            .collect();
+        Ok(Plan {
+            system,
+            times,
+            start,
+            stop,
+            tolerance: options.tolerance,
+            settings,
+            io,
+            recorded,
+            groups,
+            instance: options.instance,
+        })
     }
 
     /// The system this plan runs.
@@ -252,7 +316,11 @@ impl<'s> Plan<'s> {
 
     /// Runs once with `extra` settings applied after the plan's; `progress(done, total)` is
     /// called after every communication step.
-    pub fn run_with(&self, extra: &[Setting], progress: &mut dyn FnMut(usize, usize)) -> Result<(Trajectories, RunStats), RunError> {
+    pub fn run_with(
+        &self,
+        extra: &[Setting],
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<(Trajectories, RunStats), RunError> {
         let wall = Instant::now();
         let sys = self.system;
         let mut inst: Vec<Instance> = Vec::with_capacity(sys.components.len());
@@ -320,7 +388,15 @@ impl<'s> Plan<'s> {
             i.terminate()?;
         }
         drop(inst);
-        Ok((traj, RunStats { steps: total, exchanged_per_step: self.exchanged_per_step(), wall: wall.elapsed(), stepping }))
+        Ok((
+            traj,
+            RunStats {
+                steps: total,
+                exchanged_per_step: self.exchanged_per_step(),
+                wall: wall.elapsed(),
+                stepping,
+            },
+        ))
     }
 
     fn empty_trajectories(&self) -> Trajectories {
@@ -339,7 +415,10 @@ impl<'s> Plan<'s> {
                 },
             })
             .collect();
-        Trajectories { time: Vec::with_capacity(cap), columns }
+        Trajectories {
+            time: Vec::with_capacity(cap),
+            columns,
+        }
     }
 
     fn record(&self, io: &[Io], traj: &mut Trajectories, n: usize) {
@@ -373,17 +452,33 @@ fn set_inputs(i: &mut Instance, io: &mut [Io], k: usize) -> Result<(), FmiError>
     // self-loop) can be read while they are filled; no allocation (a swap of vectors).
     let mut b = std::mem::take(&mut io[k]);
     for (j, &(c, x)) in b.in_src[0].iter().enumerate() {
-        b.in_real[j] = if c == k { b.out_real[x] } else { io[c].out_real[x] };
+        b.in_real[j] = if c == k {
+            b.out_real[x]
+        } else {
+            io[c].out_real[x]
+        };
     }
     for (j, &(c, x)) in b.in_src[1].iter().enumerate() {
-        b.in_int[j] = if c == k { b.out_int[x] } else { io[c].out_int[x] };
+        b.in_int[j] = if c == k {
+            b.out_int[x]
+        } else {
+            io[c].out_int[x]
+        };
     }
     for (j, &(c, x)) in b.in_src[2].iter().enumerate() {
-        b.in_bool[j] = if c == k { b.out_bool[x] } else { io[c].out_bool[x] };
+        b.in_bool[j] = if c == k {
+            b.out_bool[x]
+        } else {
+            io[c].out_bool[x]
+        };
     }
     for j in 0..b.in_src[3].len() {
         let (c, x) = b.in_src[3][j];
-        let src = if c == k { b.out_str[x].clone() } else { io[c].out_str[x].clone() };
+        let src = if c == k {
+            b.out_str[x].clone()
+        } else {
+            io[c].out_str[x].clone()
+        };
         b.in_str[j] = src;
     }
     let r = (|| {

@@ -122,6 +122,13 @@ fn quote(messages: &[String]) -> String {
     if messages.is_empty() {
         " (the FMU logged nothing)".to_string()
     } else {
-        format!("; the FMU logged: {}", messages.iter().map(|m| format!("\"{m}\"")).collect::<Vec<_>>().join(", "))
+        format!(
+            "; the FMU logged: {}",
+            messages
+                .iter()
+                .map(|m| format!("\"{m}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     }
 }

@@ -41,7 +41,10 @@ pub(crate) struct Loaded {
 
 impl std::fmt::Debug for Fmu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Fmu").field("archive", &self.inner.archive).field("model_identifier", &self.inner.model_identifier).finish()
+        f.debug_struct("Fmu")
+            .field("archive", &self.inner.archive)
+            .field("model_identifier", &self.inner.model_identifier)
+            .finish()
     }
 }
 
@@ -54,24 +57,49 @@ impl Fmu {
     /// Loads the `.fmu` archive at `path`, refusing archives beyond `limits`.
     pub fn load_with_limits(path: &Path, limits: &ExtractLimits) -> Result<Fmu, ImportError> {
         let fmu = path.to_path_buf();
-        let dir = tempfile::Builder::new().prefix("gust-fmu-").tempdir().map_err(|source| ImportError::TempDir { fmu: fmu.clone(), source })?;
+        let dir = tempfile::Builder::new()
+            .prefix("gust-fmu-")
+            .tempdir()
+            .map_err(|source| ImportError::TempDir {
+                fmu: fmu.clone(),
+                source,
+            })?;
         archive::extract(path, dir.path(), limits)?;
         let (description, model_identifier) = read_description(&fmu, dir.path())?;
         let binary_rel = format!("binaries/{PLATFORM}/{model_identifier}.so");
         let binary = dir.path().join(&binary_rel);
         if !binary.is_file() {
             let present = list_dir(&dir.path().join("binaries"));
-            let hint = if present.is_empty() { " (the archive has no binaries/ folder)".to_string() } else { format!(" (binaries/ holds: {})", present.join(", ")) };
-            return Err(ImportError::MissingEntry { fmu, entry: binary_rel, hint });
+            let hint = if present.is_empty() {
+                " (the archive has no binaries/ folder)".to_string()
+            } else {
+                format!(" (binaries/ holds: {})", present.join(", "))
+            };
+            return Err(ImportError::MissingEntry {
+                fmu,
+                entry: binary_rel,
+                hint,
+            });
         }
         // SAFETY: loading native code is what importing an FMU means; see Binding::load.
         let binding = unsafe { Binding::load(&binary) }.map_err(|e| match e {
-            BindError::Load(why) => ImportError::Load { fmu: fmu.clone(), binary: binary_rel.clone(), why },
-            BindError::Missing(symbols) => ImportError::MissingSymbols { fmu: fmu.clone(), binary: binary_rel.clone(), symbols },
+            BindError::Load(why) => ImportError::Load {
+                fmu: fmu.clone(),
+                binary: binary_rel.clone(),
+                why,
+            },
+            BindError::Missing(symbols) => ImportError::MissingSymbols {
+                fmu: fmu.clone(),
+                binary: binary_rel.clone(),
+                symbols,
+            },
         })?;
         let resources = dir.path().join("resources");
         if !resources.exists() {
-            std::fs::create_dir_all(&resources).map_err(|source| ImportError::TempDir { fmu: fmu.clone(), source })?;
+            std::fs::create_dir_all(&resources).map_err(|source| ImportError::TempDir {
+                fmu: fmu.clone(),
+                source,
+            })?;
         }
         let resource_uri = fmi_export::resource::path_to_uri(&resources);
         Ok(Fmu {
@@ -163,24 +191,48 @@ pub const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
 pub fn read_description(fmu: &Path, dir: &Path) -> Result<(ModelDescription, String), ImportError> {
     let path = dir.join("modelDescription.xml");
     if !path.is_file() {
-        return Err(ImportError::MissingEntry { fmu: fmu.into(), entry: "modelDescription.xml".into(), hint: String::new() });
+        return Err(ImportError::MissingEntry {
+            fmu: fmu.into(),
+            entry: "modelDescription.xml".into(),
+            hint: String::new(),
+        });
     }
-    let size = std::fs::metadata(&path).map(|m| m.len()).map_err(|e| ImportError::Description { fmu: fmu.into(), why: e.to_string() })?;
+    let size = std::fs::metadata(&path)
+        .map(|m| m.len())
+        .map_err(|e| ImportError::Description {
+            fmu: fmu.into(),
+            why: e.to_string(),
+        })?;
     if size > MAX_DESCRIPTION_BYTES {
         return Err(ImportError::Description { fmu: fmu.into(), why: format!("modelDescription.xml is {size} bytes, more than the {MAX_DESCRIPTION_BYTES} accepted") });
     }
-    let bytes = std::fs::read(&path).map_err(|e| ImportError::Description { fmu: fmu.into(), why: e.to_string() })?;
-    let xml = String::from_utf8(bytes).map_err(|e| ImportError::Description { fmu: fmu.into(), why: format!("not UTF-8: {e}") })?;
-    let description = ModelDescription::from_xml(&xml).map_err(|e| ImportError::Description { fmu: fmu.into(), why: e.to_string() })?;
+    let bytes = std::fs::read(&path).map_err(|e| ImportError::Description {
+        fmu: fmu.into(),
+        why: e.to_string(),
+    })?;
+    let xml = String::from_utf8(bytes).map_err(|e| ImportError::Description {
+        fmu: fmu.into(),
+        why: format!("not UTF-8: {e}"),
+    })?;
+    let description = ModelDescription::from_xml(&xml).map_err(|e| ImportError::Description {
+        fmu: fmu.into(),
+        why: e.to_string(),
+    })?;
     if let Err(violations) = description.validate() {
-        return Err(ImportError::Rules { fmu: fmu.into(), violations: violations.iter().map(|v| v.to_string()).collect() });
+        return Err(ImportError::Rules {
+            fmu: fmu.into(),
+            violations: violations.iter().map(|v| v.to_string()).collect(),
+        });
     }
     let Some(cs) = description.co_simulation.as_ref() else {
         return Err(ImportError::NotCoSimulation { fmu: fmu.into() });
     };
     let id = cs.model_identifier.clone();
     if id.is_empty() || id.contains(['/', '\\', '\0']) || id == ".." || id == "." {
-        return Err(ImportError::Description { fmu: fmu.into(), why: format!("modelIdentifier {id:?} is not a valid file name") });
+        return Err(ImportError::Description {
+            fmu: fmu.into(),
+            why: format!("modelIdentifier {id:?} is not a valid file name"),
+        });
     }
     Ok((description, id))
 }

@@ -25,7 +25,11 @@ pub struct Schedule {
 impl Schedule {
     /// The cyclic groups.
     pub fn cycles(&self) -> impl Iterator<Item = &Vec<usize>> {
-        self.groups.iter().zip(&self.cyclic).filter(|(_, c)| **c).map(|(g, _)| g)
+        self.groups
+            .iter()
+            .zip(&self.cyclic)
+            .filter(|(_, c)| **c)
+            .map(|(g, _)| g)
     }
 
     /// The components in stepping order.
@@ -105,8 +109,14 @@ pub fn schedule(n: usize, edges: &[(usize, usize)]) -> Schedule {
         }
     }
     sccs.reverse();
-    let cyclic = sccs.iter().map(|g| g.len() > 1 || self_loop[g[0]]).collect();
-    Schedule { groups: sccs, cyclic }
+    let cyclic = sccs
+        .iter()
+        .map(|g| g.len() > 1 || self_loop[g[0]])
+        .collect();
+    Schedule {
+        groups: sccs,
+        cyclic,
+    }
 }
 
 #[cfg(test)]
@@ -131,7 +141,9 @@ mod tests {
     fn every_edge_goes_forward_in_a_diamond() {
         let edges = [(3, 1), (3, 2), (1, 0), (2, 0), (4, 3)];
         let s = schedule(5, &edges);
-        let pos: Vec<usize> = (0..5).map(|k| s.order().iter().position(|&x| x == k).unwrap()).collect();
+        let pos: Vec<usize> = (0..5)
+            .map(|k| s.order().iter().position(|&x| x == k).unwrap())
+            .collect();
         for (a, b) in edges {
             assert!(pos[a] < pos[b], "{a} -> {b} in {:?}", s.order());
         }
@@ -142,7 +154,10 @@ mod tests {
         // 0 -> 1 -> 2 -> 1, 2 -> 3, 4 -> 4
         let s = schedule(5, &[(0, 1), (1, 2), (2, 1), (2, 3), (4, 4)]);
         let cycles: Vec<_> = s.cycles().cloned().collect();
-        assert!(cycles.contains(&vec![1, 2]) && cycles.contains(&vec![4]), "{cycles:?}");
+        assert!(
+            cycles.contains(&vec![1, 2]) && cycles.contains(&vec![4]),
+            "{cycles:?}"
+        );
         let o = s.order();
         let p = |k| o.iter().position(|&x| x == k).unwrap();
         assert!(p(0) < p(1) && p(2) < p(3));

@@ -15,36 +15,86 @@ pub fn describe(fmu: &Fmu) -> String {
     let (platform, version) = fmu.platform_and_version();
     let _ = writeln!(s, "Model Info\n");
     let _ = writeln!(s, "  FMU             {}", fmu.archive().display());
-    let _ = writeln!(s, "  FMI Version     {} (binary reports {version:?}, platform {platform:?})", md.fmi_version);
+    let _ = writeln!(
+        s,
+        "  FMI Version     {} (binary reports {version:?}, platform {platform:?})",
+        md.fmi_version
+    );
     let _ = writeln!(s, "  Model Name      {}", md.model_name);
-    let _ = writeln!(s, "  Description     {}", md.description.as_deref().unwrap_or(""));
+    let _ = writeln!(
+        s,
+        "  Description     {}",
+        md.description.as_deref().unwrap_or("")
+    );
     let _ = writeln!(s, "  GUID            {}", md.guid);
-    let _ = writeln!(s, "  Generation Tool {}", md.generation_tool.as_deref().unwrap_or(""));
-    let _ = writeln!(s, "  Author          {}", md.author.as_deref().unwrap_or(""));
+    let _ = writeln!(
+        s,
+        "  Generation Tool {}",
+        md.generation_tool.as_deref().unwrap_or("")
+    );
+    let _ = writeln!(
+        s,
+        "  Author          {}",
+        md.author.as_deref().unwrap_or("")
+    );
     if let Some(cs) = &md.co_simulation {
         let _ = writeln!(s, "\nCo-Simulation ({})\n", cs.model_identifier);
         let flags = [
             ("needsExecutionTool", cs.needs_execution_tool),
-            ("canHandleVariableCommunicationStepSize", cs.can_handle_variable_communication_step_size),
+            (
+                "canHandleVariableCommunicationStepSize",
+                cs.can_handle_variable_communication_step_size,
+            ),
             ("canInterpolateInputs", cs.can_interpolate_inputs),
             ("canRunAsynchronuously", cs.can_run_asynchronuously),
-            ("canBeInstantiatedOnlyOncePerProcess", cs.can_be_instantiated_only_once_per_process),
-            ("canNotUseMemoryManagementFunctions", cs.can_not_use_memory_management_functions),
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                cs.can_be_instantiated_only_once_per_process,
+            ),
+            (
+                "canNotUseMemoryManagementFunctions",
+                cs.can_not_use_memory_management_functions,
+            ),
             ("canGetAndSetFMUstate", cs.can_get_and_set_fmu_state),
             ("canSerializeFMUstate", cs.can_serialize_fmu_state),
-            ("providesDirectionalDerivative", cs.provides_directional_derivative),
+            (
+                "providesDirectionalDerivative",
+                cs.provides_directional_derivative,
+            ),
         ];
         for (name, on) in flags {
             let _ = writeln!(s, "  {name:<40} {on}");
         }
-        let _ = writeln!(s, "  {:<40} {}", "maxOutputDerivativeOrder", cs.max_output_derivative_order);
+        let _ = writeln!(
+            s,
+            "  {:<40} {}",
+            "maxOutputDerivativeOrder", cs.max_output_derivative_order
+        );
     }
     if let Some(de) = &md.default_experiment {
         let f = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
-        let _ = writeln!(s, "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}", f(de.start_time), f(de.stop_time), f(de.step_size), f(de.tolerance));
+        let _ = writeln!(
+            s,
+            "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}",
+            f(de.start_time),
+            f(de.stop_time),
+            f(de.step_size),
+            f(de.tolerance)
+        );
     }
-    let _ = writeln!(s, "\nVariables ({} total, {} inputs, {} outputs, {} parameters)\n", md.model_variables.len(), md.inputs().count(), md.outputs().count(), md.parameters().count());
-    let _ = writeln!(s, "  {:<28} {:>5} {:<12} {:<11} {:<11} {:>12} {:<8} Description", "Name", "VR", "Causality", "Variability", "Type", "Start", "Unit");
+    let _ = writeln!(
+        s,
+        "\nVariables ({} total, {} inputs, {} outputs, {} parameters)\n",
+        md.model_variables.len(),
+        md.inputs().count(),
+        md.outputs().count(),
+        md.parameters().count()
+    );
+    let _ = writeln!(
+        s,
+        "  {:<28} {:>5} {:<12} {:<11} {:<11} {:>12} {:<8} Description",
+        "Name", "VR", "Causality", "Variability", "Type", "Start", "Unit"
+    );
     for v in &md.model_variables {
         let start = match &v.kind {
             VariableKind::Real(a) => a.start.map(|x| x.to_string()),
@@ -90,18 +140,41 @@ pub fn validate(path: &Path) -> Validation {
             return v;
         }
     };
-    v.passed.push("archive: every entry is a relative path inside the FMU, within the size limits".into());
-    v.passed.push("modelDescription.xml: well-formed, follows the FMI 2.0 rules, has <CoSimulation>".into());
-    v.passed.push(format!("binaries/{}/{}.so: loads and exports all 34 FMI 2.0 Co-Simulation functions", crate::fmu::PLATFORM, fmu.model_identifier()));
+    v.passed.push(
+        "archive: every entry is a relative path inside the FMU, within the size limits".into(),
+    );
+    v.passed.push(
+        "modelDescription.xml: well-formed, follows the FMI 2.0 rules, has <CoSimulation>".into(),
+    );
+    v.passed.push(format!(
+        "binaries/{}/{}.so: loads and exports all 34 FMI 2.0 Co-Simulation functions",
+        crate::fmu::PLATFORM,
+        fmu.model_identifier()
+    ));
     let (platform, version) = fmu.platform_and_version();
     if version != "2.0" {
-        v.problems.push(format!("{}: fmi2GetVersion() returns {version:?}, expected \"2.0\"", path.display()));
+        v.problems.push(format!(
+            "{}: fmi2GetVersion() returns {version:?}, expected \"2.0\"",
+            path.display()
+        ));
     }
     if platform != "default" {
-        v.problems.push(format!("{}: fmi2GetTypesPlatform() returns {platform:?}, expected \"default\"", path.display()));
+        v.problems.push(format!(
+            "{}: fmi2GetTypesPlatform() returns {platform:?}, expected \"default\"",
+            path.display()
+        ));
     }
-    match fmu.instantiate("validate", &InstanceOptions { logging_on: false, print_warnings: false }) {
-        Ok(_) => v.passed.push(format!("fmi2Instantiate accepts the GUID {} and the resource URI", fmu.description().guid)),
+    match fmu.instantiate(
+        "validate",
+        &InstanceOptions {
+            logging_on: false,
+            print_warnings: false,
+        },
+    ) {
+        Ok(_) => v.passed.push(format!(
+            "fmi2Instantiate accepts the GUID {} and the resource URI",
+            fmu.description().guid
+        )),
         Err(e) => v.problems.push(e.to_string()),
     }
     v

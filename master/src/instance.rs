@@ -14,7 +14,10 @@
 use crate::error::FmiError;
 use crate::fmu::Loaded;
 use crate::log::{gust_master_logger, LogBook, LogMessage};
-use fmi_export::abi::{Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2String, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE};
+use fmi_export::abi::{
+    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2String, FMI2_CO_SIMULATION,
+    FMI2_FALSE, FMI2_TRUE,
+};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
@@ -33,7 +36,10 @@ pub struct InstanceOptions {
 
 impl Default for InstanceOptions {
     fn default() -> Self {
-        InstanceOptions { logging_on: false, print_warnings: true }
+        InstanceOptions {
+            logging_on: false,
+            print_warnings: true,
+        }
     }
 }
 
@@ -74,7 +80,11 @@ pub struct Instance {
 
 impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Instance").field("name", &self.name).field("fmu", &self.fmu.archive).field("time", &self.time).finish()
+        f.debug_struct("Instance")
+            .field("name", &self.name)
+            .field("fmu", &self.fmu.archive)
+            .field("time", &self.time)
+            .finish()
     }
 }
 
@@ -83,18 +93,39 @@ impl std::fmt::Debug for Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
-    pub(crate) fn new(fmu: Arc<Loaded>, name: &str, options: &InstanceOptions) -> Result<Instance, FmiError> {
-        let refused = |why: String| FmiError::Refused { instance: name.to_string(), fmu: fmu.fmu_path(), function: "fmi2Instantiate", why };
+    pub(crate) fn new(
+        fmu: Arc<Loaded>,
+        name: &str,
+        options: &InstanceOptions,
+    ) -> Result<Instance, FmiError> {
+        let refused = |why: String| FmiError::Refused {
+            instance: name.to_string(),
+            fmu: fmu.fmu_path(),
+            function: "fmi2Instantiate",
+            why,
+        };
         if fmu.fatal.load(Ordering::SeqCst) {
-            return Err(refused("an instance of this FMU returned fmi2Fatal; no further call is allowed".into()));
+            return Err(refused(
+                "an instance of this FMU returned fmi2Fatal; no further call is allowed".into(),
+            ));
         }
-        let once = fmu.description.co_simulation.as_ref().is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
+        let once = fmu
+            .description
+            .co_simulation
+            .as_ref()
+            .is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
         if once && fmu.live.load(Ordering::SeqCst) > 0 {
-            return Err(refused("canBeInstantiatedOnlyOncePerProcess=\"true\" and an instance is already live".into()));
+            return Err(refused(
+                "canBeInstantiatedOnlyOncePerProcess=\"true\" and an instance is already live"
+                    .into(),
+            ));
         }
-        let c_name = CString::new(name).map_err(|_| refused("the instance name contains a NUL byte".into()))?;
-        let guid = CString::new(fmu.description.guid.as_str()).map_err(|_| refused("the GUID contains a NUL byte".into()))?;
-        let uri = CString::new(fmu.resource_uri.as_str()).map_err(|_| refused("the resource URI contains a NUL byte".into()))?;
+        let c_name = CString::new(name)
+            .map_err(|_| refused("the instance name contains a NUL byte".into()))?;
+        let guid = CString::new(fmu.description.guid.as_str())
+            .map_err(|_| refused("the GUID contains a NUL byte".into()))?;
+        let uri = CString::new(fmu.resource_uri.as_str())
+            .map_err(|_| refused("the resource URI contains a NUL byte".into()))?;
         let log = LogBook::new(options.print_warnings);
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: Some(gust_master_logger),
@@ -103,15 +134,43 @@ impl Instance {
             step_finished: None,
             component_environment: &*log as *const LogBook as *mut c_void,
         });
-        let logging = if options.logging_on { FMI2_TRUE } else { FMI2_FALSE };
+        let logging = if options.logging_on {
+            FMI2_TRUE
+        } else {
+            FMI2_FALSE
+        };
         // SAFETY: all strings are NUL-terminated and outlive the call; `callbacks` and the log
         // book it points to live until after fmi2FreeInstance (fields of the instance).
-        let component = unsafe { (fmu.binding.instantiate)(c_name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), uri.as_ptr(), &*callbacks, FMI2_FALSE, logging) };
+        let component = unsafe {
+            (fmu.binding.instantiate)(
+                c_name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &*callbacks,
+                FMI2_FALSE,
+                logging,
+            )
+        };
         if component.is_null() {
-            return Err(FmiError::Instantiate { instance: name.to_string(), fmu: fmu.fmu_path(), guid: fmu.description.guid.clone(), messages: log.last_texts(QUOTED_MESSAGES) });
+            return Err(FmiError::Instantiate {
+                instance: name.to_string(),
+                fmu: fmu.fmu_path(),
+                guid: fmu.description.guid.clone(),
+                messages: log.last_texts(QUOTED_MESSAGES),
+            });
         }
         fmu.live.fetch_add(1, Ordering::SeqCst);
-        Ok(Instance { fmu, component, name: name.to_string(), time: 0.0, booleans: Vec::new(), strings: Vec::new(), _callbacks: callbacks, log })
+        Ok(Instance {
+            fmu,
+            component,
+            name: name.to_string(),
+            time: 0.0,
+            booleans: Vec::new(),
+            strings: Vec::new(),
+            _callbacks: callbacks,
+            log,
+        })
     }
 
     /// The instance name.
@@ -137,26 +196,44 @@ impl Instance {
                 if status == Fmi2Status::Fatal {
                     self.fmu.set_fatal();
                 }
-                Err(FmiError::Call { instance: self.name.clone(), fmu: self.fmu.fmu_path(), function, status, time: self.time, messages: self.log.last_texts(QUOTED_MESSAGES) })
+                Err(FmiError::Call {
+                    instance: self.name.clone(),
+                    fmu: self.fmu.fmu_path(),
+                    function,
+                    status,
+                    time: self.time,
+                    messages: self.log.last_texts(QUOTED_MESSAGES),
+                })
             }
         }
     }
 
     fn guard(&self, function: &'static str) -> Result<(), FmiError> {
         if self.fmu.fatal.load(Ordering::SeqCst) {
-            return Err(self.refused(function, "an instance of this FMU returned fmi2Fatal; no further call is allowed".into()));
+            return Err(self.refused(
+                function,
+                "an instance of this FMU returned fmi2Fatal; no further call is allowed".into(),
+            ));
         }
         Ok(())
     }
 
     fn refused(&self, function: &'static str, why: String) -> FmiError {
-        FmiError::Refused { instance: self.name.clone(), fmu: self.fmu.fmu_path(), function, why }
+        FmiError::Refused {
+            instance: self.name.clone(),
+            fmu: self.fmu.fmu_path(),
+            function,
+            why,
+        }
     }
 
     fn lengths(&self, function: &'static str, vrs: usize, values: usize) -> Result<(), FmiError> {
         self.guard(function)?;
         if vrs != values {
-            return Err(self.refused(function, format!("{vrs} value references but {values} values")));
+            return Err(self.refused(
+                function,
+                format!("{vrs} value references but {values} values"),
+            ));
         }
         Ok(())
     }
@@ -164,23 +241,42 @@ impl Instance {
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), FmiError> {
         self.guard("fmi2SetDebugLogging")?;
-        let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap_or_default()).collect();
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap_or_default())
+            .collect();
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let on = if on { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `ptrs` holds `ptrs.len()` NUL-terminated strings that outlive the call.
-        let raw = unsafe { (self.fmu.binding.set_debug_logging)(self.component, on, ptrs.len(), ptrs.as_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.set_debug_logging)(self.component, on, ptrs.len(), ptrs.as_ptr())
+        };
         self.check("fmi2SetDebugLogging", raw)
     }
 
     /// `fmi2SetupExperiment(tolerance, start, stop)` (times in seconds).
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), FmiError> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), FmiError> {
         self.guard("fmi2SetupExperiment")?;
         self.time = start;
         let b = |x: bool| if x { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // the other arguments are plain values.
-        let raw = unsafe { (self.fmu.binding.setup_experiment)(self.component, b(tolerance.is_some()), tolerance.unwrap_or(0.0), start, b(stop.is_some()), stop.unwrap_or(0.0)) };
+        let raw = unsafe {
+            (self.fmu.binding.setup_experiment)(
+                self.component,
+                b(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                b(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi2SetupExperiment", raw)
     }
 
@@ -239,7 +335,9 @@ impl Instance {
         self.lengths("fmi2GetReal", vrs.len(), out.len())?;
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe { (self.fmu.binding.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
         self.check("fmi2GetReal", raw)
     }
 
@@ -248,7 +346,9 @@ impl Instance {
         self.lengths("fmi2SetReal", vrs.len(), values.len())?;
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe { (self.fmu.binding.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
         self.check("fmi2SetReal", raw)
     }
 
@@ -257,7 +357,14 @@ impl Instance {
         self.lengths("fmi2GetInteger", vrs.len(), out.len())?;
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe { (self.fmu.binding.get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.get_integer)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetInteger", raw)
     }
 
@@ -266,7 +373,9 @@ impl Instance {
         self.lengths("fmi2SetInteger", vrs.len(), values.len())?;
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe { (self.fmu.binding.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
         self.check("fmi2SetInteger", raw)
     }
 
@@ -277,7 +386,14 @@ impl Instance {
         self.booleans.resize(vrs.len(), FMI2_FALSE);
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `self.booleans` (resized above) both hold vrs.len() elements.
-        let raw = unsafe { (self.fmu.binding.get_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.booleans.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.get_boolean)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.booleans.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetBoolean", raw)?;
         for (o, &b) in out.iter_mut().zip(&self.booleans) {
             *o = b != FMI2_FALSE;
@@ -289,10 +405,21 @@ impl Instance {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmiError> {
         self.lengths("fmi2SetBoolean", vrs.len(), values.len())?;
         self.booleans.clear();
-        self.booleans.extend(values.iter().map(|&b| if b { FMI2_TRUE } else { FMI2_FALSE }));
+        self.booleans.extend(
+            values
+                .iter()
+                .map(|&b| if b { FMI2_TRUE } else { FMI2_FALSE }),
+        );
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `self.booleans` was filled from `values`, so it holds vrs.len() elements like `vrs`.
-        let raw = unsafe { (self.fmu.binding.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.booleans.as_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.set_boolean)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.booleans.as_ptr(),
+            )
+        };
         self.check("fmi2SetBoolean", raw)
     }
 
@@ -304,11 +431,24 @@ impl Instance {
         self.strings.resize(vrs.len(), std::ptr::null());
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `vrs` and `self.strings` (resized above) both hold vrs.len() elements.
-        let raw = unsafe { (self.fmu.binding.get_string)(self.component, vrs.as_ptr(), vrs.len(), self.strings.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.get_string)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.strings.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetString", raw)?;
         for (k, (o, &p)) in out.iter_mut().zip(&self.strings).enumerate() {
             if p.is_null() {
-                return Err(self.refused("fmi2GetString", format!("the FMU returned a null string for value reference {}", vrs[k])));
+                return Err(self.refused(
+                    "fmi2GetString",
+                    format!(
+                        "the FMU returned a null string for value reference {}",
+                        vrs[k]
+                    ),
+                ));
             }
             o.clear();
             // SAFETY: a NUL-terminated string the FMU keeps valid until its next call.
@@ -322,12 +462,19 @@ impl Instance {
         self.lengths("fmi2SetString", vrs.len(), values.len())?;
         let mut owned = Vec::with_capacity(values.len());
         for v in values {
-            owned.push(CString::new(v.as_ref()).map_err(|_| self.refused("fmi2SetString", format!("value {:?} contains a NUL byte", v.as_ref())))?);
+            owned.push(CString::new(v.as_ref()).map_err(|_| {
+                self.refused(
+                    "fmi2SetString",
+                    format!("value {:?} contains a NUL byte", v.as_ref()),
+                )
+            })?);
         }
         let ptrs: Vec<Fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // `ptrs` holds vrs.len() NUL-terminated strings owned by `owned`, alive for the call.
-        let raw = unsafe { (self.fmu.binding.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
+        let raw = unsafe {
+            (self.fmu.binding.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
+        };
         self.check("fmi2SetString", raw)
     }
 }

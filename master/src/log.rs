@@ -13,7 +13,14 @@ use std::sync::Mutex;
 
 extern "C" {
     /// The variadic `fmi2CallbackLogger` defined in `csrc/logger.c`.
-    pub fn gust_master_logger(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char, ...);
+    pub fn gust_master_logger(
+        env: *mut c_void,
+        instance: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
 }
 
 /// How many messages a book keeps (the oldest are dropped first).
@@ -34,7 +41,14 @@ pub struct LogMessage {
 
 impl std::fmt::Display for LogMessage {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "[{}] {} ({}): {}", self.status.name(), self.instance, self.category, self.text)
+        write!(
+            f,
+            "[{}] {} ({}): {}",
+            self.status.name(),
+            self.instance,
+            self.category,
+            self.text
+        )
     }
 }
 
@@ -50,18 +64,30 @@ pub struct LogBook {
 impl LogBook {
     /// An empty book; `print` echoes warnings and errors to standard error.
     pub fn new(print: bool) -> Box<LogBook> {
-        Box::new(LogBook { sink, print, messages: Mutex::new(VecDeque::with_capacity(8)) })
+        Box::new(LogBook {
+            sink,
+            print,
+            messages: Mutex::new(VecDeque::with_capacity(8)),
+        })
     }
 
     /// The messages kept, oldest first.
     pub fn messages(&self) -> Vec<LogMessage> {
-        self.messages.lock().unwrap_or_else(|p| p.into_inner()).iter().cloned().collect()
+        self.messages
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter()
+            .cloned()
+            .collect()
     }
 
     /// The texts of the last `n` messages, oldest first.
     pub fn last_texts(&self, n: usize) -> Vec<String> {
         let g = self.messages.lock().unwrap_or_else(|p| p.into_inner());
-        g.iter().skip(g.len().saturating_sub(n)).map(|m| m.text.clone()).collect()
+        g.iter()
+            .skip(g.len().saturating_sub(n))
+            .map(|m| m.text.clone())
+            .collect()
     }
 
     fn push(&self, message: LogMessage) {
@@ -94,7 +120,13 @@ unsafe fn text(p: *const c_char) -> String {
 ///
 /// # Safety
 /// `env` is the address of a live [`LogBook`]; the strings are NUL-terminated or null.
-unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn sink(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let _ = std::panic::catch_unwind(|| {
         if env.is_null() {
             return;
@@ -105,7 +137,14 @@ unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_i
         // SAFETY: each string is null or NUL-terminated and valid during this call: the FMU
         // passes its instance name and category (FMI 2.0.2 section 2.1.5), the shim its
         // formatted text, which it frees only after `sink` returns.
-        let msg = unsafe { LogMessage { instance: text(instance), status: Fmi2Status::from_raw(status), category: text(category), text: text(message) } };
+        let msg = unsafe {
+            LogMessage {
+                instance: text(instance),
+                status: Fmi2Status::from_raw(status),
+                category: text(category),
+                text: text(message),
+            }
+        };
         book.push(msg);
     });
 }
@@ -122,17 +161,39 @@ mod tests {
         // NUL-terminated literals and the variadic arguments match the format (%d a c_int,
         // %.2f an f64, %s a C string).
         unsafe {
-            gust_master_logger(env, c"inst".as_ptr(), 1, c"logStatusWarning".as_ptr(), c"x = %d, y = %.2f, s = %s".as_ptr(), 42 as c_int, 1.5f64, c"ok".as_ptr());
+            gust_master_logger(
+                env,
+                c"inst".as_ptr(),
+                1,
+                c"logStatusWarning".as_ptr(),
+                c"x = %d, y = %.2f, s = %s".as_ptr(),
+                42 as c_int,
+                1.5f64,
+                c"ok".as_ptr(),
+            );
         }
         let long = "z".repeat(5000);
         let long_c = std::ffi::CString::new(long.clone()).unwrap();
         // SAFETY: as above; `long_c` outlives the call and matches the one %s.
-        unsafe { gust_master_logger(env, c"inst".as_ptr(), 3, c"logStatusError".as_ptr(), c"%s!".as_ptr(), long_c.as_ptr()) };
+        unsafe {
+            gust_master_logger(
+                env,
+                c"inst".as_ptr(),
+                3,
+                c"logStatusError".as_ptr(),
+                c"%s!".as_ptr(),
+                long_c.as_ptr(),
+            )
+        };
         let m = book.messages();
         assert_eq!(m[0].text, "x = 42, y = 1.50, s = ok");
         assert_eq!(m[0].status, Fmi2Status::Warning);
         assert_eq!(m[0].instance, "inst");
-        assert_eq!(m[1].text, format!("{long}!"), "messages longer than the stack buffer are kept whole");
+        assert_eq!(
+            m[1].text,
+            format!("{long}!"),
+            "messages longer than the stack buffer are kept whole"
+        );
         assert_eq!(m[1].status, Fmi2Status::Error);
     }
 
@@ -143,11 +204,26 @@ mod tests {
         for k in 0..(KEPT_MESSAGES + 10) as c_int {
             // SAFETY: `env` is the address of `book`, alive for the call; the strings are
             // NUL-terminated literals and `k` is the c_int the one %d reads.
-            unsafe { gust_master_logger(env, c"i".as_ptr(), 0, c"logAll".as_ptr(), c"m%d".as_ptr(), k) };
+            unsafe {
+                gust_master_logger(
+                    env,
+                    c"i".as_ptr(),
+                    0,
+                    c"logAll".as_ptr(),
+                    c"m%d".as_ptr(),
+                    k,
+                )
+            };
         }
         let m = book.messages();
         assert_eq!(m.len(), KEPT_MESSAGES);
         assert_eq!(m.last().unwrap().text, format!("m{}", KEPT_MESSAGES + 9));
-        assert_eq!(book.last_texts(2), vec![format!("m{}", KEPT_MESSAGES + 8), format!("m{}", KEPT_MESSAGES + 9)]);
+        assert_eq!(
+            book.last_texts(2),
+            vec![
+                format!("m{}", KEPT_MESSAGES + 8),
+                format!("m{}", KEPT_MESSAGES + 9)
+            ]
+        );
     }
 }

@@ -53,7 +53,9 @@ enum Command {
     /// attribute in an Annotation of the SSD's DefaultExperiment or System, else the first
     /// FMU's DefaultExperiment. The CSV has a `time` column and `component.variable` columns
     /// (Booleans as 1/0).
-    #[command(after_help = "Examples:\n  master run chain.ssd --stop 2 --step 0.25 --out chain.csv\n  master run target/fmu/dahlquist.fmu --set dahlquist.k=0.7 --record dahlquist.x")]
+    #[command(
+        after_help = "Examples:\n  master run chain.ssd --stop 2 --step 0.25 --out chain.csv\n  master run target/fmu/dahlquist.fmu --set dahlquist.k=0.7 --record dahlquist.x"
+    )]
     Run {
         /// The system file: SystemStructure.ssd, an .ssp archive, or an .fmu.
         system: PathBuf,
@@ -123,9 +125,35 @@ fn main() -> ExitCode {
                 Err(v.problems.join("\nerror: "))
             }
         }
-        Command::Run { system, start, stop, step, set, record, out, jacobi, log, quiet, qoi, figures, no_figures } => {
-            run(RunArgs { system, start, stop, step, set, record, out, jacobi, log, quiet, qoi, figures, no_figures })
-        }
+        Command::Run {
+            system,
+            start,
+            stop,
+            step,
+            set,
+            record,
+            out,
+            jacobi,
+            log,
+            quiet,
+            qoi,
+            figures,
+            no_figures,
+        } => run(RunArgs {
+            system,
+            start,
+            stop,
+            step,
+            set,
+            record,
+            out,
+            jacobi,
+            log,
+            quiet,
+            qoi,
+            figures,
+            no_figures,
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -161,16 +189,29 @@ fn run(a: RunArgs) -> Result<(), String> {
     for s in &a.set {
         settings.push(system.parse_setting(s).map_err(|e| e.to_string())?);
     }
-    let outputs = post::Outputs::read(system.experiment.annotation_elements(post::outputs::ANNOTATION_TYPE)).map_err(|e| e.to_string())?;
+    let outputs = post::Outputs::read(
+        system
+            .experiment
+            .annotation_elements(post::outputs::ANNOTATION_TYPE),
+    )
+    .map_err(|e| e.to_string())?;
     let mut qois = outputs.qois;
     for q in &a.qoi {
         qois.push(post::QoiDef::parse_cli(q).map_err(|e| e.to_string())?);
     }
-    let figures = if a.no_figures { Vec::new() } else { outputs.figures };
+    let figures = if a.no_figures {
+        Vec::new()
+    } else {
+        outputs.figures
+    };
     // What the QoIs and figures read must be recorded.
     let mut record = a.record.clone();
     if !record.is_empty() {
-        for v in qois.iter().map(|q| &q.variable).chain(figures.iter().flat_map(|f| &f.variables)) {
+        for v in qois
+            .iter()
+            .map(|q| &q.variable)
+            .chain(figures.iter().flat_map(|f| &f.variables))
+        {
             if !record.contains(v) {
                 record.push(v.clone());
             }
@@ -184,14 +225,22 @@ fn run(a: RunArgs) -> Result<(), String> {
         settings,
         record: (!record.is_empty()).then_some(record),
         jacobi: a.jacobi,
-        instance: InstanceOptions { logging_on: a.log, print_warnings: true },
+        instance: InstanceOptions {
+            logging_on: a.log,
+            print_warnings: true,
+        },
     };
     let plan = Plan::new(&system, &options).map_err(|e| e.to_string())?;
     let total = plan.times.len() - 1;
     let show = !a.quiet && total >= BAR_MIN_STEPS && std::io::stderr().is_terminal();
     let bar = if show {
         let b = indicatif::ProgressBar::new(total as u64);
-        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps  t = {msg} s  {elapsed_precise} (eta {eta})").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} steps  t = {msg} s  {elapsed_precise} (eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
         b
     } else {
         indicatif::ProgressBar::hidden()
@@ -209,25 +258,64 @@ fn run(a: RunArgs) -> Result<(), String> {
     bar.finish_and_clear();
     if let Some(out) = &a.out {
         let f = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
-        traj.write_csv(std::io::BufWriter::new(f)).map_err(|e| format!("{}: {e}", out.display()))?;
+        traj.write_csv(std::io::BufWriter::new(f))
+            .map_err(|e| format!("{}: {e}", out.display()))?;
     }
     // Summary.
-    let order: Vec<String> = system.schedule.groups.iter().map(|g| g.iter().map(|&k| system.components[k].name.clone()).collect::<Vec<_>>().join("+")).collect();
-    println!("system {} ({}): {} components, {} connections", system.name, a.system.display(), system.components.len(), system.links.len());
-    println!("order: {}{}", order.join(" -> "), if a.jacobi && !system.cycles().is_empty() { " (cyclic groups stepped Jacobi-style)" } else { "" });
+    let order: Vec<String> = system
+        .schedule
+        .groups
+        .iter()
+        .map(|g| {
+            g.iter()
+                .map(|&k| system.components[k].name.clone())
+                .collect::<Vec<_>>()
+                .join("+")
+        })
+        .collect();
+    println!(
+        "system {} ({}): {} components, {} connections",
+        system.name,
+        a.system.display(),
+        system.components.len(),
+        system.links.len()
+    );
+    println!(
+        "order: {}{}",
+        order.join(" -> "),
+        if a.jacobi && !system.cycles().is_empty() {
+            " (cyclic groups stepped Jacobi-style)"
+        } else {
+            ""
+        }
+    );
     println!(
         "{} steps from t = {} s to t = {} s (h = {} s), {} columns, {} scalars exchanged per step",
         stats.steps,
         times[0],
         times[times.len() - 1],
-        if times.len() > 1 { times[1] - times[0] } else { 0.0 },
+        if times.len() > 1 {
+            times[1] - times[0]
+        } else {
+            0.0
+        },
         traj.columns.len(),
         stats.exchanged_per_step
     );
-    println!("wall time {:.3} s (stepping {:.3} s, {:.2} us per step)", stats.wall.as_secs_f64(), stats.stepping.as_secs_f64(), stats.stepping.as_secs_f64() * 1e6 / stats.steps.max(1) as f64);
+    println!(
+        "wall time {:.3} s (stepping {:.3} s, {:.2} us per step)",
+        stats.wall.as_secs_f64(),
+        stats.stepping.as_secs_f64(),
+        stats.stepping.as_secs_f64() * 1e6 / stats.steps.max(1) as f64
+    );
     let last = traj.time.len() - 1;
     for c in traj.columns.iter().take(20) {
-        println!("  {:<32} = {}{}", c.name, c.values.text(last), c.unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default());
+        println!(
+            "  {:<32} = {}{}",
+            c.name,
+            c.values.text(last),
+            c.unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default()
+        );
     }
     if traj.columns.len() > 20 {
         println!("  ... and {} more columns", traj.columns.len() - 20);
@@ -236,24 +324,55 @@ fn run(a: RunArgs) -> Result<(), String> {
         println!("trajectories written to {}", out.display());
     }
     for q in &qois {
-        let h = traj.real(&q.variable).ok_or_else(|| format!("QoI {}: `{}` is not a recorded Real variable", q.name, q.variable))?;
+        let h = traj.real(&q.variable).ok_or_else(|| {
+            format!(
+                "QoI {}: `{}` is not a recorded Real variable",
+                q.name, q.variable
+            )
+        })?;
         let (v, at) = q.evaluate(h)?;
-        let unit = traj.column(&q.variable).and_then(|c| c.unit.clone()).map(|u| format!(" {u}")).unwrap_or_default();
-        let when = at.map(|k| format!(" at t = {} s", traj.time[k])).unwrap_or_default();
-        println!("QoI {:<28} = {v}{unit}  ({} of {}{when})", q.name, q.reduction.name(), q.variable);
+        let unit = traj
+            .column(&q.variable)
+            .and_then(|c| c.unit.clone())
+            .map(|u| format!(" {u}"))
+            .unwrap_or_default();
+        let when = at
+            .map(|k| format!(" at t = {} s", traj.time[k]))
+            .unwrap_or_default();
+        println!(
+            "QoI {:<28} = {v}{unit}  ({} of {}{when})",
+            q.name,
+            q.reduction.name(),
+            q.variable
+        );
     }
-    let dir = a.figures.clone().or_else(|| a.out.as_ref().and_then(|o| o.parent()).map(PathBuf::from)).unwrap_or_else(|| PathBuf::from("."));
+    let dir = a
+        .figures
+        .clone()
+        .or_else(|| a.out.as_ref().and_then(|o| o.parent()).map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("."));
     let histories: Vec<post::figure::History<'_>> = traj
         .columns
         .iter()
         .filter_map(|c| match &c.values {
-            master::Series::Real(v) => Some(post::figure::History { name: &c.name, unit: c.unit.as_deref(), values: v }),
+            master::Series::Real(v) => Some(post::figure::History {
+                name: &c.name,
+                unit: c.unit.as_deref(),
+                values: v,
+            }),
             _ => None,
         })
         .collect();
     for f in &figures {
         match post::figure::draw_figure(f, &traj.time, &histories, &dir) {
-            Ok(paths) => println!("figure {}", paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")),
+            Ok(paths) => println!(
+                "figure {}",
+                paths
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
             Err(e) => eprintln!("warning: {e}"),
         }
     }

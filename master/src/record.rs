@@ -176,9 +176,21 @@ mod tests {
         let t = Trajectories {
             time: vec![0.0, 0.1],
             columns: vec![
-                Column { name: "a.x".into(), unit: None, values: Series::Real(vec![1.0 / 3.0, -2.5e-17]) },
-                Column { name: "a.b".into(), unit: None, values: Series::Boolean(vec![true, false]) },
-                Column { name: "a.s".into(), unit: None, values: Series::String(vec!["x,y".into(), "say \"hi\"".into()]) },
+                Column {
+                    name: "a.x".into(),
+                    unit: None,
+                    values: Series::Real(vec![1.0 / 3.0, -2.5e-17]),
+                },
+                Column {
+                    name: "a.b".into(),
+                    unit: None,
+                    values: Series::Boolean(vec![true, false]),
+                },
+                Column {
+                    name: "a.s".into(),
+                    unit: None,
+                    values: Series::String(vec!["x,y".into(), "say \"hi\"".into()]),
+                },
             ],
         };
         let mut out = Vec::new();

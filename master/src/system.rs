@@ -11,7 +11,9 @@
 use crate::error::ImportError;
 use crate::fmu::Fmu;
 use crate::graph::{self, Schedule};
-use crate::ssp::{self, Connection, ConnectorKind, ConnectorType, Experiment, SspError, SystemStructure, Value};
+use crate::ssp::{
+    self, Connection, ConnectorKind, ConnectorType, Experiment, SspError, SystemStructure, Value,
+};
 use crate::units;
 use model_description::{Causality, ModelDescription, ScalarVariable, ValueKind};
 use std::collections::HashMap;
@@ -118,7 +120,9 @@ pub enum SystemError {
         component: String,
     },
     /// A connection or connector names a variable the FMU does not have.
-    #[error("{file}:{line}: {context}: component `{component}` ({fmu}) has no variable `{variable}`")]
+    #[error(
+        "{file}:{line}: {context}: component `{component}` ({fmu}) has no variable `{variable}`"
+    )]
     UnknownVariable {
         /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
         file: PathBuf,
@@ -184,7 +188,9 @@ pub enum SystemError {
         why: String,
     },
     /// An input fed by two connections.
-    #[error("{file}:{line}: connection {connection}: input `{variable}` is already fed by {first}")]
+    #[error(
+        "{file}:{line}: connection {connection}: input `{variable}` is already fed by {first}"
+    )]
     DoubleInput {
         /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
         file: PathBuf,
@@ -237,7 +243,12 @@ pub fn typed_value(var: &ScalarVariable, value: &Value) -> Result<Value, String>
         (ValueKind::Boolean, Value::Boolean(x)) => Value::Boolean(*x),
         (ValueKind::String, Value::String(x)) => Value::String(x.clone()),
         (_, Value::String(text)) => parse_value(k, text)?,
-        (k, v) => return Err(format!("the variable is {} but the value {v} is not", kind_name(k))),
+        (k, v) => {
+            return Err(format!(
+                "the variable is {} but the value {v} is not",
+                kind_name(k)
+            ))
+        }
     })
 }
 
@@ -245,8 +256,14 @@ pub fn typed_value(var: &ScalarVariable, value: &Value) -> Result<Value, String>
 pub fn parse_value(kind: ValueKind, text: &str) -> Result<Value, String> {
     let t = text.trim();
     match kind {
-        ValueKind::Real => t.parse::<f64>().map(Value::Real).map_err(|_| format!("{text:?} is not a Real number")),
-        ValueKind::Integer => t.parse::<i32>().map(Value::Integer).map_err(|_| format!("{text:?} is not a 32-bit Integer")),
+        ValueKind::Real => t
+            .parse::<f64>()
+            .map(Value::Real)
+            .map_err(|_| format!("{text:?} is not a Real number")),
+        ValueKind::Integer => t
+            .parse::<i32>()
+            .map(Value::Integer)
+            .map_err(|_| format!("{text:?} is not a 32-bit Integer")),
         ValueKind::Boolean => match t {
             "true" | "1" => Ok(Value::Boolean(true)),
             "false" | "0" => Ok(Value::Boolean(false)),
@@ -259,7 +276,13 @@ pub fn parse_value(kind: ValueKind, text: &str) -> Result<Value, String> {
 fn connector_kind_matches(ty: &ConnectorType, k: ValueKind) -> bool {
     matches!(
         (ty, k),
-        (ConnectorType::Real { .. }, ValueKind::Real) | (ConnectorType::Integer | ConnectorType::Enumeration, ValueKind::Integer) | (ConnectorType::Boolean, ValueKind::Boolean) | (ConnectorType::String, ValueKind::String)
+        (ConnectorType::Real { .. }, ValueKind::Real)
+            | (
+                ConnectorType::Integer | ConnectorType::Enumeration,
+                ValueKind::Integer
+            )
+            | (ConnectorType::Boolean, ValueKind::Boolean)
+            | (ConnectorType::String, ValueKind::String)
     )
 }
 
@@ -267,14 +290,37 @@ impl System {
     /// Loads a system file: `.ssd`, `.ssp`, or a single `.fmu` (a system of one component
     /// named after its model identifier, without connections).
     pub fn load(path: &Path) -> Result<System, SystemError> {
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
         match ext.as_str() {
             "ssp" => Self::from_structure(ssp::load_ssp(path)?),
             "fmu" => {
                 let fmu = Fmu::load(path).map_err(|e| SystemError::Fmu(Box::new(e)))?;
                 let name = fmu.model_identifier().to_string();
-                let experiment = fmu.description().default_experiment.as_ref().map(|d| Experiment { start: d.start_time, stop: d.stop_time, step: d.step_size, ..Experiment::default() }).unwrap_or_default();
-                Ok(System { file: path.into(), name: name.clone(), components: vec![Component { name, fmu }], links: Vec::new(), settings: Vec::new(), schedule: graph::schedule(1, &[]), experiment, _structure: None })
+                let experiment = fmu
+                    .description()
+                    .default_experiment
+                    .as_ref()
+                    .map(|d| Experiment {
+                        start: d.start_time,
+                        stop: d.stop_time,
+                        step: d.step_size,
+                        ..Experiment::default()
+                    })
+                    .unwrap_or_default();
+                Ok(System {
+                    file: path.into(),
+                    name: name.clone(),
+                    components: vec![Component { name, fmu }],
+                    links: Vec::new(),
+                    settings: Vec::new(),
+                    schedule: graph::schedule(1, &[]),
+                    experiment,
+                    _structure: None,
+                })
             }
             _ => Self::from_structure(ssp::load_ssd(path)?),
         }
@@ -291,21 +337,47 @@ impl System {
             let fmu = match loaded.get(&key) {
                 Some(f) => f.clone(),
                 None => {
-                    let f = Fmu::load(&c.path).map_err(|e| SystemError::Import { file: file.clone(), line: c.line, component: c.name.clone(), source_path: c.path.clone(), error: Box::new(e) })?;
+                    let f = Fmu::load(&c.path).map_err(|e| SystemError::Import {
+                        file: file.clone(),
+                        line: c.line,
+                        component: c.name.clone(),
+                        source_path: c.path.clone(),
+                        error: Box::new(e),
+                    })?;
                     loaded.insert(key, f.clone());
                     f
                 }
             };
-            components.push(Component { name: c.name.clone(), fmu });
+            components.push(Component {
+                name: c.name.clone(),
+                fmu,
+            });
         }
-        let mut sys = System { file: file.clone(), name: s.name.clone(), components, links: Vec::new(), settings: Vec::new(), schedule: graph::schedule(0, &[]), experiment: s.experiment.clone(), _structure: None };
+        let mut sys = System {
+            file: file.clone(),
+            name: s.name.clone(),
+            components,
+            links: Vec::new(),
+            settings: Vec::new(),
+            schedule: graph::schedule(0, &[]),
+            experiment: s.experiment.clone(),
+            _structure: None,
+        };
         sys.check_connectors(&s)?;
         sys.resolve_connections(&s)?;
         sys.resolve_parameters(&s)?;
-        let edges: Vec<(usize, usize)> = sys.links.iter().map(|l| (l.from.component, l.to.component)).collect();
+        let edges: Vec<(usize, usize)> = sys
+            .links
+            .iter()
+            .map(|l| (l.from.component, l.to.component))
+            .collect();
         sys.schedule = graph::schedule(sys.components.len(), &edges);
         if sys.experiment.step.is_none() {
-            sys.experiment.step = sys.components.first().and_then(|c| c.fmu.description().default_experiment.as_ref()).and_then(|d| d.step_size);
+            sys.experiment.step = sys
+                .components
+                .first()
+                .and_then(|c| c.fmu.description().default_experiment.as_ref())
+                .and_then(|d| d.step_size);
         }
         sys._structure = Some(s);
         Ok(sys)
@@ -321,17 +393,34 @@ impl System {
     }
 
     /// The variable `variable` of component `k`, or an UnknownVariable error.
-    fn variable(&self, k: usize, variable: &str, line: usize, context: &str) -> Result<(&ScalarVariable, VarRef), SystemError> {
+    fn variable(
+        &self,
+        k: usize,
+        variable: &str,
+        line: usize,
+        context: &str,
+    ) -> Result<(&ScalarVariable, VarRef), SystemError> {
         let c = &self.components[k];
-        let v = c.fmu.description().variable(variable).ok_or_else(|| SystemError::UnknownVariable {
-            file: self.file.clone(),
-            line,
-            context: context.to_string(),
-            component: c.name.clone(),
-            fmu: c.fmu.archive().to_path_buf(),
-            variable: variable.to_string(),
-        })?;
-        Ok((v, VarRef { component: k, kind: v.value_kind(), vr: v.value_reference }))
+        let v =
+            c.fmu
+                .description()
+                .variable(variable)
+                .ok_or_else(|| SystemError::UnknownVariable {
+                    file: self.file.clone(),
+                    line,
+                    context: context.to_string(),
+                    component: c.name.clone(),
+                    fmu: c.fmu.archive().to_path_buf(),
+                    variable: variable.to_string(),
+                })?;
+        Ok((
+            v,
+            VarRef {
+                component: k,
+                kind: v.value_kind(),
+                vr: v.value_reference,
+            },
+        ))
     }
 
     fn check_connectors(&self, s: &SystemStructure) -> Result<(), SystemError> {
@@ -340,22 +429,56 @@ impl System {
                 let context = format!("connector `{}.{}`", c.name, con.name);
                 let (v, _) = self.variable(k, &con.name, con.line, &context)?;
                 let expected = match con.kind {
-                    ConnectorKind::Input => Some((Causality::Input, "the SSD declares an input connector")),
-                    ConnectorKind::Output => Some((Causality::Output, "the SSD declares an output connector")),
-                    ConnectorKind::Parameter => Some((Causality::Parameter, "the SSD declares a parameter connector")),
-                    ConnectorKind::CalculatedParameter => Some((Causality::CalculatedParameter, "the SSD declares a calculatedParameter connector")),
+                    ConnectorKind::Input => {
+                        Some((Causality::Input, "the SSD declares an input connector"))
+                    }
+                    ConnectorKind::Output => {
+                        Some((Causality::Output, "the SSD declares an output connector"))
+                    }
+                    ConnectorKind::Parameter => Some((
+                        Causality::Parameter,
+                        "the SSD declares a parameter connector",
+                    )),
+                    ConnectorKind::CalculatedParameter => Some((
+                        Causality::CalculatedParameter,
+                        "the SSD declares a calculatedParameter connector",
+                    )),
                     ConnectorKind::Inout | ConnectorKind::Unspecified => None,
                 };
                 if let Some((_, why)) = expected.filter(|(want, _)| *want != v.causality) {
-                    return Err(SystemError::Causality { file: self.file.clone(), line: con.line, connection: context, variable: format!("{}.{}", c.name, v.name), causality: v.causality, expected: why });
+                    return Err(SystemError::Causality {
+                        file: self.file.clone(),
+                        line: con.line,
+                        connection: context,
+                        variable: format!("{}.{}", c.name, v.name),
+                        causality: v.causality,
+                        expected: why,
+                    });
                 }
                 if let Some(ty) = &con.ty {
                     if !connector_kind_matches(ty, v.value_kind()) {
-                        return Err(SystemError::TypeMismatch { file: self.file.clone(), line: con.line, context, start: format!("{}.{} (SSD connector)", c.name, con.name), start_type: ty.name(), end: format!("{}.{} (FMU variable)", c.name, v.name), end_type: kind_name(v.value_kind()) });
+                        return Err(SystemError::TypeMismatch {
+                            file: self.file.clone(),
+                            line: con.line,
+                            context,
+                            start: format!("{}.{} (SSD connector)", c.name, con.name),
+                            start_type: ty.name(),
+                            end: format!("{}.{} (FMU variable)", c.name, v.name),
+                            end_type: kind_name(v.value_kind()),
+                        });
                     }
                     if let ConnectorType::Real { unit } = ty {
                         let md = self.md(k);
-                        units::same_unit(md, unit.as_deref(), md, md.effective_unit(v)).map_err(|why| SystemError::UnitMismatch { file: self.file.clone(), line: con.line, context: context.clone(), start: format!("{}.{} (SSD connector)", c.name, con.name), end: format!("{}.{} (FMU variable)", c.name, v.name), why })?;
+                        units::same_unit(md, unit.as_deref(), md, md.effective_unit(v)).map_err(
+                            |why| SystemError::UnitMismatch {
+                                file: self.file.clone(),
+                                line: con.line,
+                                context: context.clone(),
+                                start: format!("{}.{} (SSD connector)", c.name, con.name),
+                                end: format!("{}.{} (FMU variable)", c.name, v.name),
+                                why,
+                            },
+                        )?;
                     }
                 }
             }
@@ -364,12 +487,23 @@ impl System {
     }
 
     fn element(&self, name: &str, line: usize, context: &str) -> Result<usize, SystemError> {
-        self.component_index(name).ok_or_else(|| SystemError::UnknownComponent { file: self.file.clone(), line, context: context.into(), component: name.into() })
+        self.component_index(name)
+            .ok_or_else(|| SystemError::UnknownComponent {
+                file: self.file.clone(),
+                line,
+                context: context.into(),
+                component: name.into(),
+            })
     }
 
     fn resolve_connections(&mut self, s: &SystemStructure) -> Result<(), SystemError> {
         let mut fed: HashMap<VarRef, String> = HashMap::new();
-        let system_values: HashMap<&str, &ssp::ParameterValue> = s.system.parameters.iter().map(|p| (p.name.as_str(), p)).collect();
+        let system_values: HashMap<&str, &ssp::ParameterValue> = s
+            .system
+            .parameters
+            .iter()
+            .map(|p| (p.name.as_str(), p))
+            .collect();
         for c in &s.system.connections {
             let text = format!("connection {}", c.describe());
             let line = c.line;
@@ -385,20 +519,45 @@ impl System {
             let (ve, to) = self.variable(ke, &c.end_connector, line, &text)?;
             let ve = ve.clone();
             if ve.causality != Causality::Input {
-                return Err(SystemError::Causality { file: self.file.clone(), line, connection: c.describe(), variable: format!("{end_el}.{}", ve.name), causality: ve.causality, expected: "the end of a connection must be an input" });
+                return Err(SystemError::Causality {
+                    file: self.file.clone(),
+                    line,
+                    connection: c.describe(),
+                    variable: format!("{end_el}.{}", ve.name),
+                    causality: ve.causality,
+                    expected: "the end of a connection must be an input",
+                });
             }
             if let Some(first) = fed.insert(to, c.describe()) {
-                return Err(SystemError::DoubleInput { file: self.file.clone(), line, connection: c.describe(), variable: format!("{end_el}.{}", ve.name), first });
+                return Err(SystemError::DoubleInput {
+                    file: self.file.clone(),
+                    line,
+                    connection: c.describe(),
+                    variable: format!("{end_el}.{}", ve.name),
+                    first,
+                });
             }
             match &c.start_element {
                 Some(se) => {
                     let ks = self.element(se, line, &text)?;
                     let (vs, from) = self.variable(ks, &c.start_connector, line, &text)?;
                     if vs.causality != Causality::Output {
-                        return Err(SystemError::Causality { file: self.file.clone(), line, connection: c.describe(), variable: format!("{se}.{}", vs.name), causality: vs.causality, expected: "the start of a connection must be an output (or a system input)" });
+                        return Err(SystemError::Causality {
+                            file: self.file.clone(),
+                            line,
+                            connection: c.describe(),
+                            variable: format!("{se}.{}", vs.name),
+                            causality: vs.causality,
+                            expected:
+                                "the start of a connection must be an output (or a system input)",
+                        });
                     }
                     self.check_pair(c, ks, vs, ke, &ve)?;
-                    self.links.push(Link { from, to, text: c.describe() });
+                    self.links.push(Link {
+                        from,
+                        to,
+                        text: c.describe(),
+                    });
                 }
                 None => self.system_input(s, c, &system_values, ke, &ve, to)?,
             }
@@ -408,34 +567,104 @@ impl System {
 
     /// A connection from a system connector: its value (a system-level parameter binding of
     /// that name) becomes a setting of the input.
-    fn system_input(&mut self, s: &SystemStructure, c: &Connection, values: &HashMap<&str, &ssp::ParameterValue>, ke: usize, ve: &ScalarVariable, to: VarRef) -> Result<(), SystemError> {
-        let con = s.system.connectors.iter().find(|k| k.name == c.start_connector).ok_or_else(|| SystemError::UnknownComponent { file: self.file.clone(), line: c.line, context: format!("connection {}", c.describe()), component: format!("(system connector `{}`)", c.start_connector) })?;
-        if !matches!(con.kind, ConnectorKind::Input | ConnectorKind::Parameter | ConnectorKind::Inout) {
-            return Err(SystemError::Causality { file: self.file.clone(), line: c.line, connection: c.describe(), variable: con.name.clone(), causality: Causality::Output, expected: "a system connector that starts a connection must be an input or a parameter" });
+    fn system_input(
+        &mut self,
+        s: &SystemStructure,
+        c: &Connection,
+        values: &HashMap<&str, &ssp::ParameterValue>,
+        ke: usize,
+        ve: &ScalarVariable,
+        to: VarRef,
+    ) -> Result<(), SystemError> {
+        let con = s
+            .system
+            .connectors
+            .iter()
+            .find(|k| k.name == c.start_connector)
+            .ok_or_else(|| SystemError::UnknownComponent {
+                file: self.file.clone(),
+                line: c.line,
+                context: format!("connection {}", c.describe()),
+                component: format!("(system connector `{}`)", c.start_connector),
+            })?;
+        if !matches!(
+            con.kind,
+            ConnectorKind::Input | ConnectorKind::Parameter | ConnectorKind::Inout
+        ) {
+            return Err(SystemError::Causality {
+                file: self.file.clone(),
+                line: c.line,
+                connection: c.describe(),
+                variable: con.name.clone(),
+                causality: Causality::Output,
+                expected:
+                    "a system connector that starts a connection must be an input or a parameter",
+            });
         }
         if let Some(ty) = &con.ty {
             if !connector_kind_matches(ty, ve.value_kind()) {
-                return Err(SystemError::TypeMismatch { file: self.file.clone(), line: c.line, context: format!("connection {}", c.describe()), start: con.name.clone(), start_type: ty.name(), end: format!("{}.{}", self.components[ke].name, ve.name), end_type: kind_name(ve.value_kind()) });
+                return Err(SystemError::TypeMismatch {
+                    file: self.file.clone(),
+                    line: c.line,
+                    context: format!("connection {}", c.describe()),
+                    start: con.name.clone(),
+                    start_type: ty.name(),
+                    end: format!("{}.{}", self.components[ke].name, ve.name),
+                    end_type: kind_name(ve.value_kind()),
+                });
             }
         }
         if let Some(p) = values.get(con.name.as_str()) {
             let name = format!("{}.{}", self.components[ke].name, ve.name);
-            let value = typed_value(ve, &p.value).map_err(|why| SystemError::Parameter { origin: p.origin.clone(), name: name.clone(), why })?;
-            self.settings.push(Setting { var: to, name, value, origin: p.origin.clone() });
+            let value = typed_value(ve, &p.value).map_err(|why| SystemError::Parameter {
+                origin: p.origin.clone(),
+                name: name.clone(),
+                why,
+            })?;
+            self.settings.push(Setting {
+                var: to,
+                name,
+                value,
+                origin: p.origin.clone(),
+            });
         }
         Ok(())
     }
 
-    fn check_pair(&self, c: &Connection, ks: usize, vs: &ScalarVariable, ke: usize, ve: &ScalarVariable) -> Result<(), SystemError> {
+    fn check_pair(
+        &self,
+        c: &Connection,
+        ks: usize,
+        vs: &ScalarVariable,
+        ke: usize,
+        ve: &ScalarVariable,
+    ) -> Result<(), SystemError> {
         let start = format!("{}.{}", self.components[ks].name, vs.name);
         let end = format!("{}.{}", self.components[ke].name, ve.name);
         let context = format!("connection {}", c.describe());
         if vs.value_kind() != ve.value_kind() {
-            return Err(SystemError::TypeMismatch { file: self.file.clone(), line: c.line, context, start, start_type: vs.kind.element_name(), end, end_type: ve.kind.element_name() });
+            return Err(SystemError::TypeMismatch {
+                file: self.file.clone(),
+                line: c.line,
+                context,
+                start,
+                start_type: vs.kind.element_name(),
+                end,
+                end_type: ve.kind.element_name(),
+            });
         }
         if vs.value_kind() == ValueKind::Real {
             let (ms, me) = (self.md(ks), self.md(ke));
-            units::same_unit(ms, ms.effective_unit(vs), me, me.effective_unit(ve)).map_err(|why| SystemError::UnitMismatch { file: self.file.clone(), line: c.line, context, start, end, why })?;
+            units::same_unit(ms, ms.effective_unit(vs), me, me.effective_unit(ve)).map_err(
+                |why| SystemError::UnitMismatch {
+                    file: self.file.clone(),
+                    line: c.line,
+                    context,
+                    start,
+                    end,
+                    why,
+                },
+            )?;
         }
         Ok(())
     }
@@ -447,7 +676,12 @@ impl System {
                 self.settings.push(setting);
             }
         }
-        let connectors: Vec<&str> = s.system.connectors.iter().map(|c| c.name.as_str()).collect();
+        let connectors: Vec<&str> = s
+            .system
+            .connectors
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
         for p in &s.system.parameters {
             if connectors.contains(&p.name.as_str()) {
                 continue; // a system connector's value, applied through its connections
@@ -469,28 +703,87 @@ impl System {
     }
 
     /// A setting of variable `variable` of component `k` to `value` (converted to its type).
-    pub fn setting(&self, k: usize, variable: &str, value: &Value, origin: &str) -> Result<Setting, SystemError> {
+    pub fn setting(
+        &self,
+        k: usize,
+        variable: &str,
+        value: &Value,
+        origin: &str,
+    ) -> Result<Setting, SystemError> {
         let c = &self.components[k];
         let name = format!("{}.{variable}", c.name);
-        let v = c.fmu.description().variable(variable).ok_or_else(|| SystemError::Parameter { origin: origin.into(), name: name.clone(), why: format!("component `{}` ({}) has no such variable", c.name, c.fmu.archive().display()) })?;
+        let v = c
+            .fmu
+            .description()
+            .variable(variable)
+            .ok_or_else(|| SystemError::Parameter {
+                origin: origin.into(),
+                name: name.clone(),
+                why: format!(
+                    "component `{}` ({}) has no such variable",
+                    c.name,
+                    c.fmu.archive().display()
+                ),
+            })?;
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            return Err(SystemError::Parameter { origin: origin.into(), name, why: format!("the variable has causality {:?}; only parameters and inputs can be set", v.causality) });
+            return Err(SystemError::Parameter {
+                origin: origin.into(),
+                name,
+                why: format!(
+                    "the variable has causality {:?}; only parameters and inputs can be set",
+                    v.causality
+                ),
+            });
         }
-        let value = typed_value(v, value).map_err(|why| SystemError::Parameter { origin: origin.into(), name: name.clone(), why })?;
-        Ok(Setting { var: VarRef { component: k, kind: v.value_kind(), vr: v.value_reference }, name, value, origin: origin.into() })
+        let value = typed_value(v, value).map_err(|why| SystemError::Parameter {
+            origin: origin.into(),
+            name: name.clone(),
+            why,
+        })?;
+        Ok(Setting {
+            var: VarRef {
+                component: k,
+                kind: v.value_kind(),
+                vr: v.value_reference,
+            },
+            name,
+            value,
+            origin: origin.into(),
+        })
     }
 
     /// A setting from `comp.var=value` text (the CLI's `--set`).
     pub fn parse_setting(&self, text: &str) -> Result<Setting, SystemError> {
         let origin = format!("--set {text}");
-        let (name, value) = text.split_once('=').ok_or_else(|| SystemError::Parameter { origin: origin.clone(), name: text.into(), why: "expected component.variable=value".into() })?;
-        let (k, var) = self.split_name(name.trim()).ok_or_else(|| SystemError::Parameter { origin: origin.clone(), name: name.into(), why: format!("no component of {} starts this name (components: {})", self.file.display(), self.components.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")) })?;
+        let (name, value) = text.split_once('=').ok_or_else(|| SystemError::Parameter {
+            origin: origin.clone(),
+            name: text.into(),
+            why: "expected component.variable=value".into(),
+        })?;
+        let (k, var) = self
+            .split_name(name.trim())
+            .ok_or_else(|| SystemError::Parameter {
+                origin: origin.clone(),
+                name: name.into(),
+                why: format!(
+                    "no component of {} starts this name (components: {})",
+                    self.file.display(),
+                    self.components
+                        .iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })?;
         self.setting(k, var, &Value::String(value.to_string()), &origin)
     }
 
     /// The cycles of the connection graph, as component names.
     pub fn cycles(&self) -> Vec<Vec<String>> {
-        self.schedule.cycles().map(|g| g.iter().map(|&k| self.components[k].name.clone()).collect()).collect()
+        self.schedule
+            .cycles()
+            .map(|g| g.iter().map(|&k| self.components[k].name.clone()).collect())
+            .collect()
     }
 
     /// Fails with [`SystemError::Cycle`] naming the members when the graph has a cycle.
@@ -499,7 +792,10 @@ impl System {
             None => Ok(()),
             Some(mut members) => {
                 members.push(members[0].clone());
-                Err(SystemError::Cycle { file: self.file.clone(), members })
+                Err(SystemError::Cycle {
+                    file: self.file.clone(),
+                    members,
+                })
             }
         }
     }
@@ -507,7 +803,12 @@ impl System {
     /// `component.variable` of a variable reference.
     pub fn var_name(&self, v: VarRef) -> String {
         let c = &self.components[v.component];
-        let name = c.fmu.description().variable_by_ref(v.kind, v.vr).map(|x| x.name.as_str()).unwrap_or("?");
+        let name = c
+            .fmu
+            .description()
+            .variable_by_ref(v.kind, v.vr)
+            .map(|x| x.name.as_str())
+            .unwrap_or("?");
         format!("{}.{name}", c.name)
     }
 }

@@ -18,25 +18,76 @@ pub const CASES: u32 = 2000;
 /// A test runner with a fixed seed (`seed` names the target) and [`CASES`] cases, no
 /// failure-persistence file, bounded shrinking.
 pub fn runner(seed: u8) -> TestRunner {
-    let config = Config { cases: CASES, failure_persistence: None, max_shrink_iters: 2000, ..Config::default() };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]))
+    let config = Config {
+        cases: CASES,
+        failure_persistence: None,
+        max_shrink_iters: 2000,
+        ..Config::default()
+    };
+    TestRunner::new_with_rng(
+        config,
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
+    )
 }
 
 /// Text that hostile files put into markup.
 pub const TOKENS: &[&str] = &[
-    "<", ">", "/>", "</", "\"", "'", "=", "&", "&amp;", "&#0;", "&#xFFFFFFFF;", "&#x110000;", "&undefined;",
-    "<![CDATA[x]]>", "<!-- c -->", "<?pi x?>", "<!DOCTYPE d [<!ENTITY e \"eeeeeeee\">]>", "&e;",
-    "\u{0}", "\u{FEFF}", "\r\n", " xmlns:x=\"urn:x\"", " name=\"\"", " valueReference=\"4294967296\"",
-    " valueReference=\"-1\"", " start=\"NaN\"", " start=\"inf\"", " causality=\"output\"",
-    " variability=\"constant\"", "<Real/>", "<Integer start=\"1\"/>", "<ScalarVariable name=\"dup\" valueReference=\"1\"><Real/></ScalarVariable>",
-    "<ssd:Component name=\"c\" source=\"../../etc/passwd\"/>", "<ssd:Connection startElement=\"a\" startConnector=\"b\" endElement=\"a\" endConnector=\"b\"/>",
-    " source=\"file:///etc/passwd\"", " source=\"/abs.fmu\"", "é", "\u{10FFFF}",
+    "<",
+    ">",
+    "/>",
+    "</",
+    "\"",
+    "'",
+    "=",
+    "&",
+    "&amp;",
+    "&#0;",
+    "&#xFFFFFFFF;",
+    "&#x110000;",
+    "&undefined;",
+    "<![CDATA[x]]>",
+    "<!-- c -->",
+    "<?pi x?>",
+    "<!DOCTYPE d [<!ENTITY e \"eeeeeeee\">]>",
+    "&e;",
+    "\u{0}",
+    "\u{FEFF}",
+    "\r\n",
+    " xmlns:x=\"urn:x\"",
+    " name=\"\"",
+    " valueReference=\"4294967296\"",
+    " valueReference=\"-1\"",
+    " start=\"NaN\"",
+    " start=\"inf\"",
+    " causality=\"output\"",
+    " variability=\"constant\"",
+    "<Real/>",
+    "<Integer start=\"1\"/>",
+    "<ScalarVariable name=\"dup\" valueReference=\"1\"><Real/></ScalarVariable>",
+    "<ssd:Component name=\"c\" source=\"../../etc/passwd\"/>",
+    "<ssd:Connection startElement=\"a\" startConnector=\"b\" endElement=\"a\" endConnector=\"b\"/>",
+    " source=\"file:///etc/passwd\"",
+    " source=\"/abs.fmu\"",
+    "é",
+    "\u{10FFFF}",
 ];
 
 /// Numbers no sane reader should choke on.
 pub const HUGE_NUMBERS: &[&str] = &[
-    "99999999999999999999999999999999999999999999999999", "-99999999999999999999999999", "1e400", "-1e400", "1e-400",
-    "4294967296", "18446744073709551616", "-2147483649", "0x10", "1_000", "+-1", "NaN", "-inf", "1.7976931348623157e308",
+    "99999999999999999999999999999999999999999999999999",
+    "-99999999999999999999999999",
+    "1e400",
+    "-1e400",
+    "1e-400",
+    "4294967296",
+    "18446744073709551616",
+    "-2147483649",
+    "0x10",
+    "1_000",
+    "+-1",
+    "NaN",
+    "-inf",
+    "1.7976931348623157e308",
 ];
 
 /// One change to a file.
@@ -134,7 +185,8 @@ pub fn byte_mutation() -> impl Strategy<Value = Mutation> {
         (any::<usize>(), any::<u8>()).prop_map(|(at, byte)| Mutation::SetByte { at, byte }),
         any::<usize>().prop_map(|at| Mutation::Truncate { at }),
         (any::<usize>(), 1usize..64).prop_map(|(at, len)| Mutation::Delete { at, len }),
-        (any::<usize>(), 1usize..256, any::<usize>()).prop_map(|(at, len, to)| Mutation::Duplicate { at, len, to }),
+        (any::<usize>(), 1usize..256, any::<usize>())
+            .prop_map(|(at, len, to)| Mutation::Duplicate { at, len, to }),
     ]
 }
 
@@ -173,8 +225,12 @@ fn elements(b: &[u8]) -> Vec<(usize, usize)> {
             i += 1;
             continue;
         }
-        let name_end = (name_start..b.len()).find(|&k| !(b[k].is_ascii_alphanumeric() || b[k] == b':' || b[k] == b'_')).unwrap_or(b.len());
-        let Some(gt) = (name_end..b.len()).find(|&k| b[k] == b'>') else { break };
+        let name_end = (name_start..b.len())
+            .find(|&k| !(b[k].is_ascii_alphanumeric() || b[k] == b':' || b[k] == b'_'))
+            .unwrap_or(b.len());
+        let Some(gt) = (name_end..b.len()).find(|&k| b[k] == b'>') else {
+            break;
+        };
         let name = &b[name_start..name_end];
         if closing {
             if let Some(k) = open.iter().rposition(|(n, _)| *n == name) {
@@ -293,12 +349,19 @@ pub fn mutate(seed: &[u8], ms: &[Mutation]) -> Vec<u8> {
 
 /// Every file of `tests/fuzz/corpus/<kind>/` (sorted by name), with its name.
 pub fn corpus(kind: &str) -> Vec<(String, Vec<u8>)> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fuzz/corpus").join(kind);
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fuzz/corpus")
+        .join(kind);
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("corpus folder {}: {e}", dir.display()))
         .flatten()
         .filter(|e| e.path().is_file())
-        .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
         .collect();
     files.sort();
     files
@@ -312,7 +375,9 @@ fn mutations_are_deterministic_and_change_the_input() {
     let strategy = proptest::collection::vec(xml_mutation(), 1..6);
     let draw = |s: u8| {
         let mut r = runner(s);
-        (0..50).map(|_| mutate(seed, &strategy.new_tree(&mut r).unwrap().current())).collect::<Vec<_>>()
+        (0..50)
+            .map(|_| mutate(seed, &strategy.new_tree(&mut r).unwrap().current()))
+            .collect::<Vec<_>>()
     };
     let (a, b) = (draw(1), draw(1));
     assert_eq!(a, b, "same seed, same cases");

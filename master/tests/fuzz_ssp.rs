@@ -28,7 +28,12 @@ fn seeds() -> Vec<(bool, Vec<u8>)> {
         .map(|p| (p.extension().unwrap() == "ssv", std::fs::read(&p).unwrap()))
         .collect();
     s.sort();
-    s.extend(corpus("ssp").into_iter().filter(|(n, _)| n.starts_with("good_")).map(|(n, b)| (n.ends_with(".ssv"), b)));
+    s.extend(
+        corpus("ssp")
+            .into_iter()
+            .filter(|(n, _)| n.starts_with("good_"))
+            .map(|(n, b)| (n.ends_with(".ssv"), b)),
+    );
     s
 }
 
@@ -38,7 +43,11 @@ fn seeds() -> Vec<(bool, Vec<u8>)> {
 fn exercise(ssv: bool, bytes: &[u8], base: &Path) -> bool {
     let text = String::from_utf8_lossy(bytes);
     let file = Path::new(if ssv { "fuzz.ssv" } else { "fuzz.ssd" });
-    let r = if ssv { parse_ssv(&text, file).map(|_| ()) } else { parse_ssd(&text, file, base).map(|_| ()) };
+    let r = if ssv {
+        parse_ssv(&text, file).map(|_| ())
+    } else {
+        parse_ssd(&text, file, base).map(|_| ())
+    };
     match r {
         Ok(()) => true,
         Err(e) => {
@@ -69,7 +78,10 @@ fn mutated_ssp_files_never_panic() {
         panic!("fuzzing the SSP reader failed: {e}");
     }
     let (accepted, total) = (accepted.get(), total.get());
-    println!("{total} mutated SSP files: {accepted} read, {} refused with typed errors, no panic", total - accepted);
+    println!(
+        "{total} mutated SSP files: {accepted} read, {} refused with typed errors, no panic",
+        total - accepted
+    );
     assert_eq!(total as u32, mutations::CASES);
     assert!(accepted > 0 && accepted < total);
 }
@@ -78,7 +90,10 @@ fn mutated_ssp_files_never_panic() {
 fn ssp_corpus_replays_as_labelled() {
     let files = corpus("ssp");
     assert!(files.len() >= 15, "corpus has only {} files", files.len());
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fuzz/corpus/ssp"));
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fuzz/corpus/ssp"
+    ));
     for (name, bytes) in &files {
         let ssv = name.ends_with(".ssv");
         let path = dir.join(name);
@@ -93,7 +108,10 @@ fn ssp_corpus_replays_as_labelled() {
             continue;
         }
         match read {
-            Err(e) => assert!(e.to_string().contains(name.as_str()), "{name}: error does not name the file: {e}"),
+            Err(e) => assert!(
+                e.to_string().contains(name.as_str()),
+                "{name}: error does not name the file: {e}"
+            ),
             // Read, but the system cannot be built from it (its sources are no FMUs).
             Ok(Some(structure)) => {
                 let built = master::System::from_structure(structure);

@@ -17,23 +17,34 @@ use proptest::prelude::*;
 use std::cell::Cell;
 use std::io::Write;
 
-
 /// Small limits, so a bomb is stopped after 256 KiB (and 2000 cases write little to disk).
-const LIMITS: ExtractLimits = ExtractLimits { max_archive_bytes: 16 << 20, max_entries: 64, max_entry_bytes: 256 << 10, max_total_bytes: 1 << 20 };
+const LIMITS: ExtractLimits = ExtractLimits {
+    max_archive_bytes: 16 << 20,
+    max_entries: 64,
+    max_entry_bytes: 256 << 10,
+    max_total_bytes: 1 << 20,
+};
 
 /// A valid FMU-like archive written with the zip crate (deflated and stored entries,
 /// folders).
 fn fmu_like() -> Vec<u8> {
     let mut w = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let deflate = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    let deflate = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let stored =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
     w.start_file("modelDescription.xml", deflate).unwrap();
-    w.write_all(include_bytes!("../../modelDescription/tests/data/dahlquist.xml")).unwrap();
+    w.write_all(include_bytes!(
+        "../../modelDescription/tests/data/dahlquist.xml"
+    ))
+    .unwrap();
     w.add_directory("binaries/linux64/", stored).unwrap();
-    w.start_file("binaries/linux64/dahlquist.so", stored).unwrap();
+    w.start_file("binaries/linux64/dahlquist.so", stored)
+        .unwrap();
     w.write_all(&[0x7f, b'E', b'L', b'F', 2, 1, 1, 0]).unwrap();
     w.start_file("resources/table.csv", deflate).unwrap();
-    w.write_all("t,x\n0,1\n1,2\n".repeat(50).as_bytes()).unwrap();
+    w.write_all("t,x\n0,1\n1,2\n".repeat(50).as_bytes())
+        .unwrap();
     w.finish().unwrap().into_inner()
 }
 
@@ -59,16 +70,36 @@ const FIELDS: &[(&[u8; 4], usize, usize)] = &[
 ];
 
 /// Values that break readers.
-const VALUES: &[u32] = &[0, 1, 0xFFFF, 0xFFFF_FFFF, 0x7FFF_FFFF, 0x8000_0000, 0xA1FF_0000 /* symlink 0o120777 << 16 */, 0x41ED_0000 /* dir */, 8, 12, 14, 99];
+const VALUES: &[u32] = &[
+    0,
+    1,
+    0xFFFF,
+    0xFFFF_FFFF,
+    0x7FFF_FFFF,
+    0x8000_0000,
+    0xA1FF_0000, /* symlink 0o120777 << 16 */
+    0x41ED_0000, /* dir */
+    8,
+    12,
+    14,
+    99,
+];
 
 #[derive(Clone, Debug)]
 enum ZipMutation {
     Bytes(Mutation),
     /// Rewrite field `field` of the `nth` header of its kind with `value` (or a random one).
-    Field { field: usize, nth: usize, value: Result<usize, u32> },
+    Field {
+        field: usize,
+        nth: usize,
+        value: Result<usize, u32>,
+    },
     /// Rewrite the `nth` entry name (in the central directory) with a hostile name of the same
     /// length where possible.
-    Name { nth: usize, which: usize },
+    Name {
+        nth: usize,
+        which: usize,
+    },
 }
 
 const NAMES: &[&str] = &["../", "/", "..\\", "C:", "./../", "a/../..", "\0", "//"];
@@ -82,7 +113,11 @@ fn zip_mutation() -> impl Strategy<Value = ZipMutation> {
 }
 
 fn find_all(b: &[u8], sig: &[u8]) -> Vec<usize> {
-    b.windows(sig.len()).enumerate().filter(|(_, w)| *w == sig).map(|(i, _)| i).collect()
+    b.windows(sig.len())
+        .enumerate()
+        .filter(|(_, w)| *w == sig)
+        .map(|(i, _)| i)
+        .collect()
 }
 
 fn apply(b: &mut Vec<u8>, m: &ZipMutation) {
@@ -130,7 +165,11 @@ fn exercise(bytes: &[u8]) -> Result<bool, String> {
     std::fs::create_dir(&dest).map_err(|e| e.to_string())?;
     let r = extract(&archive, &dest, &LIMITS);
     // Nothing but in.zip and dest/ in the sandbox; no links; at most the total limit.
-    let mut top: Vec<String> = std::fs::read_dir(sandbox.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    let mut top: Vec<String> = std::fs::read_dir(sandbox.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
     top.sort();
     if top != ["dest", "in.zip"] {
         return Err(format!("extraction wrote outside its folder: {top:?}"));
@@ -141,7 +180,10 @@ fn exercise(bytes: &[u8]) -> Result<bool, String> {
         for e in std::fs::read_dir(&d).unwrap().flatten() {
             let meta = std::fs::symlink_metadata(e.path()).unwrap();
             if meta.file_type().is_symlink() {
-                return Err(format!("a symbolic link was created: {}", e.path().display()));
+                return Err(format!(
+                    "a symbolic link was created: {}",
+                    e.path().display()
+                ));
             }
             if meta.is_dir() {
                 stack.push(e.path());
@@ -177,7 +219,10 @@ fn mutated_archives_never_panic_or_escape() {
     let mut seeds = vec![fmu_like()];
     seeds.extend(corpus("zip").into_iter().map(|(_, b)| b));
     // Half the cases damage the valid archive, half any corpus archive.
-    let strategy = (prop_oneof![Just(0usize), 0..seeds.len()], vec(zip_mutation(), 1..5));
+    let strategy = (
+        prop_oneof![Just(0usize), 0..seeds.len()],
+        vec(zip_mutation(), 1..5),
+    );
     let (accepted, total) = (Cell::new(0usize), Cell::new(0usize));
     let result = runner(0x5a).run(&strategy, |(i, ms)| {
         let mut b = seeds[i].clone();

@@ -19,8 +19,17 @@ const SINK_LAST: [f64; 5] = [0.0, 0.375, 1.5, 3.375, 6.0];
 const SINK_INTEGRAL: [f64; 5] = [0.0, 0.09375, 0.46875, 1.3125, 2.8125];
 
 fn check_chain(system: &System) {
-    let names: Vec<&str> = system.schedule.order().iter().map(|&k| system.components[k].name.as_str()).collect();
-    assert_eq!(names, ["src", "gain", "sink"], "upstream first, although the file lists sink first");
+    let names: Vec<&str> = system
+        .schedule
+        .order()
+        .iter()
+        .map(|&k| system.components[k].name.as_str())
+        .collect();
+    assert_eq!(
+        names,
+        ["src", "gain", "sink"],
+        "upstream first, although the file lists sink first"
+    );
     let t = system.run(&RunOptions::default()).unwrap();
     assert_eq!(t.time, TIMES);
     assert_eq!(t.real("src.y").unwrap(), SRC_Y);
@@ -39,11 +48,23 @@ fn a_chain_in_an_ssd_follows_the_gauss_seidel_sequence() {
 #[test]
 fn the_same_chain_packed_as_an_ssp_archive_gives_the_same_sequence() {
     let dir = tempfile::tempdir().unwrap();
-    let mut e = vec![("SystemStructure.ssd".to_string(), std::fs::read(data("chain.ssd")).unwrap()), ("resources/".to_string(), Vec::new())];
+    let mut e = vec![
+        (
+            "SystemStructure.ssd".to_string(),
+            std::fs::read(data("chain.ssd")).unwrap(),
+        ),
+        ("resources/".to_string(), Vec::new()),
+    ];
     for id in ["source", "gain", "sink"] {
-        e.push((format!("resources/{id}.fmu"), std::fs::read(fmu(id)).unwrap()));
+        e.push((
+            format!("resources/{id}.fmu"),
+            std::fs::read(fmu(id)).unwrap(),
+        ));
     }
-    e.push(("resources/gain.ssv".to_string(), std::fs::read(data("gain.ssv")).unwrap()));
+    e.push((
+        "resources/gain.ssv".to_string(),
+        std::fs::read(data("gain.ssv")).unwrap(),
+    ));
     let ssp = dir.path().join("chain.ssp");
     write_zip(&ssp, &e);
     check_chain(&System::load(&ssp).unwrap());
@@ -56,7 +77,13 @@ fn initialisation_propagates_along_the_chain() {
     // between enter and exit initialisation mode, after src's output was set as gain's.
     let (_dir, ssd) = system_dir("chain.ssd", &["source", "gain", "sink"]);
     let system = System::load(&ssd).unwrap();
-    let t = system.run(&RunOptions { start: Some(0.5), stop: Some(0.75), ..Default::default() }).unwrap();
+    let t = system
+        .run(&RunOptions {
+            start: Some(0.5),
+            stop: Some(0.75),
+            ..Default::default()
+        })
+        .unwrap();
     assert_eq!(t.time, [0.5, 0.75]);
     assert_eq!(t.real("sink.last").unwrap(), [1.5, 3.375]);
     assert_eq!(t.real("sink.integral").unwrap(), [0.0, 3.375 * 0.25]);
@@ -67,10 +94,21 @@ fn cli_style_settings_override_the_system_file() {
     let (_dir, ssd) = system_dir("chain.ssd", &["source", "gain", "sink"]);
     let system = System::load(&ssd).unwrap();
     let k = system.parse_setting("gain.k=0.5").unwrap();
-    let plan = Plan::new(&system, &RunOptions { settings: vec![k], record: Some(vec!["sink.last".into()]), ..Default::default() }).unwrap();
+    let plan = Plan::new(
+        &system,
+        &RunOptions {
+            settings: vec![k],
+            record: Some(vec!["sink.last".into()]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let t = plan.run().unwrap();
     // sink.last = 0.5 * 2 t².
-    assert_eq!(t.real("sink.last").unwrap(), [0.0, 0.0625, 0.25, 0.5625, 1.0]);
+    assert_eq!(
+        t.real("sink.last").unwrap(),
+        [0.0, 0.0625, 0.25, 0.5625, 1.0]
+    );
     assert_eq!(t.columns.len(), 1);
 }
 
@@ -78,9 +116,23 @@ fn cli_style_settings_override_the_system_file() {
 fn a_cycle_stepped_jacobi_style_obeys_the_jacobi_relation() {
     let (_dir, ssd) = system_dir("cycle.ssd", &["gain"]);
     let system = System::load(&ssd).unwrap();
-    assert_eq!(system.cycles(), vec![vec!["g1".to_string(), "g2".to_string()]]);
-    let settings = vec![system.parse_setting("g1.k=0.5").unwrap(), system.parse_setting("g2.k=3").unwrap(), system.parse_setting("g1.u=1").unwrap()];
-    let t = system.run(&RunOptions { step: Some(0.125), jacobi: true, settings, ..Default::default() }).unwrap();
+    assert_eq!(
+        system.cycles(),
+        vec![vec!["g1".to_string(), "g2".to_string()]]
+    );
+    let settings = vec![
+        system.parse_setting("g1.k=0.5").unwrap(),
+        system.parse_setting("g2.k=3").unwrap(),
+        system.parse_setting("g1.u=1").unwrap(),
+    ];
+    let t = system
+        .run(&RunOptions {
+            step: Some(0.125),
+            jacobi: true,
+            settings,
+            ..Default::default()
+        })
+        .unwrap();
     let (y1, y2) = (t.real("g1.y").unwrap(), t.real("g2.y").unwrap());
     assert_eq!(y1.len(), 9);
     assert!(y1.iter().chain(y2).any(|&y| y != 0.0));

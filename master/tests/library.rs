@@ -25,10 +25,14 @@ fn the_lifecycle_and_all_four_types_work_by_value_reference() {
     let vr = |n: &str| md.variable(n).unwrap().value_reference;
     let mut i = f.instantiate("types", &InstanceOptions::default()).unwrap();
     i.setup_experiment(None, 0.0, Some(1.0)).unwrap();
-    i.set_real(&[vr("p_real"), vr("u_real")], &[1.5, 4.0]).unwrap();
-    i.set_integer(&[vr("p_int"), vr("u_int")], &[-2, 7]).unwrap();
-    i.set_boolean(&[vr("p_bool"), vr("u_bool")], &[true, true]).unwrap();
-    i.set_string(&[vr("p_str"), vr("u_str")], &["α", "β,γ"]).unwrap();
+    i.set_real(&[vr("p_real"), vr("u_real")], &[1.5, 4.0])
+        .unwrap();
+    i.set_integer(&[vr("p_int"), vr("u_int")], &[-2, 7])
+        .unwrap();
+    i.set_boolean(&[vr("p_bool"), vr("u_bool")], &[true, true])
+        .unwrap();
+    i.set_string(&[vr("p_str"), vr("u_str")], &["α", "β,γ"])
+        .unwrap();
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
     let (mut r, mut n, mut b, mut s) = ([0.0; 2], [0; 1], [true; 1], vec![String::new()]);
@@ -66,11 +70,24 @@ fn the_lifecycle_and_all_four_types_work_by_value_reference() {
 
 #[test]
 fn the_resource_folder_is_passed_and_read() {
-    let t = System::load(&fmu("resource_table")).unwrap().run(&RunOptions { stop: Some(0.5), step: Some(0.125), ..Default::default() }).unwrap();
+    let t = System::load(&fmu("resource_table"))
+        .unwrap()
+        .run(&RunOptions {
+            stop: Some(0.5),
+            step: Some(0.125),
+            ..Default::default()
+        })
+        .unwrap();
     // Table rows (0, 0), (0.25, 0.5), (0.5, 2): linear in between.
-    assert_eq!(t.real("resource_table.w").unwrap(), [0.0, 0.25, 0.5, 1.25, 2.0]);
+    assert_eq!(
+        t.real("resource_table.w").unwrap(),
+        [0.0, 0.25, 0.5, 1.25, 2.0]
+    );
     assert_eq!(t.integer("resource_table.rows").unwrap()[0], 6);
-    assert_eq!(t.string("resource_table.title").unwrap()[4], "vertical gust speed profile (test fixture)");
+    assert_eq!(
+        t.string("resource_table.title").unwrap()[4],
+        "vertical gust speed profile (test fixture)"
+    );
 }
 
 #[test]
@@ -78,7 +95,14 @@ fn one_fmu_many_instances_in_one_system_and_across_threads() {
     // cycle.ssd has two instances (g1, g2) of gain.fmu; both share one loaded Fmu.
     let (_dir, ssd) = system_dir("chain.ssd", &["source", "gain", "sink"]);
     let system = System::load(&ssd).unwrap();
-    let plan = Plan::new(&system, &RunOptions { record: Some(vec!["sink.integral".into()]), ..Default::default() }).unwrap();
+    let plan = Plan::new(
+        &system,
+        &RunOptions {
+            record: Some(vec!["sink.integral".into()]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let ks = [0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
     let results: Vec<f64> = std::thread::scope(|s| {
         let handles: Vec<_> = ks
@@ -101,7 +125,11 @@ fn one_fmu_many_instances_in_one_system_and_across_threads() {
     }
     let (_d2, cyc) = system_dir("cycle.ssd", &["gain"]);
     let two = System::load(&cyc).unwrap();
-    assert_eq!(two.components[0].fmu.unpacked(), two.components[1].fmu.unpacked(), "one unpacked FMU for both instances");
+    assert_eq!(
+        two.components[0].fmu.unpacked(),
+        two.components[1].fmu.unpacked(),
+        "one unpacked FMU for both instances"
+    );
 }
 
 #[test]
@@ -114,7 +142,9 @@ fn instances_of_one_loaded_fmu_are_independent() {
             .map(|j| {
                 let f = f.clone();
                 s.spawn(move || {
-                    let mut i = f.instantiate(&format!("d{j}"), &InstanceOptions::default()).unwrap();
+                    let mut i = f
+                        .instantiate(&format!("d{j}"), &InstanceOptions::default())
+                        .unwrap();
                     i.setup_experiment(None, 0.0, Some(1.0)).unwrap();
                     i.set_real(&[k_vr], &[j as f64]).unwrap();
                     i.enter_initialization_mode().unwrap();
@@ -152,18 +182,28 @@ fn the_unpacked_folder_is_removed_when_the_fmu_is_dropped() {
 #[test]
 fn csv_output_has_time_first_and_component_variable_headers() {
     let (_dir, ssd) = system_dir("chain.ssd", &["source", "gain", "sink"]);
-    let t = System::load(&ssd).unwrap().run(&RunOptions::default()).unwrap();
+    let t = System::load(&ssd)
+        .unwrap()
+        .run(&RunOptions::default())
+        .unwrap();
     let mut out = Vec::new();
     t.write_csv(&mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "time,sink.last,sink.integral,gain.y,src.y,src.count");
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,sink.last,sink.integral,gain.y,src.y,src.count"
+    );
     assert_eq!(lines.last().unwrap(), "1,6,2.8125,6,2,4");
 }
 
 /// A one-gain SSD whose input comes from a system connector `U`; the values of `U` and of
 /// `g.k` are bound at system level.
-fn system_level_ssd(dir: &std::path::Path, connector_type: &str, extra_connector: &str) -> std::path::PathBuf {
+fn system_level_ssd(
+    dir: &std::path::Path,
+    connector_type: &str,
+    extra_connector: &str,
+) -> std::path::PathBuf {
     let text = format!(
         r#"<?xml version="1.0"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -196,19 +236,42 @@ fn system_level_ssd(dir: &std::path::Path, connector_type: &str, extra_connector
 #[test]
 fn system_connectors_and_system_level_parameters_are_applied() {
     let dir = tempfile::tempdir().unwrap();
-    let ssd = system_level_ssd(dir.path(), r#"<ssc:Real unit="m"/>"#, r#"<ssd:Connector name="y" kind="output"><ssc:Real unit="m"/></ssd:Connector>"#);
+    let ssd = system_level_ssd(
+        dir.path(),
+        r#"<ssc:Real unit="m"/>"#,
+        r#"<ssd:Connector name="y" kind="output"><ssc:Real unit="m"/></ssd:Connector>"#,
+    );
     let system = System::load(&ssd).unwrap();
-    assert_eq!(system.experiment.step, Some(0.01), "the step falls back to the first FMU's DefaultExperiment");
-    let t = system.run(&RunOptions { step: Some(0.25), ..Default::default() }).unwrap();
+    assert_eq!(
+        system.experiment.step,
+        Some(0.01),
+        "the step falls back to the first FMU's DefaultExperiment"
+    );
+    let t = system
+        .run(&RunOptions {
+            step: Some(0.25),
+            ..Default::default()
+        })
+        .unwrap();
     assert_eq!(t.real("g.y").unwrap(), [2.0, 2.0, 2.0]);
     // A declared connector that is not a variable, or of the wrong type or unit, is refused.
     let bad = system_level_ssd(dir.path(), "", r#"<ssd:Connector name="z" kind="output"/>"#);
     let msg = System::load(&bad).unwrap_err().to_string();
     assert!(msg.contains("sys.ssd:9") && msg.contains("`z`"), "{msg}");
-    let bad = system_level_ssd(dir.path(), "", r#"<ssd:Connector name="y" kind="output"><ssc:Real unit="s"/></ssd:Connector>"#);
+    let bad = system_level_ssd(
+        dir.path(),
+        "",
+        r#"<ssd:Connector name="y" kind="output"><ssc:Real unit="s"/></ssd:Connector>"#,
+    );
     let msg = System::load(&bad).unwrap_err().to_string();
-    assert!(msg.contains("unit mismatch") && msg.contains("`s`") && msg.contains("`m`"), "{msg}");
+    assert!(
+        msg.contains("unit mismatch") && msg.contains("`s`") && msg.contains("`m`"),
+        "{msg}"
+    );
     let bad = system_level_ssd(dir.path(), "<ssc:Boolean/>", "");
     let msg = System::load(&bad).unwrap_err().to_string();
-    assert!(msg.contains("type mismatch") && msg.contains("Boolean") && msg.contains("g.u"), "{msg}");
+    assert!(
+        msg.contains("type mismatch") && msg.contains("Boolean") && msg.contains("g.u"),
+        "{msg}"
+    );
 }

@@ -49,8 +49,24 @@ fn allocations_of_a_run(plan: &Plan<'_>) -> usize {
 fn allocations_do_not_grow_with_the_number_of_steps() {
     let (_dir, ssd) = system_dir("chain.ssd", &["source", "gain", "sink"]);
     let system = System::load(&ssd).unwrap();
-    let short = Plan::new(&system, &RunOptions { stop: Some(2.0), step: Some(0.25), ..Default::default() }).unwrap();
-    let long = Plan::new(&system, &RunOptions { stop: Some(2000.0), step: Some(0.25), ..Default::default() }).unwrap();
+    let short = Plan::new(
+        &system,
+        &RunOptions {
+            stop: Some(2.0),
+            step: Some(0.25),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let long = Plan::new(
+        &system,
+        &RunOptions {
+            stop: Some(2000.0),
+            step: Some(0.25),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!((short.times.len(), long.times.len()), (9, 8001));
     let _ = allocations_of_a_run(&short); // first use of each code path
     let a = allocations_of_a_run(&short);

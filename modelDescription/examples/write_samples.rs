@@ -11,13 +11,21 @@ mod common;
 use model_description::ModelDescription;
 
 fn main() {
-    let dir = std::env::args().nth(1).unwrap_or_else(|| "md-samples".into());
+    let dir = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "md-samples".into());
     if let Err(e) = std::fs::create_dir_all(&dir) {
         eprintln!("{dir}: {e}");
         std::process::exit(1);
     }
     let mut samples = vec![("rich".to_string(), common::rich_description())];
-    for name in ["full", "bouncing_ball", "dahlquist", "feedthrough", "openmodelica_style"] {
+    for name in [
+        "full",
+        "bouncing_ball",
+        "dahlquist",
+        "feedthrough",
+        "openmodelica_style",
+    ] {
         match ModelDescription::from_xml(&common::data(&format!("{name}.xml"))) {
             Ok(md) => samples.push((format!("{name}_rewritten"), md)),
             Err(e) => {

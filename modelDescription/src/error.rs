@@ -98,7 +98,14 @@ impl ParseError {
         let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |p| p + 1);
         let column = before[line_start..].chars().count() + 1;
-        ParseError { line, column, offset, element: None, attribute: None, kind }
+        ParseError {
+            line,
+            column,
+            offset,
+            element: None,
+            attribute: None,
+            kind,
+        }
     }
 
     /// The same error, naming the element.

@@ -39,15 +39,15 @@ mod xml;
 
 pub use error::{ParseError, ParseErrorKind};
 pub use model::{
-    BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumItem, Lookup, ModelDescription, ModelExchange,
-    NamingConvention, SimpleType, SimpleTypeKind, UnitDefinition,
+    BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumItem, Lookup,
+    ModelDescription, ModelExchange, NamingConvention, SimpleType, SimpleTypeKind, UnitDefinition,
 };
 pub use structure::{DependencyKind, ModelStructure, Unknown};
 pub use validate::names::check_structured_name;
 pub use validate::{Rule, RuleViolation};
 pub use variable::{
-    forbidden_reason, initial_rule, Causality, EnumerationAttributes, Initial, InitialRule, IntegerAttributes, RealAttributes,
-    ScalarVariable, ValueKind, Variability, VariableKind,
+    forbidden_reason, initial_rule, Causality, EnumerationAttributes, Initial, InitialRule,
+    IntegerAttributes, RealAttributes, ScalarVariable, ValueKind, Variability, VariableKind,
 };
 
 impl ModelDescription {
@@ -65,7 +65,11 @@ impl ModelDescription {
             Ok(text) => Self::from_xml(text),
             Err(e) => {
                 let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
-                Err(ParseError::at(valid, valid.len(), ParseErrorKind::Encoding(e.to_string())))
+                Err(ParseError::at(
+                    valid,
+                    valid.len(),
+                    ParseErrorKind::Encoding(e.to_string()),
+                ))
             }
         }
     }

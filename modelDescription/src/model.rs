@@ -186,7 +186,18 @@ pub struct BaseUnit {
 impl Default for BaseUnit {
     /// The dimensionless unit "1": all exponents zero, factor 1, offset 0.
     fn default() -> Self {
-        BaseUnit { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 }
+        BaseUnit {
+            kg: 0,
+            m: 0,
+            s: 0,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 0,
+            factor: 1.0,
+            offset: 0.0,
+        }
     }
 }
 
@@ -204,7 +215,11 @@ pub struct DisplayUnit {
 impl DisplayUnit {
     /// A display unit with factor 1 and offset 0.
     pub fn new(name: impl Into<String>) -> Self {
-        DisplayUnit { name: name.into(), factor: 1.0, offset: 0.0 }
+        DisplayUnit {
+            name: name.into(),
+            factor: 1.0,
+            offset: 0.0,
+        }
     }
 }
 
@@ -318,13 +333,18 @@ impl ModelDescription {
 
     /// The 1-based ModelStructure index of the variable called `name`.
     pub fn index_of(&self, name: &str) -> Option<u32> {
-        self.model_variables.iter().position(|v| v.name == name).map(|i| i as u32 + 1)
+        self.model_variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i as u32 + 1)
     }
 
     /// The first variable (in document order) with base type `kind` and value reference
     /// `vr`; aliases share a value reference, and the first of them is returned.
     pub fn variable_by_ref(&self, kind: ValueKind, vr: u32) -> Option<&ScalarVariable> {
-        self.model_variables.iter().find(|v| v.value_reference == vr && v.value_kind() == kind)
+        self.model_variables
+            .iter()
+            .find(|v| v.value_reference == vr && v.value_kind() == kind)
     }
 
     /// The variables with causality output, in document order.
@@ -344,7 +364,9 @@ impl ModelDescription {
 
     /// The variables with the given causality, in document order.
     pub fn with_causality(&self, causality: Causality) -> impl Iterator<Item = &ScalarVariable> {
-        self.model_variables.iter().filter(move |v| v.causality == causality)
+        self.model_variables
+            .iter()
+            .filter(move |v| v.causality == causality)
     }
 
     /// The `SimpleType` called `name`.
@@ -359,7 +381,9 @@ impl ModelDescription {
 
     /// The unit of a Real variable: its own `unit`, else that of its declared type.
     pub fn effective_unit<'a>(&'a self, var: &'a ScalarVariable) -> Option<&'a str> {
-        let VariableKind::Real(a) = &var.kind else { return None };
+        let VariableKind::Real(a) = &var.kind else {
+            return None;
+        };
         a.unit.as_deref().or_else(|| {
             let t = self.simple_type(a.declared_type.as_deref()?)?;
             match &t.kind {
@@ -376,9 +400,15 @@ impl ModelDescription {
         let mut by_ref = std::collections::HashMap::with_capacity(self.model_variables.len());
         for (i, v) in self.model_variables.iter().enumerate() {
             by_name.entry(v.name.as_str()).or_insert(i);
-            by_ref.entry((v.value_kind(), v.value_reference)).or_insert(i);
+            by_ref
+                .entry((v.value_kind(), v.value_reference))
+                .or_insert(i);
         }
-        Lookup { vars: &self.model_variables, by_name, by_ref }
+        Lookup {
+            vars: &self.model_variables,
+            by_name,
+            by_ref,
+        }
     }
 }
 

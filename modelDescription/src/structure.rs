@@ -31,7 +31,11 @@ pub struct Unknown {
 impl Unknown {
     /// An unknown at `index` that may depend on all knowns (no `dependencies` attribute).
     pub fn new(index: u32) -> Self {
-        Unknown { index, dependencies: None, dependencies_kind: None }
+        Unknown {
+            index,
+            dependencies: None,
+            dependencies_kind: None,
+        }
     }
 }
 
@@ -72,9 +76,15 @@ impl ModelStructure {
             .filter(|(_, v)| derivative_of(v).is_some())
             .map(|(i, _)| Unknown::new(i as u32 + 1))
             .collect();
-        let initial_unknowns =
-            required_initial_unknowns(vars, &derivatives).into_iter().map(Unknown::new).collect();
-        ModelStructure { outputs, derivatives, initial_unknowns }
+        let initial_unknowns = required_initial_unknowns(vars, &derivatives)
+            .into_iter()
+            .map(Unknown::new)
+            .collect();
+        ModelStructure {
+            outputs,
+            derivatives,
+            initial_unknowns,
+        }
     }
 }
 
@@ -90,8 +100,16 @@ pub(crate) fn derivative_of(v: &ScalarVariable) -> Option<u32> {
 /// section 2.2.8): (1) outputs with initial approx or calculated, (2) calculated parameters,
 /// (3) the state derivatives listed in `derivatives` and their states, each when its
 /// initial is approx or calculated. Indices out of range in `derivatives` are skipped.
-pub(crate) fn required_initial_unknowns(vars: &[ScalarVariable], derivatives: &[Unknown]) -> Vec<u32> {
-    let unknown_at_init = |v: &ScalarVariable| matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated));
+pub(crate) fn required_initial_unknowns(
+    vars: &[ScalarVariable],
+    derivatives: &[Unknown],
+) -> Vec<u32> {
+    let unknown_at_init = |v: &ScalarVariable| {
+        matches!(
+            v.effective_initial(),
+            Some(Initial::Approx | Initial::Calculated)
+        )
+    };
     let mut required = vec![false; vars.len()];
     for (i, v) in vars.iter().enumerate() {
         required[i] = match v.causality {
@@ -101,7 +119,9 @@ pub(crate) fn required_initial_unknowns(vars: &[ScalarVariable], derivatives: &[
         };
     }
     for d in derivatives {
-        let Some(der) = index_into(vars, d.index) else { continue };
+        let Some(der) = index_into(vars, d.index) else {
+            continue;
+        };
         if unknown_at_init(&vars[der]) {
             required[der] = true;
         }
@@ -111,7 +131,12 @@ pub(crate) fn required_initial_unknowns(vars: &[ScalarVariable], derivatives: &[
             }
         }
     }
-    required.iter().enumerate().filter(|(_, &r)| r).map(|(i, _)| i as u32 + 1).collect()
+    required
+        .iter()
+        .enumerate()
+        .filter(|(_, &r)| r)
+        .map(|(i, _)| i as u32 + 1)
+        .collect()
 }
 
 /// The 0-based position of a 1-based index, if in range.

@@ -177,9 +177,8 @@ impl VariableKind {
         match self {
             VariableKind::Real(a) => a.declared_type.as_deref(),
             VariableKind::Integer(a) => a.declared_type.as_deref(),
-            VariableKind::Boolean { declared_type, .. } | VariableKind::String { declared_type, .. } => {
-                declared_type.as_deref()
-            }
+            VariableKind::Boolean { declared_type, .. }
+            | VariableKind::String { declared_type, .. } => declared_type.as_deref(),
             VariableKind::Enumeration(a) => Some(a.declared_type.as_str()),
         }
     }
@@ -275,7 +274,8 @@ impl ScalarVariable {
     /// causality and variability; `None` where `initial` is not allowed (inputs, the
     /// independent variable, and the combinations the standard forbids).
     pub fn effective_initial(&self) -> Option<Initial> {
-        self.initial.or_else(|| initial_rule(self.causality, self.variability).and_then(|r| r.default))
+        self.initial
+            .or_else(|| initial_rule(self.causality, self.variability).and_then(|r| r.default))
     }
 }
 
@@ -291,17 +291,36 @@ pub struct InitialRule {
     pub allowed: &'static [Initial],
 }
 
-const CASE_A: InitialRule = InitialRule { case: 'A', default: Some(Initial::Exact), allowed: &[Initial::Exact] };
-const CASE_B: InitialRule = InitialRule { case: 'B', default: Some(Initial::Exact), allowed: &[Initial::Exact] };
-const CASE_C: InitialRule =
-    InitialRule { case: 'C', default: Some(Initial::Calculated), allowed: &[Initial::Approx, Initial::Calculated] };
-const CASE_D: InitialRule = InitialRule { case: 'D', default: None, allowed: &[] };
+const CASE_A: InitialRule = InitialRule {
+    case: 'A',
+    default: Some(Initial::Exact),
+    allowed: &[Initial::Exact],
+};
+const CASE_B: InitialRule = InitialRule {
+    case: 'B',
+    default: Some(Initial::Exact),
+    allowed: &[Initial::Exact],
+};
+const CASE_C: InitialRule = InitialRule {
+    case: 'C',
+    default: Some(Initial::Calculated),
+    allowed: &[Initial::Approx, Initial::Calculated],
+};
+const CASE_D: InitialRule = InitialRule {
+    case: 'D',
+    default: None,
+    allowed: &[],
+};
 const CASE_E: InitialRule = InitialRule {
     case: 'E',
     default: Some(Initial::Calculated),
     allowed: &[Initial::Exact, Initial::Approx, Initial::Calculated],
 };
-const CASE_F: InitialRule = InitialRule { case: 'F', default: None, allowed: &[] };
+const CASE_F: InitialRule = InitialRule {
+    case: 'F',
+    default: None,
+    allowed: &[],
+};
 
 /// The causality x variability table of FMI 2.0.4 section 2.2.7: `None` for the combinations
 /// the standard forbids (its cases (a) to (e)), otherwise the `initial` rule (A) to (F).

@@ -8,36 +8,105 @@ mod common;
 
 use model_description::*;
 
-const CAUSALITIES: [&str; 6] = ["parameter", "calculatedParameter", "input", "output", "local", "independent"];
+const CAUSALITIES: [&str; 6] = [
+    "parameter",
+    "calculatedParameter",
+    "input",
+    "output",
+    "local",
+    "independent",
+];
 const VARIABILITIES: [&str; 5] = ["constant", "fixed", "tunable", "discrete", "continuous"];
 const INITIALS: [Option<&str>; 4] = [None, Some("exact"), Some("approx"), Some("calculated")];
 
 /// The legal combinations, as printed in the standard: (variability, causality, case,
 /// default initial, allowed initial values).
-type Cell = (&'static str, &'static str, char, Option<&'static str>, &'static [&'static str]);
+type Cell = (
+    &'static str,
+    &'static str,
+    char,
+    Option<&'static str>,
+    &'static [&'static str],
+);
 
 const LEGAL: &[Cell] = &[
     ("constant", "output", 'A', Some("exact"), &["exact"]),
     ("constant", "local", 'A', Some("exact"), &["exact"]),
     ("fixed", "parameter", 'B', Some("exact"), &["exact"]),
     ("tunable", "parameter", 'B', Some("exact"), &["exact"]),
-    ("fixed", "calculatedParameter", 'C', Some("calculated"), &["approx", "calculated"]),
-    ("tunable", "calculatedParameter", 'C', Some("calculated"), &["approx", "calculated"]),
-    ("fixed", "local", 'C', Some("calculated"), &["approx", "calculated"]),
-    ("tunable", "local", 'C', Some("calculated"), &["approx", "calculated"]),
+    (
+        "fixed",
+        "calculatedParameter",
+        'C',
+        Some("calculated"),
+        &["approx", "calculated"],
+    ),
+    (
+        "tunable",
+        "calculatedParameter",
+        'C',
+        Some("calculated"),
+        &["approx", "calculated"],
+    ),
+    (
+        "fixed",
+        "local",
+        'C',
+        Some("calculated"),
+        &["approx", "calculated"],
+    ),
+    (
+        "tunable",
+        "local",
+        'C',
+        Some("calculated"),
+        &["approx", "calculated"],
+    ),
     ("discrete", "input", 'D', None, &[]),
     ("continuous", "input", 'D', None, &[]),
-    ("discrete", "output", 'E', Some("calculated"), &["exact", "approx", "calculated"]),
-    ("continuous", "output", 'E', Some("calculated"), &["exact", "approx", "calculated"]),
-    ("discrete", "local", 'E', Some("calculated"), &["exact", "approx", "calculated"]),
-    ("continuous", "local", 'E', Some("calculated"), &["exact", "approx", "calculated"]),
+    (
+        "discrete",
+        "output",
+        'E',
+        Some("calculated"),
+        &["exact", "approx", "calculated"],
+    ),
+    (
+        "continuous",
+        "output",
+        'E',
+        Some("calculated"),
+        &["exact", "approx", "calculated"],
+    ),
+    (
+        "discrete",
+        "local",
+        'E',
+        Some("calculated"),
+        &["exact", "approx", "calculated"],
+    ),
+    (
+        "continuous",
+        "local",
+        'E',
+        Some("calculated"),
+        &["exact", "approx", "calculated"],
+    ),
     ("continuous", "independent", 'F', None, &[]),
 ];
 
 /// A one-variable description read from XML (so the attribute spellings are exercised
 /// too), with its model structure derived.
-fn model(name: &str, causality: &str, variability: &str, initial: Option<&str>, start: bool) -> ModelDescription {
-    let initial = initial.map(|i| format!(" initial=\"{i}\"")).unwrap_or_default();
+fn model(
+    name: &str,
+    causality: &str,
+    variability: &str,
+    initial: Option<&str>,
+    start: bool,
+) -> ModelDescription {
+    let initial = initial
+        .map(|i| format!(" initial=\"{i}\""))
+        .unwrap_or_default();
     let start = if start { " start=\"0.5\"" } else { "" };
     let xml = format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
@@ -56,8 +125,14 @@ fn model(name: &str, causality: &str, variability: &str, initial: Option<&str>, 
     md
 }
 
-fn legal_cell(causality: &str, variability: &str) -> Option<(char, Option<&'static str>, &'static [&'static str])> {
-    LEGAL.iter().find(|(v, c, ..)| *v == variability && *c == causality).map(|&(_, _, case, d, a)| (case, d, a))
+fn legal_cell(
+    causality: &str,
+    variability: &str,
+) -> Option<(char, Option<&'static str>, &'static [&'static str])> {
+    LEGAL
+        .iter()
+        .find(|(v, c, ..)| *v == variability && *c == causality)
+        .map(|&(_, _, case, d, a)| (case, d, a))
 }
 
 /// Whether the standard requires a start value, given the initial in force.
@@ -73,7 +148,8 @@ fn every_cell_of_the_table() {
             for i in INITIALS {
                 let name = format!("v_{c}_{v}_{}", i.unwrap_or("none"));
                 let cell = legal_cell(c, v);
-                let allowed = cell.is_some_and(|(_, _, allowed)| i.is_none_or(|i| allowed.contains(&i)));
+                let allowed =
+                    cell.is_some_and(|(_, _, allowed)| i.is_none_or(|i| allowed.contains(&i)));
                 let in_force = match cell {
                     Some((_, default, _)) if allowed => i.or(default),
                     Some((_, default, _)) => default,
@@ -131,9 +207,16 @@ fn crate_table_matches_the_standard() {
                     let ours = ours.unwrap_or_else(|| panic!("{c}/{v} must be legal"));
                     assert_eq!(ours.case, case);
                     assert_eq!(ours.default, default.map(serde_plain::<Initial>));
-                    assert_eq!(ours.allowed, allowed.iter().map(|a| serde_plain::<Initial>(a)).collect::<Vec<_>>());
+                    assert_eq!(
+                        ours.allowed,
+                        allowed
+                            .iter()
+                            .map(|a| serde_plain::<Initial>(a))
+                            .collect::<Vec<_>>()
+                    );
                     // effective_initial gives the default when the attribute is absent.
-                    let var = ScalarVariable::new("x", 0, common::real(None)).with(parse_c(c), parse_v(v));
+                    let var = ScalarVariable::new("x", 0, common::real(None))
+                        .with(parse_c(c), parse_v(v));
                     assert_eq!(var.effective_initial(), ours.default);
                 }
             }
@@ -153,7 +236,10 @@ fn start_rules_over_the_legal_cells() {
             let in_force = i.or(default);
             let needed = needs_start(c, v, in_force);
             let forbidden = in_force == Some("calculated") || c == "independent";
-            assert!(!(needed && forbidden), "the standard never both requires and forbids: {c}/{v}/{i:?}");
+            assert!(
+                !(needed && forbidden),
+                "the standard never both requires and forbids: {c}/{v}/{i:?}"
+            );
             let name = format!("s_{c}_{v}_{}", i.unwrap_or("none"));
             if needed {
                 let violations = model(&name, c, v, i, false).validate().unwrap_err();

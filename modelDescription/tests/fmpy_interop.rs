@@ -43,11 +43,23 @@ fn python() -> PathBuf {
 
 /// FMPy's verdict per file name ("OK" or "REJECTED ...").
 fn fmpy_verdicts(dir: &Path) -> Vec<(String, String)> {
-    let out = Command::new(python()).arg("-c").arg(SCRIPT).arg(dir).output().expect("run Python (set FMPY_PYTHON)");
-    assert!(out.status.success(), "FMPy script failed: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(python())
+        .arg("-c")
+        .arg(SCRIPT)
+        .arg(dir)
+        .output()
+        .expect("run Python (set FMPY_PYTHON)");
+    assert!(
+        out.status.success(),
+        "FMPy script failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout)
         .lines()
-        .filter_map(|l| l.split_once(' ').map(|(n, v)| (n.to_string(), v.to_string())))
+        .filter_map(|l| {
+            l.split_once(' ')
+                .map(|(n, v)| (n.to_string(), v.to_string()))
+        })
         .collect()
 }
 
@@ -63,8 +75,17 @@ fn scratch(name: &str) -> PathBuf {
 fn fmpy_accepts_what_we_write() {
     let dir = scratch("accept");
     let mut samples = vec![("rich".to_string(), rich_description())];
-    for name in ["full", "bouncing_ball", "dahlquist", "feedthrough", "openmodelica_style"] {
-        samples.push((name.to_string(), ModelDescription::from_xml(&data(&format!("{name}.xml"))).unwrap()));
+    for name in [
+        "full",
+        "bouncing_ball",
+        "dahlquist",
+        "feedthrough",
+        "openmodelica_style",
+    ] {
+        samples.push((
+            name.to_string(),
+            ModelDescription::from_xml(&data(&format!("{name}.xml"))).unwrap(),
+        ));
     }
     for (name, md) in &samples {
         assert_eq!(md.validate(), Ok(()), "{name}");
@@ -82,17 +103,39 @@ fn fmpy_accepts_what_we_write() {
 #[ignore = "needs Python with fmpy and lxml; run with --ignored"]
 fn fmpy_agrees_on_the_causality_table() {
     let dir = scratch("table");
-    let causalities = [Causality::Parameter, Causality::CalculatedParameter, Causality::Input, Causality::Output, Causality::Local, Causality::Independent];
-    let variabilities = [Variability::Constant, Variability::Fixed, Variability::Tunable, Variability::Discrete, Variability::Continuous];
-    let initials = [None, Some(Initial::Exact), Some(Initial::Approx), Some(Initial::Calculated)];
+    let causalities = [
+        Causality::Parameter,
+        Causality::CalculatedParameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::Local,
+        Causality::Independent,
+    ];
+    let variabilities = [
+        Variability::Constant,
+        Variability::Fixed,
+        Variability::Tunable,
+        Variability::Discrete,
+        Variability::Continuous,
+    ];
+    let initials = [
+        None,
+        Some(Initial::Exact),
+        Some(Initial::Approx),
+        Some(Initial::Calculated),
+    ];
     let mut ours = std::collections::BTreeMap::new();
     for c in causalities {
         for v in variabilities {
             for (k, i) in initials.iter().enumerate() {
                 let name = format!("c{}_v{}_i{k}", c as u8, v as u8);
-                let mut var = ScalarVariable::new(name.clone(), 1, common::real(None)).with(c, v).with_initial(*i);
+                let mut var = ScalarVariable::new(name.clone(), 1, common::real(None))
+                    .with(c, v)
+                    .with_initial(*i);
                 let in_force = var.effective_initial();
-                if matches!(in_force, Some(Initial::Exact | Initial::Approx)) || c == Causality::Input {
+                if matches!(in_force, Some(Initial::Exact | Initial::Approx))
+                    || c == Causality::Input
+                {
                     var.kind = common::real(Some(0.5));
                 }
                 let md = around(vec![var]);
@@ -115,11 +158,21 @@ fn fmpy_agrees_on_the_causality_table() {
     let input = Causality::Input as u8;
     let unexpected: Vec<String> = disagreements
         .iter()
-        .filter(|d| !(d.starts_with(&format!("c{input}_v{}_i1", Variability::Discrete as u8)) || d.starts_with(&format!("c{input}_v{}_i1", Variability::Continuous as u8))))
+        .filter(|d| {
+            !(d.starts_with(&format!("c{input}_v{}_i1", Variability::Discrete as u8))
+                || d.starts_with(&format!("c{input}_v{}_i1", Variability::Continuous as u8)))
+        })
         .cloned()
         .collect();
     eprintln!("cells where FMPy and we disagree: {disagreements:#?}");
-    assert_eq!(disagreements.len(), 2, "the two input cells with initial=\"exact\" are expected: {disagreements:#?}");
-    assert!(unexpected.is_empty(), "unexpected disagreements with FMPy: {unexpected:#?}\nall: {disagreements:#?}");
+    assert_eq!(
+        disagreements.len(),
+        2,
+        "the two input cells with initial=\"exact\" are expected: {disagreements:#?}"
+    );
+    assert!(
+        unexpected.is_empty(),
+        "unexpected disagreements with FMPy: {unexpected:#?}\nall: {disagreements:#?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

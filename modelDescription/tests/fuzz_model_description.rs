@@ -15,11 +15,22 @@ use std::cell::Cell;
 
 fn seeds() -> Vec<Vec<u8>> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
-    let mut s: Vec<Vec<u8>> = ["dahlquist.xml", "full.xml", "bouncing_ball.xml", "feedthrough.xml", "openmodelica_style.xml"]
-        .iter()
-        .map(|f| std::fs::read(dir.join(f)).unwrap())
-        .collect();
-    s.extend(corpus("model_description").into_iter().filter(|(n, _)| n.starts_with("good_")).map(|(_, b)| b));
+    let mut s: Vec<Vec<u8>> = [
+        "dahlquist.xml",
+        "full.xml",
+        "bouncing_ball.xml",
+        "feedthrough.xml",
+        "openmodelica_style.xml",
+    ]
+    .iter()
+    .map(|f| std::fs::read(dir.join(f)).unwrap())
+    .collect();
+    s.extend(
+        corpus("model_description")
+            .into_iter()
+            .filter(|(n, _)| n.starts_with("good_"))
+            .map(|(_, b)| b),
+    );
     s
 }
 
@@ -39,7 +50,8 @@ fn exercise(bytes: &[u8]) -> bool {
             let again = ModelDescription::from_xml(&xml);
             if valid {
                 // A valid description must survive its own writer.
-                let again = again.unwrap_or_else(|e| panic!("written description does not read back: {e}"));
+                let again =
+                    again.unwrap_or_else(|e| panic!("written description does not read back: {e}"));
                 assert_eq!(again.model_variables.len(), md.model_variables.len());
             }
             valid
@@ -66,7 +78,10 @@ fn mutated_descriptions_never_panic() {
     let (accepted, total) = (accepted.get(), total.get());
     println!("{total} mutated descriptions: {accepted} still valid, {} refused with typed errors, no panic", total - accepted);
     assert_eq!(total as u32, mutations::CASES);
-    assert!(accepted > 0 && accepted < total, "the mutations should break some but not all files");
+    assert!(
+        accepted > 0 && accepted < total,
+        "the mutations should break some but not all files"
+    );
 }
 
 #[test]
@@ -76,7 +91,11 @@ fn corpus_replays_as_labelled() {
     for (name, bytes) in &files {
         let ok = exercise(bytes);
         if name.starts_with("good_") {
-            assert!(ok, "{name} should be read and valid: {:?}", ModelDescription::from_bytes(bytes).map(|m| m.validate()));
+            assert!(
+                ok,
+                "{name} should be read and valid: {:?}",
+                ModelDescription::from_bytes(bytes).map(|m| m.validate())
+            );
         } else {
             assert!(!ok, "{name} should be refused");
         }

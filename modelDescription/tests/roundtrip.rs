@@ -19,19 +19,38 @@ fn rich_description_is_valid_and_round_trips() {
 
 #[test]
 fn reals_round_trip_bit_for_bit() {
-    let values = [0.1, 1.0 / 3.0, -0.0, 5e-324, f64::MAX, -f64::MIN_POSITIVE, 299_792_458.0, 1e21, 1e-7, 0.1 + 0.2];
+    let values = [
+        0.1,
+        1.0 / 3.0,
+        -0.0,
+        5e-324,
+        f64::MAX,
+        -f64::MIN_POSITIVE,
+        299_792_458.0,
+        1e21,
+        1e-7,
+        0.1 + 0.2,
+    ];
     let vars = values
         .iter()
         .enumerate()
         .map(|(i, &x)| {
-            ScalarVariable::new(format!("p{i}"), i as u32, common::real(Some(x))).with(Causality::Parameter, Variability::Fixed)
+            ScalarVariable::new(format!("p{i}"), i as u32, common::real(Some(x)))
+                .with(Causality::Parameter, Variability::Fixed)
         })
         .collect();
     let md = common::around(vars);
     let back = ModelDescription::from_xml(&md.to_xml()).unwrap();
     for (v, &x) in back.model_variables.iter().zip(&values) {
-        let VariableKind::Real(a) = &v.kind else { panic!("{} is not Real", v.name) };
-        assert_eq!(a.start.map(f64::to_bits), Some(x.to_bits()), "{}: {x:?}", v.name);
+        let VariableKind::Real(a) = &v.kind else {
+            panic!("{} is not Real", v.name)
+        };
+        assert_eq!(
+            a.start.map(f64::to_bits),
+            Some(x.to_bits()),
+            "{}: {x:?}",
+            v.name
+        );
     }
 }
 
@@ -90,10 +109,29 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
         })
     };
     let opt_int = |rng: &mut Rng| rng.chance(50).then(|| rng.next() as i32);
-    let causalities = [Causality::Parameter, Causality::CalculatedParameter, Causality::Input, Causality::Output, Causality::Local, Causality::Independent];
-    let variabilities = [Variability::Constant, Variability::Fixed, Variability::Tunable, Variability::Discrete, Variability::Continuous];
+    let causalities = [
+        Causality::Parameter,
+        Causality::CalculatedParameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::Local,
+        Causality::Independent,
+    ];
+    let variabilities = [
+        Variability::Constant,
+        Variability::Fixed,
+        Variability::Tunable,
+        Variability::Discrete,
+        Variability::Continuous,
+    ];
     let initials = [Initial::Exact, Initial::Approx, Initial::Calculated];
-    let kinds = [DependencyKind::Dependent, DependencyKind::Constant, DependencyKind::Fixed, DependencyKind::Tunable, DependencyKind::Discrete];
+    let kinds = [
+        DependencyKind::Dependent,
+        DependencyKind::Constant,
+        DependencyKind::Fixed,
+        DependencyKind::Tunable,
+        DependencyKind::Discrete,
+    ];
     let n = rng.below(30) as usize;
     let mut vars = Vec::with_capacity(n);
     for _ in 0..n {
@@ -119,8 +157,14 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
                 max: opt_int(rng),
                 start: opt_int(rng),
             }),
-            2 => VariableKind::Boolean { declared_type: opt_text(rng), start: rng.chance(50).then(|| rng.chance(50)) },
-            3 => VariableKind::String { declared_type: opt_text(rng), start: opt_text(rng) },
+            2 => VariableKind::Boolean {
+                declared_type: opt_text(rng),
+                start: rng.chance(50).then(|| rng.chance(50)),
+            },
+            3 => VariableKind::String {
+                declared_type: opt_text(rng),
+                start: opt_text(rng),
+            },
             _ => VariableKind::Enumeration(EnumerationAttributes {
                 declared_type: rng.text(),
                 quantity: opt_text(rng),
@@ -143,13 +187,27 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
     let unknowns = |rng: &mut Rng| -> Vec<Unknown> {
         (0..rng.below(5))
             .map(|_| {
-                let deps: Option<Vec<u32>> = rng.chance(50).then(|| (0..rng.below(4)).map(|_| rng.next() as u32).collect());
-                let dependencies_kind = rng.chance(50).then(|| (0..rng.below(4)).map(|_| kinds[rng.below(5) as usize]).collect());
-                Unknown { index: rng.next() as u32, dependencies: deps, dependencies_kind }
+                let deps: Option<Vec<u32>> = rng
+                    .chance(50)
+                    .then(|| (0..rng.below(4)).map(|_| rng.next() as u32).collect());
+                let dependencies_kind = rng.chance(50).then(|| {
+                    (0..rng.below(4))
+                        .map(|_| kinds[rng.below(5) as usize])
+                        .collect()
+                });
+                Unknown {
+                    index: rng.next() as u32,
+                    dependencies: deps,
+                    dependencies_kind,
+                }
             })
             .collect()
     };
-    let model_structure = ModelStructure { outputs: unknowns(rng), derivatives: unknowns(rng), initial_unknowns: unknowns(rng) };
+    let model_structure = ModelStructure {
+        outputs: unknowns(rng),
+        derivatives: unknowns(rng),
+        initial_unknowns: unknowns(rng),
+    };
     ModelDescription {
         fmi_version: rng.text(),
         model_name: rng.text(),
@@ -161,7 +219,13 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
         license: opt_text(rng),
         generation_tool: opt_text(rng),
         generation_date_and_time: opt_text(rng),
-        variable_naming_convention: rng.chance(50).then(|| if rng.chance(50) { NamingConvention::Flat } else { NamingConvention::Structured }),
+        variable_naming_convention: rng.chance(50).then(|| {
+            if rng.chance(50) {
+                NamingConvention::Flat
+            } else {
+                NamingConvention::Structured
+            }
+        }),
         number_of_event_indicators: rng.chance(50).then(|| rng.next() as u32),
         model_exchange: rng.chance(50).then(|| ModelExchange {
             model_identifier: rng.text(),
@@ -204,7 +268,11 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
                     offset: if rng.chance(50) { 0.0 } else { rng.finite() },
                 }),
                 display_units: (0..rng.below(3))
-                    .map(|_| DisplayUnit { name: rng.text(), factor: if rng.chance(30) { 1.0 } else { rng.finite() }, offset: rng.finite() })
+                    .map(|_| DisplayUnit {
+                        name: rng.text(),
+                        factor: if rng.chance(30) { 1.0 } else { rng.finite() },
+                        offset: rng.finite(),
+                    })
                     .collect(),
             })
             .collect(),
@@ -223,19 +291,32 @@ fn random_description(rng: &mut Rng) -> ModelDescription {
                         nominal: opt_real(rng),
                         unbounded: rng.chance(50),
                     },
-                    1 => SimpleTypeKind::Integer { quantity: opt_text(rng), min: opt_int(rng), max: opt_int(rng) },
+                    1 => SimpleTypeKind::Integer {
+                        quantity: opt_text(rng),
+                        min: opt_int(rng),
+                        max: opt_int(rng),
+                    },
                     2 => SimpleTypeKind::Boolean,
                     3 => SimpleTypeKind::String,
                     _ => SimpleTypeKind::Enumeration {
                         quantity: opt_text(rng),
                         items: (0..1 + rng.below(3))
-                            .map(|_| EnumItem { name: rng.text(), value: rng.next() as i32, description: opt_text(rng) })
+                            .map(|_| EnumItem {
+                                name: rng.text(),
+                                value: rng.next() as i32,
+                                description: opt_text(rng),
+                            })
                             .collect(),
                     },
                 },
             })
             .collect(),
-        log_categories: (0..rng.below(3)).map(|_| Category { name: rng.text(), description: opt_text(rng) }).collect(),
+        log_categories: (0..rng.below(3))
+            .map(|_| Category {
+                name: rng.text(),
+                description: opt_text(rng),
+            })
+            .collect(),
         default_experiment: rng.chance(50).then(|| DefaultExperiment {
             start_time: opt_real(rng),
             stop_time: opt_real(rng),

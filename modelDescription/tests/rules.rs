@@ -10,7 +10,10 @@ use common::{around, real, rich_description};
 use model_description::*;
 
 fn var<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut ScalarVariable {
-    md.model_variables.iter_mut().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"))
+    md.model_variables
+        .iter_mut()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 fn real_attrs<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut RealAttributes {
@@ -38,9 +41,16 @@ fn one(md: &ModelDescription, rule: Rule, variable: &str) -> RuleViolation {
     assert_eq!(violations.len(), 1, "{violations:#?}");
     let v = violations.remove(0);
     assert_eq!(v.variable.as_deref(), Some(variable), "{v:?}");
-    assert!(v.message.contains(&format!("`{variable}`")), "message must name the variable: {}", v.message);
+    assert!(
+        v.message.contains(&format!("`{variable}`")),
+        "message must name the variable: {}",
+        v.message
+    );
     let shown = v.to_string();
-    assert!(shown.contains(&format!("[{rule}]")) && shown.contains(variable), "Display: {shown}");
+    assert!(
+        shown.contains(&format!("[{rule}]")) && shown.contains(variable),
+        "Display: {shown}"
+    );
     v
 }
 
@@ -50,7 +60,11 @@ fn general(md: &ModelDescription, rule: Rule, needle: &str) -> RuleViolation {
     assert_eq!(violations.len(), 1, "{violations:#?}");
     let v = violations.remove(0);
     assert_eq!(v.variable, None);
-    assert!(v.message.contains(needle), "{:?} must contain {needle:?}", v.message);
+    assert!(
+        v.message.contains(needle),
+        "{:?} must contain {needle:?}",
+        v.message
+    );
     v
 }
 
@@ -80,7 +94,12 @@ fn header_rules() {
     general(&md, Rule::ModelIdentifier, "1 bad-id");
 
     let mut md = rich_description();
-    md.default_experiment = Some(DefaultExperiment { start_time: Some(2.0), stop_time: Some(1.0), tolerance: Some(0.0), step_size: Some(f64::NAN) });
+    md.default_experiment = Some(DefaultExperiment {
+        start_time: Some(2.0),
+        stop_time: Some(1.0),
+        tolerance: Some(0.0),
+        step_size: Some(f64::NAN),
+    });
     let v = only(&md, Rule::DefaultExperiment);
     assert_eq!(v.len(), 3, "{v:#?}");
 }
@@ -93,7 +112,9 @@ fn duplicate_definitions() {
     general(&md, Rule::DuplicateDefinition, "unit \"s\"");
 
     let mut md = rich_description();
-    md.unit_definitions[1].display_units.push(DisplayUnit::new("kN"));
+    md.unit_definitions[1]
+        .display_units
+        .push(DisplayUnit::new("kN"));
     general(&md, Rule::DuplicateDefinition, "kN");
 
     let mut md = rich_description();
@@ -103,17 +124,27 @@ fn duplicate_definitions() {
 
     let mut md = rich_description();
     md.type_definitions[2].name = "x".into();
-    var(&mut md, "on").kind = VariableKind::Boolean { declared_type: Some("x".into()), start: Some(true) };
+    var(&mut md, "on").kind = VariableKind::Boolean {
+        declared_type: Some("x".into()),
+        start: Some(true),
+    };
     general(&md, Rule::DuplicateDefinition, "name of a variable");
 
     let mut md = rich_description();
     if let SimpleTypeKind::Enumeration { items, .. } = &mut md.type_definitions[4].kind {
-        items.push(EnumItem { name: "again".into(), value: 1, description: None });
+        items.push(EnumItem {
+            name: "again".into(),
+            value: 1,
+            description: None,
+        });
     }
     general(&md, Rule::DuplicateDefinition, "same value 1");
 
     let mut md = rich_description();
-    md.log_categories.push(Category { name: "logAll".into(), description: None });
+    md.log_categories.push(Category {
+        name: "logAll".into(),
+        description: None,
+    });
     general(&md, Rule::DuplicateDefinition, "logAll");
 }
 
@@ -129,7 +160,11 @@ fn names_must_be_non_empty_unique_and_structured() {
         ScalarVariable::new("x", 1, real(Some(2.0))).with(Causality::Parameter, Variability::Fixed),
     ];
     let v = one(&around(vars), Rule::DuplicateName, "x");
-    assert!(v.message.contains("index 2") && v.message.contains("first at index 1"), "{}", v.message);
+    assert!(
+        v.message.contains("index 2") && v.message.contains("first at index 1"),
+        "{}",
+        v.message
+    );
 
     let vars = vec![ScalarVariable::new("two\nlines", 0, real(None))];
     let v = one(&around(vars), Rule::FlatName, "two\nlines");
@@ -137,7 +172,11 @@ fn names_must_be_non_empty_unique_and_structured() {
 
     let vars = vec![ScalarVariable::new("Fx[1, 2]", 0, real(None))];
     let mut md = around(vars);
-    assert_eq!(md.validate(), Ok(()), "any non-empty name is fine under the flat convention");
+    assert_eq!(
+        md.validate(),
+        Ok(()),
+        "any non-empty name is fine under the flat convention"
+    );
     md.variable_naming_convention = Some(NamingConvention::Structured);
     let v = one(&md, Rule::StructuredName, "Fx[1, 2]");
     assert!(v.message.contains("character 6"), "{}", v.message);
@@ -145,10 +184,17 @@ fn names_must_be_non_empty_unique_and_structured() {
 
 #[test]
 fn independent_variable_rules() {
-    let t = |name: &str| ScalarVariable::new(name, 0, real(None)).with(Causality::Independent, Variability::Continuous);
+    let t = |name: &str| {
+        ScalarVariable::new(name, 0, real(None))
+            .with(Causality::Independent, Variability::Continuous)
+    };
     let mut second = t("t2");
     second.value_reference = 1;
-    let v = one(&around(vec![t("t1"), second]), Rule::IndependentVariable, "t2");
+    let v = one(
+        &around(vec![t("t1"), second]),
+        Rule::IndependentVariable,
+        "t2",
+    );
     assert!(v.message.contains("`t1`"), "{}", v.message);
 
     let mut with_start = t("time");
@@ -159,14 +205,21 @@ fn independent_variable_rules() {
         .with(Causality::Independent, Variability::Continuous);
     let violations = around(vec![integer]).validate().unwrap_err();
     let rules: BTreeSet<Rule> = violations.iter().map(|v| v.rule).collect();
-    assert_eq!(rules, BTreeSet::from([Rule::IndependentVariable, Rule::ContinuousNotReal]), "{violations:#?}");
+    assert_eq!(
+        rules,
+        BTreeSet::from([Rule::IndependentVariable, Rule::ContinuousNotReal]),
+        "{violations:#?}"
+    );
 }
 
 #[test]
 fn start_rules_named_in_the_brief() {
     // A constant needs a start value.
     let mut md = rich_description();
-    var(&mut md, "empty").kind = VariableKind::String { declared_type: None, start: None };
+    var(&mut md, "empty").kind = VariableKind::String {
+        declared_type: None,
+        start: None,
+    };
     let v = one(&md, Rule::StartRequired, "empty");
     assert!(v.message.contains("constant"), "{}", v.message);
     // An input needs a start value.
@@ -201,7 +254,11 @@ fn only_real_can_be_continuous() {
       <ModelStructure/></fmiModelDescription>"#;
     let md = ModelDescription::from_xml(xml).unwrap();
     let v = one(&md, Rule::ContinuousNotReal, "b");
-    assert!(v.message.contains("defaults to continuous"), "{}", v.message);
+    assert!(
+        v.message.contains("defaults to continuous"),
+        "{}",
+        v.message
+    );
 }
 
 #[test]
@@ -215,7 +272,12 @@ fn units_must_be_declared() {
     real_attrs(&mut md, "x").unit = Some("N".into());
     real_attrs(&mut md, "x").display_unit = Some("lbf".into());
     let v = one(&md, Rule::UndeclaredDisplayUnit, "x");
-    assert!(v.message.contains("\"lbf\" is not a DisplayUnit of its unit \"N\""), "{}", v.message);
+    assert!(
+        v.message
+            .contains("\"lbf\" is not a DisplayUnit of its unit \"N\""),
+        "{}",
+        v.message
+    );
 
     // Display unit of the unit inherited from the declared type is accepted.
     let mut md = rich_description();
@@ -229,7 +291,12 @@ fn units_must_be_declared() {
     }
     real_attrs(&mut md, "Fx[1,12]").display_unit = None;
     let violations = md.validate().unwrap_err();
-    assert!(violations.iter().any(|v| v.rule == Rule::UndeclaredUnit && v.message.contains("parsec")), "{violations:#?}");
+    assert!(
+        violations
+            .iter()
+            .any(|v| v.rule == Rule::UndeclaredUnit && v.message.contains("parsec")),
+        "{violations:#?}"
+    );
 }
 
 #[test]
@@ -241,7 +308,11 @@ fn declared_types_must_exist_and_match() {
     let mut md = rich_description();
     real_attrs(&mut md, "x").declared_type = Some("Count".into());
     let v = one(&md, Rule::DeclaredTypeMismatch, "x");
-    assert!(v.message.contains("Integer") && v.message.contains("Real"), "{}", v.message);
+    assert!(
+        v.message.contains("Integer") && v.message.contains("Real"),
+        "{}",
+        v.message
+    );
 
     let mut md = rich_description();
     if let VariableKind::Enumeration(a) = &mut var(&mut md, "mode").kind {
@@ -267,14 +338,22 @@ fn value_reference_aliases() {
 
     // Two inputs cannot share storage.
     let mut vars = vec![
-        ScalarVariable::new("u1", 3, real(Some(0.0))).with(Causality::Input, Variability::Continuous),
-        ScalarVariable::new("u2", 3, real(Some(0.0))).with(Causality::Input, Variability::Continuous),
+        ScalarVariable::new("u1", 3, real(Some(0.0)))
+            .with(Causality::Input, Variability::Continuous),
+        ScalarVariable::new("u2", 3, real(Some(0.0)))
+            .with(Causality::Input, Variability::Continuous),
     ];
     let v = one(&around(vars.clone()), Rule::ValueReferenceAlias, "u2");
-    assert!(v.message.contains("`u1`") && v.message.contains("valueReference 3"), "{}", v.message);
+    assert!(
+        v.message.contains("`u1`") && v.message.contains("valueReference 3"),
+        "{}",
+        v.message
+    );
 
     // Nor an input and a parameter.
-    vars[1] = vars[1].clone().with(Causality::Parameter, Variability::Tunable);
+    vars[1] = vars[1]
+        .clone()
+        .with(Causality::Parameter, Variability::Tunable);
     one(&around(vars), Rule::ValueReferenceAlias, "u2");
 
     // Enumeration shares Integer's value references.
@@ -299,7 +378,12 @@ fn bounds() {
     (a.min, a.max) = (Some(1.0), Some(0.0));
     a.start = Some(0.5);
     let violations = md.validate().unwrap_err();
-    assert!(violations.iter().any(|v| v.rule == Rule::MinGreaterThanMax && v.message.contains("`Fx[1,12]`")), "{violations:#?}");
+    assert!(
+        violations
+            .iter()
+            .any(|v| v.rule == Rule::MinGreaterThanMax && v.message.contains("`Fx[1,12]`")),
+        "{violations:#?}"
+    );
 
     let mut md = rich_description();
     real_attrs(&mut md, "Fx[1,12]").start = Some(2e6);
@@ -334,7 +418,10 @@ fn nan_and_infinite_values() {
     assert!(v.message.contains("start is infinite"));
 
     // Infinite bounds are meaningful and accepted.
-    let md = ModelDescription::from_xml(&xml.replace("start=\"NaN\"", "start=\"1\" min=\"-INF\" max=\"INF\"")).unwrap();
+    let md = ModelDescription::from_xml(
+        &xml.replace("start=\"NaN\"", "start=\"1\" min=\"-INF\" max=\"INF\""),
+    )
+    .unwrap();
     assert_eq!(md.validate(), Ok(()));
 }
 
@@ -350,7 +437,12 @@ fn enumeration_values_must_be_items() {
 
 #[test]
 fn derivative_attribute() {
-    for (target, needle) in [(0, "outside"), (99, "outside"), (4, "itself"), (7, "Integer")] {
+    for (target, needle) in [
+        (0, "outside"),
+        (99, "outside"),
+        (4, "itself"),
+        (7, "Integer"),
+    ] {
         let mut md = rich_description();
         real_attrs(&mut md, "der(x)").derivative = Some(target);
         // Keep the structure as written: only the attribute is wrong.
@@ -374,7 +466,11 @@ fn outputs_list_exactly_the_outputs_in_order() {
     let mut md = rich_description();
     md.model_structure.outputs.push(Unknown::new(5)); // wing.semi_span, a parameter
     let v = one(&md, Rule::Outputs, "wing.semi_span");
-    assert!(v.message.contains("causality is parameter"), "{}", v.message);
+    assert!(
+        v.message.contains("causality is parameter"),
+        "{}",
+        v.message
+    );
 
     let mut md = rich_description();
     let again = md.model_structure.outputs[0].clone();
@@ -386,7 +482,11 @@ fn outputs_list_exactly_the_outputs_in_order() {
     md.model_structure.outputs.swap(0, 2);
     let v = only(&md, Rule::Outputs);
     assert_eq!(v.len(), 1);
-    assert!(v[0].message.contains("not in the order"), "{}", v[0].message);
+    assert!(
+        v[0].message.contains("not in the order"),
+        "{}",
+        v[0].message
+    );
 }
 
 #[test]
@@ -394,7 +494,11 @@ fn derivatives_point_at_derivatives() {
     let mut md = rich_description();
     md.model_structure.derivatives.push(Unknown::new(3)); // x: no derivative attribute
     let v = one(&md, Rule::Derivatives, "x");
-    assert!(v.message.contains("no derivative attribute"), "{}", v.message);
+    assert!(
+        v.message.contains("no derivative attribute"),
+        "{}",
+        v.message
+    );
 
     let mut md = rich_description();
     let again = md.model_structure.derivatives[0].clone();
@@ -413,12 +517,20 @@ fn initial_unknowns_exactly_the_required_set_ascending() {
     md.model_structure.initial_unknowns.push(Unknown::new(3)); // x: output with initial exact
     md.model_structure.initial_unknowns.sort_by_key(|u| u.index);
     let v = one(&md, Rule::InitialUnknowns, "x");
-    assert!(v.message.contains("not an initial unknown"), "{}", v.message);
+    assert!(
+        v.message.contains("not an initial unknown"),
+        "{}",
+        v.message
+    );
 
     let mut md = rich_description();
     md.model_structure.initial_unknowns.reverse();
     let v = only(&md, Rule::InitialUnknowns);
-    assert!(v.iter().all(|v| v.message.contains("not strictly ascending")), "{v:#?}");
+    assert!(
+        v.iter()
+            .all(|v| v.message.contains("not strictly ascending")),
+        "{v:#?}"
+    );
 
     // A state with initial approx becomes an initial unknown; so does its derivative.
     let mut md = rich_description();
@@ -437,7 +549,11 @@ fn indices_and_dependencies_in_range() {
 
     let mut md = rich_description();
     md.model_structure.initial_unknowns.push(Unknown::new(14));
-    general(&md, Rule::IndexOutOfRange, "Unknown index 14 is outside 1..=13");
+    general(
+        &md,
+        Rule::IndexOutOfRange,
+        "Unknown index 14 is outside 1..=13",
+    );
 
     let mut md = rich_description();
     md.model_structure.outputs[1].dependencies = Some(vec![2, 14]);
@@ -466,8 +582,21 @@ fn all_violations_are_reported_at_once() {
     md.model_structure.outputs.clear();
     let violations = md.validate().unwrap_err();
     let rules: Vec<Rule> = violations.iter().map(|v| v.rule).collect();
-    for rule in [Rule::FmiVersion, Rule::UndeclaredUnit, Rule::CausalityVariability, Rule::DuplicateName, Rule::Outputs] {
+    for rule in [
+        Rule::FmiVersion,
+        Rule::UndeclaredUnit,
+        Rule::CausalityVariability,
+        Rule::DuplicateName,
+        Rule::Outputs,
+    ] {
         assert!(rules.contains(&rule), "{rule} missing from {violations:#?}");
     }
-    assert_eq!(violations.iter().filter(|v| v.rule == Rule::Outputs).count(), 3, "x, off and y are missing from Outputs");
+    assert_eq!(
+        violations
+            .iter()
+            .filter(|v| v.rule == Rule::Outputs)
+            .count(),
+        3,
+        "x, off and y are missing from Outputs"
+    );
 }

@@ -30,20 +30,34 @@ pub struct UnitCrate {
 /// The workspace's unit crates: every package with a `cdylib` target, from `cargo metadata`.
 pub fn discover_units(workspace: &Path) -> Result<Vec<UnitCrate>, PackageError> {
     // cargo reports absolute manifest paths: compare them with the absolute workspace root.
-    let root = workspace.canonicalize().unwrap_or_else(|_| workspace.to_path_buf());
+    let root = workspace
+        .canonicalize()
+        .unwrap_or_else(|_| workspace.to_path_buf());
     let meta = metadata(workspace)?;
     let mut units = Vec::new();
     for pkg in meta["packages"].as_array().into_iter().flatten() {
         for target in pkg["targets"].as_array().into_iter().flatten() {
-            let is_cdylib = target["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib"));
+            let is_cdylib = target["crate_types"]
+                .as_array()
+                .is_some_and(|k| k.iter().any(|k| k == "cdylib"));
             if is_cdylib {
                 let manifest = PathBuf::from(pkg["manifest_path"].as_str().unwrap_or_default());
-                let fixture = manifest.strip_prefix(&root).map(|rel| rel.starts_with("tests")).unwrap_or(false);
+                let fixture = manifest
+                    .strip_prefix(&root)
+                    .map(|rel| rel.starts_with("tests"))
+                    .unwrap_or(false);
                 units.push(UnitCrate {
-                    kind: if fixture { UnitKind::Fixture } else { UnitKind::Product },
+                    kind: if fixture {
+                        UnitKind::Fixture
+                    } else {
+                        UnitKind::Product
+                    },
                     package: pkg["name"].as_str().unwrap_or_default().to_string(),
                     dir: manifest.parent().map(Path::to_path_buf).unwrap_or_default(),
-                    lib_name: target["name"].as_str().unwrap_or_default().replace('-', "_"),
+                    lib_name: target["name"]
+                        .as_str()
+                        .unwrap_or_default()
+                        .replace('-', "_"),
                 });
             }
         }
@@ -59,7 +73,12 @@ pub fn discover_units(workspace: &Path) -> Result<Vec<UnitCrate>, PackageError> 
 pub fn source_files(workspace: &Path, units: &[UnitCrate]) -> Result<Vec<PathBuf>, PackageError> {
     let meta = metadata(workspace)?;
     let packages = meta["packages"].as_array().cloned().unwrap_or_default();
-    let dir_of = |p: &serde_json::Value| PathBuf::from(p["manifest_path"].as_str().unwrap_or_default()).parent().map(Path::to_path_buf).unwrap_or_default();
+    let dir_of = |p: &serde_json::Value| {
+        PathBuf::from(p["manifest_path"].as_str().unwrap_or_default())
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    };
     let mut todo: Vec<PathBuf> = units.iter().map(|u| u.dir.clone()).collect();
     let mut seen = std::collections::HashSet::new();
     let mut files = vec![workspace.join("Cargo.toml"), workspace.join("Cargo.lock")];
@@ -71,7 +90,9 @@ pub fn source_files(workspace: &Path, units: &[UnitCrate]) -> Result<Vec<PathBuf
         for sub in ["src", "resources"] {
             let mut stack = vec![dir.join(sub)];
             while let Some(d) = stack.pop() {
-                let Ok(entries) = std::fs::read_dir(&d) else { continue };
+                let Ok(entries) = std::fs::read_dir(&d) else {
+                    continue;
+                };
                 for e in entries.flatten() {
                     let path = e.path();
                     if path.is_dir() {
@@ -95,14 +116,29 @@ pub fn source_files(workspace: &Path, units: &[UnitCrate]) -> Result<Vec<PathBuf
 
 /// `cargo metadata --no-deps` of the workspace (the workspace's own packages; offline).
 fn metadata(workspace: &Path) -> Result<serde_json::Value, PackageError> {
-    let args = ["metadata", "--format-version", "1", "--no-deps", "--offline"];
+    let args = [
+        "metadata",
+        "--format-version",
+        "1",
+        "--no-deps",
+        "--offline",
+    ];
     let out = Command::new(cargo())
         .args(args)
         .current_dir(workspace)
         .output()
-        .map_err(|e| PackageError::Cargo { args: args.join(" "), why: e.to_string() })?;
+        .map_err(|e| PackageError::Cargo {
+            args: args.join(" "),
+            why: e.to_string(),
+        })?;
     if !out.status.success() {
-        return Err(PackageError::Cargo { args: args.join(" "), why: String::from_utf8_lossy(&out.stderr).into_owned() });
+        return Err(PackageError::Cargo {
+            args: args.join(" "),
+            why: String::from_utf8_lossy(&out.stderr).into_owned(),
+        });
     }
-    serde_json::from_slice(&out.stdout).map_err(|e| PackageError::Cargo { args: args.join(" "), why: format!("unreadable output: {e}") })
+    serde_json::from_slice(&out.stdout).map_err(|e| PackageError::Cargo {
+        args: args.join(" "),
+        why: format!("unreadable output: {e}"),
+    })
 }

@@ -18,58 +18,104 @@ use zip::CompressionMethod;
 /// Reads the model description a unit library carries.
 pub fn embedded_description(library: &Path) -> Result<String, PackageError> {
     // SAFETY: loading runs the library's initialisers; these are this workspace's own units.
-    let lib = unsafe { libloading::Library::new(library) }
-        .map_err(|e| PackageError::Load { path: library.to_path_buf(), why: e.to_string() })?;
+    let lib = unsafe { libloading::Library::new(library) }.map_err(|e| PackageError::Load {
+        path: library.to_path_buf(),
+        why: e.to_string(),
+    })?;
     let symbol = fmi_export::abi::MODEL_DESCRIPTION_SYMBOL;
     // SAFETY: the symbol has the signature `extern "C" fn() -> *const c_char` (export_fmu!).
-    let f: libloading::Symbol<unsafe extern "C" fn() -> *const c_char> = unsafe { lib.get(symbol.as_bytes()) }
-        .map_err(|_| PackageError::NoDescription { path: library.to_path_buf(), symbol })?;
+    let f: libloading::Symbol<unsafe extern "C" fn() -> *const c_char> =
+        unsafe { lib.get(symbol.as_bytes()) }.map_err(|_| PackageError::NoDescription {
+            path: library.to_path_buf(),
+            symbol,
+        })?;
     // SAFETY: the function (export_fmu!) takes no arguments, catches panics, and returns the
     // library's own description or null (handled below); `lib` stays loaded during the call.
     let ptr = unsafe { f() };
     if ptr.is_null() {
-        return Err(PackageError::Description { path: library.to_path_buf(), why: "describing the unit failed".into() });
+        return Err(PackageError::Description {
+            path: library.to_path_buf(),
+            why: "describing the unit failed".into(),
+        });
     }
     // SAFETY: a NUL-terminated string owned by the still-loaded library; copied before unloading.
-    let xml = unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned();
+    let xml = unsafe { CStr::from_ptr(ptr) }
+        .to_string_lossy()
+        .into_owned();
     Ok(xml)
 }
 
 /// Writes `<out_dir>/<modelIdentifier>.fmu` for one built library and returns its path.
-pub fn package_library(library: &Path, resources: Option<&Path>, out_dir: &Path) -> Result<PathBuf, PackageError> {
+pub fn package_library(
+    library: &Path,
+    resources: Option<&Path>,
+    out_dir: &Path,
+) -> Result<PathBuf, PackageError> {
     let xml = embedded_description(library)?;
-    let md = ModelDescription::from_xml(&xml).map_err(|e| PackageError::Description { path: library.to_path_buf(), why: e.to_string() })?;
+    let md = ModelDescription::from_xml(&xml).map_err(|e| PackageError::Description {
+        path: library.to_path_buf(),
+        why: e.to_string(),
+    })?;
     if let Err(violations) = md.validate() {
-        let why = violations.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("; ");
-        return Err(PackageError::Description { path: library.to_path_buf(), why });
+        let why = violations
+            .iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join("; ");
+        return Err(PackageError::Description {
+            path: library.to_path_buf(),
+            why,
+        });
     }
     let id = md
         .co_simulation
         .as_ref()
         .map(|cs| cs.model_identifier.clone())
-        .ok_or_else(|| PackageError::Description { path: library.to_path_buf(), why: "no CoSimulation element".into() })?;
+        .ok_or_else(|| PackageError::Description {
+            path: library.to_path_buf(),
+            why: "no CoSimulation element".into(),
+        })?;
     fs::create_dir_all(out_dir).map_err(io(out_dir))?;
     let fmu = out_dir.join(format!("{id}.fmu"));
     let file = fs::File::create(&fmu).map_err(io(&fmu))?;
     let mut zip = zip::ZipWriter::new(file);
-    let deflate = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated).large_file(false);
-    let zerr = |source| PackageError::Zip { path: fmu.clone(), source };
-    let put = |zip: &mut zip::ZipWriter<fs::File>, name: &str, bytes: &[u8]| -> Result<(), PackageError> {
+    let deflate = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .large_file(false);
+    let zerr = |source| PackageError::Zip {
+        path: fmu.clone(),
+        source,
+    };
+    let put = |zip: &mut zip::ZipWriter<fs::File>,
+               name: &str,
+               bytes: &[u8]|
+     -> Result<(), PackageError> {
         zip.start_file(name, deflate).map_err(zerr)?;
         zip.write_all(bytes).map_err(io(&fmu))
     };
     put(&mut zip, "modelDescription.xml", xml.as_bytes())?;
     let so = fs::read(library).map_err(io(library))?;
     put(&mut zip, &format!("binaries/linux64/{id}.so"), &so)?;
-    zip.add_directory("resources/", deflate).map_err(|source| PackageError::Zip { path: fmu.clone(), source })?;
+    zip.add_directory("resources/", deflate)
+        .map_err(|source| PackageError::Zip {
+            path: fmu.clone(),
+            source,
+        })?;
     if let Some(dir) = resources.filter(|d| d.is_dir()) {
         for (rel, path) in files_below(dir)? {
             let bytes = fs::read(&path).map_err(io(&path))?;
             put(&mut zip, &format!("resources/{rel}"), &bytes)?;
         }
     }
-    put(&mut zip, "documentation/index.html", documentation_html(&md).as_bytes())?;
-    zip.finish().map_err(|source| PackageError::Zip { path: fmu.clone(), source })?;
+    put(
+        &mut zip,
+        "documentation/index.html",
+        documentation_html(&md).as_bytes(),
+    )?;
+    zip.finish().map_err(|source| PackageError::Zip {
+        path: fmu.clone(),
+        source,
+    })?;
     Ok(fmu)
 }
 
@@ -85,7 +131,13 @@ fn files_below(dir: &Path) -> Result<Vec<(String, PathBuf)>, PackageError> {
             if ty.is_dir() {
                 stack.push(path);
             } else if ty.is_file() {
-                let rel = path.strip_prefix(dir).unwrap_or(&path).components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
+                let rel = path
+                    .strip_prefix(dir)
+                    .unwrap_or(&path)
+                    .components()
+                    .map(|c| c.as_os_str().to_string_lossy())
+                    .collect::<Vec<_>>()
+                    .join("/");
                 out.push((rel, path));
             }
         }
@@ -95,29 +147,50 @@ fn files_below(dir: &Path) -> Result<Vec<(String, PathBuf)>, PackageError> {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// `documentation/index.html`: the unit's description and its variable table.
 pub fn documentation_html(md: &ModelDescription) -> String {
     let mut h = String::new();
     let title = escape(&md.model_name);
-    h.push_str(&format!("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title>\n"));
+    h.push_str(&format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title>\n"
+    ));
     h.push_str("<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}</style></head><body>\n");
-    h.push_str(&format!("<h1>{title}</h1>\n<p>{}</p>\n", escape(md.description.as_deref().unwrap_or(""))));
-    h.push_str(&format!("<p>FMI {} Co-Simulation, GUID <code>{}</code>", escape(&md.fmi_version), escape(&md.guid)));
+    h.push_str(&format!(
+        "<h1>{title}</h1>\n<p>{}</p>\n",
+        escape(md.description.as_deref().unwrap_or(""))
+    ));
+    h.push_str(&format!(
+        "<p>FMI {} Co-Simulation, GUID <code>{}</code>",
+        escape(&md.fmi_version),
+        escape(&md.guid)
+    ));
     if let Some(de) = &md.default_experiment {
-        h.push_str(&format!(", default experiment: start {:?} s, stop {:?} s, step {:?} s", de.start_time, de.stop_time, de.step_size));
+        h.push_str(&format!(
+            ", default experiment: start {:?} s, stop {:?} s, step {:?} s",
+            de.start_time, de.stop_time, de.step_size
+        ));
     }
     h.push_str(&format!(", {} variables.</p>\n", md.model_variables.len()));
     h.push_str("<table><tr><th>name</th><th>causality</th><th>variability</th><th>type</th><th>start</th><th>unit</th><th>description</th></tr>\n");
     for v in &md.model_variables {
         let (ty, start) = match &v.kind {
             model_description::VariableKind::Real(a) => ("Real", a.start.map(|s| format!("{s:?}"))),
-            model_description::VariableKind::Integer(a) => ("Integer", a.start.map(|s| s.to_string())),
-            model_description::VariableKind::Boolean { start, .. } => ("Boolean", start.map(|s| s.to_string())),
+            model_description::VariableKind::Integer(a) => {
+                ("Integer", a.start.map(|s| s.to_string()))
+            }
+            model_description::VariableKind::Boolean { start, .. } => {
+                ("Boolean", start.map(|s| s.to_string()))
+            }
             model_description::VariableKind::String { start, .. } => ("String", start.clone()),
-            model_description::VariableKind::Enumeration(a) => ("Enumeration", a.start.map(|s| s.to_string())),
+            model_description::VariableKind::Enumeration(a) => {
+                ("Enumeration", a.start.map(|s| s.to_string()))
+            }
         };
         h.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{:?}</td><td>{:?}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -132,4 +205,3 @@ pub fn documentation_html(md: &ModelDescription) -> String {
     h.push_str("</table></body></html>\n");
     h
 }
-

@@ -69,7 +69,10 @@ pub enum PackageError {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackageError + '_ {
-    move |source| PackageError::Io { path: path.to_path_buf(), source }
+    move |source| PackageError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 fn cargo() -> String {
@@ -87,26 +90,50 @@ pub fn build_units(workspace: &Path, units: &[UnitCrate]) -> Result<(), PackageE
         .args(&args)
         .current_dir(workspace)
         .status()
-        .map_err(|e| PackageError::Cargo { args: args.join(" "), why: e.to_string() })?;
+        .map_err(|e| PackageError::Cargo {
+            args: args.join(" "),
+            why: e.to_string(),
+        })?;
     if !status.success() {
-        return Err(PackageError::Cargo { args: args.join(" "), why: format!("exit status {status}") });
+        return Err(PackageError::Cargo {
+            args: args.join(" "),
+            why: format!("exit status {status}"),
+        });
     }
     Ok(())
 }
 
 /// The built library of `unit` below the workspace's target folder.
 fn library(workspace: &Path, unit: &UnitCrate) -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace.join("target"));
-    target.join("release").join(format!("lib{}.so", unit.lib_name))
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("target"));
+    target
+        .join("release")
+        .join(format!("lib{}.so", unit.lib_name))
 }
 
 /// The unit crates of `kinds` (all of them when `only` is empty, else those packages).
-pub fn select(workspace: &Path, kinds: &[UnitKind], only: &[String]) -> Result<Vec<UnitCrate>, PackageError> {
+pub fn select(
+    workspace: &Path,
+    kinds: &[UnitKind],
+    only: &[String],
+) -> Result<Vec<UnitCrate>, PackageError> {
     let mut units = discover_units(workspace)?;
     if !only.is_empty() {
-        if let Some(unknown) = only.iter().find(|p| !units.iter().any(|u| &u.package == *p)) {
-            let known = units.iter().map(|u| u.package.as_str()).collect::<Vec<_>>().join(", ");
-            return Err(PackageError::Cargo { args: format!("metadata (-p {unknown})"), why: format!("no unit package `{unknown}`; units: {known}") });
+        if let Some(unknown) = only
+            .iter()
+            .find(|p| !units.iter().any(|u| &u.package == *p))
+        {
+            let known = units
+                .iter()
+                .map(|u| u.package.as_str())
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(PackageError::Cargo {
+                args: format!("metadata (-p {unknown})"),
+                why: format!("no unit package `{unknown}`; units: {known}"),
+            });
         }
         units.retain(|u| only.contains(&u.package));
     } else {
@@ -116,11 +143,25 @@ pub fn select(workspace: &Path, kinds: &[UnitKind], only: &[String]) -> Result<V
 }
 
 /// Builds `units` (when `build`) and writes each `.fmu` into `out_dir`; returns the paths.
-pub fn package(workspace: &Path, units: &[UnitCrate], out_dir: &Path, build: bool) -> Result<Vec<PathBuf>, PackageError> {
+pub fn package(
+    workspace: &Path,
+    units: &[UnitCrate],
+    out_dir: &Path,
+    build: bool,
+) -> Result<Vec<PathBuf>, PackageError> {
     if build {
         build_units(workspace, units)?;
     }
-    units.iter().map(|u| package_library(&library(workspace, u), Some(&u.dir.join("resources")), out_dir)).collect()
+    units
+        .iter()
+        .map(|u| {
+            package_library(
+                &library(workspace, u),
+                Some(&u.dir.join("resources")),
+                out_dir,
+            )
+        })
+        .collect()
 }
 
 /// Makes sure the product units are packaged and current in `out_dir`. When every `.fmu`
@@ -131,9 +172,16 @@ pub fn package(workspace: &Path, units: &[UnitCrate], out_dir: &Path, build: boo
 pub fn ensure_units(workspace: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
     let units = select(workspace, &[UnitKind::Product], &[])?;
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    let oldest_fmu = units.iter().map(|u| modified(&out_dir.join(format!("{}.fmu", u.lib_name)))).min().flatten();
+    let oldest_fmu = units
+        .iter()
+        .map(|u| modified(&out_dir.join(format!("{}.fmu", u.lib_name))))
+        .min()
+        .flatten();
     if let Some(oldest) = oldest_fmu {
-        let newest_source = discover::source_files(workspace, &units)?.iter().filter_map(|p| modified(p)).max();
+        let newest_source = discover::source_files(workspace, &units)?
+            .iter()
+            .filter_map(|p| modified(p))
+            .max();
         if newest_source.is_some_and(|s| s <= oldest) {
             return Ok(Vec::new());
         }
@@ -145,7 +193,11 @@ pub fn ensure_units(workspace: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pa
         let fmu = out_dir.join(format!("{}.fmu", u.lib_name));
         let current = matches!((modified(&fmu), modified(&lib)), (Some(a), Some(b)) if a >= b);
         if !current {
-            written.push(package_library(&lib, Some(&u.dir.join("resources")), out_dir)?);
+            written.push(package_library(
+                &lib,
+                Some(&u.dir.join("resources")),
+                out_dir,
+            )?);
         }
     }
     Ok(written)

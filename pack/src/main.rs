@@ -44,9 +44,20 @@ enum Cmd {
 }
 
 fn main() -> ExitCode {
-    let Cmd::Package { out, workspace, fixtures, no_build, only } = Cli::parse().command;
-    let kinds: &[UnitKind] = if fixtures { &[UnitKind::Product, UnitKind::Fixture] } else { &[UnitKind::Product] };
-    let r = pack::select(&workspace, kinds, &only).and_then(|units| pack::package(&workspace, &units, &out, !no_build));
+    let Cmd::Package {
+        out,
+        workspace,
+        fixtures,
+        no_build,
+        only,
+    } = Cli::parse().command;
+    let kinds: &[UnitKind] = if fixtures {
+        &[UnitKind::Product, UnitKind::Fixture]
+    } else {
+        &[UnitKind::Product]
+    };
+    let r = pack::select(&workspace, kinds, &only)
+        .and_then(|units| pack::package(&workspace, &units, &out, !no_build));
     match r {
         Ok(paths) => {
             for p in paths {

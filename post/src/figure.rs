@@ -28,22 +28,47 @@ pub struct History<'a> {
     pub values: &'a [f64],
 }
 
-const COLOURS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+const COLOURS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &FigureDef, time: &[f64], histories: &[History<'_>]) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &FigureDef,
+    time: &[f64],
+    histories: &[History<'_>],
+) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (title, body) = root.split_vertically(36);
     title.titled(&fig.title, ("sans-serif", 20)).map_err(e)?;
     let panels = body.split_evenly((fig.variables.len().max(1), 1));
-    let (t0, t1) = (time.first().copied().unwrap_or(0.0), time.last().copied().unwrap_or(1.0));
+    let (t0, t1) = (
+        time.first().copied().unwrap_or(0.0),
+        time.last().copied().unwrap_or(1.0),
+    );
     for (k, (panel, var)) in panels.iter().zip(&fig.variables).enumerate() {
-        let h = histories.iter().find(|h| h.name == var).ok_or_else(|| format!("`{var}` was not recorded as a Real variable"))?;
-        let (lo, hi) = h.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let h = histories
+            .iter()
+            .find(|h| h.name == var)
+            .ok_or_else(|| format!("`{var}` was not recorded as a Real variable"))?;
+        let (lo, hi) = h
+            .values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
         if !(lo.is_finite() && hi.is_finite()) {
             return Err(format!("`{var}` has non-finite samples"));
         }
-        let pad = if hi > lo { 0.08 * (hi - lo) } else { lo.abs().max(1.0) * 0.05 };
+        let pad = if hi > lo {
+            0.08 * (hi - lo)
+        } else {
+            lo.abs().max(1.0) * 0.05
+        };
         let label = match h.unit {
             Some(u) => format!("{var} [{u}]"),
             None => var.clone(),
@@ -55,9 +80,19 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &FigureDef, time
             .y_label_area_size(80)
             .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
             .map_err(e)?;
-        chart.configure_mesh().x_desc(if last { "time [s]" } else { "" }).y_desc(label).draw().map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(if last { "time [s]" } else { "" })
+            .y_desc(label)
+            .draw()
+            .map_err(e)?;
         let c = COLOURS[k % COLOURS.len()];
-        chart.draw_series(LineSeries::new(time.iter().copied().zip(h.values.iter().copied()), c.stroke_width(2))).map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                time.iter().copied().zip(h.values.iter().copied()),
+                c.stroke_width(2),
+            ))
+            .map_err(e)?;
     }
     root.present().map_err(e)?;
     Ok(())
@@ -66,18 +101,32 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &FigureDef, time
 /// Draws `fig` into `dir/<name>.png` and `dir/<name>.svg` from the communication points
 /// `time` [s] and the recorded `histories` (looked up by the figure's variable names);
 /// returns both paths.
-pub fn draw_figure(fig: &FigureDef, time: &[f64], histories: &[History<'_>], dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
-    std::fs::create_dir_all(dir).map_err(|e| FigureError { path: dir.to_path_buf(), why: e.to_string() })?;
+pub fn draw_figure(
+    fig: &FigureDef,
+    time: &[f64],
+    histories: &[History<'_>],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, FigureError> {
+    std::fs::create_dir_all(dir).map_err(|e| FigureError {
+        path: dir.to_path_buf(),
+        why: e.to_string(),
+    })?;
     let height = 40 + 220 * fig.variables.len() as u32;
     let png = dir.join(format!("{}.png", fig.name));
     let svg = dir.join(format!("{}.svg", fig.name));
     {
         let root = BitMapBackend::new(&png, (900, height)).into_drawing_area();
-        draw(&root, fig, time, histories).map_err(|why| FigureError { path: png.clone(), why })?;
+        draw(&root, fig, time, histories).map_err(|why| FigureError {
+            path: png.clone(),
+            why,
+        })?;
     }
     {
         let root = SVGBackend::new(&svg, (900, height)).into_drawing_area();
-        draw(&root, fig, time, histories).map_err(|why| FigureError { path: svg.clone(), why })?;
+        draw(&root, fig, time, histories).map_err(|why| FigureError {
+            path: svg.clone(),
+            why,
+        })?;
     }
     Ok(vec![png, svg])
 }

@@ -101,7 +101,13 @@ mod tests {
         assert_eq!(Reduction::Max.tangent(&d, Some(1)), Some(0.2));
         assert_eq!(Reduction::StepAverage.tangent(&d, None), Some(1.5 / 4.0));
         assert_eq!(Reduction::Mean.tangent(&d, None), Some(0.3));
-        for r in [Reduction::Max, Reduction::Min, Reduction::Mean, Reduction::StepAverage, Reduction::Last] {
+        for r in [
+            Reduction::Max,
+            Reduction::Min,
+            Reduction::Mean,
+            Reduction::StepAverage,
+            Reduction::Last,
+        ] {
             assert_eq!(Reduction::parse(r.name()), Some(r));
         }
     }

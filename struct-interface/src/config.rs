@@ -1,5 +1,5 @@
 //! The configuration both structural units take: the material, the wing-box layout, sizing
-//! and mesh density ([`WingBoxConfig`], DESIGN.md section 4; the shell unit meshes it, the
+//! and mesh density ([`WingBoxConfig`], docs/design.md section 4; the shell unit meshes it, the
 //! beam unit reduces it to section properties), the initial state ([`Start`]), and the
 //! settings every unit's configuration has ([`Settings`]: the wing, the load grid, the wing
 //! box, the time integration, the tangent channels) with their reference values and checks
@@ -31,7 +31,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// Aluminium of the reference case (DESIGN.md section 4): E 69 GPa, ν 0.33, ρ 2700 kg/m³.
+    /// Aluminium of the reference case (docs/design.md section 4): E 69 GPa, ν 0.33, ρ 2700 kg/m³.
     pub const ALUMINIUM: Material = Material {
         e: 69e9,
         nu: 0.33,
@@ -39,7 +39,7 @@ impl Material {
     };
 }
 
-/// Structural layout, sizing and mesh density of the wing box (DESIGN.md section 4).
+/// Structural layout, sizing and mesh density of the wing box (docs/design.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WingBoxConfig {
     /// Front spar position x_f [chord fraction] (`box.front_spar`).
@@ -172,14 +172,14 @@ impl WingBoxConfig {
 /// Initial state of the structure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Start {
-    /// Static equilibrium under the t = 0 loads, u = K⁻¹ f₀, v = a = 0 (DESIGN.md section 4).
+    /// Static equilibrium under the t = 0 loads, u = K⁻¹ f₀, v = a = 0 (docs/design.md section 4).
     #[default]
     StaticEquilibrium,
     /// At rest, u = v = 0, with the consistent acceleration a₀ = M⁻¹ f₀.
     Rest,
 }
 
-/// Largest number of tangent channels accepted (DESIGN.md section 3 uses 3).
+/// Largest number of tangent channels accepted (docs/design.md section 3 uses 3).
 pub const MAX_TANGENT_CHANNELS: usize = 3;
 
 /// Checks the settings every structural unit's configuration has: the load grid `nc` x `ns`
@@ -250,7 +250,7 @@ pub struct Settings {
 }
 
 impl Default for Settings {
-    /// The reference case of DESIGN.md section 4: the reference wing and box, the 6 x 24 load
+    /// The reference case of docs/design.md section 4: the reference wing and box, the 6 x 24 load
     /// grid, undamped, static-equilibrium start, Δt = 0.01 s, no tangents.
     fn default() -> Self {
         Settings {

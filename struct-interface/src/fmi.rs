@@ -1,4 +1,4 @@
-//! The FMI face of the structural interface (DESIGN.md section 3): the variable table every
+//! The FMI face of the structural interface (docs/design.md section 3): the variable table every
 //! structural unit declares ([`Interface`]: load inputs, outputs, tangent channels), the
 //! parameters they share ([`SettingsVars`]: `wing.*`, `box.*`, `material.*`, `mesh.*`, the
 //! time integration, `tangents`), and the generic FMU body [`Running`] over a
@@ -48,7 +48,7 @@ pub struct TangentVars {
     pub root_bending_moment: RealRef,
 }
 
-/// The structural interface (DESIGN.md section 3): the load inputs and the outputs that the
+/// The structural interface (docs/design.md section 3): the load inputs and the outputs that the
 /// coupling and the UQ layer use. Any structural unit built on this crate declares exactly
 /// these, so that it can replace `gust_struct` in a system file
 /// (`examples/lpc_gust/STRUCTURAL_INTERFACE.md`).

@@ -1,5 +1,5 @@
 //! struct-interface: the contract every structural unit of gust-uq provides, and the pieces
-//! the units share (DESIGN.md sections 3, 4 and 6).
+//! the units share (docs/design.md sections 3, 4 and 6).
 //!
 //! - The interface itself: the load grid, its gathering and the load vectors a model keeps
 //!   ([`loads`]), the outputs ([`outputs`]), the wing-box layout both units take and the

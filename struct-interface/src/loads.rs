@@ -1,5 +1,5 @@
 //! The load grid of the structural interface: per-panel forces [N] of the aerodynamic
-//! lattice (DESIGN.md section 3; 6 x 24 panels in the FMI interface, `wing::fmi::LOAD_GRID`),
+//! lattice (docs/design.md section 3; 6 x 24 panels in the FMI interface, `wing::fmi::LOAD_GRID`),
 //! their gathering into load-point vectors, checked, with the FMI variable named in errors,
 //! and the load vectors a model keeps ([`LoadVectors`]).
 
@@ -7,7 +7,7 @@ use crate::config::MAX_TANGENT_CHANNELS;
 use crate::error::ModelError;
 use wing::panel_var;
 
-/// Per-panel loads [N] of the load grid, index `i * ns + j` (DESIGN.md section 3).
+/// Per-panel loads [N] of the load grid, index `i * ns + j` (docs/design.md section 3).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PanelLoads {
     /// F_x per panel [N].

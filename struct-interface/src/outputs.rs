@@ -1,4 +1,4 @@
-//! The outputs of a structural unit at one time (DESIGN.md section 3): the four scalars the
+//! The outputs of a structural unit at one time (docs/design.md section 3): the four scalars the
 //! coupling and the UQ layer use, the load-point displacements and, per tangent channel, the
 //! tangents of the scalars. Each unit defines them the same way on its own structure (its
 //! `model` module docs).

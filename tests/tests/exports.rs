@@ -17,8 +17,15 @@ fn dahlquist_exports_all_34_functions() {
     // SAFETY: loading the workspace's own test unit.
     let lib = unsafe { libloading::Library::new(&path) }.unwrap();
     assert_eq!(CO_SIMULATION_FUNCTIONS.len(), 34);
-    let missing: Vec<_> = CO_SIMULATION_FUNCTIONS.iter().filter(|f| !exported(&lib, f)).collect();
-    assert!(missing.is_empty(), "{} does not export {missing:?}", path.display());
+    let missing: Vec<_> = CO_SIMULATION_FUNCTIONS
+        .iter()
+        .filter(|f| !exported(&lib, f))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "{} does not export {missing:?}",
+        path.display()
+    );
     assert!(exported(&lib, MODEL_DESCRIPTION_SYMBOL));
     // A symbol that is not there is reported as missing (the check can fail).
     assert!(!exported(&lib, "fmi2NoSuchFunction"));
@@ -29,7 +36,10 @@ fn the_fmu_holds_the_description_of_its_binary() {
     let archive = fmu("dahlquist");
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&archive).unwrap()).unwrap();
     let mut xml = String::new();
-    zip.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
+    zip.by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut xml)
+        .unwrap();
     let embedded = pack::embedded_description(&release_library("dahlquist")).unwrap();
     assert_eq!(xml, embedded);
     let md = model_description::ModelDescription::from_xml(&xml).unwrap();
@@ -38,12 +48,23 @@ fn the_fmu_holds_the_description_of_its_binary() {
     let mut blank = md.clone();
     blank.guid = String::new();
     assert_eq!(md.guid, fmi_export::guid_of(&blank.to_xml()));
-    for name in ["binaries/linux64/dahlquist.so", "documentation/index.html", "resources/"] {
-        assert!(zip.by_name(name).is_ok(), "{name} missing in {}", archive.display());
+    for name in [
+        "binaries/linux64/dahlquist.so",
+        "documentation/index.html",
+        "resources/",
+    ] {
+        assert!(
+            zip.by_name(name).is_ok(),
+            "{name} missing in {}",
+            archive.display()
+        );
     }
     for i in 0..zip.len() {
         let f = zip.by_index(i).unwrap();
         assert!(!f.name().contains('\\'), "backslash in {}", f.name());
-        assert!(matches!(f.compression(), zip::CompressionMethod::Stored | zip::CompressionMethod::Deflated));
+        assert!(matches!(
+            f.compression(),
+            zip::CompressionMethod::Stored | zip::CompressionMethod::Deflated
+        ));
     }
 }

@@ -57,9 +57,21 @@ impl AnalyticModel {
             AnalyticFunction::BilinearMixed => (0.0, 1.0, 3, "bilinear_mixed"),
         };
         let inputs = (0..dim)
-            .map(|i| Input { name: format!("x{}", i + 1), distribution: Distribution::Uniform { lower: lo, upper: hi }, unit: None })
+            .map(|i| Input {
+                name: format!("x{}", i + 1),
+                distribution: Distribution::Uniform {
+                    lower: lo,
+                    upper: hi,
+                },
+                unit: None,
+            })
             .collect();
-        AnalyticModel { function, inputs, qois: vec![qoi.to_string()], delay: None }
+        AnalyticModel {
+            function,
+            inputs,
+            qois: vec![qoi.to_string()],
+            delay: None,
+        }
     }
 
     /// Parses a spec such as `ishigami`, `sum`, `sum5`, `exp-sum`, `additive`, `bilinear`,
@@ -76,9 +88,15 @@ impl AnalyticModel {
             "additive" => AnalyticFunction::Additive,
             "bilinear" | "bilinear-mixed" => AnalyticFunction::BilinearMixed,
             s if s.starts_with("sum") => {
-                let dim: usize = s[3..].parse().map_err(|_| UqError::setting("analytic model", s, "expected sumN with N an integer"))?;
+                let dim: usize = s[3..].parse().map_err(|_| {
+                    UqError::setting("analytic model", s, "expected sumN with N an integer")
+                })?;
                 if dim == 0 {
-                    return Err(UqError::setting("analytic model", s, "dimension must be ≥ 1"));
+                    return Err(UqError::setting(
+                        "analytic model",
+                        s,
+                        "dimension must be ≥ 1",
+                    ));
                 }
                 AnalyticFunction::SumOfUniforms { dim }
             }
@@ -95,7 +113,9 @@ impl AnalyticModel {
             let ms = o
                 .strip_prefix("delay_ms=")
                 .and_then(|v| v.parse::<u64>().ok())
-                .ok_or_else(|| UqError::setting("analytic model option", o, "expected delay_ms=N"))?;
+                .ok_or_else(|| {
+                    UqError::setting("analytic model option", o, "expected delay_ms=N")
+                })?;
             m.delay = Some(Duration::from_millis(ms));
         }
         Ok(m)
@@ -119,23 +139,49 @@ impl AnalyticModel {
             AnalyticFunction::Ishigami { a, b } => {
                 // Var = a²/8 + bπ⁴/5 + b²π⁸/18 + 1/2 (Sobol' & Levitan 1999).
                 let var = a * a / 8.0 + b * PI.powi(4) / 5.0 + b * b * PI.powi(8) / 18.0 + 0.5;
-                let p95 = if a == 7.0 && b == 0.1 { 9.29940 } else { f64::NAN };
-                Some(RiskMeasures { mean: a / 2.0, std: var.sqrt(), p95 })
+                let p95 = if a == 7.0 && b == 0.1 {
+                    9.29940
+                } else {
+                    f64::NAN
+                };
+                Some(RiskMeasures {
+                    mean: a / 2.0,
+                    std: var.sqrt(),
+                    p95,
+                })
             }
             AnalyticFunction::SumOfUniforms { dim } => {
                 // Irwin–Hall; for d = 3 the upper tail is (3 − x)³/6, so p95 = 3 − 0.3^{1/3}.
-                let p95 = if dim == 3 { 3.0 - 0.3f64.cbrt() } else { f64::NAN };
-                Some(RiskMeasures { mean: dim as f64 / 2.0, std: (dim as f64 / 12.0).sqrt(), p95 })
+                let p95 = if dim == 3 {
+                    3.0 - 0.3f64.cbrt()
+                } else {
+                    f64::NAN
+                };
+                Some(RiskMeasures {
+                    mean: dim as f64 / 2.0,
+                    std: (dim as f64 / 12.0).sqrt(),
+                    p95,
+                })
             }
             AnalyticFunction::ExpSum => {
                 let m = (E - 1.0).powi(3);
                 let m2 = ((E * E - 1.0) / 2.0).powi(3);
-                Some(RiskMeasures { mean: m, std: (m2 - m * m).sqrt(), p95: (3.0 - 0.3f64.cbrt()).exp() })
+                Some(RiskMeasures {
+                    mean: m,
+                    std: (m2 - m * m).sqrt(),
+                    p95: (3.0 - 0.3f64.cbrt()).exp(),
+                })
             }
             AnalyticFunction::Additive => {
                 let mean = (E - 1.0) + 0.25 - 2.0 / 3.0 + 3.0;
-                let var = ((E * E - 1.0) / 2.0 - (E - 1.0).powi(2)) + (1.0 / 7.0 - 1.0 / 16.0) + 4.0 * (1.0 / 5.0 - 1.0 / 9.0);
-                Some(RiskMeasures { mean, std: var.sqrt(), p95: f64::NAN })
+                let var = ((E * E - 1.0) / 2.0 - (E - 1.0).powi(2))
+                    + (1.0 / 7.0 - 1.0 / 16.0)
+                    + 4.0 * (1.0 / 5.0 - 1.0 / 9.0);
+                Some(RiskMeasures {
+                    mean,
+                    std: var.sqrt(),
+                    p95: f64::NAN,
+                })
             }
             AnalyticFunction::BilinearMixed => {
                 // With Δᵢ = xᵢ − ½: xᵢxⱼ = ¼ + ½Δᵢ + ½Δⱼ + ΔᵢΔⱼ; the linear parts join the
@@ -143,11 +189,20 @@ impl AnalyticModel {
                 let mean = (E - 1.0) + 0.25 - 2.0 / 3.0 + 3.0 + (A12 + A23 + A13) / 4.0;
                 let (c1, c2, c3) = ((A12 + A13) / 2.0, (A12 + A23) / 2.0, (A23 + A13) / 2.0);
                 let var_u = 1.0 / 12.0;
-                let v1 = ((E * E - 1.0) / 2.0 - (E - 1.0).powi(2)) + c1 * c1 * var_u + 2.0 * c1 * (1.0 - (E - 1.0) / 2.0);
-                let v2 = (1.0 / 7.0 - 1.0 / 16.0) + c2 * c2 * var_u + 2.0 * c2 * (1.0 / 5.0 - 1.0 / 8.0);
-                let v3 = 4.0 * (1.0 / 5.0 - 1.0 / 9.0) + c3 * c3 * var_u + 2.0 * (-2.0) * c3 * (1.0 / 12.0);
+                let v1 = ((E * E - 1.0) / 2.0 - (E - 1.0).powi(2))
+                    + c1 * c1 * var_u
+                    + 2.0 * c1 * (1.0 - (E - 1.0) / 2.0);
+                let v2 =
+                    (1.0 / 7.0 - 1.0 / 16.0) + c2 * c2 * var_u + 2.0 * c2 * (1.0 / 5.0 - 1.0 / 8.0);
+                let v3 = 4.0 * (1.0 / 5.0 - 1.0 / 9.0)
+                    + c3 * c3 * var_u
+                    + 2.0 * (-2.0) * c3 * (1.0 / 12.0);
                 let v_mixed = (A12 * A12 + A23 * A23 + A13 * A13) * var_u * var_u;
-                Some(RiskMeasures { mean, std: (v1 + v2 + v3 + v_mixed).sqrt(), p95: f64::NAN })
+                Some(RiskMeasures {
+                    mean,
+                    std: (v1 + v2 + v3 + v_mixed).sqrt(),
+                    p95: f64::NAN,
+                })
             }
         }
     }
@@ -160,7 +215,14 @@ impl AnalyticModel {
                 let (s2, c2) = x[1].sin_cos();
                 let x3_4 = x[2].powi(4);
                 let f = s1 + a * s2 * s2 + b * x3_4 * s1;
-                (f, vec![c1 * (1.0 + b * x3_4), 2.0 * a * s2 * c2, 4.0 * b * x[2].powi(3) * s1])
+                (
+                    f,
+                    vec![
+                        c1 * (1.0 + b * x3_4),
+                        2.0 * a * s2 * c2,
+                        4.0 * b * x[2].powi(3) * s1,
+                    ],
+                )
             }
             AnalyticFunction::SumOfUniforms { dim } => (x.iter().sum(), vec![1.0; dim]),
             AnalyticFunction::ExpSum => {
@@ -172,8 +234,11 @@ impl AnalyticModel {
                 (f, vec![x[0].exp(), 3.0 * x[1] * x[1], -4.0 * x[2]])
             }
             AnalyticFunction::BilinearMixed => {
-                let f = x[0].exp() + x[1].powi(3) - 2.0 * x[2] * x[2] + 3.0
-                    + A12 * x[0] * x[1] + A23 * x[1] * x[2] + A13 * x[0] * x[2];
+                let f = x[0].exp() + x[1].powi(3) - 2.0 * x[2] * x[2]
+                    + 3.0
+                    + A12 * x[0] * x[1]
+                    + A23 * x[1] * x[2]
+                    + A13 * x[0] * x[2];
                 (
                     f,
                     vec![
@@ -200,18 +265,30 @@ impl Model for AnalyticModel {
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
         let name = self.qois[0].clone();
         if x.len() != self.inputs.len() {
-            return Err(ModelError::Dimension { model: name, expected: self.inputs.len(), got: x.len() });
+            return Err(ModelError::Dimension {
+                model: name,
+                expected: self.inputs.len(),
+                got: x.len(),
+            });
         }
         for (xi, inp) in x.iter().zip(&self.inputs) {
             if !xi.is_finite() {
-                return Err(ModelError::Domain { model: name, name: inp.name.clone(), value: *xi, reason: "not finite".into() });
+                return Err(ModelError::Domain {
+                    model: name,
+                    name: inp.name.clone(),
+                    value: *xi,
+                    reason: "not finite".into(),
+                });
             }
         }
         if let Some(d) = self.delay {
             std::thread::sleep(d);
         }
         let (f, g) = self.value_and_gradient(x);
-        Ok(Evaluation { values: vec![f], gradients: want_gradient.then(|| vec![g]) })
+        Ok(Evaluation {
+            values: vec![f],
+            gradients: want_gradient.then(|| vec![g]),
+        })
     }
 }
 
@@ -232,18 +309,34 @@ mod tests {
                 let mut xm = x;
                 xp[i] += h;
                 xm[i] -= h;
-                let fd = (m.evaluate(&xp, false).unwrap().values[0] - m.evaluate(&xm, false).unwrap().values[0]) / (2.0 * h);
-                assert!((fd - g[i]).abs() < 1e-7 * (1.0 + g[i].abs()), "{spec} d/dx{i}: fd {fd} vs {}", g[i]);
+                let fd = (m.evaluate(&xp, false).unwrap().values[0]
+                    - m.evaluate(&xm, false).unwrap().values[0])
+                    / (2.0 * h);
+                assert!(
+                    (fd - g[i]).abs() < 1e-7 * (1.0 + g[i].abs()),
+                    "{spec} d/dx{i}: fd {fd} vs {}",
+                    g[i]
+                );
             }
         }
     }
 
     #[test]
     fn exact_values_match_design_section_9() {
-        let r = AnalyticModel::from_spec("ishigami").unwrap().exact().unwrap();
+        let r = AnalyticModel::from_spec("ishigami")
+            .unwrap()
+            .exact()
+            .unwrap();
         assert!((r.std - 3.720832).abs() < 1e-6);
-        let r = AnalyticModel::from_spec("exp-sum").unwrap().exact().unwrap();
-        assert!((r.mean - 5.073214).abs() < 1e-6 && (r.std - 2.619673).abs() < 1e-6 && (r.p95 - 10.283771).abs() < 1e-5);
+        let r = AnalyticModel::from_spec("exp-sum")
+            .unwrap()
+            .exact()
+            .unwrap();
+        assert!(
+            (r.mean - 5.073214).abs() < 1e-6
+                && (r.std - 2.619673).abs() < 1e-6
+                && (r.p95 - 10.283771).abs() < 1e-5
+        );
         let r = AnalyticModel::from_spec("sum").unwrap().exact().unwrap();
         assert!((r.p95 - 2.330567).abs() < 1e-6);
         assert!(AnalyticModel::from_spec("nope").is_err());

@@ -55,7 +55,10 @@ impl CommandModel {
     }
 
     fn fail(&self, reason: String) -> ModelError {
-        ModelError::Command { command: self.command.clone(), reason }
+        ModelError::Command {
+            command: self.command.clone(),
+            reason,
+        }
     }
 
     /// Reads one QoI-ordered array from either a `{name: value}` object or an array.
@@ -65,30 +68,60 @@ impl CommandModel {
             Value::Object(o) => self
                 .qois
                 .iter()
-                .map(|q| o.get(q).ok_or_else(|| self.fail(format!("answer `{what}` has no entry for QoI `{q}`"))))
+                .map(|q| {
+                    o.get(q).ok_or_else(|| {
+                        self.fail(format!("answer `{what}` has no entry for QoI `{q}`"))
+                    })
+                })
                 .collect(),
-            _ => Err(self.fail(format!("answer `{what}` must be an object keyed by QoI or an array of {}", self.qois.len()))),
+            _ => Err(self.fail(format!(
+                "answer `{what}` must be an object keyed by QoI or an array of {}",
+                self.qois.len()
+            ))),
         }
     }
 
     fn parse_answer(&self, text: &str, want_gradient: bool) -> Result<Evaluation, ModelError> {
-        let v: Value = serde_json::from_str(text.trim()).map_err(|e| self.fail(format!("answer is not JSON ({e}): {:.200}", text)))?;
+        let v: Value = serde_json::from_str(text.trim())
+            .map_err(|e| self.fail(format!("answer is not JSON ({e}): {:.200}", text)))?;
         let values = self
-            .ordered(v.get("values").ok_or_else(|| self.fail("answer has no `values`".into()))?, "values")?
+            .ordered(
+                v.get("values")
+                    .ok_or_else(|| self.fail("answer has no `values`".into()))?,
+                "values",
+            )?
             .into_iter()
             .zip(&self.qois)
-            .map(|(x, q)| x.as_f64().ok_or_else(|| self.fail(format!("value of `{q}` is not a number"))))
+            .map(|(x, q)| {
+                x.as_f64()
+                    .ok_or_else(|| self.fail(format!("value of `{q}` is not a number")))
+            })
             .collect::<Result<Vec<f64>, _>>()?;
         let gradients = if want_gradient {
-            let g = v.get("gradients").ok_or_else(|| self.fail("gradient asked but answer has no `gradients`".into()))?;
+            let g = v
+                .get("gradients")
+                .ok_or_else(|| self.fail("gradient asked but answer has no `gradients`".into()))?;
             let rows = self.ordered(g, "gradients")?;
             let mut out = Vec::with_capacity(rows.len());
             for (row, q) in rows.into_iter().zip(&self.qois) {
                 let r = row
                     .as_array()
                     .filter(|r| r.len() == self.inputs.len())
-                    .ok_or_else(|| self.fail(format!("gradient of `{q}` must be an array of {} numbers", self.inputs.len())))?;
-                out.push(r.iter().map(|x| x.as_f64().ok_or_else(|| self.fail(format!("gradient of `{q}` has a non-number")))).collect::<Result<Vec<_>, _>>()?);
+                    .ok_or_else(|| {
+                        self.fail(format!(
+                            "gradient of `{q}` must be an array of {} numbers",
+                            self.inputs.len()
+                        ))
+                    })?;
+                out.push(
+                    r.iter()
+                        .map(|x| {
+                            x.as_f64().ok_or_else(|| {
+                                self.fail(format!("gradient of `{q}` has a non-number"))
+                            })
+                        })
+                        .collect::<Result<Vec<_>, _>>()?,
+                );
             }
             Some(out)
         } else {
@@ -110,18 +143,30 @@ impl Model for CommandModel {
     }
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
         if x.len() != self.inputs.len() {
-            return Err(ModelError::Dimension { model: self.command.clone(), expected: self.inputs.len(), got: x.len() });
+            return Err(ModelError::Dimension {
+                model: self.command.clone(),
+                expected: self.inputs.len(),
+                got: x.len(),
+            });
         }
         if want_gradient && !self.gradients {
-            return Err(ModelError::NoGradients { model: self.command.clone() });
+            return Err(ModelError::NoGradients {
+                model: self.command.clone(),
+            });
         }
-        let named: Map<String, Value> = self.inputs.iter().zip(x).map(|(i, v)| (i.name.clone(), json!(v))).collect();
+        let named: Map<String, Value> = self
+            .inputs
+            .iter()
+            .zip(x)
+            .map(|(i, v)| (i.name.clone(), json!(v)))
+            .collect();
         let request = json!({"x": x, "inputs": named, "want_gradient": want_gradient}).to_string();
         let id = self.counter.fetch_add(1, Ordering::Relaxed);
         let stem = format!("gust-uq-{}-{id}", std::process::id());
         let in_path = self.scratch.join(format!("{stem}-in.json"));
         let out_path = self.scratch.join(format!("{stem}-out.json"));
-        std::fs::write(&in_path, &request).map_err(|e| self.fail(format!("cannot write {}: {e}", in_path.display())))?;
+        std::fs::write(&in_path, &request)
+            .map_err(|e| self.fail(format!("cannot write {}: {e}", in_path.display())))?;
         let _ = std::fs::remove_file(&out_path);
         let result = (|| {
             let mut child = Command::new("sh")
@@ -138,11 +183,16 @@ impl Model for CommandModel {
                 // A command that ignores stdin may close it early: not an error.
                 let _ = stdin.write_all(request.as_bytes());
             }
-            let out = child.wait_with_output().map_err(|e| self.fail(format!("cannot wait: {e}")))?;
+            let out = child
+                .wait_with_output()
+                .map_err(|e| self.fail(format!("cannot wait: {e}")))?;
             if !out.status.success() {
                 let err = String::from_utf8_lossy(&out.stderr);
                 let last = err.lines().last().unwrap_or("").to_string();
-                return Err(self.fail(format!("exit status {} at x = {x:?}; stderr: {last}", out.status)));
+                return Err(self.fail(format!(
+                    "exit status {} at x = {x:?}; stderr: {last}",
+                    out.status
+                )));
             }
             let text = match std::fs::read_to_string(&out_path) {
                 Ok(t) if !t.trim().is_empty() => t,
@@ -162,13 +212,28 @@ mod tests {
     use crate::dist::Distribution;
 
     fn inputs() -> Vec<Input> {
-        ["a", "b"].iter().map(|n| Input { name: n.to_string(), distribution: Distribution::Uniform { lower: 0.0, upper: 1.0 }, unit: None }).collect()
+        ["a", "b"]
+            .iter()
+            .map(|n| Input {
+                name: n.to_string(),
+                distribution: Distribution::Uniform {
+                    lower: 0.0,
+                    upper: 1.0,
+                },
+                unit: None,
+            })
+            .collect()
     }
 
     #[test]
     fn stdout_protocol_round_trip() {
         // A shell "simulator" that answers a constant: checks parsing and QoI mapping.
-        let m = CommandModel::new(r#"cat > /dev/null; echo '{"values": {"q": 2.5}, "gradients": {"q": [1, 2]}}'"#, inputs(), vec!["q".into()], true);
+        let m = CommandModel::new(
+            r#"cat > /dev/null; echo '{"values": {"q": 2.5}, "gradients": {"q": [1, 2]}}'"#,
+            inputs(),
+            vec!["q".into()],
+            true,
+        );
         let e = m.evaluate(&[0.1, 0.2], true).unwrap();
         assert_eq!(e.values, vec![2.5]);
         assert_eq!(e.gradients.unwrap(), vec![vec![1.0, 2.0]]);
@@ -181,6 +246,9 @@ mod tests {
             Err(ModelError::Command { reason, .. }) => assert!(reason.contains("boom"), "{reason}"),
             other => panic!("expected a command error, got {other:?}"),
         }
-        assert!(matches!(m.evaluate(&[0.1, 0.2], true), Err(ModelError::NoGradients { .. })));
+        assert!(matches!(
+            m.evaluate(&[0.1, 0.2], true),
+            Err(ModelError::NoGradients { .. })
+        ));
     }
 }

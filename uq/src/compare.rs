@@ -10,8 +10,10 @@ use std::path::Path;
 /// Reads `DIR/results.json` of a finished study.
 pub fn load_results(dir: &Path) -> Result<StudyResults, UqError> {
     let path = dir.join("results.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| UqError::Study(format!("{}: {e} (run the study first)", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| UqError::Study(format!("{}: not a study's results: {e}", path.display())))
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| UqError::Study(format!("{}: {e} (run the study first)", path.display())))?;
+    serde_json::from_str(&text)
+        .map_err(|e| UqError::Study(format!("{}: not a study's results: {e}", path.display())))
 }
 
 /// The comparison as Markdown. `studies` are (label, results); all must share the QoIs.
@@ -20,16 +22,26 @@ pub fn compare_markdown(studies: &[(String, StudyResults)]) -> Result<String, Uq
         return Err(UqError::Study("nothing to compare".into()));
     };
     if let Some((label, r)) = studies.iter().find(|(_, r)| r.qois != first.qois) {
-        return Err(UqError::Study(format!("study `{label}` has QoIs {:?}, the first has {:?}", r.qois, first.qois)));
+        return Err(UqError::Study(format!(
+            "study `{label}` has QoIs {:?}, the first has {:?}",
+            r.qois, first.qois
+        )));
     }
     let mut md = String::new();
     let _ = writeln!(md, "# Comparison of {} studies\n", studies.len());
     for (label, r) in studies {
-        let _ = writeln!(md, "- **{label}**: {} ({} direct Sobol runs, {:.0} s)", r.title, r.truth.sobol_runs, r.wall_seconds);
+        let _ = writeln!(
+            md,
+            "- **{label}**: {} ({} direct Sobol runs, {:.0} s)",
+            r.title, r.truth.sobol_runs, r.wall_seconds
+        );
     }
     for (q, name) in first.qois.iter().enumerate() {
         let _ = writeln!(md, "\n## {name}\n");
-        let _ = writeln!(md, "| study | mean | std | 95th percentile | mean / first | std / first | p95 / first |");
+        let _ = writeln!(
+            md,
+            "| study | mean | std | 95th percentile | mean / first | std / first | p95 / first |"
+        );
         let _ = writeln!(md, "|---|---|---|---|---|---|---|");
         let base = &first.truth.sobol[q];
         for (label, r) in studies {
@@ -51,9 +63,22 @@ pub fn compare_markdown(studies: &[(String, StudyResults)]) -> Result<String, Uq
             );
         }
         if let Some(p) = first.paper_reference.iter().find(|p| &p.qoi == name) {
-            let _ = writeln!(md, "| paper (its own model) | {} | {} | {} | {:.4} | {:.4} | {:.4} |", p.mean, p.std, p.p95, p.mean / base.mean, p.std / base.std, p.p95 / base.p95);
+            let _ = writeln!(
+                md,
+                "| paper (its own model) | {} | {} | {} | {:.4} | {:.4} | {:.4} |",
+                p.mean,
+                p.std,
+                p.p95,
+                p.mean / base.mean,
+                p.std / base.std,
+                p.p95 / base.p95
+            );
         }
     }
-    let _ = writeln!(md, "\nIntervals: {:.0} % confidence of the direct Sobol runs.", 100.0 * first.truth.confidence);
+    let _ = writeln!(
+        md,
+        "\nIntervals: {:.0} % confidence of the direct Sobol runs.",
+        100.0 * first.truth.confidence
+    );
     Ok(md)
 }

@@ -77,14 +77,32 @@ impl CosimSpec {
     /// QoIs within 1e-6 of the full model after its static start) so that the ground
     /// truth's thousands of runs take minutes.
     pub fn lpc_gust() -> Self {
-        let tangents = |v: &str| (1..=3).map(|k| format!("struct.tangent[{k}].{v}")).collect();
+        let tangents = |v: &str| {
+            (1..=3)
+                .map(|k| format!("struct.tangent[{k}].{v}"))
+                .collect()
+        };
         CosimSpec {
             system: "examples/lpc_gust/system.ssd".into(),
             gradient_system: Some("examples/lpc_gust/system_gradients.ssd".into()),
-            parameters: vec!["aero.V_inf".into(), "aero.gust_length".into(), "aero.gust_peak".into()],
+            parameters: vec![
+                "aero.V_inf".into(),
+                "aero.gust_length".into(),
+                "aero.gust_peak".into(),
+            ],
             qois: vec![
-                CosimQoi { name: "max_tip_displacement".into(), reduction: Reduction::Max, variable: "struct.tip_dz".into(), tangents: tangents("tip_dz") },
-                CosimQoi { name: "avg_strain_energy".into(), reduction: Reduction::Mean, variable: "struct.strain_energy".into(), tangents: tangents("strain_energy") },
+                CosimQoi {
+                    name: "max_tip_displacement".into(),
+                    reduction: Reduction::Max,
+                    variable: "struct.tip_dz".into(),
+                    tangents: tangents("tip_dz"),
+                },
+                CosimQoi {
+                    name: "avg_strain_energy".into(),
+                    reduction: Reduction::Mean,
+                    variable: "struct.strain_energy".into(),
+                    tangents: tangents("strain_energy"),
+                },
             ],
             settings: vec!["struct.modes=20".into()],
             stop_time: None,
@@ -120,41 +138,89 @@ mod run {
     }
 
     fn load(path: &Path, spec: &CosimSpec, with_tangents: bool) -> Result<Loaded, UqError> {
-        let err = |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
+        let err =
+            |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
         let system = System::load(path).map_err(|e| err(e.to_string()))?;
-        let settings = spec.settings.iter().map(|s| system.parse_setting(s).map_err(|e| err(e.to_string()))).collect::<Result<Vec<_>, _>>()?;
+        let settings = spec
+            .settings
+            .iter()
+            .map(|s| system.parse_setting(s).map_err(|e| err(e.to_string())))
+            .collect::<Result<Vec<_>, _>>()?;
         for p in &spec.parameters {
             // Checks the name and type now rather than at the first run.
-            system.parse_setting(&format!("{p}=1")).map_err(|e| err(e.to_string()))?;
+            system
+                .parse_setting(&format!("{p}=1"))
+                .map_err(|e| err(e.to_string()))?;
         }
         let mut record: Vec<String> = spec.qois.iter().map(|q| q.variable.clone()).collect();
         if with_tangents {
             record.extend(spec.qois.iter().flat_map(|q| q.tangents.iter().cloned()));
         }
         record.dedup();
-        Ok(Loaded { system, settings, record })
+        Ok(Loaded {
+            system,
+            settings,
+            record,
+        })
     }
 
     impl CosimModel {
         /// Loads the system file(s) of `spec` for a study with `inputs` and `qois`.
-        pub fn new(spec: CosimSpec, inputs: Vec<Input>, qois: Vec<String>) -> Result<Self, UqError> {
+        pub fn new(
+            spec: CosimSpec,
+            inputs: Vec<Input>,
+            qois: Vec<String>,
+        ) -> Result<Self, UqError> {
             if spec.parameters.len() != inputs.len() {
-                return Err(UqError::Study(format!("[cosim] parameters lists {} variables for {} study inputs", spec.parameters.len(), inputs.len())));
+                return Err(UqError::Study(format!(
+                    "[cosim] parameters lists {} variables for {} study inputs",
+                    spec.parameters.len(),
+                    inputs.len()
+                )));
             }
             let names: Vec<&String> = spec.qois.iter().map(|q| &q.name).collect();
             if names.len() != qois.len() || names.iter().zip(&qois).any(|(a, b)| *a != b) {
-                return Err(UqError::Study(format!("[cosim] qois {names:?} differ from the study's qois {qois:?}")));
+                return Err(UqError::Study(format!(
+                    "[cosim] qois {names:?} differ from the study's qois {qois:?}"
+                )));
             }
-            if let Some(q) = spec.qois.iter().find(|q| spec.gradient_system.is_some() && q.tangents.len() != inputs.len()) {
-                return Err(UqError::Study(format!("[cosim] QoI `{}` names {} tangents for {} inputs", q.name, q.tangents.len(), inputs.len())));
+            if let Some(q) = spec
+                .qois
+                .iter()
+                .find(|q| spec.gradient_system.is_some() && q.tangents.len() != inputs.len())
+            {
+                return Err(UqError::Study(format!(
+                    "[cosim] QoI `{}` names {} tangents for {} inputs",
+                    q.name,
+                    q.tangents.len(),
+                    inputs.len()
+                )));
             }
             let values = load(&spec.system, &spec, false)?;
-            let gradients = spec.gradient_system.as_ref().map(|g| load(g, &spec, true)).transpose()?;
-            Ok(CosimModel { spec, inputs, qoi_names: qois, values, gradients })
+            let gradients = spec
+                .gradient_system
+                .as_ref()
+                .map(|g| load(g, &spec, true))
+                .transpose()?;
+            Ok(CosimModel {
+                spec,
+                inputs,
+                qoi_names: qois,
+                values,
+                gradients,
+            })
         }
 
-        fn run(&self, loaded: &Loaded, x: &[f64], tangents: bool) -> Result<Evaluation, ModelError> {
-            let fail = |reason: String| ModelError::Command { command: format!("cosim {}", self.spec.system.display()), reason };
+        fn run(
+            &self,
+            loaded: &Loaded,
+            x: &[f64],
+            tangents: bool,
+        ) -> Result<Evaluation, ModelError> {
+            let fail = |reason: String| ModelError::Command {
+                command: format!("cosim {}", self.spec.system.display()),
+                reason,
+            };
             let options = RunOptions {
                 stop: self.spec.stop_time,
                 step: self.spec.step,
@@ -168,15 +234,28 @@ mod run {
                 .parameters
                 .iter()
                 .zip(x)
-                .map(|(p, v)| loaded.system.parse_setting(&format!("{p}={v:?}")).map_err(|e| fail(e.to_string())))
+                .map(|(p, v)| {
+                    loaded
+                        .system
+                        .parse_setting(&format!("{p}={v:?}"))
+                        .map_err(|e| fail(e.to_string()))
+                })
                 .collect::<Result<Vec<_>, _>>()?;
-            let (traj, _) = plan.run_with(&extra, &mut |_, _| {}).map_err(|e| fail(e.to_string()))?;
-            let column = |n: &str| traj.real(n).ok_or_else(|| fail(format!("`{n}` was not recorded (is it a Real output?)")));
+            let (traj, _) = plan
+                .run_with(&extra, &mut |_, _| {})
+                .map_err(|e| fail(e.to_string()))?;
+            let column = |n: &str| {
+                traj.real(n)
+                    .ok_or_else(|| fail(format!("`{n}` was not recorded (is it a Real output?)")))
+            };
             let mut values = Vec::with_capacity(self.spec.qois.len());
             let mut gradients = Vec::with_capacity(self.spec.qois.len());
             for q in &self.spec.qois {
                 let h = column(&q.variable)?;
-                let (value, at) = q.reduction.apply(h).ok_or_else(|| fail(format!("`{}` has no samples", q.variable)))?;
+                let (value, at) = q
+                    .reduction
+                    .apply(h)
+                    .ok_or_else(|| fail(format!("`{}` has no samples", q.variable)))?;
                 values.push(value);
                 if tangents {
                     let g = q
@@ -184,13 +263,18 @@ mod run {
                         .iter()
                         .map(|t| {
                             let d = column(t)?;
-                            q.reduction.tangent(d, at).ok_or_else(|| fail(format!("`{t}` has no sample at the QoI's point")))
+                            q.reduction.tangent(d, at).ok_or_else(|| {
+                                fail(format!("`{t}` has no sample at the QoI's point"))
+                            })
                         })
                         .collect::<Result<Vec<f64>, ModelError>>()?;
                     gradients.push(g);
                 }
             }
-            Ok(Evaluation { values, gradients: tangents.then_some(gradients) })
+            Ok(Evaluation {
+                values,
+                gradients: tangents.then_some(gradients),
+            })
         }
     }
 
@@ -209,11 +293,17 @@ mod run {
 
         fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
             if x.len() != self.inputs.len() {
-                return Err(ModelError::Dimension { model: "cosim".into(), expected: self.inputs.len(), got: x.len() });
+                return Err(ModelError::Dimension {
+                    model: "cosim".into(),
+                    expected: self.inputs.len(),
+                    got: x.len(),
+                });
             }
             match (&self.gradients, want_gradient) {
                 (Some(g), true) => self.run(g, x, true),
-                (None, true) => Err(ModelError::NoGradients { model: format!("cosim {}", self.spec.system.display()) }),
+                (None, true) => Err(ModelError::NoGradients {
+                    model: format!("cosim {}", self.spec.system.display()),
+                }),
                 _ => self.run(&self.values, x, false),
             }
         }

@@ -35,13 +35,20 @@ impl std::fmt::Display for DesignKind {
 }
 
 /// `n` points of the design in [0, 1)^`dim`, reproducible from `seed`.
-pub fn unit_design(kind: DesignKind, n: usize, dim: usize, seed: u64) -> Result<Vec<Vec<f64>>, UqError> {
+pub fn unit_design(
+    kind: DesignKind,
+    n: usize,
+    dim: usize,
+    seed: u64,
+) -> Result<Vec<Vec<f64>>, UqError> {
     if dim == 0 {
         return Err(UqError::setting("design dimension", dim, "must be ≥ 1"));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     Ok(match kind {
-        DesignKind::MonteCarlo => (0..n).map(|_| (0..dim).map(|_| rng.random::<f64>()).collect()).collect(),
+        DesignKind::MonteCarlo => (0..n)
+            .map(|_| (0..dim).map(|_| rng.random::<f64>()).collect())
+            .collect(),
         DesignKind::LatinHypercube => {
             let mut pts = vec![vec![0.0; dim]; n];
             let mut perm: Vec<usize> = (0..n).collect();
@@ -59,12 +66,27 @@ pub fn unit_design(kind: DesignKind, n: usize, dim: usize, seed: u64) -> Result<
 
 /// Maps unit points to the inputs' distributions by their inverse CDFs.
 pub fn map_to_inputs(unit: &[Vec<f64>], inputs: &[Input]) -> Vec<Vec<f64>> {
-    unit.iter().map(|u| u.iter().zip(inputs).map(|(&ui, inp)| inp.distribution.inv_cdf(ui)).collect()).collect()
+    unit.iter()
+        .map(|u| {
+            u.iter()
+                .zip(inputs)
+                .map(|(&ui, inp)| inp.distribution.inv_cdf(ui))
+                .collect()
+        })
+        .collect()
 }
 
 /// `n` design points in the inputs' own units.
-pub fn sample(inputs: &[Input], kind: DesignKind, n: usize, seed: u64) -> Result<Vec<Vec<f64>>, UqError> {
-    Ok(map_to_inputs(&unit_design(kind, n, inputs.len(), seed)?, inputs))
+pub fn sample(
+    inputs: &[Input],
+    kind: DesignKind,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<Vec<f64>>, UqError> {
+    Ok(map_to_inputs(
+        &unit_design(kind, n, inputs.len(), seed)?,
+        inputs,
+    ))
 }
 
 /// SplitMix64 mixing (Steele, Lea & Flood 2014): derives independent seeds for the
@@ -93,7 +115,13 @@ mod tests {
             k.sort();
             assert_eq!(k, (0..50).collect::<Vec<_>>());
         }
-        assert_eq!(p, unit_design(DesignKind::LatinHypercube, 50, 4, 3).unwrap());
-        assert_ne!(p, unit_design(DesignKind::LatinHypercube, 50, 4, 4).unwrap());
+        assert_eq!(
+            p,
+            unit_design(DesignKind::LatinHypercube, 50, 4, 3).unwrap()
+        );
+        assert_ne!(
+            p,
+            unit_design(DesignKind::LatinHypercube, 50, 4, 4).unwrap()
+        );
     }
 }

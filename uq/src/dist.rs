@@ -43,9 +43,17 @@ pub struct Input {
 
 impl Input {
     /// A named input with a validated distribution.
-    pub fn new(name: &str, distribution: Distribution, unit: Option<&str>) -> Result<Self, UqError> {
+    pub fn new(
+        name: &str,
+        distribution: Distribution,
+        unit: Option<&str>,
+    ) -> Result<Self, UqError> {
         distribution.validate(name)?;
-        Ok(Input { name: name.into(), distribution, unit: unit.map(str::to_string) })
+        Ok(Input {
+            name: name.into(),
+            distribution,
+            unit: unit.map(str::to_string),
+        })
     }
 }
 
@@ -61,14 +69,23 @@ pub enum Family {
 impl Distribution {
     /// Checks the parameters; `what` names the input for the error message.
     pub fn validate(&self, what: &str) -> Result<(), UqError> {
-        let bad = |reason: String| Err(UqError::Distribution { what: what.into(), reason });
+        let bad = |reason: String| {
+            Err(UqError::Distribution {
+                what: what.into(),
+                reason,
+            })
+        };
         match *self {
             Distribution::Uniform { lower, upper } => {
                 if !(lower.is_finite() && upper.is_finite()) {
-                    return bad(format!("uniform bounds must be finite, got [{lower}, {upper}]"));
+                    return bad(format!(
+                        "uniform bounds must be finite, got [{lower}, {upper}]"
+                    ));
                 }
                 if lower >= upper {
-                    return bad(format!("uniform needs lower < upper, got [{lower}, {upper}]"));
+                    return bad(format!(
+                        "uniform needs lower < upper, got [{lower}, {upper}]"
+                    ));
                 }
             }
             Distribution::Normal { mean, std } => {
@@ -103,7 +120,11 @@ impl Distribution {
     pub fn pdf(&self, x: f64) -> f64 {
         match *self {
             Distribution::Uniform { lower, upper } => {
-                if x >= lower && x <= upper { 1.0 / (upper - lower) } else { 0.0 }
+                if x >= lower && x <= upper {
+                    1.0 / (upper - lower)
+                } else {
+                    0.0
+                }
             }
             Distribution::Normal { mean, std } => {
                 let z = (x - mean) / std;
@@ -115,7 +136,9 @@ impl Distribution {
     /// Cumulative distribution function at `x`.
     pub fn cdf(&self, x: f64) -> f64 {
         match *self {
-            Distribution::Uniform { lower, upper } => ((x - lower) / (upper - lower)).clamp(0.0, 1.0),
+            Distribution::Uniform { lower, upper } => {
+                ((x - lower) / (upper - lower)).clamp(0.0, 1.0)
+            }
             Distribution::Normal { mean, std } => standard_normal_cdf((x - mean) / std),
         }
     }
@@ -151,7 +174,9 @@ impl Distribution {
     /// Inverse of [`Distribution::to_standard`].
     pub fn from_standard(&self, xi: f64) -> f64 {
         match *self {
-            Distribution::Uniform { lower, upper } => 0.5 * (lower + upper) + 0.5 * (upper - lower) * xi,
+            Distribution::Uniform { lower, upper } => {
+                0.5 * (lower + upper) + 0.5 * (upper - lower) * xi
+            }
             Distribution::Normal { mean, std } => mean + std * xi,
         }
     }
@@ -180,14 +205,35 @@ pub fn standard_normal_inv_cdf(p: f64) -> f64 {
     if p >= 1.0 {
         return f64::INFINITY;
     }
-    const A: [f64; 6] = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-        1.38357751867269e+02, -3.066479806614716e+01, 2.506628277459239e+00];
-    const B: [f64; 5] = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-        6.680131188771972e+01, -1.328068155288572e+01];
-    const C: [f64; 6] = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-        -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00];
-    const D: [f64; 4] = [7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-        3.754408661907416e+00];
+    const A: [f64; 6] = [
+        -3.969683028665376e+01,
+        2.209460984245205e+02,
+        -2.759285104469687e+02,
+        1.38357751867269e+02,
+        -3.066479806614716e+01,
+        2.506628277459239e+00,
+    ];
+    const B: [f64; 5] = [
+        -5.447609879822406e+01,
+        1.615858368580409e+02,
+        -1.556989798598866e+02,
+        6.680131188771972e+01,
+        -1.328068155288572e+01,
+    ];
+    const C: [f64; 6] = [
+        -7.784894002430293e-03,
+        -3.223964580411365e-01,
+        -2.400758277161838e+00,
+        -2.549732539343734e+00,
+        4.374664141464968e+00,
+        2.938163982698783e+00,
+    ];
+    const D: [f64; 4] = [
+        7.784695709041462e-03,
+        3.224671290700398e-01,
+        2.445134137142996e+00,
+        3.754408661907416e+00,
+    ];
     let p_low = 0.02425;
     let x = if p < p_low {
         let q = (-2.0 * p.ln()).sqrt();
@@ -221,18 +267,34 @@ mod tests {
         assert!((standard_normal_inv_cdf(0.995) - 2.5758293035489004).abs() < 1e-12);
         for &p in &[1e-10, 1e-3, 0.2, 0.5, 0.7, 0.999999] {
             let z = standard_normal_inv_cdf(p);
-            assert!((standard_normal_cdf(z) - p).abs() < 1e-14 * p.max(1e-3), "p {p}");
+            assert!(
+                (standard_normal_cdf(z) - p).abs() < 1e-14 * p.max(1e-3),
+                "p {p}"
+            );
         }
     }
 
     #[test]
     fn uniform_round_trip_and_moments() {
-        let d = Distribution::Uniform { lower: 40.0, upper: 60.0 };
+        let d = Distribution::Uniform {
+            lower: 40.0,
+            upper: 60.0,
+        };
         assert_eq!(d.inv_cdf(0.25), 45.0);
         assert!((d.cdf(45.0) - 0.25).abs() < 1e-15);
         assert!((d.std() - 20.0 / 12f64.sqrt()).abs() < 1e-14);
         assert!((d.to_standard(60.0) - 1.0).abs() < 1e-15);
-        assert!(Distribution::Uniform { lower: 1.0, upper: 1.0 }.validate("x").is_err());
-        assert!(Distribution::Normal { mean: 0.0, std: -1.0 }.validate("x").is_err());
+        assert!(Distribution::Uniform {
+            lower: 1.0,
+            upper: 1.0
+        }
+        .validate("x")
+        .is_err());
+        assert!(Distribution::Normal {
+            mean: 0.0,
+            std: -1.0
+        }
+        .validate("x")
+        .is_err());
     }
 }

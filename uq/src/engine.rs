@@ -126,14 +126,22 @@ impl<'m> Engine<'m> {
             .map_err(|e| UqError::setting("threads", threads, &e.to_string()))?;
         Ok(Engine {
             model,
-            store: Mutex::new(Store { done: HashMap::new(), file: None, counts: EngineCounts::default() }),
+            store: Mutex::new(Store {
+                done: HashMap::new(),
+                file: None,
+                counts: EngineCounts::default(),
+            }),
             pool,
             show_progress: std::io::stderr().is_terminal(),
         })
     }
 
     /// An engine that records to (and resumes from) the JSON-lines file at `path`.
-    pub fn with_results_file(model: &'m dyn Model, path: &Path, threads: usize) -> Result<Self, UqError> {
+    pub fn with_results_file(
+        model: &'m dyn Model,
+        path: &Path,
+        threads: usize,
+    ) -> Result<Self, UqError> {
         let engine = Engine::in_memory(model, threads)?;
         let header = Header {
             gust_uq_results: 1,
@@ -147,7 +155,8 @@ impl<'m> Engine<'m> {
             .open(path)
             .map_err(|e| UqError::io("open results file", path, e))?;
         let mut text = String::new();
-        file.read_to_string(&mut text).map_err(|e| UqError::io("read results file", path, e))?;
+        file.read_to_string(&mut text)
+            .map_err(|e| UqError::io("read results file", path, e))?;
         let mut done = HashMap::new();
         let mut counts = EngineCounts::default();
         let mut valid_len = 0usize;
@@ -177,17 +186,32 @@ impl<'m> Engine<'m> {
                         return Err(UqError::ResultsFile {
                             path: path.into(),
                             line: 1,
-                            reason: format!("written for inputs {:?} and QoIs {:?}, the model has {:?} and {:?}", h.inputs, h.qois, header.inputs, header.qois),
+                            reason: format!(
+                            "written for inputs {:?} and QoIs {:?}, the model has {:?} and {:?}",
+                            h.inputs, h.qois, header.inputs, header.qois
+                        ),
                         })
                     }
                     Err(_) if last => torn(&mut valid_len),
-                    Err(e) => return Err(UqError::ResultsFile { path: path.into(), line: 1, reason: format!("not a gust-uq results header: {e}") }),
+                    Err(e) => {
+                        return Err(UqError::ResultsFile {
+                            path: path.into(),
+                            line: 1,
+                            reason: format!("not a gust-uq results header: {e}"),
+                        })
+                    }
                 }
                 continue;
             }
             let parsed = serde_json::from_str::<RunRecord>(line).map(|mut r| {
                 let ok = match decode_key(&r.key) {
-                    Some((x, g)) if g == r.gradient && x.len() == r.x.len() && x.iter().zip(&r.x).all(|(a, b)| (a - b).abs() <= 1e-15 * a.abs().max(1e-300)) => {
+                    Some((x, g))
+                        if g == r.gradient
+                            && x.len() == r.x.len()
+                            && x.iter()
+                                .zip(&r.x)
+                                .all(|(a, b)| (a - b).abs() <= 1e-15 * a.abs().max(1e-300)) =>
+                    {
                         r.x = x;
                         true
                     }
@@ -206,22 +230,36 @@ impl<'m> Engine<'m> {
                 }
                 Ok(_) if last => torn(&mut valid_len),
                 Ok((r, _)) => {
-                    return Err(UqError::ResultsFile { path: path.into(), line: i + 1, reason: format!("record key {} does not match its x {:?}", r.key, r.x) })
+                    return Err(UqError::ResultsFile {
+                        path: path.into(),
+                        line: i + 1,
+                        reason: format!("record key {} does not match its x {:?}", r.key, r.x),
+                    })
                 }
                 Err(_) if last => torn(&mut valid_len),
-                Err(e) => return Err(UqError::ResultsFile { path: path.into(), line: i + 1, reason: e.to_string() }),
+                Err(e) => {
+                    return Err(UqError::ResultsFile {
+                        path: path.into(),
+                        line: i + 1,
+                        reason: e.to_string(),
+                    })
+                }
             }
         }
         // Cut a torn tail, and make sure the file ends with a newline.
-        file.set_len(valid_len as u64).map_err(|e| UqError::io("truncate torn line of", path, e))?;
-        file.seek(SeekFrom::End(0)).map_err(|e| UqError::io("seek", path, e))?;
+        file.set_len(valid_len as u64)
+            .map_err(|e| UqError::io("truncate torn line of", path, e))?;
+        file.seek(SeekFrom::End(0))
+            .map_err(|e| UqError::io("seek", path, e))?;
         if valid_len > 0 && !text[..valid_len].ends_with('\n') {
-            file.write_all(b"\n").map_err(|e| UqError::io("write", path, e))?;
+            file.write_all(b"\n")
+                .map_err(|e| UqError::io("write", path, e))?;
         }
         if !have_header {
             let h = serde_json::to_string(&header).expect("header serialises");
             writeln!(file, "{h}").map_err(|e| UqError::io("write header to", path, e))?;
-            file.sync_data().map_err(|e| UqError::io("fsync", path, e))?;
+            file.sync_data()
+                .map_err(|e| UqError::io("fsync", path, e))?;
         }
         {
             let mut s = engine.store.lock().expect("engine store poisoned");
@@ -250,7 +288,14 @@ impl<'m> Engine<'m> {
     fn lookup(store: &Store, x: &[f64], want_gradient: bool) -> Option<RunOutcome> {
         let from = |r: &RunRecord| -> RunOutcome {
             match (&r.values, &r.error) {
-                (Some(v), None) => Ok(Evaluation { values: v.clone(), gradients: if want_gradient { r.gradients.clone() } else { None } }),
+                (Some(v), None) => Ok(Evaluation {
+                    values: v.clone(),
+                    gradients: if want_gradient {
+                        r.gradients.clone()
+                    } else {
+                        None
+                    },
+                }),
                 (_, Some(e)) => Err(e.clone()),
                 (None, None) => Err("record has neither values nor error".into()),
             }
@@ -271,7 +316,12 @@ impl<'m> Engine<'m> {
     /// Evaluates the model at every point (in parallel, each distinct point once) and
     /// returns one outcome per point, in order. `label` names the batch on the progress
     /// bar. Fails only if the results file cannot be written.
-    pub fn evaluate(&self, label: &str, points: &[Vec<f64>], want_gradient: bool) -> Result<Vec<RunOutcome>, UqError> {
+    pub fn evaluate(
+        &self,
+        label: &str,
+        points: &[Vec<f64>],
+        want_gradient: bool,
+    ) -> Result<Vec<RunOutcome>, UqError> {
         let n_in = self.model.inputs().len();
         let n_q = self.model.qoi_names().len();
         // Distinct points still to run.
@@ -291,7 +341,13 @@ impl<'m> Engine<'m> {
         }
         let bar = if self.show_progress && !todo.is_empty() {
             let b = ProgressBar::new(todo.len() as u64);
-            b.set_style(ProgressStyle::with_template("{prefix:>14} [{bar:30}] {pos}/{len} runs {elapsed_precise} eta {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+            b.set_style(
+                ProgressStyle::with_template(
+                    "{prefix:>14} [{bar:30}] {pos}/{len} runs {elapsed_precise} eta {eta}",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+            );
             b.set_prefix(label.to_string());
             b
         } else {
@@ -306,7 +362,9 @@ impl<'m> Engine<'m> {
                     return;
                 }
                 let t0 = Instant::now();
-                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.evaluate(x, want_gradient)));
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    model.evaluate(x, want_gradient)
+                }));
                 let seconds = t0.elapsed().as_secs_f64();
                 let outcome: Result<Evaluation, String> = match result {
                     Ok(Ok(e)) => match check_evaluation(&name, n_in, n_q, x, want_gradient, &e) {
@@ -316,7 +374,10 @@ impl<'m> Engine<'m> {
                     Ok(Err(err)) => Err(err.to_string()),
                     Err(p) => Err(format!(
                         "model panicked: {}",
-                        p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default()
+                        p.downcast_ref::<&str>()
+                            .map(|s| s.to_string())
+                            .or_else(|| p.downcast_ref::<String>().cloned())
+                            .unwrap_or_default()
                     )),
                 };
                 let record = RunRecord {
@@ -324,7 +385,13 @@ impl<'m> Engine<'m> {
                     x: x.clone(),
                     gradient: want_gradient,
                     values: outcome.as_ref().ok().map(|e| e.values.clone()),
-                    gradients: outcome.as_ref().ok().and_then(|e| if want_gradient { e.gradients.clone() } else { None }),
+                    gradients: outcome.as_ref().ok().and_then(|e| {
+                        if want_gradient {
+                            e.gradients.clone()
+                        } else {
+                            None
+                        }
+                    }),
                     error: outcome.as_ref().err().cloned(),
                     seconds,
                 };
@@ -333,7 +400,9 @@ impl<'m> Engine<'m> {
                 let storable = x.iter().all(|v| v.is_finite());
                 if let (true, Some((path, file))) = (storable, s.file.as_mut()) {
                     let line = serde_json::to_string(&record).expect("record serialises");
-                    let res = writeln!(file, "{line}").and_then(|_| file.flush()).and_then(|_| file.sync_data());
+                    let res = writeln!(file, "{line}")
+                        .and_then(|_| file.flush())
+                        .and_then(|_| file.sync_data());
                     if let Err(e) = res {
                         let err = UqError::io("append run to", path.clone(), e);
                         if let Ok(mut w) = write_error.lock() {
@@ -359,7 +428,10 @@ impl<'m> Engine<'m> {
         let s = self.store.lock().expect("engine store poisoned");
         Ok(points
             .iter()
-            .map(|x| Self::lookup(&s, x, want_gradient).unwrap_or_else(|| Err("run missing after evaluation".into())))
+            .map(|x| {
+                Self::lookup(&s, x, want_gradient)
+                    .unwrap_or_else(|| Err("run missing after evaluation".into()))
+            })
             .collect())
     }
 
@@ -392,7 +464,11 @@ mod tests {
     fn identical_points_run_once_and_gradient_runs_serve_value_requests() {
         let m = AnalyticModel::from_spec("ishigami").unwrap();
         let e = Engine::in_memory(&m, 2).unwrap();
-        let p = vec![vec![0.1, 0.2, 0.3], vec![0.1, 0.2, 0.3], vec![0.4, 0.5, 0.6]];
+        let p = vec![
+            vec![0.1, 0.2, 0.3],
+            vec![0.1, 0.2, 0.3],
+            vec![0.4, 0.5, 0.6],
+        ];
         e.evaluate("t", &p, true).unwrap();
         assert_eq!(e.counts().executed, 2);
         let out = e.evaluate("t", &p[..1], false).unwrap();
@@ -421,14 +497,18 @@ mod tests {
         e.evaluate("t", &[vec![0.9, 0.9, 0.9]], false).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text.lines().count(), 7, "{text}");
-        assert!(text.lines().all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok()));
+        assert!(text
+            .lines()
+            .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok()));
     }
 
     #[test]
     fn failures_are_recorded_not_fatal() {
         let m = AnalyticModel::from_spec("sum").unwrap();
         let e = Engine::in_memory(&m, 1).unwrap();
-        let out = e.evaluate("t", &[vec![f64::NAN, 0.0, 0.0], vec![0.0, 0.0, 0.0]], false).unwrap();
+        let out = e
+            .evaluate("t", &[vec![f64::NAN, 0.0, 0.0], vec![0.0, 0.0, 0.0]], false)
+            .unwrap();
         assert!(out[0].as_ref().unwrap_err().contains("not finite"));
         assert!(out[1].is_ok());
         assert_eq!(e.counts().failed, 1);

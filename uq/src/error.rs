@@ -156,10 +156,18 @@ pub enum UqError {
 impl UqError {
     /// Shorthand for an invalid-setting error.
     pub fn setting(setting: &str, value: impl std::fmt::Display, reason: &str) -> Self {
-        UqError::Setting { setting: setting.into(), value: value.to_string(), reason: reason.into() }
+        UqError::Setting {
+            setting: setting.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
     /// Shorthand for an I/O error with the action and path that failed.
     pub fn io(action: &str, path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        UqError::Io { action: action.into(), path: path.into(), source }
+        UqError::Io {
+            action: action.into(),
+            path: path.into(),
+            source,
+        }
     }
 }

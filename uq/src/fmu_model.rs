@@ -28,9 +28,15 @@ impl FmuModel {
     pub fn from_spec(spec: &str, inputs: &[Input]) -> Result<FmuModel, UqError> {
         let full = format!("fmu:{spec}");
         let bad = |reason: &str| UqError::setting("--model", &full, reason);
-        let (mut path, mut vars, mut outs, mut stop, mut step) = (Vec::new(), Vec::new(), Vec::new(), None, None);
+        let (mut path, mut vars, mut outs, mut stop, mut step) =
+            (Vec::new(), Vec::new(), Vec::new(), None, None);
         for part in spec.split(':') {
-            let num = |v: &str, what: &str| v.parse::<f64>().ok().filter(|t| t.is_finite() && *t > 0.0).ok_or_else(|| bad(&format!("{what} must be a positive number")));
+            let num = |v: &str, what: &str| {
+                v.parse::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite() && *t > 0.0)
+                    .ok_or_else(|| bad(&format!("{what} must be a positive number")))
+            };
             if let Some(v) = part.strip_prefix("var=") {
                 vars.push(v.to_string());
             } else if let Some(v) = part.strip_prefix("out=") {
@@ -45,35 +51,65 @@ impl FmuModel {
         }
         let path = path.join(":");
         if path.is_empty() || vars.is_empty() || outs.is_empty() {
-            return Err(bad("expected fmu:PATH:var=NAME[:var=..]:out=NAME[:out=..][:stop=T][:step=H]"));
+            return Err(bad(
+                "expected fmu:PATH:var=NAME[:var=..]:out=NAME[:out=..][:stop=T][:step=H]",
+            ));
         }
         if vars.len() != inputs.len() {
-            return Err(bad(&format!("{} var= given, the study file has {} inputs (one per var=, in order)", vars.len(), inputs.len())));
+            return Err(bad(&format!(
+                "{} var= given, the study file has {} inputs (one per var=, in order)",
+                vars.len(),
+                inputs.len()
+            )));
         }
         let fmu = master::Fmu::load(Path::new(&path)).map_err(|e| bad(&e.to_string()))?;
         let md = fmu.description();
         let real_vr = |name: &str| -> Result<u32, UqError> {
-            let v = md.model_variables.iter().find(|v| v.name == name).ok_or_else(|| bad(&format!("the FMU has no variable `{name}`")))?;
+            let v = md
+                .model_variables
+                .iter()
+                .find(|v| v.name == name)
+                .ok_or_else(|| bad(&format!("the FMU has no variable `{name}`")))?;
             if v.value_kind() != model_description::ValueKind::Real {
                 return Err(bad(&format!("variable `{name}` is not a Real")));
             }
             Ok(v.value_reference)
         };
-        let in_vrs = vars.iter().map(|v| real_vr(v)).collect::<Result<Vec<_>, _>>()?;
-        let out_vrs = outs.iter().map(|v| real_vr(v)).collect::<Result<Vec<_>, _>>()?;
+        let in_vrs = vars
+            .iter()
+            .map(|v| real_vr(v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let out_vrs = outs
+            .iter()
+            .map(|v| real_vr(v))
+            .collect::<Result<Vec<_>, _>>()?;
         let de = md.default_experiment.clone().unwrap_or_default();
-        let stop = stop.or(de.stop_time).ok_or_else(|| bad("no stop= and no DefaultExperiment stopTime"))?;
-        let step = step.or(de.step_size).ok_or_else(|| bad("no step= and no DefaultExperiment stepSize"))?;
+        let stop = stop
+            .or(de.stop_time)
+            .ok_or_else(|| bad("no stop= and no DefaultExperiment stopTime"))?;
+        let step = step
+            .or(de.step_size)
+            .ok_or_else(|| bad("no step= and no DefaultExperiment stepSize"))?;
         let times = master::cosim::communication_points(0.0, stop, step, true);
         let mut inputs = inputs.to_vec();
         for (i, v) in inputs.iter_mut().zip(&vars) {
             i.name = v.clone();
         }
-        Ok(FmuModel { fmu, spec: full, inputs, qois: outs, in_vrs, out_vrs, times })
+        Ok(FmuModel {
+            fmu,
+            spec: full,
+            inputs,
+            qois: outs,
+            in_vrs,
+            out_vrs,
+            times,
+        })
     }
 
     fn run(&self, x: &[f64]) -> Result<Vec<f64>, master::FmiError> {
-        let mut inst = self.fmu.instantiate("run", &master::InstanceOptions::default())?;
+        let mut inst = self
+            .fmu
+            .instantiate("run", &master::InstanceOptions::default())?;
         let stop = *self.times.last().unwrap_or(&0.0);
         inst.setup_experiment(None, 0.0, Some(stop))?;
         inst.set_real(&self.in_vrs, x)?;
@@ -101,13 +137,24 @@ impl Model for FmuModel {
     }
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
         if want_gradient {
-            return Err(ModelError::NoGradients { model: self.spec.clone() });
+            return Err(ModelError::NoGradients {
+                model: self.spec.clone(),
+            });
         }
         if x.len() != self.inputs.len() {
-            return Err(ModelError::Dimension { model: self.spec.clone(), expected: self.inputs.len(), got: x.len() });
+            return Err(ModelError::Dimension {
+                model: self.spec.clone(),
+                expected: self.inputs.len(),
+                got: x.len(),
+            });
         }
-        let values = self.run(x).map_err(|e| ModelError::Command { command: self.spec.clone(), reason: e.to_string() })?;
-        Ok(Evaluation { values, gradients: None })
+        let values = self.run(x).map_err(|e| ModelError::Command {
+            command: self.spec.clone(),
+            reason: e.to_string(),
+        })?;
+        Ok(Evaluation {
+            values,
+            gradients: None,
+        })
     }
 }
-

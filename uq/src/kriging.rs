@@ -50,7 +50,13 @@ pub struct KrigingOptions {
 
 impl Default for KrigingOptions {
     fn default() -> Self {
-        KrigingOptions { theta: Theta::Optimise, theta_bounds: (1e-6, 20.0), n_start: 10, nugget: 100.0 * f64::EPSILON, seed: 0 }
+        KrigingOptions {
+            theta: Theta::Optimise,
+            theta_bounds: (1e-6, 20.0),
+            n_start: 10,
+            nugget: 100.0 * f64::EPSILON,
+            seed: 0,
+        }
     }
 }
 
@@ -100,7 +106,13 @@ fn correlation(a: &[f64], b: &[f64], theta: &[f64]) -> f64 {
 /// Concentrated likelihood and GLS quantities at θ (standardised data).
 fn likelihood(xn: &[Vec<f64>], yn: &[f64], theta: &[f64], nugget: f64) -> Result<LikFit, UqError> {
     let n = xn.len();
-    let r = Mat::<f64>::from_fn(n, n, |i, j| if i == j { 1.0 + nugget } else { correlation(&xn[i], &xn[j], theta) });
+    let r = Mat::<f64>::from_fn(n, n, |i, j| {
+        if i == j {
+            1.0 + nugget
+        } else {
+            correlation(&xn[i], &xn[j], theta)
+        }
+    });
     let llt = r.llt(Side::Lower).map_err(|e| UqError::Linalg {
         what: format!("kriging correlation matrix ({n} points, θ = {theta:?})"),
         reason: format!("not positive definite ({e:?}): duplicate points or too small a nugget"),
@@ -120,14 +132,26 @@ fn likelihood(xn: &[Vec<f64>], yn: &[f64], theta: &[f64], nugget: f64) -> Result
     let quad: f64 = (0..n).map(|i| (yn[i] - beta) * gamma[i]).sum();
     let sigma2 = quad / n as f64;
     let value = (-(n as f64) * sigma2.log10() - log_det / std::f64::consts::LN_10).min(1e15);
-    Ok(LikFit { value, beta, gamma, sigma2 })
+    Ok(LikFit {
+        value,
+        beta,
+        gamma,
+        sigma2,
+    })
 }
 
 fn column_mean_std(x: &[Vec<f64>], k: usize) -> (f64, f64) {
     let v: Vec<f64> = x.iter().map(|r| r[k]).collect();
     let m = crate::stats::mean(&v);
     let s = crate::stats::std_dev(&v);
-    (m, if s.abs() < 100.0 * f64::EPSILON { 1.0 } else { s })
+    (
+        m,
+        if s.abs() < 100.0 * f64::EPSILON {
+            1.0
+        } else {
+            s
+        },
+    )
 }
 
 impl Kriging {
@@ -135,28 +159,49 @@ impl Kriging {
     pub fn fit(x: &[Vec<f64>], y: &[f64], o: &KrigingOptions) -> Result<Kriging, UqError> {
         let n = x.len();
         if n < 2 || y.len() != n {
-            return Err(UqError::TooFewRuns { method: "kriging".into(), needed: 2, got: n.min(y.len()), failed: 0 });
+            return Err(UqError::TooFewRuns {
+                method: "kriging".into(),
+                needed: 2,
+                got: n.min(y.len()),
+                failed: 0,
+            });
         }
         let d = x[0].len();
         if x.iter().any(|r| r.len() != d) {
-            return Err(UqError::setting("kriging inputs", "ragged", "every point needs the same number of inputs"));
+            return Err(UqError::setting(
+                "kriging inputs",
+                "ragged",
+                "every point needs the same number of inputs",
+            ));
         }
         let (lo, hi) = o.theta_bounds;
         if !(lo > 0.0 && hi > lo) {
-            return Err(UqError::setting("kriging.theta_bounds", format!("{lo}..{hi}"), "need 0 < lower < upper"));
+            return Err(UqError::setting(
+                "kriging.theta_bounds",
+                format!("{lo}..{hi}"),
+                "need 0 < lower < upper",
+            ));
         }
-        let (x_offset, x_scale): (Vec<f64>, Vec<f64>) = (0..d).map(|k| column_mean_std(x, k)).unzip();
+        let (x_offset, x_scale): (Vec<f64>, Vec<f64>) =
+            (0..d).map(|k| column_mean_std(x, k)).unzip();
         let y_mean = crate::stats::mean(y);
         let mut y_std = crate::stats::std_dev(y);
         if y_std == 0.0 {
             y_std = 1.0;
         }
-        let xn: Vec<Vec<f64>> = x.iter().map(|r| (0..d).map(|k| (r[k] - x_offset[k]) / x_scale[k]).collect()).collect();
+        let xn: Vec<Vec<f64>> = x
+            .iter()
+            .map(|r| (0..d).map(|k| (r[k] - x_offset[k]) / x_scale[k]).collect())
+            .collect();
         let yn: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_std).collect();
         let (theta, evaluations) = match &o.theta {
             Theta::Fixed(t) => {
                 if t.len() != d || t.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-                    return Err(UqError::setting("kriging.theta", format!("{t:?}"), &format!("need {d} positive values")));
+                    return Err(UqError::setting(
+                        "kriging.theta",
+                        format!("{t:?}"),
+                        &format!("need {d} positive values"),
+                    ));
                 }
                 (t.clone(), 0)
             }
@@ -164,17 +209,36 @@ impl Kriging {
                 let (llo, lhi) = (lo.log10(), hi.log10());
                 let objective = |lt: &[f64]| -> f64 {
                     let th: Vec<f64> = lt.iter().map(|v| 10f64.powf(*v)).collect();
-                    likelihood(&xn, &yn, &th, o.nugget).map(|f| -f.value).unwrap_or(f64::INFINITY)
+                    likelihood(&xn, &yn, &th, o.nugget)
+                        .map(|f| -f.value)
+                        .unwrap_or(f64::INFINITY)
                 };
                 let mut starts = vec![vec![(0.01f64).log10().clamp(llo, lhi); d]];
                 let lhs = unit_design(DesignKind::LatinHypercube, o.n_start, d, o.seed)?;
-                starts.extend(lhs.into_iter().map(|u| u.into_iter().map(|v| llo + v * (lhi - llo)).collect()));
-                let s = NelderMeadSettings { max_evaluations: 150 * d, f_tol: 1e-7, x_tol: 1e-4, initial_step: 0.1 };
-                let results: Vec<_> = starts.par_iter().map(|x0| nelder_mead(&objective, x0, &vec![llo; d], &vec![lhi; d], s)).collect();
+                starts.extend(
+                    lhs.into_iter()
+                        .map(|u| u.into_iter().map(|v| llo + v * (lhi - llo)).collect()),
+                );
+                let s = NelderMeadSettings {
+                    max_evaluations: 150 * d,
+                    f_tol: 1e-7,
+                    x_tol: 1e-4,
+                    initial_step: 0.1,
+                };
+                let results: Vec<_> = starts
+                    .par_iter()
+                    .map(|x0| nelder_mead(&objective, x0, &vec![llo; d], &vec![lhi; d], s))
+                    .collect();
                 let evals = results.iter().map(|m| m.evaluations).sum();
-                let best = results.into_iter().min_by(|a, b| a.f.total_cmp(&b.f)).expect("at least one start");
+                let best = results
+                    .into_iter()
+                    .min_by(|a, b| a.f.total_cmp(&b.f))
+                    .expect("at least one start");
                 if !best.f.is_finite() {
-                    return Err(UqError::Linalg { what: "kriging likelihood".into(), reason: "no θ in the bounds gives a positive definite R".into() });
+                    return Err(UqError::Linalg {
+                        what: "kriging likelihood".into(),
+                        reason: "no θ in the bounds gives a positive definite R".into(),
+                    });
                 }
                 (best.x.iter().map(|v| 10f64.powf(*v)).collect(), evals)
             }
@@ -197,8 +261,17 @@ impl Kriging {
 
     /// Predicted output at `x`.
     pub fn predict(&self, x: &[f64]) -> f64 {
-        let xn: Vec<f64> = x.iter().enumerate().map(|(k, v)| (v - self.x_offset[k]) / self.x_scale[k]).collect();
-        let s: f64 = self.x_norm.iter().zip(&self.gamma).map(|(t, g)| correlation(&xn, t, &self.theta) * g).sum();
+        let xn: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (v - self.x_offset[k]) / self.x_scale[k])
+            .collect();
+        let s: f64 = self
+            .x_norm
+            .iter()
+            .zip(&self.gamma)
+            .map(|(t, g)| correlation(&xn, t, &self.theta) * g)
+            .sum();
         self.y_mean + self.y_std * (self.beta + s)
     }
 
@@ -242,17 +315,39 @@ pub fn kriging(engine: &Engine, s: &KrigingSettings) -> Result<KrigingResult, Uq
     let pts = sample(inputs, s.design, s.runs, s.seed)?;
     let (xs, ys, failed) = engine.evaluate_ok(&format!("kriging {}", s.runs), &pts)?;
     if xs.len() < inputs.len() + 2 {
-        return Err(UqError::TooFewRuns { method: "kriging".into(), needed: inputs.len() + 2, got: xs.len(), failed });
+        return Err(UqError::TooFewRuns {
+            method: "kriging".into(),
+            needed: inputs.len() + 2,
+            got: xs.len(),
+            failed,
+        });
     }
-    let sample_pts = map_to_inputs(&unit_design(DesignKind::Sobol, s.percentile_samples, inputs.len(), s.seed.wrapping_add(1))?, inputs);
+    let sample_pts = map_to_inputs(
+        &unit_design(
+            DesignKind::Sobol,
+            s.percentile_samples,
+            inputs.len(),
+            s.seed.wrapping_add(1),
+        )?,
+        inputs,
+    );
     let mut risk = Vec::new();
     let mut thetas = Vec::new();
     for q in 0..engine.model().qoi_names().len() {
         let y: Vec<f64> = ys.iter().map(|r| r[q]).collect();
-        let opts = KrigingOptions { n_start: s.n_start, seed: s.seed.wrapping_add(2 + q as u64), ..Default::default() };
+        let opts = KrigingOptions {
+            n_start: s.n_start,
+            seed: s.seed.wrapping_add(2 + q as u64),
+            ..Default::default()
+        };
         let k = Kriging::fit(&xs, &y, &opts)?;
         risk.push(risk_from_samples(&k.predict_many(&sample_pts)));
         thetas.push(k.theta.clone());
     }
-    Ok(KrigingResult { risk, runs: s.runs, failed, theta: thetas })
+    Ok(KrigingResult {
+        risk,
+        runs: s.runs,
+        failed,
+        theta: thetas,
+    })
 }

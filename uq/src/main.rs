@@ -8,10 +8,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use uq::dist::Distribution;
-use uq::kriging::{Kriging, KrigingOptions, Theta};
-use uq::nipc::fit_regression;
 use uq::isolate::{worker_main, IsolatedModel, WorkerCommand};
+use uq::kriging::{Kriging, KrigingOptions, Theta};
 use uq::models::model_from_spec;
+use uq::nipc::fit_regression;
 use uq::study::Study;
 use uq::UqError;
 
@@ -190,7 +190,9 @@ const EXAMPLE_HEADER: &str = "\
 fn read_input(path: &str) -> Result<String, UqError> {
     if path == "-" {
         let mut s = String::new();
-        std::io::stdin().read_to_string(&mut s).map_err(|e| UqError::io("read", "stdin", e))?;
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .map_err(|e| UqError::io("read", "stdin", e))?;
         Ok(s)
     } else {
         std::fs::read_to_string(path).map_err(|e| UqError::io("read", path, e))
@@ -198,7 +200,10 @@ fn read_input(path: &str) -> Result<String, UqError> {
 }
 
 fn write_output(path: &str, v: &serde_json::Value) -> Result<(), UqError> {
-    let text = serde_json::to_string(v).map_err(|e| UqError::Json { what: "output".into(), reason: e.to_string() })?;
+    let text = serde_json::to_string(v).map_err(|e| UqError::Json {
+        what: "output".into(),
+        reason: e.to_string(),
+    })?;
     if path == "-" {
         println!("{text}");
         Ok(())
@@ -241,11 +246,15 @@ struct KrgInput {
 }
 
 fn json_err(what: &str, e: serde_json::Error) -> UqError {
-    UqError::Json { what: what.into(), reason: e.to_string() }
+    UqError::Json {
+        what: what.into(),
+        reason: e.to_string(),
+    }
 }
 
 fn fit_pce(input: &str, output: &str) -> Result<(), UqError> {
-    let inp: PceInput = serde_json::from_str(&read_input(input)?).map_err(|e| json_err("fit-pce input", e))?;
+    let inp: PceInput =
+        serde_json::from_str(&read_input(input)?).map_err(|e| json_err("fit-pce input", e))?;
     for (i, d) in inp.distributions.iter().enumerate() {
         d.validate(&format!("distributions[{i}]"))?;
     }
@@ -254,24 +263,35 @@ fn fit_pce(input: &str, output: &str) -> Result<(), UqError> {
         Values::One(v) => v.into_iter().map(|x| vec![x]).collect(),
     };
     if y.len() != inp.x.len() || inp.x.iter().any(|r| r.len() != inp.distributions.len()) {
-        return Err(UqError::setting("fit-pce x/y", format!("{} x rows, {} y rows", inp.x.len(), y.len()), "need one y row per x row and one x column per distribution"));
+        return Err(UqError::setting(
+            "fit-pce x/y",
+            format!("{} x rows, {} y rows", inp.x.len(), y.len()),
+            "need one y row per x row and one x column per distribution",
+        ));
     }
     let t = Instant::now();
     let pce = fit_regression(&inp.distributions, inp.order, &inp.x, &y)?;
     let secs = t.elapsed().as_secs_f64();
     let nq = pce.coefficients.len();
     let preds: Vec<Vec<f64>> = inp.predict.iter().map(|x| pce.evaluate(x)).collect();
-    write_output(output, &json!({
-        "indices": pce.indices, "coefficients": pce.coefficients,
-        "mean": (0..nq).map(|q| pce.mean(q)).collect::<Vec<_>>(),
-        "variance": (0..nq).map(|q| pce.variance(q)).collect::<Vec<_>>(),
-        "predictions": preds, "fit_seconds": secs,
-    }))
+    write_output(
+        output,
+        &json!({
+            "indices": pce.indices, "coefficients": pce.coefficients,
+            "mean": (0..nq).map(|q| pce.mean(q)).collect::<Vec<_>>(),
+            "variance": (0..nq).map(|q| pce.variance(q)).collect::<Vec<_>>(),
+            "predictions": preds, "fit_seconds": secs,
+        }),
+    )
 }
 
 fn fit_kriging(input: &str, output: &str) -> Result<(), UqError> {
-    let inp: KrgInput = serde_json::from_str(&read_input(input)?).map_err(|e| json_err("fit-kriging input", e))?;
-    let mut o = KrigingOptions { seed: inp.seed, ..Default::default() };
+    let inp: KrgInput =
+        serde_json::from_str(&read_input(input)?).map_err(|e| json_err("fit-kriging input", e))?;
+    let mut o = KrigingOptions {
+        seed: inp.seed,
+        ..Default::default()
+    };
     if let Some(t) = inp.theta {
         o.theta = Theta::Fixed(t);
     }
@@ -284,10 +304,13 @@ fn fit_kriging(input: &str, output: &str) -> Result<(), UqError> {
     let t = Instant::now();
     let k = Kriging::fit(&inp.x, &inp.y, &o)?;
     let secs = t.elapsed().as_secs_f64();
-    write_output(output, &json!({
-        "theta": k.theta, "likelihood": k.likelihood, "beta": k.beta, "sigma2": k.sigma2,
-        "predictions": k.predict_many(&inp.predict), "fit_seconds": secs, "evaluations": k.evaluations,
-    }))
+    write_output(
+        output,
+        &json!({
+            "theta": k.theta, "likelihood": k.likelihood, "beta": k.beta, "sigma2": k.sigma2,
+            "predictions": k.predict_many(&inp.predict), "fit_seconds": secs, "evaluations": k.evaluations,
+        }),
+    )
 }
 
 fn design(kind: &str, n: usize, dim: usize, seed: u64) -> Result<(), UqError> {
@@ -295,8 +318,13 @@ fn design(kind: &str, n: usize, dim: usize, seed: u64) -> Result<(), UqError> {
     let pts = match kind {
         "sobol_unscrambled" => uq::sobol::Sobol::new(dim)?.take(n),
         k => {
-            let kind: DesignKind = serde_json::from_value(json!(k))
-                .map_err(|_| UqError::setting("--kind", k, "monte_carlo | latin_hypercube | sobol | sobol_unscrambled"))?;
+            let kind: DesignKind = serde_json::from_value(json!(k)).map_err(|_| {
+                UqError::setting(
+                    "--kind",
+                    k,
+                    "monte_carlo | latin_hypercube | sobol | sobol_unscrambled",
+                )
+            })?;
             unit_design(kind, n, dim, seed)?
         }
     };
@@ -305,7 +333,9 @@ fn design(kind: &str, n: usize, dim: usize, seed: u64) -> Result<(), UqError> {
 
 fn load_study(study: &Option<PathBuf>) -> Result<Study, UqError> {
     match study {
-        Some(p) => Study::from_toml(&std::fs::read_to_string(p).map_err(|e| UqError::io("read study file", p, e))?),
+        Some(p) => Study::from_toml(
+            &std::fs::read_to_string(p).map_err(|e| UqError::io("read study file", p, e))?,
+        ),
         None => Ok(Study::default()),
     }
 }
@@ -324,7 +354,8 @@ fn compare(dirs: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), UqErro
     let md = uq::compare::compare_markdown(&studies)?;
     print!("{md}");
     if let Some(path) = out {
-        std::fs::write(path, &md).map_err(|e| UqError::Study(format!("{}: {e}", path.display())))?;
+        std::fs::write(path, &md)
+            .map_err(|e| UqError::Study(format!("{}: {e}", path.display())))?;
     }
     Ok(())
 }
@@ -336,9 +367,15 @@ fn package_units(model: &str) -> Result<(), UqError> {
     if !(model == "cosim" || model.starts_with("cosim:")) {
         return Ok(());
     }
-    let Some(root) = std::env::current_dir().ok().and_then(|d| pack::find_workspace(&d)) else { return Ok(()) };
+    let Some(root) = std::env::current_dir()
+        .ok()
+        .and_then(|d| pack::find_workspace(&d))
+    else {
+        return Ok(());
+    };
     let out = root.join("target").join("fmu");
-    let written = pack::ensure_units(&root, &out).map_err(|e| UqError::Study(format!("packaging the units into {}: {e}", out.display())))?;
+    let written = pack::ensure_units(&root, &out)
+        .map_err(|e| UqError::Study(format!("packaging the units into {}: {e}", out.display())))?;
     for p in written {
         eprintln!("packaged {}", p.display());
     }
@@ -350,20 +387,42 @@ fn package_units(_model: &str) -> Result<(), UqError> {
     Ok(())
 }
 
-fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads: usize, iso: Isolation) -> Result<(), UqError> {
+fn run_study(
+    study: Option<PathBuf>,
+    model: &str,
+    out: &std::path::Path,
+    threads: usize,
+    iso: Isolation,
+) -> Result<(), UqError> {
     let s = load_study(&study)?;
     let (m, exact): (Box<dyn uq::Model>, _) = if iso.on {
         let timeout = match iso.run_timeout {
             Some(t) if t.is_finite() && t > 0.0 => Some(std::time::Duration::from_secs_f64(t)),
-            Some(t) => return Err(UqError::setting("--run-timeout", t, "must be a positive number of seconds")),
+            Some(t) => {
+                return Err(UqError::setting(
+                    "--run-timeout",
+                    t,
+                    "must be a positive number of seconds",
+                ))
+            }
             None => None,
         };
         // Exact references of analytic models are cheap and safe to build here.
-        let exact = if model.starts_with("analytic:") { model_from_spec(model, &s)?.1 } else { None };
-        let exe = std::env::current_exe().map_err(|e| UqError::io("find own executable", "gust-uq", e))?;
-        let study_abs = study.as_ref().map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone()));
+        let exact = if model.starts_with("analytic:") {
+            model_from_spec(model, &s)?.1
+        } else {
+            None
+        };
+        let exe = std::env::current_exe()
+            .map_err(|e| UqError::io("find own executable", "gust-uq", e))?;
+        let study_abs = study
+            .as_ref()
+            .map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone()));
         let cmd = WorkerCommand::gust_uq(&exe, model, study_abs.as_deref());
-        (Box::new(IsolatedModel::spawn(cmd, threads, timeout)?), exact)
+        (
+            Box::new(IsolatedModel::spawn(cmd, threads, timeout)?),
+            exact,
+        )
     } else {
         model_from_spec(model, &s)?
     };
@@ -374,7 +433,11 @@ fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads
     }
     let results = s.run(m.as_ref(), out, threads, exact)?;
     if results.counts.failed > 0 {
-        eprintln!("{} run(s) failed; their reasons are in {}", results.counts.failed, out.join("runs.jsonl").display());
+        eprintln!(
+            "{} run(s) failed; their reasons are in {}",
+            results.counts.failed,
+            out.join("runs.jsonl").display()
+        );
     }
     uq::report::write_report(&results, out)?;
     eprintln!("report written to {}", out.join("report.md").display());
@@ -384,13 +447,45 @@ fn run_study(study: Option<PathBuf>, model: &str, out: &std::path::Path, threads
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
-        Cmd::Study { study, model, out, threads, isolate, run_timeout, no_package } => {
-            let packaged = if no_package { Ok(()) } else { package_units(&model) };
-            packaged.and_then(|()| run_study(study, &model, &out, threads, Isolation { on: isolate, run_timeout }))
+        Cmd::Study {
+            study,
+            model,
+            out,
+            threads,
+            isolate,
+            run_timeout,
+            no_package,
+        } => {
+            let packaged = if no_package {
+                Ok(())
+            } else {
+                package_units(&model)
+            };
+            packaged.and_then(|()| {
+                run_study(
+                    study,
+                    &model,
+                    &out,
+                    threads,
+                    Isolation {
+                        on: isolate,
+                        run_timeout,
+                    },
+                )
+            })
         }
         Cmd::Worker { model, study } => load_study(&study).and_then(|s| worker_main(&model, &s)),
         Cmd::ExampleStudy { baseline } => {
-            print!("{}{}", EXAMPLE_HEADER, if baseline { Study::baseline() } else { Study::paper() }.to_toml());
+            print!(
+                "{}{}",
+                EXAMPLE_HEADER,
+                if baseline {
+                    Study::baseline()
+                } else {
+                    Study::paper()
+                }
+                .to_toml()
+            );
             Ok(())
         }
         Cmd::Compare { studies, out } => compare(&studies, out.as_deref()),

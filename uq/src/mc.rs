@@ -79,7 +79,10 @@ pub fn intervals(x: &[f64], conf: f64, bootstrap: usize, seed: u64) -> RiskInter
     let alpha = 100.0 * (1.0 - conf) / 2.0;
     RiskIntervals {
         mean: (m - half, m + half),
-        std: (percentile_sorted(&stds, alpha), percentile_sorted(&stds, 100.0 - alpha)),
+        std: (
+            percentile_sorted(&stds, alpha),
+            percentile_sorted(&stds, 100.0 - alpha),
+        ),
         p95: (sorted[lo_rank], sorted[hi_rank]),
     }
 }
@@ -87,15 +90,28 @@ pub fn intervals(x: &[f64], conf: f64, bootstrap: usize, seed: u64) -> RiskInter
 /// Monte Carlo estimate of the risk measures of every QoI.
 pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError> {
     if s.runs < 2 {
-        return Err(UqError::setting("monte_carlo.runs", s.runs, "needs at least 2 runs"));
+        return Err(UqError::setting(
+            "monte_carlo.runs",
+            s.runs,
+            "needs at least 2 runs",
+        ));
     }
     if !(s.confidence > 0.0 && s.confidence < 1.0) {
-        return Err(UqError::setting("monte_carlo.confidence", s.confidence, "must be in (0, 1)"));
+        return Err(UqError::setting(
+            "monte_carlo.confidence",
+            s.confidence,
+            "must be in (0, 1)",
+        ));
     }
     let pts = sample(engine.model().inputs(), s.design, s.runs, s.seed)?;
     let (_, ys, failed) = engine.evaluate_ok(&format!("MC {}", s.runs), &pts)?;
     if ys.len() < 2 {
-        return Err(UqError::TooFewRuns { method: "monte_carlo".into(), needed: 2, got: ys.len(), failed });
+        return Err(UqError::TooFewRuns {
+            method: "monte_carlo".into(),
+            needed: 2,
+            got: ys.len(),
+            failed,
+        });
     }
     let nq = engine.model().qoi_names().len();
     let mut risk = Vec::new();
@@ -103,7 +119,17 @@ pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError>
     for q in 0..nq {
         let v: Vec<f64> = ys.iter().map(|y| y[q]).collect();
         risk.push(risk_from_samples(&v));
-        ints.push(intervals(&v, s.confidence, s.bootstrap, s.seed ^ (q as u64 + 1)));
+        ints.push(intervals(
+            &v,
+            s.confidence,
+            s.bootstrap,
+            s.seed ^ (q as u64 + 1),
+        ));
     }
-    Ok(McResult { risk, intervals: ints, runs: s.runs, failed })
+    Ok(McResult {
+        risk,
+        intervals: ints,
+        runs: s.runs,
+        failed,
+    })
 }

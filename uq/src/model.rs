@@ -42,7 +42,12 @@ pub fn check_evaluation(
     want_gradient: bool,
     e: &Evaluation,
 ) -> Result<(), ModelError> {
-    let bad = |what: String, value: f64| ModelError::NonFinite { model: model_name.into(), what, value, x: x.to_vec() };
+    let bad = |what: String, value: f64| ModelError::NonFinite {
+        model: model_name.into(),
+        what,
+        value,
+        x: x.to_vec(),
+    };
     if e.values.len() != n_qoi {
         return Err(ModelError::Command {
             command: model_name.into(),
@@ -55,7 +60,12 @@ pub fn check_evaluation(
         }
     }
     if want_gradient {
-        let g = e.gradients.as_ref().ok_or_else(|| ModelError::NoGradients { model: model_name.into() })?;
+        let g = e
+            .gradients
+            .as_ref()
+            .ok_or_else(|| ModelError::NoGradients {
+                model: model_name.into(),
+            })?;
         if g.len() != n_qoi || g.iter().any(|r| r.len() != n_inputs) {
             return Err(ModelError::Command {
                 command: model_name.into(),

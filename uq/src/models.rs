@@ -19,7 +19,8 @@ use crate::RiskMeasures;
 pub type BuiltModel = (Box<dyn Model>, Option<Vec<RiskMeasures>>);
 
 /// What `--model` accepts, for error messages.
-pub const SPECS: &str = "analytic:NAME, command:\"CMD\", cosim, cosim:SYSTEM.ssd or fmu:PATH:var=..:out=..";
+pub const SPECS: &str =
+    "analytic:NAME, command:\"CMD\", cosim, cosim:SYSTEM.ssd or fmu:PATH:var=..:out=..";
 
 /// Builds the model of `spec` for `study` (module docs), with its exact risk measures when
 /// known.
@@ -31,9 +32,20 @@ pub fn model_from_spec(spec: &str, study: &Study) -> Result<BuiltModel, UqError>
     }
     if let Some(cmd) = spec.strip_prefix("command:") {
         if study.inputs.is_empty() || study.qois.is_empty() {
-            return Err(UqError::Study("a command: model takes its inputs and QoIs from the study file; it has none".into()));
+            return Err(UqError::Study(
+                "a command: model takes its inputs and QoIs from the study file; it has none"
+                    .into(),
+            ));
         }
-        return Ok((Box::new(crate::command::CommandModel::new(cmd, study.inputs.clone(), study.qois.clone(), study.gradients)), None));
+        return Ok((
+            Box::new(crate::command::CommandModel::new(
+                cmd,
+                study.inputs.clone(),
+                study.qois.clone(),
+                study.gradients,
+            )),
+            None,
+        ));
     }
     fmi_model(spec, study)
 }
@@ -41,20 +53,40 @@ pub fn model_from_spec(spec: &str, study: &Study) -> Result<BuiltModel, UqError>
 #[cfg(feature = "cosim")]
 fn fmi_model(spec: &str, study: &Study) -> Result<BuiltModel, UqError> {
     if spec == "cosim" || spec.starts_with("cosim:") {
-        let mut c = study.cosim.clone().ok_or_else(|| UqError::Study("--model cosim needs a [cosim] table in the study file".into()))?;
+        let mut c = study.cosim.clone().ok_or_else(|| {
+            UqError::Study("--model cosim needs a [cosim] table in the study file".into())
+        })?;
         if let Some(path) = spec.strip_prefix("cosim:") {
             c.system = path.into();
         }
-        return Ok((Box::new(crate::cosim::CosimModel::new(c, study.inputs.clone(), study.qois.clone())?), None));
+        return Ok((
+            Box::new(crate::cosim::CosimModel::new(
+                c,
+                study.inputs.clone(),
+                study.qois.clone(),
+            )?),
+            None,
+        ));
     }
     if let Some(rest) = spec.strip_prefix("fmu:") {
-        return Ok((Box::new(crate::fmu_model::FmuModel::from_spec(rest, &study.inputs)?), None));
+        return Ok((
+            Box::new(crate::fmu_model::FmuModel::from_spec(rest, &study.inputs)?),
+            None,
+        ));
     }
-    Err(UqError::setting("--model", spec, &format!("expected {SPECS}")))
+    Err(UqError::setting(
+        "--model",
+        spec,
+        &format!("expected {SPECS}"),
+    ))
 }
 
 #[cfg(not(feature = "cosim"))]
 fn fmi_model(spec: &str, _study: &Study) -> Result<BuiltModel, UqError> {
-    let why = if spec.starts_with("cosim") || spec.starts_with("fmu:") { "needs the `cosim` feature of gust-uq" } else { "expected analytic:NAME or command:\"CMD\"" };
+    let why = if spec.starts_with("cosim") || spec.starts_with("fmu:") {
+        "needs the `cosim` feature of gust-uq"
+    } else {
+        "expected analytic:NAME or command:\"CMD\""
+    };
     Err(UqError::setting("--model", spec, why))
 }

@@ -2,7 +2,7 @@
 //! Balch 2007; Sudret 2008 section 4.3): least-squares fit of an orthonormal total-order
 //! expansion to model runs, by a Householder QR factorisation (faer).
 
-use crate::design::{sample, unit_design, map_to_inputs, DesignKind};
+use crate::design::{map_to_inputs, sample, unit_design, DesignKind};
 use crate::dist::Distribution;
 use crate::engine::Engine;
 use crate::error::UqError;
@@ -48,15 +48,28 @@ pub fn default_runs(d: usize, p: usize) -> usize {
 
 /// Least-squares fit of the total-order-p orthonormal expansion to runs `x` (`[run][input]`)
 /// with values `y` (`[run][qoi]`): minimises ‖A c − y‖₂ with A_{kα} = Ψ_α(x_k).
-pub fn fit_regression(distributions: &[Distribution], order: usize, x: &[Vec<f64>], y: &[Vec<f64>]) -> Result<PolynomialChaos, UqError> {
+pub fn fit_regression(
+    distributions: &[Distribution],
+    order: usize,
+    x: &[Vec<f64>],
+    y: &[Vec<f64>],
+) -> Result<PolynomialChaos, UqError> {
     let d = distributions.len();
     let indices = total_order_indices(d, order);
     let (n, p) = (x.len(), indices.len());
     if n < p {
-        return Err(UqError::TooFewRuns { method: format!("NIPC order {order}"), needed: p, got: n, failed: 0 });
+        return Err(UqError::TooFewRuns {
+            method: format!("NIPC order {order}"),
+            needed: p,
+            got: n,
+            failed: 0,
+        });
     }
     let nq = y.first().map(|r| r.len()).unwrap_or(0);
-    let rows: Vec<Vec<f64>> = x.par_iter().map(|xk| PolynomialChaos::basis(distributions, &indices, xk)).collect();
+    let rows: Vec<Vec<f64>> = x
+        .par_iter()
+        .map(|xk| PolynomialChaos::basis(distributions, &indices, xk))
+        .collect();
     let a = Mat::<f64>::from_fn(n, p, |i, j| rows[i][j]);
     let b = Mat::<f64>::from_fn(n, nq, |i, q| y[i][q]);
     let qr = a.qr();
@@ -65,24 +78,53 @@ pub fn fit_regression(distributions: &[Distribution], order: usize, x: &[Vec<f64
     if let Some(i) = (0..p).find(|&i| r[(i, i)].abs() <= 1e-12 * rmax) {
         return Err(UqError::Linalg {
             what: format!("NIPC regression matrix ({n} runs × {p} terms, order {order})"),
-            reason: format!("rank deficient at term {:?}: choose more or better spread runs", indices[i]),
+            reason: format!(
+                "rank deficient at term {:?}: choose more or better spread runs",
+                indices[i]
+            ),
         });
     }
     let c = qr.solve_lstsq(&b);
-    let coefficients = (0..nq).map(|q| (0..p).map(|j| c[(j, q)]).collect()).collect();
-    Ok(PolynomialChaos { distributions: distributions.to_vec(), indices, coefficients })
+    let coefficients = (0..nq)
+        .map(|q| (0..p).map(|j| c[(j, q)]).collect())
+        .collect();
+    Ok(PolynomialChaos {
+        distributions: distributions.to_vec(),
+        indices,
+        coefficients,
+    })
 }
 
 /// Risk measures of an expansion: mean c₀ and variance Σ c_α² from the coefficients,
 /// the 95th percentile from `samples` scrambled-Sobol points of the inputs.
-pub fn pce_risk(pce: &PolynomialChaos, samples: usize, seed: u64) -> Result<Vec<RiskMeasures>, UqError> {
-    let inputs: Vec<crate::dist::Input> = pce.distributions.iter().enumerate().map(|(i, d)| crate::dist::Input { name: format!("x{i}"), distribution: d.clone(), unit: None }).collect();
-    let pts = map_to_inputs(&unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?, &inputs);
+pub fn pce_risk(
+    pce: &PolynomialChaos,
+    samples: usize,
+    seed: u64,
+) -> Result<Vec<RiskMeasures>, UqError> {
+    let inputs: Vec<crate::dist::Input> = pce
+        .distributions
+        .iter()
+        .enumerate()
+        .map(|(i, d)| crate::dist::Input {
+            name: format!("x{i}"),
+            distribution: d.clone(),
+            unit: None,
+        })
+        .collect();
+    let pts = map_to_inputs(
+        &unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?,
+        &inputs,
+    );
     let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| pce.evaluate(x)).collect();
     Ok((0..pce.coefficients.len())
         .map(|q| {
             let v: Vec<f64> = vals.iter().map(|r| r[q]).collect();
-            RiskMeasures { mean: pce.mean(q), std: pce.variance(q).sqrt(), p95: percentile(&v, 95.0) }
+            RiskMeasures {
+                mean: pce.mean(q),
+                std: pce.variance(q).sqrt(),
+                p95: percentile(&v, 95.0),
+            }
         })
         .collect())
 }
@@ -93,15 +135,34 @@ pub fn nipc(engine: &Engine, s: &NipcSettings) -> Result<NipcResult, UqError> {
     let d = inputs.len();
     let runs = s.runs.unwrap_or_else(|| default_runs(d, s.order));
     if s.percentile_samples < 1000 {
-        return Err(UqError::setting("nipc.percentile_samples", s.percentile_samples, "use at least 1000 (1e5 recommended)"));
+        return Err(UqError::setting(
+            "nipc.percentile_samples",
+            s.percentile_samples,
+            "use at least 1000 (1e5 recommended)",
+        ));
     }
     let pts = sample(inputs, s.design, runs, s.seed)?;
     let (xs, ys, failed) = engine.evaluate_ok(&format!("NIPC p={}", s.order), &pts)?;
     let dists: Vec<Distribution> = inputs.iter().map(|i| i.distribution.clone()).collect();
     let pce = fit_regression(&dists, s.order, &xs, &ys).map_err(|e| match e {
-        UqError::TooFewRuns { method, needed, got, .. } => UqError::TooFewRuns { method, needed, got, failed },
+        UqError::TooFewRuns {
+            method,
+            needed,
+            got,
+            ..
+        } => UqError::TooFewRuns {
+            method,
+            needed,
+            got,
+            failed,
+        },
         other => other,
     })?;
     let risk = pce_risk(&pce, s.percentile_samples, s.seed.wrapping_add(1))?;
-    Ok(NipcResult { risk, runs, failed, pce })
+    Ok(NipcResult {
+        risk,
+        runs,
+        failed,
+        pce,
+    })
 }

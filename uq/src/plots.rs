@@ -20,7 +20,10 @@ const METHODS: [(&str, &str, RGBColor); 5] = [
 ];
 
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> UqError {
-    UqError::Plot { path: path.to_path_buf(), reason: e.to_string() }
+    UqError::Plot {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
 }
 
 /// Gaussian KDE of `x` at `grid` (density in 1/unit of x).
@@ -30,19 +33,36 @@ pub fn kde(x: &[f64], grid: &[f64]) -> Vec<f64> {
     let s = std_dev(x).min(iqr / 1.34).max(f64::MIN_POSITIVE);
     let h = 0.9 * s * n.powf(-0.2);
     let c = 1.0 / (n * h * (2.0 * std::f64::consts::PI).sqrt());
-    grid.iter().map(|g| c * x.iter().map(|xi| (-0.5 * ((g - xi) / h).powi(2)).exp()).sum::<f64>()).collect()
+    grid.iter()
+        .map(|g| {
+            c * x
+                .iter()
+                .map(|xi| (-0.5 * ((g - xi) / h).powi(2)).exp())
+                .sum::<f64>()
+        })
+        .collect()
 }
 
-fn draw_density<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str, x: &[f64]) -> Result<(), String> {
+fn draw_density<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    name: &str,
+    x: &[f64],
+) -> Result<(), String> {
     let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     if hi <= lo || !lo.is_finite() || !hi.is_finite() {
         // A constant (or non-finite) sample has no density to draw.
-        area.titled(&format!("{name}: constant sample, no density"), ("sans-serif", 16)).map_err(|e| e.to_string())?;
+        area.titled(
+            &format!("{name}: constant sample, no density"),
+            ("sans-serif", 16),
+        )
+        .map_err(|e| e.to_string())?;
         return Ok(());
     }
     let pad = 0.1 * (hi - lo);
-    let grid: Vec<f64> = (0..200).map(|i| lo - pad + (hi - lo + 2.0 * pad) * i as f64 / 199.0).collect();
+    let grid: Vec<f64> = (0..200)
+        .map(|i| lo - pad + (hi - lo + 2.0 * pad) * i as f64 / 199.0)
+        .collect();
     let dens = kde(x, &grid);
     let top = dens.iter().cloned().fold(0.0, f64::max) * 1.1;
     let mut chart = ChartBuilder::on(area)
@@ -52,25 +72,68 @@ fn draw_density<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str, x
         .y_label_area_size(60)
         .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..top.max(1e-300))
         .map_err(|e| e.to_string())?;
-    chart.configure_mesh().x_desc(name).y_desc("probability density").draw().map_err(|e| e.to_string())?;
-    chart.draw_series(LineSeries::new(grid.iter().cloned().zip(dens.iter().cloned()), BLUE.stroke_width(2))).map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(name)
+        .y_desc("probability density")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(LineSeries::new(
+            grid.iter().cloned().zip(dens.iter().cloned()),
+            BLUE.stroke_width(2),
+        ))
+        .map_err(|e| e.to_string())?;
     let p95 = percentile(x, 95.0);
-    chart.draw_series(LineSeries::new(vec![(p95, 0.0), (p95, top)], RED.stroke_width(1))).map_err(|e| e.to_string())?
-        .label("95th percentile").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-    chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.8)).draw().map_err(|e| e.to_string())?;
+    chart
+        .draw_series(LineSeries::new(
+            vec![(p95, 0.0), (p95, top)],
+            RED.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?
+        .label("95th percentile")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()
+        .map_err(|e| e.to_string())?;
     Ok(())
 }
 
-fn draw_convergence<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &StudyResults, q: usize) -> Result<(), String> {
+fn draw_convergence<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &StudyResults,
+    q: usize,
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (title, body) = root.split_vertically(40);
-    title.titled(&format!("convergence of {} (truth: {:?})", r.qois[q], r.truth.used), ("sans-serif", 22)).map_err(|e| e.to_string())?;
+    title
+        .titled(
+            &format!("convergence of {} (truth: {:?})", r.qois[q], r.truth.used),
+            ("sans-serif", 22),
+        )
+        .map_err(|e| e.to_string())?;
     let panels = body.split_evenly((1, 3));
     let floor = 1e-16;
-    for (k, (panel, label)) in panels.iter().zip(["mean", "standard deviation", "95th percentile"]).enumerate() {
+    for (k, (panel, label)) in panels
+        .iter()
+        .zip(["mean", "standard deviation", "95th percentile"])
+        .enumerate()
+    {
         let pts = |m: &str| -> Vec<(f64, f64)> {
-            r.methods.iter().filter(|run| run.method == m && run.error.is_none() && run.relative_error.len() > q)
-                .map(|run| (run.runs as f64, run.relative_error[q].as_array()[k].max(floor)))
+            r.methods
+                .iter()
+                .filter(|run| {
+                    run.method == m && run.error.is_none() && run.relative_error.len() > q
+                })
+                .map(|run| {
+                    (
+                        run.runs as f64,
+                        run.relative_error[q].as_array()[k].max(floor),
+                    )
+                })
                 .filter(|p| p.1.is_finite())
                 .collect()
         };
@@ -89,23 +152,49 @@ fn draw_convergence<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &Study
             .y_label_area_size(60)
             .build_cartesian_2d((xmin..xmax).log_scale(), (ymin..ymax).log_scale())
             .map_err(|e| e.to_string())?;
-        chart.configure_mesh().x_labels(6).y_labels(6).max_light_lines(1).x_label_formatter(&|v| format!("{v:.0}")).x_desc("number of model runs").y_desc("relative error").y_label_formatter(&|v| format!("{v:.0e}")).draw().map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_labels(6)
+            .y_labels(6)
+            .max_light_lines(1)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .x_desc("number of model runs")
+            .y_desc("relative error")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(|e| e.to_string())?;
         for (m, name, color) in METHODS {
             let p = pts(m);
             if p.is_empty() {
                 continue;
             }
-            chart.draw_series(LineSeries::new(p.clone(), color.stroke_width(2))).map_err(|e| e.to_string())?
-                .label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            chart.draw_series(p.iter().map(|&c| Circle::new(c, 3, color.filled()))).map_err(|e| e.to_string())?;
+            chart
+                .draw_series(LineSeries::new(p.clone(), color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(p.iter().map(|&c| Circle::new(c, 3, color.filled())))
+                .map_err(|e| e.to_string())?;
         }
-        chart.configure_series_labels().position(SeriesLabelPosition::LowerLeft).border_style(BLACK).background_style(WHITE.mix(0.8)).draw().map_err(|e| e.to_string())?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()
+            .map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
 
-fn draw_densities<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &StudyResults) -> Result<(), String> {
+fn draw_densities<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &StudyResults,
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((1, r.qois.len().max(1)));
     for (q, a) in areas.iter().enumerate() {
@@ -126,18 +215,22 @@ pub fn write_figures(r: &StudyResults, dir: &Path) -> Result<Vec<PathBuf>, UqErr
         let path = dir.join(format!("densities.{ext}"));
         let size = (520 * nq.max(1) as u32, 420);
         if ext == "png" {
-            draw_densities(&BitMapBackend::new(&path, size).into_drawing_area(), r).map_err(|e| plot_err(&path, e))?;
+            draw_densities(&BitMapBackend::new(&path, size).into_drawing_area(), r)
+                .map_err(|e| plot_err(&path, e))?;
         } else {
-            draw_densities(&SVGBackend::new(&path, size).into_drawing_area(), r).map_err(|e| plot_err(&path, e))?;
+            draw_densities(&SVGBackend::new(&path, size).into_drawing_area(), r)
+                .map_err(|e| plot_err(&path, e))?;
         }
         files.push(path);
         for q in 0..nq {
             let path = dir.join(format!("convergence_{}.{ext}", r.qois[q]));
             let size = (1500, 480);
             if ext == "png" {
-                draw_convergence(&BitMapBackend::new(&path, size).into_drawing_area(), r, q).map_err(|e| plot_err(&path, e))?;
+                draw_convergence(&BitMapBackend::new(&path, size).into_drawing_area(), r, q)
+                    .map_err(|e| plot_err(&path, e))?;
             } else {
-                draw_convergence(&SVGBackend::new(&path, size).into_drawing_area(), r, q).map_err(|e| plot_err(&path, e))?;
+                draw_convergence(&SVGBackend::new(&path, size).into_drawing_area(), r, q)
+                    .map_err(|e| plot_err(&path, e))?;
             }
             files.push(path);
         }

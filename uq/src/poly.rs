@@ -69,7 +69,16 @@ pub fn total_order_indices(d: usize, p: usize) -> Vec<Vec<u32>> {
 pub fn tensor_indices(d: usize, p: usize) -> Vec<Vec<u32>> {
     let mut out = vec![vec![]];
     for _ in 0..d {
-        out = out.into_iter().flat_map(|a: Vec<u32>| (0..=p as u32).map(move |k| { let mut b = a.clone(); b.push(k); b })).collect();
+        out = out
+            .into_iter()
+            .flat_map(|a: Vec<u32>| {
+                (0..=p as u32).map(move |k| {
+                    let mut b = a.clone();
+                    b.push(k);
+                    b
+                })
+            })
+            .collect();
     }
     out
 }
@@ -98,32 +107,80 @@ pub struct PolynomialChaos {
 impl PolynomialChaos {
     /// Highest degree per variable among the indices.
     fn max_degree(&self) -> usize {
-        self.indices.iter().flat_map(|a| a.iter()).copied().max().unwrap_or(0) as usize
+        self.indices
+            .iter()
+            .flat_map(|a| a.iter())
+            .copied()
+            .max()
+            .unwrap_or(0) as usize
     }
 
     /// Values of every basis term Ψ_α at a physical point `x`.
     pub fn basis(distributions: &[Distribution], indices: &[Vec<u32>], x: &[f64]) -> Vec<f64> {
-        let p = indices.iter().flat_map(|a| a.iter()).copied().max().unwrap_or(0) as usize;
-        let uni: Vec<Vec<f64>> = distributions.iter().zip(x).map(|(d, &xi)| orthonormal_1d(d.family(), p, d.to_standard(xi))).collect();
-        indices.iter().map(|a| a.iter().enumerate().map(|(i, &k)| uni[i][k as usize]).product()).collect()
+        let p = indices
+            .iter()
+            .flat_map(|a| a.iter())
+            .copied()
+            .max()
+            .unwrap_or(0) as usize;
+        let uni: Vec<Vec<f64>> = distributions
+            .iter()
+            .zip(x)
+            .map(|(d, &xi)| orthonormal_1d(d.family(), p, d.to_standard(xi)))
+            .collect();
+        indices
+            .iter()
+            .map(|a| {
+                a.iter()
+                    .enumerate()
+                    .map(|(i, &k)| uni[i][k as usize])
+                    .product()
+            })
+            .collect()
     }
 
     /// The expansion's value for every QoI at `x`.
     pub fn evaluate(&self, x: &[f64]) -> Vec<f64> {
         let p = self.max_degree();
-        let uni: Vec<Vec<f64>> = self.distributions.iter().zip(x).map(|(d, &xi)| orthonormal_1d(d.family(), p, d.to_standard(xi))).collect();
-        let psi: Vec<f64> = self.indices.iter().map(|a| a.iter().enumerate().map(|(i, &k)| uni[i][k as usize]).product()).collect();
-        self.coefficients.iter().map(|c| c.iter().zip(&psi).map(|(c, p)| c * p).sum()).collect()
+        let uni: Vec<Vec<f64>> = self
+            .distributions
+            .iter()
+            .zip(x)
+            .map(|(d, &xi)| orthonormal_1d(d.family(), p, d.to_standard(xi)))
+            .collect();
+        let psi: Vec<f64> = self
+            .indices
+            .iter()
+            .map(|a| {
+                a.iter()
+                    .enumerate()
+                    .map(|(i, &k)| uni[i][k as usize])
+                    .product()
+            })
+            .collect();
+        self.coefficients
+            .iter()
+            .map(|c| c.iter().zip(&psi).map(|(c, p)| c * p).sum())
+            .collect()
     }
 
     /// Mean of QoI q: the coefficient of the constant term (Sudret 2008, eq. 3.38).
     pub fn mean(&self, q: usize) -> f64 {
-        self.indices.iter().position(|a| a.iter().all(|&k| k == 0)).map(|i| self.coefficients[q][i]).unwrap_or(0.0)
+        self.indices
+            .iter()
+            .position(|a| a.iter().all(|&k| k == 0))
+            .map(|i| self.coefficients[q][i])
+            .unwrap_or(0.0)
     }
 
     /// Variance of QoI q: Σ_{α ≠ 0} c_α² (orthonormality; Sudret 2008, eq. 3.39).
     pub fn variance(&self, q: usize) -> f64 {
-        self.indices.iter().zip(&self.coefficients[q]).filter(|(a, _)| a.iter().any(|&k| k != 0)).map(|(_, c)| c * c).sum()
+        self.indices
+            .iter()
+            .zip(&self.coefficients[q])
+            .filter(|(a, _)| a.iter().any(|&k| k != 0))
+            .map(|(_, c)| c * c)
+            .sum()
     }
 }
 
@@ -138,10 +195,14 @@ mod tests {
             let (x, w) = gauss_rule(fam, 12).unwrap();
             for m in 0..=8 {
                 for n in 0..=8 {
-                    let s: f64 = x.iter().zip(&w).map(|(&x, &w)| {
-                        let v = orthonormal_1d(fam, 8, x);
-                        w * v[m] * v[n]
-                    }).sum();
+                    let s: f64 = x
+                        .iter()
+                        .zip(&w)
+                        .map(|(&x, &w)| {
+                            let v = orthonormal_1d(fam, 8, x);
+                            w * v[m] * v[n]
+                        })
+                        .sum();
                     let e = if m == n { 1.0 } else { 0.0 };
                     assert!((s - e).abs() < 1e-11, "{fam:?} <{m},{n}> = {s}");
                 }

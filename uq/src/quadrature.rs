@@ -23,10 +23,21 @@ pub fn gauss_rule(family: Family, n: usize) -> Result<(Vec<f64>, Vec<f64>), UqEr
             Family::Hermite => k.sqrt(),
         }
     };
-    let j = Mat::<f64>::from_fn(n, n, |r, c| if r + 1 == c { beta(c) } else if c + 1 == r { beta(r) } else { 0.0 });
+    let j = Mat::<f64>::from_fn(n, n, |r, c| {
+        if r + 1 == c {
+            beta(c)
+        } else if c + 1 == r {
+            beta(r)
+        } else {
+            0.0
+        }
+    });
     let evd = j
         .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| UqError::Linalg { what: format!("Golub–Welsch eigenproblem, n = {n}"), reason: format!("{e:?}") })?;
+        .map_err(|e| UqError::Linalg {
+            what: format!("Golub–Welsch eigenproblem, n = {n}"),
+            reason: format!("{e:?}"),
+        })?;
     let s = evd.S();
     let u = evd.U();
     let mut pairs: Vec<(f64, f64)> = (0..n).map(|k| (s[k], u[(0, k)] * u[(0, k)])).collect();
@@ -69,14 +80,32 @@ mod tests {
             let (x, w) = gauss_rule(Family::Legendre, n).unwrap();
             let (xh, wh) = gauss_rule(Family::Hermite, n).unwrap();
             for k in 0..2 * n {
-                let exact_l = if k % 2 == 0 { 1.0 / (k as f64 + 1.0) } else { 0.0 };
-                let exact_h = if k % 2 == 0 { (1..k).step_by(2).map(|v| v as f64).product::<f64>() } else { 0.0 };
+                let exact_l = if k % 2 == 0 {
+                    1.0 / (k as f64 + 1.0)
+                } else {
+                    0.0
+                };
+                let exact_h = if k % 2 == 0 {
+                    (1..k).step_by(2).map(|v| v as f64).product::<f64>()
+                } else {
+                    0.0
+                };
                 let ql: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k as i32)).sum();
                 let qh: f64 = xh.iter().zip(&wh).map(|(x, w)| w * x.powi(k as i32)).sum();
-                assert!((ql - exact_l).abs() < 1e-14, "Legendre n {n} k {k}: {ql} vs {exact_l}");
+                assert!(
+                    (ql - exact_l).abs() < 1e-14,
+                    "Legendre n {n} k {k}: {ql} vs {exact_l}"
+                );
                 // Tolerance relative to the size of the summed terms (cancellation of odd moments).
-                let scale: f64 = xh.iter().zip(&wh).map(|(x, w)| w * x.abs().powi(k as i32)).sum();
-                assert!((qh - exact_h).abs() < 1e-12 * scale.max(1.0), "Hermite n {n} k {k}: {qh} vs {exact_h}");
+                let scale: f64 = xh
+                    .iter()
+                    .zip(&wh)
+                    .map(|(x, w)| w * x.abs().powi(k as i32))
+                    .sum();
+                assert!(
+                    (qh - exact_h).abs() < 1e-12 * scale.max(1.0),
+                    "Hermite n {n} k {k}: {qh} vs {exact_h}"
+                );
             }
         }
     }

@@ -188,7 +188,11 @@ pub struct Reproduction {
 }
 
 fn runs_of<'a>(r: &'a StudyResults, method: &str) -> Vec<&'a MethodRun> {
-    let mut v: Vec<&MethodRun> = r.methods.iter().filter(|m| m.method == method && m.error.is_none()).collect();
+    let mut v: Vec<&MethodRun> = r
+        .methods
+        .iter()
+        .filter(|m| m.method == method && m.error.is_none())
+        .collect();
     v.sort_by_key(|m| m.runs);
     v
 }
@@ -213,7 +217,8 @@ fn key(v: Option<usize>) -> usize {
 }
 
 fn show(v: Option<usize>, largest: usize) -> String {
-    v.map(|n| n.to_string()).unwrap_or_else(|| format!("> {largest}"))
+    v.map(|n| n.to_string())
+        .unwrap_or_else(|| format!("> {largest}"))
 }
 
 /// Evaluates `spec` on the results of a study.
@@ -232,7 +237,9 @@ pub fn evaluate(r: &StudyResults, spec: &ReproductionSpec) -> Reproduction {
             let runs = runs_of(r, name);
             RunsTo {
                 method: name.clone(),
-                runs: (0..nq).map(|q| [0, 1, 2].map(|k| runs_to(&runs, q, k, tol))).collect(),
+                runs: (0..nq)
+                    .map(|q| [0, 1, 2].map(|k| runs_to(&runs, q, k, tol)))
+                    .collect(),
                 largest: runs.last().map(|m| m.runs).unwrap_or(0),
             }
         })
@@ -245,8 +252,15 @@ pub fn evaluate(r: &StudyResults, spec: &ReproductionSpec) -> Reproduction {
         .filter_map(|(name, tail)| {
             let q = qoi(name)?;
             let s = r.truth.shapes.get(q)?;
-            let sign_sure = s.skewness_interval.map(|(lo, hi)| lo > 0.0 || hi < 0.0).unwrap_or(true);
-            let ours = if s.skewness > 0.0 { Tail::Right } else { Tail::Left };
+            let sign_sure = s
+                .skewness_interval
+                .map(|(lo, hi)| lo > 0.0 || hi < 0.0)
+                .unwrap_or(true);
+            let ours = if s.skewness > 0.0 {
+                Tail::Right
+            } else {
+                Tail::Left
+            };
             let verdict = if !sign_sure {
                 Verdict::Undecided
             } else if ours == *tail {
@@ -254,20 +268,43 @@ pub fn evaluate(r: &StudyResults, spec: &ReproductionSpec) -> Reproduction {
             } else {
                 Verdict::DoesNotHold
             };
-            let interval = s.skewness_interval.map(|(lo, hi)| format!(" [{lo:.3}, {hi:.3}]")).unwrap_or_default();
+            let interval = s
+                .skewness_interval
+                .map(|(lo, hi)| format!(" [{lo:.3}, {hi:.3}]"))
+                .unwrap_or_default();
             Some(Checked {
-                claim: format!("{name} is {}-tailed", if *tail == Tail::Left { "left" } else { "right" }),
+                claim: format!(
+                    "{name} is {}-tailed",
+                    if *tail == Tail::Left { "left" } else { "right" }
+                ),
                 verdict,
-                evidence: format!("skewness {:.3}{interval}, coefficient of variation {:.1} %", s.skewness, 100.0 * s.cov),
+                evidence: format!(
+                    "skewness {:.3}{interval}, coefficient of variation {:.1} %",
+                    s.skewness,
+                    100.0 * s.cov
+                ),
             })
         })
         .collect();
-    let findings = spec.findings.iter().map(|f| check(f, r, &runs_to_all, &find, &qoi, tol)).collect();
-    Reproduction { tolerance: tol, runs_to: runs_to_all, tails, findings }
+    let findings = spec
+        .findings
+        .iter()
+        .map(|f| check(f, r, &runs_to_all, &find, &qoi, tol))
+        .collect();
+    Reproduction {
+        tolerance: tol,
+        runs_to: runs_to_all,
+        tails,
+        findings,
+    }
 }
 
 fn undecided(f: &Finding, why: impl Into<String>) -> Checked {
-    Checked { claim: f.claim.clone(), verdict: Verdict::Undecided, evidence: why.into() }
+    Checked {
+        claim: f.claim.clone(),
+        verdict: Verdict::Undecided,
+        evidence: why.into(),
+    }
 }
 
 fn check<'a>(
@@ -291,13 +328,19 @@ fn check<'a>(
                 let (mut w, mut c) = (0, 0);
                 for b in runs_of(r, &other.method) {
                     // Our error at the smallest budget of at least as many runs.
-                    let Some(a) = mine.iter().find(|a| a.runs >= b.runs) else { continue };
+                    let Some(a) = mine.iter().find(|a| a.runs >= b.runs) else {
+                        continue;
+                    };
                     for q in 0..r.qois.len() {
                         let h = r.truth.relative_half_widths(q);
                         // k is the risk measure (mean, std, p95) in `h` and in both errors.
                         #[allow(clippy::needless_range_loop)]
                         for k in 0..3 {
-                            let (Some(ea), Some(eb)) = (a.relative_error.get(q), b.relative_error.get(q)) else { continue };
+                            let (Some(ea), Some(eb)) =
+                                (a.relative_error.get(q), b.relative_error.get(q))
+                            else {
+                                continue;
+                            };
                             let (ea, eb) = (ea.as_array()[k].max(h[k]), eb.as_array()[k].max(h[k]));
                             if ea == eb {
                                 continue;
@@ -322,7 +365,11 @@ fn check<'a>(
             };
             Checked { claim: f.claim.clone(), verdict, evidence: format!("at equal or larger cost {method} has the larger error in {worse} of {cases} comparisons ({})", detail.join(", ")) }
         }
-        Test::FewerRuns { better, worse, qoi: name } => {
+        Test::FewerRuns {
+            better,
+            worse,
+            qoi: name,
+        } => {
             let (Some(a), Some(b), Some(q)) = (find(better), find(worse), qoi(name)) else {
                 return undecided(f, format!("needs {better}, {worse} and the QoI {name}"));
             };
@@ -334,7 +381,12 @@ fn check<'a>(
                 } else if y < x {
                     losses += 1;
                 }
-                detail.push(format!("{}: {} vs {}", Measure::ALL[k].name(), show(a.runs[q][k], a.largest), show(b.runs[q][k], b.largest)));
+                detail.push(format!(
+                    "{}: {} vs {}",
+                    Measure::ALL[k].name(),
+                    show(a.runs[q][k], a.largest),
+                    show(b.runs[q][k], b.largest)
+                ));
             }
             let verdict = if wins >= 2 {
                 Verdict::Holds
@@ -343,7 +395,14 @@ fn check<'a>(
             } else {
                 Verdict::Undecided
             };
-            Checked { claim: f.claim.clone(), verdict, evidence: format!("runs to {tol}, {better} vs {worse} on {name}: {}", detail.join(", ")) }
+            Checked {
+                claim: f.claim.clone(),
+                verdict,
+                evidence: format!(
+                    "runs to {tol}, {better} vs {worse} on {name}: {}",
+                    detail.join(", ")
+                ),
+            }
         }
         Test::SameMean { methods: [a, b] } => {
             let (ra, rb) = (runs_of(r, a), runs_of(r, b));
@@ -353,26 +412,45 @@ fn check<'a>(
                 if let Some(y) = rb.iter().find(|y| y.budget == x.budget) {
                     shared += 1;
                     for q in 0..r.qois.len().min(x.risk.len()).min(y.risk.len()) {
-                        worst = worst.max((x.risk[q].mean - y.risk[q].mean).abs() / x.risk[q].mean.abs());
+                        worst = worst
+                            .max((x.risk[q].mean - y.risk[q].mean).abs() / x.risk[q].mean.abs());
                     }
                 }
             }
             if shared == 0 {
                 return undecided(f, format!("no shared budget of {a} and {b}"));
             }
-            let verdict = if worst <= 1e-6 { Verdict::Holds } else { Verdict::DoesNotHold };
+            let verdict = if worst <= 1e-6 {
+                Verdict::Holds
+            } else {
+                Verdict::DoesNotHold
+            };
             Checked { claim: f.claim.clone(), verdict, evidence: format!("largest relative difference of the means over {shared} shared budgets: {worst:.1e}") }
         }
-        Test::SmallerError { better, worse, measures } => {
+        Test::SmallerError {
+            better,
+            worse,
+            measures,
+        } => {
             let (ra, rb) = (runs_of(r, better), runs_of(r, worse));
             let (mut wins, mut cases, mut detail) = (0, 0, Vec::new());
-            let last_shared = ra.iter().rev().find(|x| rb.iter().any(|y| y.budget == x.budget)).map(|x| x.budget.clone());
+            let last_shared = ra
+                .iter()
+                .rev()
+                .find(|x| rb.iter().any(|y| y.budget == x.budget))
+                .map(|x| x.budget.clone());
             for x in &ra {
-                let Some(y) = rb.iter().find(|y| y.budget == x.budget) else { continue };
+                let Some(y) = rb.iter().find(|y| y.budget == x.budget) else {
+                    continue;
+                };
                 for (q, name) in r.qois.iter().enumerate() {
                     for m in measures {
                         let k = m.index();
-                        let (Some(ex), Some(ey)) = (x.relative_error.get(q), y.relative_error.get(q)) else { continue };
+                        let (Some(ex), Some(ey)) =
+                            (x.relative_error.get(q), y.relative_error.get(q))
+                        else {
+                            continue;
+                        };
                         let (ex, ey) = (ex.as_array()[k], ey.as_array()[k]);
                         // Both below the truth's resolution: no comparison.
                         let h = r.truth.relative_half_widths(q)[k];
@@ -396,16 +474,25 @@ fn check<'a>(
             } else {
                 Verdict::DoesNotHold
             };
-            let at = last_shared.map(|b| format!("; at {b}: ")).unwrap_or_default();
+            let at = last_shared
+                .map(|b| format!("; at {b}: "))
+                .unwrap_or_default();
             Checked { claim: f.claim.clone(), verdict, evidence: format!("{better} has the smaller error in {wins} of {cases} cases (budget, QoI, measure){at}{}", detail.join(", ")) }
         }
         Test::Hardest { qoi: name, measure } => {
-            let Some(q0) = qoi(name) else { return undecided(f, format!("no QoI {name}")) };
+            let Some(q0) = qoi(name) else {
+                return undecided(f, format!("no QoI {name}"));
+            };
             let median = |q: usize, k: usize| {
                 let h = r.truth.relative_half_widths(q)[k];
                 let mut v: Vec<f64> = all
                     .iter()
-                    .filter_map(|m| runs_of(r, &m.method).last().and_then(|run| run.relative_error.get(q)).map(|e| e.as_array()[k].max(h)))
+                    .filter_map(|m| {
+                        runs_of(r, &m.method)
+                            .last()
+                            .and_then(|run| run.relative_error.get(q))
+                            .map(|e| e.as_array()[k].max(h))
+                    })
                     .collect();
                 v.sort_by(|a, b| a.total_cmp(b));
                 v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
@@ -429,7 +516,11 @@ fn check<'a>(
             } else {
                 Verdict::DoesNotHold
             };
-            Checked { claim: f.claim.clone(), verdict, evidence: format!("median final error over the methods: {}", table.join(", ")) }
+            Checked {
+                claim: f.claim.clone(),
+                verdict,
+                evidence: format!("median final error over the methods: {}", table.join(", ")),
+            }
         }
     }
 }
@@ -440,13 +531,32 @@ mod tests {
     use crate::stats::RiskMeasures;
 
     fn run(runs: usize, err: f64) -> MethodRun {
-        let e = RiskMeasures { mean: err, std: err, p95: err };
-        MethodRun { method: "m".into(), budget: format!("N={runs}"), runs, failed: 0, seconds: 0.0, risk: vec![e], relative_error: vec![e], error: None }
+        let e = RiskMeasures {
+            mean: err,
+            std: err,
+            p95: err,
+        };
+        MethodRun {
+            method: "m".into(),
+            budget: format!("N={runs}"),
+            runs,
+            failed: 0,
+            seconds: 0.0,
+            risk: vec![e],
+            relative_error: vec![e],
+            error: None,
+        }
     }
 
     #[test]
     fn runs_to_tolerance_needs_every_larger_budget_within_it() {
-        let runs = [run(10, 0.02), run(20, 0.005), run(30, 0.02), run(40, 0.004), run(50, 0.003)];
+        let runs = [
+            run(10, 0.02),
+            run(20, 0.005),
+            run(30, 0.02),
+            run(40, 0.004),
+            run(50, 0.003),
+        ];
         let refs: Vec<&MethodRun> = runs.iter().collect();
         assert_eq!(runs_to(&refs, 0, 0, 0.01), Some(40));
         assert_eq!(runs_to(&refs, 0, 0, 0.001), None);

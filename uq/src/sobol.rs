@@ -86,9 +86,18 @@ impl Sobol {
     /// The unscrambled sequence in `dim` dimensions; its first point is the origin.
     pub fn new(dim: usize) -> Result<Self, UqError> {
         if dim == 0 || dim > MAX_DIM {
-            return Err(UqError::setting("Sobol dimension", dim, &format!("supported: 1..={MAX_DIM}")));
+            return Err(UqError::setting(
+                "Sobol dimension",
+                dim,
+                &format!("supported: 1..={MAX_DIM}"),
+            ));
         }
-        Ok(Sobol { directions: direction_numbers(dim), shift: vec![0; dim], state: vec![0; dim], index: 0 })
+        Ok(Sobol {
+            directions: direction_numbers(dim),
+            shift: vec![0; dim],
+            state: vec![0; dim],
+            index: 0,
+        })
     }
 
     /// The linear-matrix-scrambled, digitally shifted sequence seeded by `seed`
@@ -124,7 +133,11 @@ impl Sobol {
 
     /// The next point in [0, 1)^d.
     pub fn next_point(&mut self) -> Vec<f64> {
-        let p: Vec<f64> = self.state.iter().map(|&s| s as f64 / 4294967296.0).collect();
+        let p: Vec<f64> = self
+            .state
+            .iter()
+            .map(|&s| s as f64 / 4294967296.0)
+            .collect();
         // Gray-code update: flip the column of the lowest zero bit of the index.
         let c = (!self.index).trailing_zeros() as usize;
         if c < BITS {

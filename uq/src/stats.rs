@@ -17,7 +17,11 @@ impl RiskMeasures {
     /// Relative errors |est − ref| / |ref| of each measure against a reference.
     pub fn relative_errors(&self, reference: &RiskMeasures) -> RiskMeasures {
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-        RiskMeasures { mean: rel(self.mean, reference.mean), std: rel(self.std, reference.std), p95: rel(self.p95, reference.p95) }
+        RiskMeasures {
+            mean: rel(self.mean, reference.mean),
+            std: rel(self.std, reference.std),
+            p95: rel(self.p95, reference.p95),
+        }
     }
     /// The three measures as an array `[mean, std, p95]`.
     pub fn as_array(&self) -> [f64; 3] {
@@ -62,7 +66,11 @@ pub fn percentile(x: &[f64], q: f64) -> f64 {
 
 /// Mean, sample standard deviation and 95th percentile of a sample.
 pub fn risk_from_samples(x: &[f64]) -> RiskMeasures {
-    RiskMeasures { mean: mean(x), std: std_dev(x), p95: percentile(x, 95.0) }
+    RiskMeasures {
+        mean: mean(x),
+        std: std_dev(x),
+        p95: percentile(x, 95.0),
+    }
 }
 
 #[cfg(test)]

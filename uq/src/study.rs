@@ -13,9 +13,9 @@ use crate::kriging::{kriging, KrigingSettings};
 use crate::mc::{monte_carlo, McSettings};
 use crate::model::Model;
 use crate::nipc::{default_runs, nipc, NipcSettings};
+use crate::reproduction::{Finding, Measure, Reproduction, ReproductionSpec, Tail, Test};
 use crate::stats::RiskMeasures;
 pub use crate::truth::{GroundTruth, TruthChoice, TruthResults};
-use crate::reproduction::{Finding, Measure, Reproduction, ReproductionSpec, Tail, Test};
 use crate::udr::{udr, UdrSettings};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -49,7 +49,10 @@ pub struct McStudy {
 }
 impl Default for McStudy {
     fn default() -> Self {
-        McStudy { runs: vec![16, 32, 64, 128, 256, 512, 1024, 2048], design: DesignKind::MonteCarlo }
+        McStudy {
+            runs: vec![16, 32, 64, 128, 256, 512, 1024, 2048],
+            design: DesignKind::MonteCarlo,
+        }
     }
 }
 
@@ -66,7 +69,11 @@ pub struct NipcStudy {
 }
 impl Default for NipcStudy {
     fn default() -> Self {
-        NipcStudy { orders: (1..=6).collect(), oversampling: 2.0, design: DesignKind::Sobol }
+        NipcStudy {
+            orders: (1..=6).collect(),
+            oversampling: 2.0,
+            design: DesignKind::Sobol,
+        }
     }
 }
 
@@ -83,7 +90,11 @@ pub struct KrigingStudy {
 }
 impl Default for KrigingStudy {
     fn default() -> Self {
-        KrigingStudy { runs: vec![10, 20, 30, 40, 60, 80, 100, 120], design: DesignKind::LatinHypercube, n_start: 5 }
+        KrigingStudy {
+            runs: vec![10, 20, 30, 40, 60, 80, 100, 120],
+            design: DesignKind::LatinHypercube,
+            n_start: 5,
+        }
     }
 }
 
@@ -96,7 +107,9 @@ pub struct UdrStudy {
 }
 impl Default for UdrStudy {
     fn default() -> Self {
-        UdrStudy { nodes: vec![3, 5, 7, 9] }
+        UdrStudy {
+            nodes: vec![3, 5, 7, 9],
+        }
     }
 }
 
@@ -164,7 +177,10 @@ impl Default for Study {
 }
 
 fn finding(claim: &str, test: Test) -> Finding {
-    Finding { claim: claim.into(), test }
+    Finding {
+        claim: claim.into(),
+        test,
+    }
 }
 
 impl Study {
@@ -174,23 +190,56 @@ impl Study {
     /// paper's six numbers, tails and findings to check.
     pub fn paper() -> Self {
         let findings = vec![
-            finding("Monte Carlo underperforms the other methods", Test::Worst { method: "monte_carlo".into() }),
+            finding(
+                "Monte Carlo underperforms the other methods",
+                Test::Worst {
+                    method: "monte_carlo".into(),
+                },
+            ),
             finding(
                 "kriging outperforms NIPC on the maximum tip displacement",
-                Test::FewerRuns { better: "kriging".into(), worse: "nipc".into(), qoi: "max_tip_displacement".into() },
+                Test::FewerRuns {
+                    better: "kriging".into(),
+                    worse: "nipc".into(),
+                    qoi: "max_tip_displacement".into(),
+                },
             ),
             finding(
                 "NIPC outperforms kriging on the average strain energy",
-                Test::FewerRuns { better: "nipc".into(), worse: "kriging".into(), qoi: "avg_strain_energy".into() },
+                Test::FewerRuns {
+                    better: "nipc".into(),
+                    worse: "kriging".into(),
+                    qoi: "avg_strain_energy".into(),
+                },
             ),
-            finding("UDR and GUDR give the same mean", Test::SameMean { methods: ["udr".into(), "gudr".into()] }),
+            finding(
+                "UDR and GUDR give the same mean",
+                Test::SameMean {
+                    methods: ["udr".into(), "gudr".into()],
+                },
+            ),
             finding(
                 "GUDR improves on UDR for the standard deviation and the 95th percentile",
-                Test::SmallerError { better: "gudr".into(), worse: "udr".into(), measures: vec![Measure::Std, Measure::P95] },
+                Test::SmallerError {
+                    better: "gudr".into(),
+                    worse: "udr".into(),
+                    measures: vec![Measure::Std, Measure::P95],
+                },
             ),
-            finding("the 95th percentile of the average strain energy is the hardest to estimate", Test::Hardest { qoi: "avg_strain_energy".into(), measure: Measure::P95 }),
+            finding(
+                "the 95th percentile of the average strain energy is the hardest to estimate",
+                Test::Hardest {
+                    qoi: "avg_strain_energy".into(),
+                    measure: Measure::P95,
+                },
+            ),
         ];
-        let tails = [("max_tip_displacement".to_string(), Tail::Left), ("avg_strain_energy".to_string(), Tail::Right)].into_iter().collect();
+        let tails = [
+            ("max_tip_displacement".to_string(), Tail::Left),
+            ("avg_strain_energy".to_string(), Tail::Right),
+        ]
+        .into_iter()
+        .collect();
         Study {
             title: "Gust response of the Lift-Plus-Cruise wing, paper case: five non-intrusive UQ methods".into(),
             ground_truth: GroundTruth { sobol_runs: 32768, replicates: 16, ..GroundTruth::default() },
@@ -203,7 +252,11 @@ impl Study {
     /// The same study on this project's baseline case (`examples/lpc_gust/`): 4096 direct
     /// runs in one Sobol design, no reproduction checks.
     pub fn baseline() -> Self {
-        let u = |name: &str, lower: f64, upper: f64, unit: &str| Input { name: name.into(), distribution: Distribution::Uniform { lower, upper }, unit: Some(unit.into()) };
+        let u = |name: &str, lower: f64, upper: f64, unit: &str| Input {
+            name: name.into(),
+            distribution: Distribution::Uniform { lower, upper },
+            unit: Some(unit.into()),
+        };
         Study {
             title: "Gust response of the Lift-Plus-Cruise wing, baseline case: five non-intrusive UQ methods".into(),
             seed: 2024,
@@ -275,7 +328,8 @@ pub struct StudyResults {
 impl Study {
     /// Parses a study from TOML text.
     pub fn from_toml(text: &str) -> Result<Study, UqError> {
-        let s: Study = toml::from_str(text).map_err(|e| UqError::Study(format!("cannot parse study file: {e}")))?;
+        let s: Study = toml::from_str(text)
+            .map_err(|e| UqError::Study(format!("cannot parse study file: {e}")))?;
         s.validate()?;
         Ok(s)
     }
@@ -292,7 +346,11 @@ impl Study {
         }
         self.ground_truth.validate()?;
         if self.percentile_samples < 1000 {
-            return Err(UqError::setting("percentile_samples", self.percentile_samples, "use at least 1000"));
+            return Err(UqError::setting(
+                "percentile_samples",
+                self.percentile_samples,
+                "use at least 1000",
+            ));
         }
         if let Some(k) = &self.kriging {
             if let Some(&r) = k.runs.iter().find(|&&r| r < 3) {
@@ -302,7 +360,11 @@ impl Study {
         if let Some(n) = &self.nipc {
             #[allow(clippy::neg_cmp_op_on_partial_ord)] // refuses NaN as well as values below 1
             if !(n.oversampling >= 1.0) {
-                return Err(UqError::setting("nipc.oversampling", n.oversampling, "must be ≥ 1"));
+                return Err(UqError::setting(
+                    "nipc.oversampling",
+                    n.oversampling,
+                    "must be ≥ 1",
+                ));
             }
         }
         Ok(())
@@ -311,10 +373,17 @@ impl Study {
     /// Runs the study over `model`, recording runs to `out_dir/runs.jsonl` (resuming from
     /// it), and returns the results. `exact` are known exact risk measures (analytic
     /// models). The report is written by [`crate::report::write_report`].
-    pub fn run(&self, model: &dyn Model, out_dir: &Path, threads: usize, exact: Option<Vec<RiskMeasures>>) -> Result<StudyResults, UqError> {
+    pub fn run(
+        &self,
+        model: &dyn Model,
+        out_dir: &Path,
+        threads: usize,
+        exact: Option<Vec<RiskMeasures>>,
+    ) -> Result<StudyResults, UqError> {
         self.validate()?;
         let t0 = Instant::now();
-        std::fs::create_dir_all(out_dir).map_err(|e| UqError::io("create output folder", out_dir, e))?;
+        std::fs::create_dir_all(out_dir)
+            .map_err(|e| UqError::io("create output folder", out_dir, e))?;
         let engine = Engine::with_results_file(model, &out_dir.join("runs.jsonl"), threads)?;
         let inputs = model.inputs().to_vec();
         let qois = model.qoi_names().to_vec();
@@ -325,9 +394,21 @@ impl Study {
         // Ground truth: direct scrambled-Sobol runs with intervals.
         let gt = &self.ground_truth;
         let mut truth_results = crate::truth::sobol_truth(&engine, gt, self.seed)?;
-        log(format!("ground truth: {} Sobol runs in {} scrambling(s) ({} failed)", gt.sobol_runs, gt.replicates, truth_results.sobol_failed));
+        log(format!(
+            "ground truth: {} Sobol runs in {} scrambling(s) ({} failed)",
+            gt.sobol_runs, gt.replicates, truth_results.sobol_failed
+        ));
         let kriging_truth = if gt.kriging_runs > 0 {
-            let r = kriging(&engine, &KrigingSettings { runs: gt.kriging_runs, design: DesignKind::LatinHypercube, n_start: 5, percentile_samples: ps, seed: derive_seed(self.seed, "truth-kriging") })?;
+            let r = kriging(
+                &engine,
+                &KrigingSettings {
+                    runs: gt.kriging_runs,
+                    design: DesignKind::LatinHypercube,
+                    n_start: 5,
+                    percentile_samples: ps,
+                    seed: derive_seed(self.seed, "truth-kriging"),
+                },
+            )?;
             log(format!("ground truth: kriging on {} runs", gt.kriging_runs));
             Some(r.risk)
         } else {
@@ -335,10 +416,14 @@ impl Study {
         };
         let used = match gt.reference {
             TruthChoice::Exact if exact.is_none() => {
-                return Err(UqError::Study("ground_truth.reference = \"exact\" but the model has no exact values".into()))
+                return Err(UqError::Study(
+                    "ground_truth.reference = \"exact\" but the model has no exact values".into(),
+                ))
             }
             TruthChoice::Kriging if kriging_truth.is_none() => {
-                return Err(UqError::Study("ground_truth.reference = \"kriging\" needs kriging_runs > 0".into()))
+                return Err(UqError::Study(
+                    "ground_truth.reference = \"kriging\" needs kriging_runs > 0".into(),
+                ))
             }
             c => c,
         };
@@ -349,56 +434,167 @@ impl Study {
         };
 
         let mut methods = Vec::new();
-        let mut record = |method: &str, budget: String, t: Instant, res: Result<(Vec<RiskMeasures>, usize, usize), UqError>, fallback_runs: usize| {
+        let mut record = |method: &str,
+                          budget: String,
+                          t: Instant,
+                          res: Result<(Vec<RiskMeasures>, usize, usize), UqError>,
+                          fallback_runs: usize| {
             let seconds = t.elapsed().as_secs_f64();
             let run = match res {
                 Ok((risk, runs, failed)) => {
-                    let relative_error = risk.iter().zip(&truth).map(|(r, t)| r.relative_errors(t)).collect();
-                    MethodRun { method: method.into(), budget, runs, failed, seconds, risk, relative_error, error: None }
+                    let relative_error = risk
+                        .iter()
+                        .zip(&truth)
+                        .map(|(r, t)| r.relative_errors(t))
+                        .collect();
+                    MethodRun {
+                        method: method.into(),
+                        budget,
+                        runs,
+                        failed,
+                        seconds,
+                        risk,
+                        relative_error,
+                        error: None,
+                    }
                 }
-                Err(e) => MethodRun { method: method.into(), budget, runs: fallback_runs, failed: 0, seconds, risk: vec![], relative_error: vec![], error: Some(e.to_string()) },
+                Err(e) => MethodRun {
+                    method: method.into(),
+                    budget,
+                    runs: fallback_runs,
+                    failed: 0,
+                    seconds,
+                    risk: vec![],
+                    relative_error: vec![],
+                    error: Some(e.to_string()),
+                },
             };
-            log(format!("{} {}: {} runs, {:.2} s{}", run.method, run.budget, run.runs, run.seconds, run.error.as_ref().map(|e| format!(" — failed: {e}")).unwrap_or_default()));
+            log(format!(
+                "{} {}: {} runs, {:.2} s{}",
+                run.method,
+                run.budget,
+                run.runs,
+                run.seconds,
+                run.error
+                    .as_ref()
+                    .map(|e| format!(" — failed: {e}"))
+                    .unwrap_or_default()
+            ));
             methods.push(run);
         };
         if let Some(m) = &self.monte_carlo {
             for &n in &m.runs {
                 let t = Instant::now();
-                let r = monte_carlo(&engine, &McSettings { runs: n, design: m.design, confidence: gt.confidence, bootstrap: 200, seed: derive_seed(self.seed, "monte_carlo") });
-                record("monte_carlo", format!("N={n}"), t, r.map(|r| (r.risk, r.runs, r.failed)), n);
+                let r = monte_carlo(
+                    &engine,
+                    &McSettings {
+                        runs: n,
+                        design: m.design,
+                        confidence: gt.confidence,
+                        bootstrap: 200,
+                        seed: derive_seed(self.seed, "monte_carlo"),
+                    },
+                );
+                record(
+                    "monte_carlo",
+                    format!("N={n}"),
+                    t,
+                    r.map(|r| (r.risk, r.runs, r.failed)),
+                    n,
+                );
             }
         }
         if let Some(m) = &self.nipc {
             for &p in &m.orders {
                 let t = Instant::now();
-                let runs = ((m.oversampling * default_runs(d, p) as f64 / 2.0).ceil() as usize).max(1);
-                let r = nipc(&engine, &NipcSettings { order: p, runs: Some(runs), design: m.design, percentile_samples: ps, seed: derive_seed(self.seed, "nipc") });
-                record("nipc", format!("p={p}"), t, r.map(|r| (r.risk, r.runs, r.failed)), runs);
+                let runs =
+                    ((m.oversampling * default_runs(d, p) as f64 / 2.0).ceil() as usize).max(1);
+                let r = nipc(
+                    &engine,
+                    &NipcSettings {
+                        order: p,
+                        runs: Some(runs),
+                        design: m.design,
+                        percentile_samples: ps,
+                        seed: derive_seed(self.seed, "nipc"),
+                    },
+                );
+                record(
+                    "nipc",
+                    format!("p={p}"),
+                    t,
+                    r.map(|r| (r.risk, r.runs, r.failed)),
+                    runs,
+                );
             }
         }
         if let Some(m) = &self.kriging {
             for &n in &m.runs {
                 let t = Instant::now();
-                let r = kriging(&engine, &KrigingSettings { runs: n, design: m.design, n_start: m.n_start, percentile_samples: ps, seed: derive_seed(self.seed, "kriging") });
-                record("kriging", format!("N={n}"), t, r.map(|r| (r.risk, r.runs, r.failed)), n);
+                let r = kriging(
+                    &engine,
+                    &KrigingSettings {
+                        runs: n,
+                        design: m.design,
+                        n_start: m.n_start,
+                        percentile_samples: ps,
+                        seed: derive_seed(self.seed, "kriging"),
+                    },
+                );
+                record(
+                    "kriging",
+                    format!("N={n}"),
+                    t,
+                    r.map(|r| (r.risk, r.runs, r.failed)),
+                    n,
+                );
             }
         }
         if let Some(m) = &self.udr {
             for &n in &m.nodes {
                 let t = Instant::now();
-                let r = udr(&engine, &UdrSettings { nodes: n, percentile_samples: ps, seed: derive_seed(self.seed, "udr") });
-                record("udr", format!("n={n}"), t, r.map(|r| (r.risk, r.runs, 0)), d * (n - 1) + 1);
+                let r = udr(
+                    &engine,
+                    &UdrSettings {
+                        nodes: n,
+                        percentile_samples: ps,
+                        seed: derive_seed(self.seed, "udr"),
+                    },
+                );
+                record(
+                    "udr",
+                    format!("n={n}"),
+                    t,
+                    r.map(|r| (r.risk, r.runs, 0)),
+                    d * (n - 1) + 1,
+                );
             }
         }
         if let Some(m) = &self.gudr {
             for &n in &m.nodes {
                 let t = Instant::now();
-                let r = gudr(&engine, &UdrSettings { nodes: n, percentile_samples: ps, seed: derive_seed(self.seed, "udr") });
-                record("gudr", format!("n={n}"), t, r.map(|r| (r.risk, r.runs, 0)), d * (n - 1) + 1);
+                let r = gudr(
+                    &engine,
+                    &UdrSettings {
+                        nodes: n,
+                        percentile_samples: ps,
+                        seed: derive_seed(self.seed, "udr"),
+                    },
+                );
+                record(
+                    "gudr",
+                    format!("n={n}"),
+                    t,
+                    r.map(|r| (r.risk, r.runs, 0)),
+                    d * (n - 1) + 1,
+                );
             }
         }
         let counts = engine.counts();
-        log(format!("done: {} runs executed now, {} resumed from file, {} failed", counts.executed, counts.resumed, counts.failed));
+        log(format!(
+            "done: {} runs executed now, {} resumed from file, {} failed",
+            counts.executed, counts.resumed, counts.failed
+        ));
         Ok(StudyResults {
             title: self.title.clone(),
             inputs,
@@ -416,7 +612,10 @@ impl Study {
             reproduction: None,
         })
         .map(|mut r| {
-            r.reproduction = self.reproduction.as_ref().map(|spec| crate::reproduction::evaluate(&r, spec));
+            r.reproduction = self
+                .reproduction
+                .as_ref()
+                .map(|spec| crate::reproduction::evaluate(&r, spec));
             r
         })
     }

@@ -50,7 +50,13 @@ pub struct GroundTruth {
 
 impl Default for GroundTruth {
     fn default() -> Self {
-        GroundTruth { sobol_runs: 4096, replicates: 1, kriging_runs: 500, confidence: 0.99, reference: TruthChoice::Sobol }
+        GroundTruth {
+            sobol_runs: 4096,
+            replicates: 1,
+            kriging_runs: 500,
+            confidence: 0.99,
+            reference: TruthChoice::Sobol,
+        }
     }
 }
 
@@ -58,20 +64,37 @@ impl GroundTruth {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), UqError> {
         if self.sobol_runs < 2 {
-            return Err(UqError::setting("ground_truth.sobol_runs", self.sobol_runs, "needs at least 2"));
+            return Err(UqError::setting(
+                "ground_truth.sobol_runs",
+                self.sobol_runs,
+                "needs at least 2",
+            ));
         }
         if !(self.confidence > 0.0 && self.confidence < 1.0) {
-            return Err(UqError::setting("ground_truth.confidence", self.confidence, "must be in (0, 1)"));
+            return Err(UqError::setting(
+                "ground_truth.confidence",
+                self.confidence,
+                "must be in (0, 1)",
+            ));
         }
         if self.replicates == 0 || (2..8).contains(&self.replicates) {
-            return Err(UqError::setting("ground_truth.replicates", self.replicates, "use 1 (one design) or at least 8 scramblings"));
-        }
-        #[allow(clippy::manual_is_multiple_of)] // keeps the workspace's rust-version 1.85
-        if self.replicates > 1 && (self.sobol_runs % self.replicates != 0 || self.sobol_runs / self.replicates < 32) {
             return Err(UqError::setting(
                 "ground_truth.replicates",
                 self.replicates,
-                &format!("must divide sobol_runs = {} into scramblings of at least 32 runs", self.sobol_runs),
+                "use 1 (one design) or at least 8 scramblings",
+            ));
+        }
+        if self.replicates > 1
+            && (!self.sobol_runs.is_multiple_of(self.replicates)
+                || self.sobol_runs / self.replicates < 32)
+        {
+            return Err(UqError::setting(
+                "ground_truth.replicates",
+                self.replicates,
+                &format!(
+                    "must divide sobol_runs = {} into scramblings of at least 32 runs",
+                    self.sobol_runs
+                ),
             ));
         }
         Ok(())
@@ -128,7 +151,11 @@ impl TruthResults {
     pub fn relative_half_widths(&self, q: usize) -> [f64; 3] {
         let (t, ci) = (&self.sobol[q], &self.sobol_intervals[q]);
         let half = |v: f64, (lo, hi): Interval| ((v - lo).abs().max((hi - v).abs())) / v.abs();
-        [half(t.mean, ci.mean), half(t.std, ci.std), half(t.p95, ci.p95)]
+        [
+            half(t.mean, ci.mean),
+            half(t.std, ci.std),
+            half(t.p95, ci.p95),
+        ]
     }
 }
 
@@ -136,7 +163,9 @@ impl TruthResults {
 pub fn skewness(x: &[f64]) -> f64 {
     let n = x.len() as f64;
     let m = mean(x);
-    let (m2, m3) = x.iter().fold((0.0, 0.0), |(a, b), v| (a + (v - m).powi(2), b + (v - m).powi(3)));
+    let (m2, m3) = x.iter().fold((0.0, 0.0), |(a, b), v| {
+        (a + (v - m).powi(2), b + (v - m).powi(3))
+    });
     let (m2, m3) = (m2 / n, m3 / n);
     (n * (n - 1.0)).sqrt() / (n - 2.0) * m3 / m2.powf(1.5)
 }
@@ -169,7 +198,13 @@ pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<Truth
     let r = gt.replicates;
     let n = gt.sobol_runs / r;
     // One scrambling keeps the seed of a single design ("truth-sobol").
-    let seed_of = |k: usize| if r == 1 { derive_seed(seed, "truth-sobol") } else { derive_seed(seed, &format!("truth-sobol-{k}")) };
+    let seed_of = |k: usize| {
+        if r == 1 {
+            derive_seed(seed, "truth-sobol")
+        } else {
+            derive_seed(seed, &format!("truth-sobol-{k}"))
+        }
+    };
     let mut pts = Vec::with_capacity(gt.sobol_runs);
     for k in 0..r {
         pts.extend(sample(&inputs, DesignKind::Sobol, n, seed_of(k))?);
@@ -188,7 +223,12 @@ pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<Truth
         }
     }
     if samples.first().map(|s| s.len()).unwrap_or(0) < 2 {
-        return Err(UqError::TooFewRuns { method: "ground truth".into(), needed: 2, got: pts.len() - failed, failed });
+        return Err(UqError::TooFewRuns {
+            method: "ground truth".into(),
+            needed: 2,
+            got: pts.len() - failed,
+            failed,
+        });
     }
     let mut sobol = Vec::with_capacity(nq);
     let mut ints = Vec::with_capacity(nq);
@@ -198,7 +238,15 @@ pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<Truth
         let skew = skewness(&samples[q]);
         let reps: Vec<&Vec<f64>> = per_rep[q].iter().filter(|v| v.len() >= 3).collect();
         let (interval, skewness_interval) = if r == 1 || reps.len() < 3 {
-            (intervals(&samples[q], gt.confidence, 1000, derive_seed(seed, "truth-sobol") ^ (q as u64 + 1)), None)
+            (
+                intervals(
+                    &samples[q],
+                    gt.confidence,
+                    1000,
+                    derive_seed(seed, "truth-sobol") ^ (q as u64 + 1),
+                ),
+                None,
+            )
         } else {
             let est: Vec<RiskMeasures> = reps.iter().map(|v| risk_from_samples(v)).collect();
             let col = |f: fn(&RiskMeasures) -> f64| est.iter().map(f).collect::<Vec<f64>>();
@@ -210,7 +258,11 @@ pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<Truth
             let skews: Vec<f64> = reps.iter().map(|v| skewness(v)).collect();
             (iv, Some(replicate_interval(skew, &skews, gt.confidence)))
         };
-        shapes.push(Shape { cov: pooled.std / pooled.mean.abs(), skewness: skew, skewness_interval });
+        shapes.push(Shape {
+            cov: pooled.std / pooled.mean.abs(),
+            skewness: skew,
+            skewness_interval,
+        });
         sobol.push(pooled);
         ints.push(interval);
     }
@@ -237,7 +289,12 @@ mod tests {
     fn student_quantiles_match_the_tables() {
         // scipy.stats.t.ppf: t_15(0.995) = 2.94671, t_30(0.975) = 2.04227, t_5(0.975) = 2.57058,
         // t_7(0.995) = 3.49948.
-        for (p, nu, t) in [(0.995, 15.0, 2.94671), (0.975, 30.0, 2.04227), (0.975, 5.0, 2.57058), (0.995, 7.0, 3.49948)] {
+        for (p, nu, t) in [
+            (0.995, 15.0, 2.94671),
+            (0.975, 30.0, 2.04227),
+            (0.975, 5.0, 2.57058),
+            (0.995, 7.0, 3.49948),
+        ] {
             let q = student_t_quantile(p, nu);
             assert!((q - t).abs() < 2e-3, "t_{nu}({p}) = {q}, table {t}");
         }

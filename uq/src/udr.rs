@@ -62,9 +62,18 @@ pub struct UnivariateData {
 }
 
 /// Runs the model at the centre and along each univariate Gauss line.
-pub fn univariate_runs(engine: &Engine, n: usize, want_gradient: bool, method: &str) -> Result<UnivariateData, UqError> {
+pub fn univariate_runs(
+    engine: &Engine,
+    n: usize,
+    want_gradient: bool,
+    method: &str,
+) -> Result<UnivariateData, UqError> {
     if n < 1 {
-        return Err(UqError::setting(&format!("{method}.nodes"), n, "must be ≥ 1"));
+        return Err(UqError::setting(
+            &format!("{method}.nodes"),
+            n,
+            "must be ≥ 1",
+        ));
     }
     let inputs = engine.model().inputs();
     let d = inputs.len();
@@ -90,38 +99,92 @@ pub fn univariate_runs(engine: &Engine, n: usize, want_gradient: bool, method: &
     for (p, o) in pts.iter().zip(out) {
         match o {
             Ok(e) => evals.push(e),
-            Err(reason) => return Err(UqError::RequiredRunFailed { method: method.into(), x: p.clone(), reason }),
+            Err(reason) => {
+                return Err(UqError::RequiredRunFailed {
+                    method: method.into(),
+                    x: p.clone(),
+                    reason,
+                })
+            }
         }
     }
     let runs = {
-        let mut keys: Vec<String> = pts.iter().map(|p| crate::engine::run_key(p, want_gradient)).collect();
+        let mut keys: Vec<String> = pts
+            .iter()
+            .map(|p| crate::engine::run_key(p, want_gradient))
+            .collect();
         keys.sort();
         keys.dedup();
         keys.len()
     };
     let y_center = evals[0].values.clone();
-    let y = (0..d).map(|i| (0..n).map(|k| evals[1 + i * n + k].values.clone()).collect()).collect();
+    let y = (0..d)
+        .map(|i| {
+            (0..n)
+                .map(|k| evals[1 + i * n + k].values.clone())
+                .collect()
+        })
+        .collect();
     let (grad_center, grads) = if want_gradient {
         let g = |e: &crate::model::Evaluation| e.gradients.clone().unwrap_or_default();
-        (Some(g(&evals[0])), Some((0..d).map(|i| (0..n).map(|k| g(&evals[1 + i * n + k])).collect()).collect()))
+        (
+            Some(g(&evals[0])),
+            Some(
+                (0..d)
+                    .map(|i| (0..n).map(|k| g(&evals[1 + i * n + k])).collect())
+                    .collect(),
+            ),
+        )
     } else {
         (None, None)
     };
-    Ok(UnivariateData { distributions, center, nodes, weights, y_center, y, grad_center, grads, runs })
+    Ok(UnivariateData {
+        distributions,
+        center,
+        nodes,
+        weights,
+        y_center,
+        y,
+        grad_center,
+        grads,
+        runs,
+    })
 }
 
 /// Projects grid values onto the tensor orthonormal basis of degree ≤ n − 1 per input by
 /// tensor Gauss quadrature: c_α = Σ_k W_k y_k Ψ_α(x_k) (exact for the UDR and GUDR
 /// functions, whose univariate parts have degree ≤ n − 1 through n nodes).
-pub fn tensor_surrogate(data: &UnivariateData, grid_values: &(dyn Fn(&[usize]) -> Vec<f64> + Sync), nq: usize) -> Result<PolynomialChaos, UqError> {
+pub fn tensor_surrogate(
+    data: &UnivariateData,
+    grid_values: &(dyn Fn(&[usize]) -> Vec<f64> + Sync),
+    nq: usize,
+) -> Result<PolynomialChaos, UqError> {
     let d = data.center.len();
     let n = data.nodes[0].len();
-    let total = n.checked_pow(d as u32).filter(|&t| t <= MAX_TENSOR_POINTS).ok_or_else(|| {
-        UqError::setting("nodes", n, &format!("tensor grid n^d with d = {d} exceeds {MAX_TENSOR_POINTS} points"))
-    })?;
+    let total = n
+        .checked_pow(d as u32)
+        .filter(|&t| t <= MAX_TENSOR_POINTS)
+        .ok_or_else(|| {
+            UqError::setting(
+                "nodes",
+                n,
+                &format!("tensor grid n^d with d = {d} exceeds {MAX_TENSOR_POINTS} points"),
+            )
+        })?;
     let indices = tensor_indices(d, n - 1);
     let grid: Vec<Vec<usize>> = (0..total)
-        .map(|mut t| (0..d).map(|_| { let k = t % n; t /= n; k }).collect::<Vec<usize>>().into_iter().rev().collect())
+        .map(|mut t| {
+            (0..d)
+                .map(|_| {
+                    let k = t % n;
+                    t /= n;
+                    k
+                })
+                .collect::<Vec<usize>>()
+                .into_iter()
+                .rev()
+                .collect()
+        })
         .collect();
     let contributions: Vec<Vec<Vec<f64>>> = grid
         .par_iter()
@@ -130,7 +193,9 @@ pub fn tensor_surrogate(data: &UnivariateData, grid_values: &(dyn Fn(&[usize]) -
             let w: f64 = (0..d).map(|i| data.weights[i][k[i]]).product();
             let psi = PolynomialChaos::basis(&data.distributions, &indices, &x);
             let y = grid_values(k);
-            (0..nq).map(|q| psi.iter().map(|p| w * y[q] * p).collect()).collect()
+            (0..nq)
+                .map(|q| psi.iter().map(|p| w * y[q] * p).collect())
+                .collect()
         })
         .collect();
     let mut coefficients = vec![vec![0.0; indices.len()]; nq];
@@ -141,22 +206,46 @@ pub fn tensor_surrogate(data: &UnivariateData, grid_values: &(dyn Fn(&[usize]) -
             }
         }
     }
-    Ok(PolynomialChaos { distributions: data.distributions.clone(), indices, coefficients })
+    Ok(PolynomialChaos {
+        distributions: data.distributions.clone(),
+        indices,
+        coefficients,
+    })
 }
 
 /// 95th percentiles of a surrogate from `samples` scrambled-Sobol points.
-pub fn surrogate_p95(pce: &PolynomialChaos, samples: usize, seed: u64) -> Result<Vec<f64>, UqError> {
-    let inputs: Vec<crate::dist::Input> = pce.distributions.iter().enumerate().map(|(i, d)| crate::dist::Input { name: format!("x{i}"), distribution: d.clone(), unit: None }).collect();
-    let pts = map_to_inputs(&unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?, &inputs);
+pub fn surrogate_p95(
+    pce: &PolynomialChaos,
+    samples: usize,
+    seed: u64,
+) -> Result<Vec<f64>, UqError> {
+    let inputs: Vec<crate::dist::Input> = pce
+        .distributions
+        .iter()
+        .enumerate()
+        .map(|(i, d)| crate::dist::Input {
+            name: format!("x{i}"),
+            distribution: d.clone(),
+            unit: None,
+        })
+        .collect();
+    let pts = map_to_inputs(
+        &unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?,
+        &inputs,
+    );
     let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| pce.evaluate(x)).collect();
-    Ok((0..pce.coefficients.len()).map(|q| percentile(&vals.iter().map(|r| r[q]).collect::<Vec<_>>(), 95.0)).collect())
+    Ok((0..pce.coefficients.len())
+        .map(|q| percentile(&vals.iter().map(|r| r[q]).collect::<Vec<_>>(), 95.0))
+        .collect())
 }
 
 /// UDR value on the tensor grid node k: Σᵢ y_i[kᵢ] − (d − 1) y(μ).
 pub fn udr_grid_value(data: &UnivariateData, k: &[usize]) -> Vec<f64> {
     let d = data.center.len();
     (0..data.y_center.len())
-        .map(|q| (0..d).map(|i| data.y[i][k[i]][q]).sum::<f64>() - (d as f64 - 1.0) * data.y_center[q])
+        .map(|q| {
+            (0..d).map(|i| data.y[i][k[i]][q]).sum::<f64>() - (d as f64 - 1.0) * data.y_center[q]
+        })
         .collect()
 }
 
@@ -172,13 +261,24 @@ pub fn udr(engine: &Engine, s: &UdrSettings) -> Result<UdrResult, UqError> {
             let mut mean = -(d as f64 - 1.0) * data.y_center[q];
             let mut var = 0.0;
             for i in 0..d {
-                let m: f64 = (0..s.nodes).map(|k| data.weights[i][k] * data.y[i][k][q]).sum();
-                let v: f64 = (0..s.nodes).map(|k| data.weights[i][k] * (data.y[i][k][q] - m).powi(2)).sum();
+                let m: f64 = (0..s.nodes)
+                    .map(|k| data.weights[i][k] * data.y[i][k][q])
+                    .sum();
+                let v: f64 = (0..s.nodes)
+                    .map(|k| data.weights[i][k] * (data.y[i][k][q] - m).powi(2))
+                    .sum();
                 mean += m;
                 var += v;
             }
-            RiskMeasures { mean, std: var.sqrt(), p95: p95[q] }
+            RiskMeasures {
+                mean,
+                std: var.sqrt(),
+                p95: p95[q],
+            }
         })
         .collect();
-    Ok(UdrResult { risk, runs: data.runs })
+    Ok(UdrResult {
+        risk,
+        runs: data.runs,
+    })
 }

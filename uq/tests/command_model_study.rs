@@ -46,18 +46,31 @@ fn external_command_model_runs_a_study() {
         .arg(dir.path().join("out"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/results.json")).unwrap()).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/results.json")).unwrap(),
+    )
+    .unwrap();
     let methods = r["methods"].as_array().unwrap();
     // NIPC order 2 represents a + b exactly: mean 1, std √(1/6).
     let nipc = methods.iter().find(|m| m["method"] == "nipc").unwrap();
     let mean = nipc["risk"][0]["mean"].as_f64().unwrap();
     let std = nipc["risk"][0]["std"].as_f64().unwrap();
-    assert!((mean - 1.0).abs() < 1e-12 && (std - (1.0f64 / 6.0).sqrt()).abs() < 1e-12, "mean {mean} std {std}");
+    assert!(
+        (mean - 1.0).abs() < 1e-12 && (std - (1.0f64 / 6.0).sqrt()).abs() < 1e-12,
+        "mean {mean} std {std}"
+    );
     let udr = methods.iter().find(|m| m["method"] == "udr").unwrap();
     assert_eq!(udr["runs"], 5);
     assert!((udr["risk"][0]["std"].as_f64().unwrap() - (1.0f64 / 6.0).sqrt()).abs() < 1e-12);
     // GUDR needs gradients this command does not give: recorded as a failed method, not fatal.
     let gudr = methods.iter().find(|m| m["method"] == "gudr").unwrap();
-    assert!(gudr["error"].as_str().unwrap().contains("does not provide gradients"));
+    assert!(gudr["error"]
+        .as_str()
+        .unwrap()
+        .contains("does not provide gradients"));
 }

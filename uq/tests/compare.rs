@@ -16,11 +16,23 @@ fn two_studies_side_by_side() {
         let r = s.run(&model, dir.path(), 1, None).unwrap();
         uq::report::write_report(&r, dir.path()).unwrap();
     }
-    let (ra, rb) = (load_results(a.path()).unwrap(), load_results(b.path()).unwrap());
+    let (ra, rb) = (
+        load_results(a.path()).unwrap(),
+        load_results(b.path()).unwrap(),
+    );
     let ratio = rb.truth.sobol[0].std / ra.truth.sobol[0].std;
     let md = compare_markdown(&[("shell".into(), ra), ("beam".into(), rb)]).unwrap();
     assert!(md.contains("| shell |") && md.contains("| beam |"), "{md}");
-    assert!(md.contains("| 1.0000 | 1.0000 | 1.0000 |"), "the first study is its own reference: {md}");
-    assert!(md.contains(&format!("{ratio:.4}")), "std ratio {ratio:.4} missing: {md}");
-    assert!(load_results(std::path::Path::new("/nonexistent")).unwrap_err().to_string().contains("results.json"));
+    assert!(
+        md.contains("| 1.0000 | 1.0000 | 1.0000 |"),
+        "the first study is its own reference: {md}"
+    );
+    assert!(
+        md.contains(&format!("{ratio:.4}")),
+        "std ratio {ratio:.4} missing: {md}"
+    );
+    assert!(load_results(std::path::Path::new("/nonexistent"))
+        .unwrap_err()
+        .to_string()
+        .contains("results.json"));
 }

@@ -32,7 +32,11 @@ const TIMEOUT_S: f64 = 1.0;
 
 fn crasher_fmu() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/crasher.fmu");
-    assert!(p.is_file(), "{} is missing: run `cargo xtask package -p crasher` first", p.display());
+    assert!(
+        p.is_file(),
+        "{} is missing: run `cargo xtask package -p crasher` first",
+        p.display()
+    );
     p
 }
 
@@ -48,10 +52,20 @@ fn check_isolated_crasher_study(model: &str, study: &str) -> (usize, usize, usiz
         .arg(model)
         .arg("--out")
         .arg(dir.path().join("out"))
-        .args(["--threads", "2", "--isolate", "--run-timeout", &TIMEOUT_S.to_string()])
+        .args([
+            "--threads",
+            "2",
+            "--isolate",
+            "--run-timeout",
+            &TIMEOUT_S.to_string(),
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "study failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "study failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 
     let text = std::fs::read_to_string(dir.path().join("out/runs.jsonl")).unwrap();
     let (mut segv, mut abort, mut hang, mut ok) = (0, 0, 0, 0);
@@ -60,30 +74,59 @@ fn check_isolated_crasher_study(model: &str, study: &str) -> (usize, usize, usiz
         let x = r["x"][0].as_f64().unwrap();
         let err = r["error"].as_str().unwrap_or("");
         if crasher::SEGFAULT.contains(&x) {
-            assert!(err.contains("killed by signal 11 (SIGSEGV)"), "x = {x}: {err}");
+            assert!(
+                err.contains("killed by signal 11 (SIGSEGV)"),
+                "x = {x}: {err}"
+            );
             segv += 1;
         } else if crasher::ABORT.contains(&x) {
-            assert!(err.contains("killed by signal 6 (SIGABRT)"), "x = {x}: {err}");
+            assert!(
+                err.contains("killed by signal 6 (SIGABRT)"),
+                "x = {x}: {err}"
+            );
             abort += 1;
         } else if crasher::HANG.contains(&x) {
-            assert!(err.contains("timeout: no answer within 1 s"), "x = {x}: {err}");
+            assert!(
+                err.contains("timeout: no answer within 1 s"),
+                "x = {x}: {err}"
+            );
             let secs = r["seconds"].as_f64().unwrap();
-            assert!(secs >= TIMEOUT_S, "x = {x}: killed after {secs} s, before the limit");
+            assert!(
+                secs >= TIMEOUT_S,
+                "x = {x}: killed after {secs} s, before the limit"
+            );
             hang += 1;
         } else {
             assert!(err.is_empty(), "x = {x} should have run: {err}");
             let y = r["values"][0].as_f64().unwrap();
-            assert_eq!(y.to_bits(), crasher::smooth(x).to_bits(), "x = {x}: y = {y}, smooth(x) = {}", crasher::smooth(x));
+            assert_eq!(
+                y.to_bits(),
+                crasher::smooth(x).to_bits(),
+                "x = {x}: y = {y}, smooth(x) = {}",
+                crasher::smooth(x)
+            );
             ok += 1;
         }
     }
     // 32 scrambled-Sobol points put one point in each 1/32 of [0, 1): every 0.05-wide
     // misbehaving range holds at least one.
-    assert!(segv >= 1 && abort >= 1 && hang >= 1, "segv {segv} abort {abort} hang {hang}");
+    assert!(
+        segv >= 1 && abort >= 1 && hang >= 1,
+        "segv {segv} abort {abort} hang {hang}"
+    );
     assert!(ok >= 32, "only {ok} intact runs");
-    let results: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/results.json")).unwrap()).unwrap();
-    assert_eq!(results["counts"]["failed"].as_u64().unwrap() as usize, segv + abort + hang);
-    assert_eq!(results["counts"]["executed"].as_u64().unwrap() as usize, segv + abort + hang + ok);
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        results["counts"]["failed"].as_u64().unwrap() as usize,
+        segv + abort + hang
+    );
+    assert_eq!(
+        results["counts"]["executed"].as_u64().unwrap() as usize,
+        segv + abort + hang + ok
+    );
     (ok, segv, abort, hang)
 }
 
@@ -91,7 +134,8 @@ fn check_isolated_crasher_study(model: &str, study: &str) -> (usize, usize, usiz
 #[test]
 fn crashing_and_hanging_fmu_runs_fail_alone() {
     let fmu = crasher_fmu();
-    let (ok, segv, abort, hang) = check_isolated_crasher_study(&format!("fmu:{}:var=x:out=y", fmu.display()), STUDY);
+    let (ok, segv, abort, hang) =
+        check_isolated_crasher_study(&format!("fmu:{}:var=x:out=y", fmu.display()), STUDY);
     println!("fmu: {ok} runs intact, {segv} segfaults, {abort} aborts, {hang} timeouts recorded as failed");
 }
 
@@ -136,11 +180,17 @@ fn garbage_answer_costs_one_run_and_the_worker_is_restarted() {
         "echo '{hello}'\nif [ -e {m} ]; then while read l; do id=$(echo \"$l\" | sed 's/.*\"id\":\\([0-9]*\\).*/\\1/'); echo \"{{\\\"id\\\":$id,\\\"values\\\":[2.5]}}\"; done; else touch {m}; read l; echo 'this is not json'; sleep 5; fi\n",
         m = marker.display()
     );
-    let cmd = WorkerCommand { program: "sh".into(), args: vec!["-c".into(), script] };
+    let cmd = WorkerCommand {
+        program: "sh".into(),
+        args: vec!["-c".into(), script],
+    };
     let m = IsolatedModel::spawn(cmd, 1, Some(Duration::from_secs(5))).unwrap();
     assert_eq!(m.qoi_names(), ["q".to_string()]);
     let err = m.evaluate(&[0.5], false).unwrap_err().to_string();
-    assert!(err.contains("garbage") && err.contains("this is not json"), "{err}");
+    assert!(
+        err.contains("garbage") && err.contains("this is not json"),
+        "{err}"
+    );
     let e = m.evaluate(&[0.25], false).unwrap();
     assert_eq!(e.values, vec![2.5]);
     let c = m.counts();
@@ -151,10 +201,22 @@ fn garbage_answer_costs_one_run_and_the_worker_is_restarted() {
 /// analytic model, in parallel threads.
 #[test]
 fn isolated_values_equal_in_process_values() {
-    let cmd = WorkerCommand::gust_uq(Path::new(env!("CARGO_BIN_EXE_gust-uq")), "analytic:ishigami", None);
+    let cmd = WorkerCommand::gust_uq(
+        Path::new(env!("CARGO_BIN_EXE_gust-uq")),
+        "analytic:ishigami",
+        None,
+    );
     let iso = IsolatedModel::spawn(cmd, 2, None).unwrap();
     let direct = uq::analytic::AnalyticModel::from_spec("ishigami").unwrap();
-    let pts: Vec<Vec<f64>> = (0..40).map(|i| vec![-3.0 + 0.15 * i as f64, 0.1 * i as f64 - 2.0, 1.0 / (1.0 + i as f64)]).collect();
+    let pts: Vec<Vec<f64>> = (0..40)
+        .map(|i| {
+            vec![
+                -3.0 + 0.15 * i as f64,
+                0.1 * i as f64 - 2.0,
+                1.0 / (1.0 + i as f64),
+            ]
+        })
+        .collect();
     std::thread::scope(|s| {
         for half in pts.chunks(20) {
             let (iso, direct) = (&iso, &direct);

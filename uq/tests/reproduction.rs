@@ -71,14 +71,32 @@ fn verdicts_follow_the_convergence_data() {
     ] {
         println!("{name}: {v:.6} [{lo:.6}, {hi:.6}], exact {x:.6}");
         assert!(lo <= x && x <= hi, "{name}: exact {x} outside [{lo}, {hi}]");
-        assert!((hi - lo) / x < width, "{name}: interval {:.2e} wide", (hi - lo) / x);
+        assert!(
+            (hi - lo) / x < width,
+            "{name}: interval {:.2e} wide",
+            (hi - lo) / x
+        );
     }
     let shape = r.truth.shapes[0];
-    assert!(shape.skewness > 0.0 && (shape.cov - exact.std / exact.mean).abs() < 1e-3, "{shape:?}");
+    assert!(
+        shape.skewness > 0.0 && (shape.cov - exact.std / exact.mean).abs() < 1e-3,
+        "{shape:?}"
+    );
 
     let rep = r.reproduction.as_ref().expect("reproduction section");
-    assert_eq!(rep.tails[0].verdict, Verdict::DoesNotHold, "{:?}", rep.tails);
-    let verdict = |claim: &str| rep.findings.iter().find(|f| f.claim == claim).unwrap().verdict;
+    assert_eq!(
+        rep.tails[0].verdict,
+        Verdict::DoesNotHold,
+        "{:?}",
+        rep.tails
+    );
+    let verdict = |claim: &str| {
+        rep.findings
+            .iter()
+            .find(|f| f.claim == claim)
+            .unwrap()
+            .verdict
+    };
     assert_eq!(verdict("UDR and GUDR give the same mean"), Verdict::Holds);
     assert_eq!(verdict("NIPC beats Monte Carlo"), Verdict::Holds);
     assert_eq!(verdict("Monte Carlo beats NIPC"), Verdict::DoesNotHold);
@@ -88,7 +106,13 @@ fn verdicts_follow_the_convergence_data() {
     assert!(nipc.runs[0].iter().all(|v| v.is_some()), "{nipc:?}");
 
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    for needle in ["## Reproduction of the paper", "### Model runs to 1.00 %", "| UDR and GUDR give the same mean | **holds** |", "< truth", "16 independent scramblings"] {
+    for needle in [
+        "## Reproduction of the paper",
+        "### Model runs to 1.00 %",
+        "| UDR and GUDR give the same mean | **holds** |",
+        "< truth",
+        "16 independent scramblings",
+    ] {
         assert!(md.contains(needle), "report lacks {needle:?}:\n{md}");
     }
 }

@@ -33,7 +33,12 @@ fn records(path: &Path) -> Vec<String> {
         Some(i) => &text[..=i],
         None => "",
     };
-    complete.lines().skip(1).filter(|l| !l.trim().is_empty()).map(str::to_string).collect()
+    complete
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(str::to_string)
+        .collect()
 }
 
 fn key(line: &str) -> String {
@@ -43,8 +48,16 @@ fn key(line: &str) -> String {
 
 fn study(dir: &Path, model: &str) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_gust-uq"));
-    c.arg("study").arg(dir.join("study.toml")).arg("--model").arg(model).arg("--out").arg(dir.join("out")).arg("--threads").arg("2");
-    c.stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null());
+    c.arg("study")
+        .arg(dir.join("study.toml"))
+        .arg("--model")
+        .arg(model)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--threads")
+        .arg("2");
+    c.stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null());
     c
 }
 
@@ -59,8 +72,14 @@ fn killed_study_resumes_without_loss_or_repetition() {
     let mut child = study(dir, "analytic:ishigami@delay_ms=20").spawn().unwrap();
     let t0 = Instant::now();
     while records(&runs).len() < 25 {
-        assert!(t0.elapsed() < Duration::from_secs(120), "study wrote no runs");
-        assert!(child.try_wait().unwrap().is_none(), "study finished before it could be killed");
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "study wrote no runs"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "study finished before it could be killed"
+        );
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
@@ -69,7 +88,9 @@ fn killed_study_resumes_without_loss_or_repetition() {
     assert!(before.len() >= 25);
 
     // 2. Start again to completion.
-    let status = study(dir, "analytic:ishigami@delay_ms=20").status().unwrap();
+    let status = study(dir, "analytic:ishigami@delay_ms=20")
+        .status()
+        .unwrap();
     assert!(status.success());
     let after = records(&runs);
     let keys: Vec<String> = after.iter().map(|l| key(l)).collect();
@@ -78,15 +99,31 @@ fn killed_study_resumes_without_loss_or_repetition() {
     for line in &before {
         assert!(after.contains(line), "finished run lost: {line}");
     }
-    let results: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out").join("results.json")).unwrap()).unwrap();
-    assert_eq!(results["counts"]["resumed"].as_u64().unwrap() as usize, before.len());
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out").join("results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        results["counts"]["resumed"].as_u64().unwrap() as usize,
+        before.len()
+    );
 
     // 3. The same study uninterrupted needs exactly the same set of runs.
     let clean = tempfile::tempdir().unwrap();
     std::fs::write(clean.path().join("study.toml"), STUDY).unwrap();
-    assert!(study(clean.path(), "analytic:ishigami").status().unwrap().success());
-    let clean_keys: HashSet<String> = records(&clean.path().join("out").join("runs.jsonl")).iter().map(|l| key(l)).collect();
+    assert!(study(clean.path(), "analytic:ishigami")
+        .status()
+        .unwrap()
+        .success());
+    let clean_keys: HashSet<String> = records(&clean.path().join("out").join("runs.jsonl"))
+        .iter()
+        .map(|l| key(l))
+        .collect();
     let keys: HashSet<String> = keys.into_iter().collect();
     assert_eq!(keys, clean_keys);
-    println!("killed after {} runs; {} runs in total, none repeated, none lost", before.len(), keys.len());
+    println!(
+        "killed after {} runs; {} runs in total, none repeated, none lost",
+        before.len(),
+        keys.len()
+    );
 }

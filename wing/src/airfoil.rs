@@ -23,7 +23,11 @@ impl Naca4 {
         if s.len() != 4 || digits.len() != 4 {
             return Err(GeometryError::Naca(code.to_string()));
         }
-        let (m, p, t) = (digits[0] as f64 / 100.0, digits[1] as f64 / 10.0, (digits[2] * 10 + digits[3]) as f64 / 100.0);
+        let (m, p, t) = (
+            digits[0] as f64 / 100.0,
+            digits[1] as f64 / 10.0,
+            (digits[2] * 10 + digits[3]) as f64 / 100.0,
+        );
         if t <= 0.0 || (m > 0.0 && p == 0.0) {
             return Err(GeometryError::Naca(code.to_string()));
         }
@@ -32,7 +36,9 @@ impl Naca4 {
 
     /// Code as an integer, e.g. 2417.
     pub fn code(&self) -> i32 {
-        ((self.m * 100.0).round() * 1000.0 + (self.p * 10.0).round() * 100.0 + (self.t * 100.0).round()) as i32
+        ((self.m * 100.0).round() * 1000.0
+            + (self.p * 10.0).round() * 100.0
+            + (self.t * 100.0).round()) as i32
     }
 
     /// From an integer code, e.g. 2417 (0 to 9999).
@@ -72,7 +78,9 @@ impl Naca4 {
     /// coefficient −0.1036 on x⁴, so the section closes at x = 1.
     pub fn half_thickness(&self, x: f64) -> f64 {
         let x = x.clamp(0.0, 1.0);
-        5.0 * self.t * (0.2969 * x.sqrt() - 0.1260 * x - 0.3516 * x * x + 0.2843 * x.powi(3) - 0.1036 * x.powi(4))
+        5.0 * self.t
+            * (0.2969 * x.sqrt() - 0.1260 * x - 0.3516 * x * x + 0.2843 * x.powi(3)
+                - 0.1036 * x.powi(4))
     }
 
     /// Upper skin height z/c = z_c + y_t (thickness applied vertically).
@@ -96,7 +104,9 @@ mod tests {
         assert_eq!(a.code(), 2417);
         assert_eq!(Naca4::from_code(12).unwrap().t, 0.12);
         // Maximum thickness 17 % near x = 0.3; closed trailing edge.
-        let tmax = (0..=1000).map(|k| 2.0 * a.half_thickness(k as f64 / 1000.0)).fold(0.0, f64::max);
+        let tmax = (0..=1000)
+            .map(|k| 2.0 * a.half_thickness(k as f64 / 1000.0))
+            .fold(0.0, f64::max);
         assert!((tmax - 0.17).abs() < 5e-4, "{tmax}");
         assert!(a.half_thickness(1.0).abs() < 1e-4);
         // Maximum camber 2 % at 40 % chord, zero at both ends, slope zero there.

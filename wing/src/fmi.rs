@@ -59,9 +59,11 @@ impl WingParams {
         })?;
         let wing = Wing { planform, airfoil };
         wing.validate().map_err(|e| match e {
-            crate::GeometryError::Parameter { name, value, why } => {
-                UnitError::Parameter { name: name.into(), value: value.to_string(), reason: why.into() }
-            }
+            crate::GeometryError::Parameter { name, value, why } => UnitError::Parameter {
+                name: name.into(),
+                value: value.to_string(),
+                reason: why.into(),
+            },
             other => UnitError::Other(other.to_string()),
         })?;
         Ok(wing)
@@ -87,20 +89,41 @@ impl PanelVars {
     // would read better but changes the interface the structural unit (fmu-struct) calls;
     // kept until that crate moves with it.
     #[allow(clippy::too_many_arguments)]
-    pub fn declare(t: &mut TableBuilder, prefix: &str, names: [&str; 3], kind: Kind, unit: &str, what: &str, nc: usize, ns: usize) -> Self {
-        let start = matches!(kind.causality, fmi_export::model_description::Causality::Input).then_some(0.0);
+    pub fn declare(
+        t: &mut TableBuilder,
+        prefix: &str,
+        names: [&str; 3],
+        kind: Kind,
+        unit: &str,
+        what: &str,
+        nc: usize,
+        ns: usize,
+    ) -> Self {
+        let start = matches!(
+            kind.causality,
+            fmi_export::model_description::Causality::Input
+        )
+        .then_some(0.0);
         let mut comp = |c: usize, axis: &str| {
             let mut refs = Vec::with_capacity(nc * ns);
             for i in 0..nc {
                 for j in 0..ns {
                     let name = format!("{prefix}{}", crate::panel_var(names[c], i, j));
-                    let desc = format!("{what}, {axis} component, panel (chordwise {}, spanwise {})", i + 1, j + 1);
+                    let desc = format!(
+                        "{what}, {axis} component, panel (chordwise {}, spanwise {})",
+                        i + 1,
+                        j + 1
+                    );
                     refs.push(t.real(&name, kind, start, unit, &desc));
                 }
             }
             refs
         };
-        PanelVars { x: comp(0, "x"), y: comp(1, "y"), z: comp(2, "z") }
+        PanelVars {
+            x: comp(0, "x"),
+            y: comp(1, "y"),
+            z: comp(2, "z"),
+        }
     }
 
     /// Reads the three components into `(x, y, z)` vectors.

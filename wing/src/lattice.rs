@@ -35,7 +35,13 @@ impl Lattice {
         let half = wing.planform.semi_span;
         let xc: Vec<f64> = (0..=nc).map(|i| i as f64 / nc as f64).collect();
         let y: Vec<f64> = (0..=ns)
-            .map(|j| if j == ns { half } else { half * (std::f64::consts::FRAC_PI_2 * j as f64 / ns as f64).sin() })
+            .map(|j| {
+                if j == ns {
+                    half
+                } else {
+                    half * (std::f64::consts::FRAC_PI_2 * j as f64 / ns as f64).sin()
+                }
+            })
             .collect();
         let mut corners = Vec::with_capacity((nc + 1) * (ns + 1));
         for &x in &xc {
@@ -49,10 +55,21 @@ impl Lattice {
             for j in 0..ns {
                 let a = wing.camber_point(xq, y[j]);
                 let b = wing.camber_point(xq, y[j + 1]);
-                load_points.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])]);
+                load_points.push([
+                    0.5 * (a[0] + b[0]),
+                    0.5 * (a[1] + b[1]),
+                    0.5 * (a[2] + b[2]),
+                ]);
             }
         }
-        Ok(Lattice { nc, ns, xc, y, corners, load_points })
+        Ok(Lattice {
+            nc,
+            ns,
+            xc,
+            y,
+            corners,
+            load_points,
+        })
     }
 
     /// Corner (i, j), i in 0..=nc, j in 0..=ns [m].

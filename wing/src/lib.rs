@@ -7,13 +7,13 @@
 //! plane (root at y = 0, tip at y = b/2), z up; SI units.
 
 pub mod airfoil;
+#[cfg(feature = "fmi")]
+pub mod fmi;
 pub mod lattice;
 pub mod planform;
 pub mod section;
 pub mod tabulated;
 pub mod vec3;
-#[cfg(feature = "fmi")]
-pub mod fmi;
 
 pub use airfoil::Naca4;
 pub use lattice::{panel_var, Lattice};
@@ -76,7 +76,11 @@ impl Wing {
     /// Point on the upper (`upper = true`) or lower skin [m], thickness applied
     /// vertically about the camber line (the structural box convention).
     pub fn skin_point(&self, xc: f64, y: f64, upper: bool) -> [f64; 3] {
-        let zc = if upper { self.airfoil.upper_z(xc) } else { self.airfoil.lower_z(xc) };
+        let zc = if upper {
+            self.airfoil.upper_z(xc)
+        } else {
+            self.airfoil.lower_z(xc)
+        };
         self.surface_point(xc, y, zc)
     }
 
@@ -84,7 +88,11 @@ impl Wing {
     /// station `y` to the wing frame: x = x_LE(y) + xc c(y), z = z_LE(y) + zc c(y).
     pub fn surface_point(&self, xc: f64, y: f64, zc: f64) -> [f64; 3] {
         let c = self.planform.chord(y);
-        [self.planform.x_le(y) + xc * c, y, self.planform.z_le(y) + zc * c]
+        [
+            self.planform.x_le(y) + xc * c,
+            y,
+            self.planform.z_le(y) + zc * c,
+        ]
     }
 
     /// The `nc` x `ns` vortex-lattice grid on the mean camber surface (docs/design.md section 4).

@@ -23,7 +23,13 @@ pub struct Planform {
 impl Default for Planform {
     /// Lift-Plus-Cruise wing: AR 12.12, S_ref 19.6 m², λ 0.2 (docs/design.md section 4).
     fn default() -> Self {
-        Planform { semi_span: 7.71, root_chord: 2.12, taper: 0.2, sweep_le_deg: 0.0, dihedral_deg: 0.0 }
+        Planform {
+            semi_span: 7.71,
+            root_chord: 2.12,
+            taper: 0.2,
+            sweep_le_deg: 0.0,
+            dihedral_deg: 0.0,
+        }
     }
 }
 
@@ -35,16 +41,28 @@ impl Planform {
             return bad("wing.semi_span", self.semi_span, "must be finite and > 0 m");
         }
         if !(self.root_chord.is_finite() && self.root_chord > 0.0) {
-            return bad("wing.root_chord", self.root_chord, "must be finite and > 0 m");
+            return bad(
+                "wing.root_chord",
+                self.root_chord,
+                "must be finite and > 0 m",
+            );
         }
         if !(self.taper.is_finite() && self.taper > 0.0 && self.taper <= 10.0) {
             return bad("wing.taper", self.taper, "must be in (0, 10]");
         }
         if !(self.sweep_le_deg.is_finite() && self.sweep_le_deg.abs() < 80.0) {
-            return bad("wing.sweep_le_deg", self.sweep_le_deg, "must be within (-80, 80) deg");
+            return bad(
+                "wing.sweep_le_deg",
+                self.sweep_le_deg,
+                "must be within (-80, 80) deg",
+            );
         }
         if !(self.dihedral_deg.is_finite() && self.dihedral_deg.abs() < 45.0) {
-            return bad("wing.dihedral_deg", self.dihedral_deg, "must be within (-45, 45) deg");
+            return bad(
+                "wing.dihedral_deg",
+                self.dihedral_deg,
+                "must be within (-45, 45) deg",
+            );
         }
         Ok(())
     }
@@ -96,18 +114,32 @@ mod tests {
     fn reference_planform_matches_the_study() {
         let p = Planform::default();
         // docs/design.md section 4: AR 12.12, S_ref 19.6 m² for the full wing.
-        assert!((p.aspect_ratio() - 12.12).abs() < 0.02, "AR {}", p.aspect_ratio());
-        assert!((2.0 * p.half_area() - 19.6).abs() < 0.05, "S {}", 2.0 * p.half_area());
+        assert!(
+            (p.aspect_ratio() - 12.12).abs() < 0.02,
+            "AR {}",
+            p.aspect_ratio()
+        );
+        assert!(
+            (2.0 * p.half_area() - 19.6).abs() < 0.05,
+            "S {}",
+            2.0 * p.half_area()
+        );
         assert!((p.tip_chord() - 0.424).abs() < 1e-12);
         assert!((p.chord(p.semi_span) - p.tip_chord()).abs() < 1e-12);
     }
 
     #[test]
     fn bad_values_are_named() {
-        let p = Planform { semi_span: -1.0, ..Planform::default() };
+        let p = Planform {
+            semi_span: -1.0,
+            ..Planform::default()
+        };
         let e = p.validate().unwrap_err().to_string();
         assert!(e.contains("wing.semi_span"), "{e}");
-        let p = Planform { taper: f64::NAN, ..Planform::default() };
+        let p = Planform {
+            taper: f64::NAN,
+            ..Planform::default()
+        };
         assert!(p.validate().unwrap_err().to_string().contains("wing.taper"));
     }
 }

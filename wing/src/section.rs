@@ -33,12 +33,20 @@ impl Section {
     /// Reads a section name: `NACA 2417`, `NACA2417`, `2417`, `LS(1)-0417` or `GA(W)-1`
     /// (case and spaces ignored).
     pub fn parse(name: &str) -> Result<Self, GeometryError> {
-        let key: String = name.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_ascii_uppercase();
+        let key: String = name
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .collect::<String>()
+            .to_ascii_uppercase();
         match key.as_str() {
-            "LS(1)-0417" | "LS(1)0417" | "GA(W)-1" | "LS0417" => Ok(Section::Tabulated(Box::new(TabulatedSection::ls1_0417()))),
+            "LS(1)-0417" | "LS(1)0417" | "GA(W)-1" | "LS0417" => {
+                Ok(Section::Tabulated(Box::new(TabulatedSection::ls1_0417())))
+            }
             _ => {
                 let code = key.strip_prefix("NACA").unwrap_or(&key);
-                Naca4::parse(code).map(Section::Naca4).map_err(|_| GeometryError::Section(name.to_string()))
+                Naca4::parse(code)
+                    .map(Section::Naca4)
+                    .map_err(|_| GeometryError::Section(name.to_string()))
             }
         }
     }
@@ -123,7 +131,12 @@ impl Section {
             Section::Naca4(n) => vec![0, n.m.to_bits(), n.p.to_bits(), n.t.to_bits()],
             Section::Tabulated(t) => {
                 let mut k = vec![1];
-                k.extend(t.x.iter().chain(&t.camber).chain(&t.half_thickness).map(|v| v.to_bits()));
+                k.extend(
+                    t.x.iter()
+                        .chain(&t.camber)
+                        .chain(&t.half_thickness)
+                        .map(|v| v.to_bits()),
+                );
                 k
             }
         }

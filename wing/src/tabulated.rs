@@ -76,7 +76,13 @@ impl TabulatedSection {
         let x: Vec<f64> = LS1_0417.iter().map(|r| r.0).collect();
         let camber: Vec<f64> = LS1_0417.iter().map(|r| 0.5 * (r.1 + r.2)).collect();
         let half: Vec<f64> = LS1_0417.iter().map(|r| 0.5 * (r.1 - r.2)).collect();
-        Self::new("LS(1)-0417", "NASA TN D-7428 (McGhee and Beasley 1973), table I", x, camber, half)
+        Self::new(
+            "LS(1)-0417",
+            "NASA TN D-7428 (McGhee and Beasley 1973), table I",
+            x,
+            camber,
+            half,
+        )
     }
 
     /// A section from its stations, camber and half thickness (lengths in chords).
@@ -84,12 +90,32 @@ impl TabulatedSection {
     /// # Panics
     /// If the lengths differ, there are fewer than two stations or the stations are not
     /// strictly increasing (built-in tables only).
-    pub fn new(name: &'static str, source: &'static str, x: Vec<f64>, camber: Vec<f64>, half_thickness: Vec<f64>) -> Self {
-        assert!(x.len() >= 2 && x.len() == camber.len() && x.len() == half_thickness.len(), "table {name}: inconsistent lengths");
-        assert!(x.windows(2).all(|w| w[1] > w[0]), "table {name}: stations must increase");
+    pub fn new(
+        name: &'static str,
+        source: &'static str,
+        x: Vec<f64>,
+        camber: Vec<f64>,
+        half_thickness: Vec<f64>,
+    ) -> Self {
+        assert!(
+            x.len() >= 2 && x.len() == camber.len() && x.len() == half_thickness.len(),
+            "table {name}: inconsistent lengths"
+        );
+        assert!(
+            x.windows(2).all(|w| w[1] > w[0]),
+            "table {name}: stations must increase"
+        );
         let camber_slopes = pchip_slopes(&x, &camber);
         let thickness_slopes = pchip_slopes(&x, &half_thickness);
-        TabulatedSection { name, source, x, camber, half_thickness, camber_slopes, thickness_slopes }
+        TabulatedSection {
+            name,
+            source,
+            x,
+            camber,
+            half_thickness,
+            camber_slopes,
+            thickness_slopes,
+        }
     }
 
     /// Mean camber z_c/c at chord fraction `x` (clamped to \[0, 1\]).
@@ -153,9 +179,19 @@ fn hermite(x: &[f64], y: &[f64], d: &[f64], t: f64) -> (f64, f64) {
     let h = x[k + 1] - x[k];
     let s = (t - x[k]) / h;
     let (s2, s3) = (s * s, s * s * s);
-    let (h00, h10, h01, h11) = (2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2);
+    let (h00, h10, h01, h11) = (
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    );
     let value = h00 * y[k] + h10 * h * d[k] + h01 * y[k + 1] + h11 * h * d[k + 1];
-    let (g00, g10, g01, g11) = (6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 2.0 * s);
+    let (g00, g10, g01, g11) = (
+        6.0 * s2 - 6.0 * s,
+        3.0 * s2 - 4.0 * s + 1.0,
+        -6.0 * s2 + 6.0 * s,
+        3.0 * s2 - 2.0 * s,
+    );
     let slope = (g00 * y[k] + g01 * y[k + 1]) / h + g10 * d[k] + g11 * d[k + 1];
     (value, slope)
 }
@@ -173,12 +209,22 @@ mod tests {
         }
         // 17 % thick at 40 % chord, maximum camber 2.2 % at 65 % chord (the aft-loaded design).
         assert!((2.0 * s.half_thickness_at(0.4) - 0.16983).abs() < 1e-12);
-        let (xm, zm) = (0..=1000).map(|k| k as f64 / 1000.0).map(|x| (x, s.camber_at(x))).fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
-        assert!((0.6..0.7).contains(&xm) && (zm - 0.0217).abs() < 3e-4, "max camber {zm} at {xm}");
+        let (xm, zm) = (0..=1000)
+            .map(|k| k as f64 / 1000.0)
+            .map(|x| (x, s.camber_at(x)))
+            .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+        assert!(
+            (0.6..0.7).contains(&xm) && (zm - 0.0217).abs() < 3e-4,
+            "max camber {zm} at {xm}"
+        );
         let h = 1e-7;
         for x in [0.01, 0.13, 0.42, 0.66, 0.97] {
             let fd = (s.camber_at(x + h) - s.camber_at(x - h)) / (2.0 * h);
-            assert!((fd - s.camber_slope_at(x)).abs() < 1e-6, "slope at {x}: {fd} vs {}", s.camber_slope_at(x));
+            assert!(
+                (fd - s.camber_slope_at(x)).abs() < 1e-6,
+                "slope at {x}: {fd} vs {}",
+                s.camber_slope_at(x)
+            );
         }
     }
 

@@ -16,11 +16,21 @@ fn alpha_l0(name: &str) -> f64 {
 
 #[test]
 fn naca_zero_lift_angles_match_thin_airfoil_theory() {
-    for (name, published) in [("NACA 2412", -2.077), ("NACA 4412", -4.154), ("NACA 2417", -2.077)] {
+    for (name, published) in [
+        ("NACA 2412", -2.077),
+        ("NACA 4412", -4.154),
+        ("NACA 2417", -2.077),
+    ] {
         let a = alpha_l0(name);
         println!("{name}: α_L0 = {a:.4}° (published {published}°)");
-        assert!((a / published - 1.0).abs() < 0.02, "{name}: {a} vs {published}");
-        assert!((a - published).abs() < 1e-3, "{name}: {a} vs {published} (the integral is exact for this camber line)");
+        assert!(
+            (a / published - 1.0).abs() < 0.02,
+            "{name}: {a} vs {published}"
+        );
+        assert!(
+            (a - published).abs() < 1e-3,
+            "{name}: {a} vs {published} (the integral is exact for this camber line)"
+        );
     }
     // Thickness does not enter; a symmetric section has none.
     assert_eq!(alpha_l0("NACA 0012"), 0.0);

@@ -2,7 +2,7 @@
 //! ~2150-cell wing box, 1 s at 0.01 s), full and modal structural model, with and without
 //! tangents: the FMI path (master stepping the packaged units) against the in-process path
 //! (the same solvers called directly), measured side by side; the ratio is the master's
-//! overhead. Targets (DESIGN.md section 10): < 350 ms full, < 30 ms modal, overhead < 2 %;
+//! overhead. Targets (docs/design.md section 10): < 350 ms full, < 30 ms modal, overhead < 2 %;
 //! a run with tangents at most 3 times a run without (printed per model at the end).
 //!
 //! `cargo xtask package --fixtures && cargo run --release -p lpc-gust --example bench_coupled`

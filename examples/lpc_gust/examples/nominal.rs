@@ -6,9 +6,16 @@ use lpc_gust::{run_in_process, CaseOptions, FlightPoint, Setup};
 use std::time::Instant;
 
 fn main() {
-    for (name, setup, modes) in [("baseline", Setup::baseline(), [0usize, 20]), ("paper", Setup::paper(), [0, 400])] {
+    for (name, setup, modes) in [
+        ("baseline", Setup::baseline(), [0usize, 20]),
+        ("paper", Setup::paper(), [0, 400]),
+    ] {
         for modes in modes {
-            let opts = CaseOptions { modes, setup: setup.clone(), ..CaseOptions::default() };
+            let opts = CaseOptions {
+                modes,
+                setup: setup.clone(),
+                ..CaseOptions::default()
+            };
             let _ = run_in_process(FlightPoint::NOMINAL, &opts).unwrap(); // warm the structure cache
             let t0 = Instant::now();
             let reps = 5;

@@ -56,9 +56,12 @@ impl CoSimCase {
         }
         let settings = texts
             .iter()
-            .map(|t| system.parse_setting(t))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| CaseError::Master(e.to_string()))?;
+            .map(|t| {
+                system
+                    .parse_setting(t)
+                    .map_err(|e| CaseError::Master(e.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let mut record: Vec<String> = SCALARS.iter().map(|s| s.to_string()).collect();
         if opts.tangents {
             for k in 1..=3 {
@@ -99,9 +102,12 @@ impl CoSimCase {
             ("gust_peak", point.gust_peak),
         ]
         .iter()
-        .map(|(n, v)| self.system.parse_setting(&format!("aero.{n}={v:?}")))
+        .map(|(n, v)| {
+            self.system
+                .parse_setting(&format!("aero.{n}={v:?}"))
+                .map_err(|e| CaseError::Master(e.to_string()))
+        })
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CaseError::Master(e.to_string()))
     }
 
     /// Runs `point` through the master with a ready `plan`.

@@ -1,4 +1,4 @@
-//! The study's simulation model (DESIGN.md sections 3-4): the Lift-Plus-Cruise half wing
+//! The study's simulation model (docs/design.md sections 3-4): the Lift-Plus-Cruise half wing
 //! flying through a vertical 1-cos gust, the unsteady vortex-lattice loads passed one way to
 //! the shell wing box every communication step Δt = 0.01 s.
 //!
@@ -19,10 +19,10 @@ pub mod system;
 
 pub use cosim::CoSimCase;
 pub use inprocess::run_in_process;
-pub use qoi::{Qois, Histories};
+pub use qoi::{Histories, Qois};
 pub use setup::Setup;
 
-/// The uncertain inputs of the study (DESIGN.md section 4).
+/// The uncertain inputs of the study (docs/design.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlightPoint {
     /// Flight speed V_inf [m/s].
@@ -91,12 +91,16 @@ impl Default for CaseOptions {
 /// A failed run, with the solver and the reason.
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
+    /// The aerodynamic solver refused the configuration or failed in a step.
     #[error("aerodynamic solver: {0}")]
     Aero(#[from] fmu_aero::AeroError),
+    /// The structural model refused the configuration or failed in a step.
     #[error("structural model: {0}")]
     Struct(#[from] fmu_struct::model::ModelError),
+    /// The run options do not fit together (e.g. a stop time that is not a whole number of steps).
     #[error("{0}")]
     Options(String),
+    /// The master could not load or run the system (its message, with file and variable).
     #[error("co-simulation: {0}")]
     Master(String),
 }
@@ -104,7 +108,9 @@ pub enum CaseError {
 /// What one run gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseResult {
+    /// The histories at the communication points.
     pub trajectories: Histories,
+    /// The two QoIs (and their gradients with tangents on).
     pub qois: Qois,
 }
 

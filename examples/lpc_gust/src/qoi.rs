@@ -48,18 +48,29 @@ impl Histories {
     /// Reduces the histories to the QoIs (first maximum on ties), averaging the strain
     /// energy with `averaging` (mean or step average; [`post::Reduction`]).
     pub fn qois(&self, averaging: Reduction) -> Qois {
-        let (max_tip_dz, arg) = Reduction::Max.apply(&self.tip_dz).unwrap_or((f64::NAN, None));
-        let avg_strain_energy = averaging.apply(&self.strain_energy).map_or(f64::NAN, |(v, _)| v);
+        let (max_tip_dz, arg) = Reduction::Max
+            .apply(&self.tip_dz)
+            .unwrap_or((f64::NAN, None));
+        let avg_strain_energy = averaging
+            .apply(&self.strain_energy)
+            .map_or(f64::NAN, |(v, _)| v);
         let has_tangents = !self.tip_dz_tangent.is_empty();
         let tangent = |hist: &[[f64; 3]], at: Option<usize>, r: Reduction| {
-            [0, 1, 2].map(|k| r.tangent(&hist.iter().map(|t| t[k]).collect::<Vec<_>>(), at).unwrap_or(f64::NAN))
+            [0, 1, 2].map(|k| {
+                r.tangent(&hist.iter().map(|t| t[k]).collect::<Vec<_>>(), at)
+                    .unwrap_or(f64::NAN)
+            })
         };
         Qois {
             max_tip_dz,
             avg_strain_energy,
-            time_of_max: arg.and_then(|k| self.time.get(k).copied()).unwrap_or(f64::NAN),
-            max_tip_dz_gradient: has_tangents.then(|| tangent(&self.tip_dz_tangent, arg, Reduction::Max)),
-            avg_strain_energy_gradient: has_tangents.then(|| tangent(&self.strain_energy_tangent, None, averaging)),
+            time_of_max: arg
+                .and_then(|k| self.time.get(k).copied())
+                .unwrap_or(f64::NAN),
+            max_tip_dz_gradient: has_tangents
+                .then(|| tangent(&self.tip_dz_tangent, arg, Reduction::Max)),
+            avg_strain_energy_gradient: has_tangents
+                .then(|| tangent(&self.strain_energy_tangent, None, averaging)),
         }
     }
 }

@@ -109,7 +109,7 @@ fn load_names(variant: Variant) -> Vec<String> {
     names
 }
 
-/// The outputs of the structural interface (DESIGN.md section 3) with their units.
+/// The outputs of the structural interface (docs/design.md section 3) with their units.
 fn struct_outputs(variant: Variant) -> Vec<(String, &'static str)> {
     let scalars = [
         ("tip_dz", "m"),
@@ -277,7 +277,7 @@ fn params_unit(name: &str) -> Option<&'static str> {
     })
 }
 
-/// `wing.ssv`: the geometry of `case` (DESIGN.md section 4), bound to both units.
+/// `wing.ssv`: the geometry of `case` (docs/design.md section 4), bound to both units.
 pub fn wing_ssv(case: &Case) -> String {
     let p = wing::Planform::default();
     ssv(
@@ -299,7 +299,7 @@ pub fn wing_ssv(case: &Case) -> String {
     )
 }
 
-/// `flight.ssv`: the nominal flight point and gust of `case` (DESIGN.md section 4), and
+/// `flight.ssv`: the nominal flight point and gust of `case` (docs/design.md section 4), and
 /// for the paper case its aerodynamic conventions.
 pub fn flight_ssv(case: &Case) -> String {
     let n = crate::FlightPoint::NOMINAL;

@@ -60,9 +60,8 @@ fn bits(r: &CaseResult) -> Vec<u64> {
 
 #[test]
 fn a_thousand_parallel_coupled_runs_equal_the_serial_runs_bit_for_bit() {
-    let case = CoSimCase::load(&lpc_gust::system_file("system.ssd"), &small()).expect(
-        "packaged units: run `cargo xtask package --fixtures` first",
-    );
+    let case = CoSimCase::load(&lpc_gust::system_file("system.ssd"), &small())
+        .expect("packaged units: run `cargo xtask package --fixtures` first");
     let plan = case.plan().unwrap();
     let pts = points(RUNS);
 

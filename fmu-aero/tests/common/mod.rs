@@ -7,7 +7,13 @@ use fmu_aero::{AeroConfig, AeroSolver, GustConfig, GustProfile, Start};
 /// ratio `ar` (full span ar m).
 pub fn flat_rectangular(ar: f64) -> wing::Wing {
     wing::Wing {
-        planform: wing::Planform { semi_span: 0.5 * ar, root_chord: 1.0, taper: 1.0, sweep_le_deg: 0.0, dihedral_deg: 0.0 },
+        planform: wing::Planform {
+            semi_span: 0.5 * ar,
+            root_chord: 1.0,
+            taper: 1.0,
+            sweep_le_deg: 0.0,
+            dihedral_deg: 0.0,
+        },
         airfoil: wing::Section::parse("NACA 0012").expect("code"),
     }
 }
@@ -22,7 +28,13 @@ pub fn base(wing: wing::Wing, nc: usize, ns: usize) -> AeroConfig {
         alpha_deg: 0.0,
         rho: 1.0,
         dynamic_pressure_speed: None,
-        gust: GustConfig { profile: GustProfile::OneMinusCosine, length: 1.0, peak: 0.0, onset: 0.0, ..GustConfig::default() },
+        gust: GustConfig {
+            profile: GustProfile::OneMinusCosine,
+            length: 1.0,
+            peak: 0.0,
+            onset: 0.0,
+            ..GustConfig::default()
+        },
         dt: 1.0 / nc as f64,
         wake_rows: 1,
         start: Start::SteadyWake,

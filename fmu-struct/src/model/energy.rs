@@ -104,7 +104,15 @@ impl EnergyForms {
     /// returns (½ uᵀKu, ½ vᵀMv) and accumulates uᵀK du_t, vᵀM dv_t into `dse[t]`, `dke[t]`.
     /// Per tangent the sums run in the same order as for the state alone.
     #[inline(always)]
-    fn pass<const NT: usize>(&self, u: &[f64], v: &[f64], du: &[&[f64]], dv: &[&[f64]], dse: &mut [f64; MAX_TANGENT_CHANNELS], dke: &mut [f64; MAX_TANGENT_CHANNELS]) -> (f64, f64) {
+    fn pass<const NT: usize>(
+        &self,
+        u: &[f64],
+        v: &[f64],
+        du: &[&[f64]],
+        dv: &[&[f64]],
+        dse: &mut [f64; MAX_TANGENT_CHANNELS],
+        dke: &mut [f64; MAX_TANGENT_CHANNELS],
+    ) -> (f64, f64) {
         let du: [&[f64]; NT] = std::array::from_fn(|t| du[t]);
         let dv: [&[f64]; NT] = std::array::from_fn(|t| dv[t]);
         let (mut se, mut ke) = (0.0, 0.0);

@@ -12,12 +12,12 @@
 //! residual flexibility, [`crate::modal`]): p_c = Φᵀ f_c, w_c = Gᵀ R f_c, e_c = f_cᵀ R f_c,
 //! t_c = cᵀ R f_c for the tip functional c, and its root-moment share.
 
-use struct_interface::{sparse_matvec, Assembled};
-use struct_interface::StructError;
 use crate::loadmap::{LoadMap, LoadMapError};
 use crate::modal::ModalBasis;
-use struct_interface::StaticSolver;
 use crate::wingbox::WingBox;
+use struct_interface::StaticSolver;
+use struct_interface::StructError;
+use struct_interface::{sparse_matvec, Assembled};
 use wing::Wing;
 
 /// A weight carried by the wing at one point (a boom, an engine, a store).
@@ -46,8 +46,18 @@ pub struct Gravity {
 /// paper). Their stations are chosen, not given by the script: the inner boom at 2.4 m (a
 /// 10 ft rotor clears a 1.5 m wide fuselage), the outer at 5.6 m (one rotor diameter and a
 /// 0.15 m gap further out), both at 40 % of the local chord (mid-box).
-pub const LPC_BOOMS: [PointWeight; 2] =
-    [PointWeight { mass: 370.3, y: 2.4, chord_fraction: 0.4 }, PointWeight { mass: 297.8, y: 5.6, chord_fraction: 0.4 }];
+pub const LPC_BOOMS: [PointWeight; 2] = [
+    PointWeight {
+        mass: 370.3,
+        y: 2.4,
+        chord_fraction: 0.4,
+    },
+    PointWeight {
+        mass: 297.8,
+        y: 5.6,
+        chord_fraction: 0.4,
+    },
+];
 
 impl Gravity {
     /// Whether there is any gravity load.
@@ -65,10 +75,18 @@ impl Gravity {
                 return Err(("point weight mass", p.mass, "must be finite and >= 0 kg"));
             }
             if !(p.y.is_finite() && (0.0..=semi_span).contains(&p.y)) {
-                return Err(("point weight station", p.y, "must lie on the span, 0 to wing.semi_span"));
+                return Err((
+                    "point weight station",
+                    p.y,
+                    "must lie on the span, 0 to wing.semi_span",
+                ));
             }
             if !(p.chord_fraction.is_finite() && (0.0..=1.0).contains(&p.chord_fraction)) {
-                return Err(("point weight chord fraction", p.chord_fraction, "must be a chord fraction in [0, 1]"));
+                return Err((
+                    "point weight chord fraction",
+                    p.chord_fraction,
+                    "must be a chord fraction in [0, 1]",
+                ));
             }
         }
         Ok(())
@@ -78,22 +96,40 @@ impl Gravity {
     pub fn key(&self) -> Vec<u64> {
         let mut k = vec![self.g.to_bits()];
         if self.is_on() {
-            k.extend(self.points.iter().flat_map(|p| [p.mass, p.y, p.chord_fraction]).map(f64::to_bits));
+            k.extend(
+                self.points
+                    .iter()
+                    .flat_map(|p| [p.mass, p.y, p.chord_fraction])
+                    .map(f64::to_bits),
+            );
         }
         k
     }
 
     /// The nodal force vector f_c [N] (full length).
-    pub fn nodal_forces(&self, wing: &Wing, wb: &WingBox, asm: &Assembled) -> Result<Vec<f64>, LoadMapError> {
+    pub fn nodal_forces(
+        &self,
+        wing: &Wing,
+        wb: &WingBox,
+        asm: &Assembled,
+    ) -> Result<Vec<f64>, LoadMapError> {
         let n = wb.mesh.dof_count();
         let mut ez = vec![0.0; n];
         (0..wb.mesh.nodes.len()).for_each(|i| ez[6 * i + 2] = 1.0);
         let mut f = vec![0.0; n];
         sparse_matvec(&asm.m, &ez, &mut f);
         f.iter_mut().for_each(|v| *v *= -self.g);
-        let points: Vec<[f64; 3]> = self.points.iter().map(|p| wing.camber_point(p.chord_fraction, p.y)).collect();
+        let points: Vec<[f64; 3]> = self
+            .points
+            .iter()
+            .map(|p| wing.camber_point(p.chord_fraction, p.y))
+            .collect();
         let map = LoadMap::rbe3(wb, &points)?;
-        let weights: Vec<f64> = self.points.iter().flat_map(|p| [0.0, 0.0, -p.mass * self.g]).collect();
+        let weights: Vec<f64> = self
+            .points
+            .iter()
+            .flat_map(|p| [0.0, 0.0, -p.mass * self.g])
+            .collect();
         let mut fp = vec![0.0; n];
         map.spread(&weights, &mut fp);
         f.iter_mut().zip(&fp).for_each(|(a, b)| *a += b);
@@ -119,7 +155,15 @@ pub struct ModalConstant {
 impl ModalConstant {
     /// Projects `f` onto `basis` (`tip`: the tip functional c; `rho_f`: ρ on the clamped
     /// dofs; `k_rho`: Kρ on the free dofs; full-length vectors).
-    pub fn new(f: &[f64], basis: &ModalBasis, statics: &StaticSolver, map: &LoadMap, tip: &[f64], rho_f: &[f64], k_rho: &[f64]) -> Result<Self, StructError> {
+    pub fn new(
+        f: &[f64],
+        basis: &ModalBasis,
+        statics: &StaticSolver,
+        map: &LoadMap,
+        tip: &[f64],
+        rho_f: &[f64],
+        k_rho: &[f64],
+    ) -> Result<Self, StructError> {
         let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
         let p: Vec<f64> = basis.shapes.iter().map(|phi| dot(phi, f)).collect();
         // R f = K⁻¹ f − Σ φᵢ (φᵢᵀ f)/ωᵢ².
@@ -130,6 +174,12 @@ impl ModalConstant {
         }
         let mut w = vec![0.0; basis.n_f];
         map.gather(&rf, &mut w);
-        Ok(ModalConstant { p, w, energy: dot(f, &rf), tip: dot(tip, &rf), root_moment: dot(rho_f, f) - dot(k_rho, &rf) })
+        Ok(ModalConstant {
+            p,
+            w,
+            energy: dot(f, &rf),
+            tip: dot(tip, &rf),
+            root_moment: dot(rho_f, f) - dot(k_rho, &rf),
+        })
     }
 }

@@ -5,16 +5,16 @@ use super::energy::EnergyForms;
 use super::gravity::ModalConstant;
 use super::{ModelError, SolverKind, StructConfig};
 use crate::assembly::{assemble, AssemblyOptions};
-use struct_interface::{sparse_matvec, sparse_quadratic, Assembled, DofMap};
-use struct_interface::StructError;
 use crate::loadmap::LoadMap;
 use crate::modal::{ModalBasis, ModalNewmark};
-use struct_interface::Newmark;
-use struct_interface::{SparseCholesky, StaticSolver};
 use crate::wingbox::WingBox;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
+use struct_interface::Newmark;
+use struct_interface::StructError;
+use struct_interface::{sparse_matvec, sparse_quadratic, Assembled, DofMap};
+use struct_interface::{SparseCholesky, StaticSolver};
 
 /// The time integrator of a prepared structure.
 #[derive(Debug)]
@@ -126,7 +126,11 @@ pub fn prepare(cfg: &StructConfig) -> Result<Arc<Prepared>, ModelError> {
     }
     let p = Arc::new(Prepared::build(cfg)?);
     if map.len() >= CACHE_CAPACITY {
-        if let Some(old) = map.iter().min_by_key(|(_, (_, u))| *u).map(|(k, _)| k.clone()) {
+        if let Some(old) = map
+            .iter()
+            .min_by_key(|(_, (_, u))| *u)
+            .map(|(k, _)| k.clone())
+        {
             map.remove(&old);
         }
     }
@@ -135,7 +139,11 @@ pub fn prepare(cfg: &StructConfig) -> Result<Arc<Prepared>, ModelError> {
 }
 
 fn sparse_row(v: &[f64], keep: impl Fn(usize) -> bool) -> Vec<(usize, f64)> {
-    v.iter().enumerate().filter(|&(d, x)| *x != 0.0 && keep(d)).map(|(d, &x)| (d, x)).collect()
+    v.iter()
+        .enumerate()
+        .filter(|&(d, x)| *x != 0.0 && keep(d))
+        .map(|(d, &x)| (d, x))
+        .collect()
 }
 
 fn row_dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
@@ -148,7 +156,12 @@ impl Prepared {
         let load_points = cfg.wing.lattice(cfg.nc, cfg.ns)?.load_points;
         let load_map = LoadMap::rbe3(&wing_box, &load_points)?;
         let mesh = &wing_box.mesh;
-        let assembled = assemble(mesh, &AssemblyOptions { lumped_mass: cfg.lumped_mass })?;
+        let assembled = assemble(
+            mesh,
+            &AssemblyOptions {
+                lumped_mass: cfg.lumped_mass,
+            },
+        )?;
         let n = mesh.dof_count();
         let dofs = DofMap::new(n, &wing_box.fixed_dofs())?;
         let statics = counted(StaticSolver::new(&assembled.k, &dofs))?;
@@ -176,28 +189,49 @@ impl Prepared {
             f_row: sparse_row(&rho, |d| !free(d)),
         };
         let (alpha, beta) = (cfg.rayleigh_alpha, cfg.rayleigh_beta);
-        let gravity_load = if cfg.gravity.is_on() { Some(cfg.gravity.nodal_forces(&cfg.wing, &wing_box, &assembled)?) } else { None };
+        let gravity_load = if cfg.gravity.is_on() {
+            Some(cfg.gravity.nodal_forces(&cfg.wing, &wing_box, &assembled)?)
+        } else {
+            None
+        };
         let time_integrator = match cfg.solver {
-            SolverKind::Full => Integrator::Full(counted(Newmark::new(&assembled, &dofs, cfg.dt, alpha, beta))?),
+            SolverKind::Full => Integrator::Full(counted(Newmark::new(
+                &assembled, &dofs, cfg.dt, alpha, beta,
+            ))?),
             SolverKind::Modal { modes } => {
                 let m = modes.min(dofs.free_count());
                 let mut tip = vec![0.0; n];
                 let w = 1.0 / wing_box.tip_rib_nodes.len() as f64;
-                wing_box.tip_rib_nodes.iter().for_each(|&i| tip[6 * i + 2] = w);
+                wing_box
+                    .tip_rib_nodes
+                    .iter()
+                    .for_each(|&i| tip[6 * i + 2] = w);
                 let mut k_free = k_rho.clone();
                 let mut m_free = m_rho.clone();
                 for d in (0..n).filter(|&d| !free(d)) {
                     k_free[d] = 0.0;
                     m_free[d] = 0.0;
                 }
-                let basis = counted(ModalBasis::new(&assembled, &dofs, &statics, &load_map, m, &[tip.clone(), k_free.clone()]))?;
+                let basis = counted(ModalBasis::new(
+                    &assembled,
+                    &dofs,
+                    &statics,
+                    &load_map,
+                    m,
+                    &[tip.clone(), k_free.clone()],
+                ))?;
                 let constant = gravity_load
                     .as_ref()
-                    .map(|f| ModalConstant::new(f, &basis, &statics, &load_map, &tip, &rho, &k_free))
+                    .map(|f| {
+                        ModalConstant::new(f, &basis, &statics, &load_map, &tip, &rho, &k_free)
+                    })
                     .transpose()?;
                 let integrator = ModalNewmark::new(&basis.omega, cfg.dt, alpha, beta);
-                let on_m: Vec<f64> =
-                    basis.shapes.iter().map(|phi| m_free.iter().zip(phi).map(|(a, b)| a * b).sum()).collect();
+                let on_m: Vec<f64> = basis
+                    .shapes
+                    .iter()
+                    .map(|phi| m_free.iter().zip(phi).map(|(a, b)| a * b).sum())
+                    .collect();
                 let (k_q, k_f) = &basis.functionals[1];
                 let rbm_q = k_q.iter().map(|v| -v).collect();
                 let rbm_a: Vec<f64> = on_m.iter().map(|v| -v).collect();
@@ -205,7 +239,15 @@ impl Prepared {
                 let mut rho_g = vec![0.0; 3 * load_map.n_points];
                 load_map.gather(&rho, &mut rho_g);
                 let rbm_f = rho_g.iter().zip(k_f).map(|(r, k)| r - k).collect();
-                Integrator::Modal { basis, integrator, rbm_q, rbm_v, rbm_a, rbm_f, constant }
+                Integrator::Modal {
+                    basis,
+                    integrator,
+                    rbm_q,
+                    rbm_v,
+                    rbm_a,
+                    rbm_f,
+                    constant,
+                }
             }
         };
         let energy_forms = EnergyForms::new(&assembled);
@@ -244,7 +286,11 @@ impl Prepared {
     pub(super) fn rest_acceleration(&self, f: &[f64]) -> Result<Vec<f64>, StructError> {
         let chol = self.mass_factor.get_or_init(|| {
             let mff = self.dofs.reduce_matrix(&self.assembled.m)?;
-            counted(SparseCholesky::factorize(&mff, "mass M_ff", self.dofs.free_dofs()))
+            counted(SparseCholesky::factorize(
+                &mff,
+                "mass M_ff",
+                self.dofs.free_dofs(),
+            ))
         });
         let chol = chol.as_ref().map_err(|e| e.clone())?;
         let mut r = self.dofs.reduce(f)?;

@@ -37,7 +37,10 @@ pub fn gid(nx: usize, i: usize, j: usize) -> usize {
 
 /// Section helper.
 pub fn section(h: f64, e: f64, nu: f64, rho: f64) -> Section {
-    Section { thickness: h, material: Material { e, nu, rho } }
+    Section {
+        thickness: h,
+        material: Material { e, nu, rho },
+    }
 }
 
 /// Consistent nodal loads of a distributed surface traction `p(x)` [N/m²] (2×2 Gauss on each
@@ -83,10 +86,18 @@ pub fn surface_load(mesh: &Mesh, p: impl Fn([f64; 3]) -> [f64; 3]) -> Vec<f64> {
 }
 
 /// ‖K u − f‖∞ / ‖f‖∞ on the given (free) dofs.
-pub fn relative_residual(k: &faer::sparse::SparseColMat<usize, f64>, u: &[f64], f: &[f64], free: &[usize]) -> f64 {
+pub fn relative_residual(
+    k: &faer::sparse::SparseColMat<usize, f64>,
+    u: &[f64],
+    f: &[f64],
+    free: &[usize],
+) -> f64 {
     let mut ku = vec![0.0; u.len()];
     fmu_struct::assembly::sparse_matvec(k, u, &mut ku);
-    let num = free.iter().map(|&d| (ku[d] - f[d]).abs()).fold(0.0, f64::max);
+    let num = free
+        .iter()
+        .map(|&d| (ku[d] - f[d]).abs())
+        .fold(0.0, f64::max);
     let den = free.iter().map(|&d| f[d].abs()).fold(0.0, f64::max);
     num / den
 }

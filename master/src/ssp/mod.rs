@@ -159,7 +159,11 @@ impl Connection {
             Some(e) => format!("{e}.{c}"),
             None => c.to_string(),
         };
-        format!("{} -> {}", side(&self.start_element, &self.start_connector), side(&self.end_element, &self.end_connector))
+        format!(
+            "{} -> {}",
+            side(&self.start_element, &self.start_connector),
+            side(&self.end_element, &self.end_connector)
+        )
     }
 }
 
@@ -229,8 +233,14 @@ pub struct AnnotationElement {
 
 impl Experiment {
     /// The elements of the annotations of type `kind`, as (name, attributes, origin).
-    pub fn annotation_elements<'a>(&'a self, kind: &'a str) -> impl Iterator<Item = (&'a str, &'a [(String, String)], &'a str)> + 'a {
-        self.annotations.iter().filter(move |a| a.annotation_type == kind).map(|a| (a.name.as_str(), a.attributes.as_slice(), a.origin.as_str()))
+    pub fn annotation_elements<'a>(
+        &'a self,
+        kind: &'a str,
+    ) -> impl Iterator<Item = (&'a str, &'a [(String, String)], &'a str)> + 'a {
+        self.annotations
+            .iter()
+            .filter(move |a| a.annotation_type == kind)
+            .map(|a| (a.name.as_str(), a.attributes.as_slice(), a.origin.as_str()))
     }
 }
 

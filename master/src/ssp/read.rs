@@ -11,12 +11,30 @@ pub const FMU_TYPE: &str = "application/x-fmu-sharedlibrary";
 
 fn read_text(path: &Path) -> Result<String, SspError> {
     // Refuse an oversized file before reading it (the parser's own limit, checked early).
-    let size = std::fs::metadata(path).map_err(|source| SspError::Io { file: path.into(), source })?.len();
+    let size = std::fs::metadata(path)
+        .map_err(|source| SspError::Io {
+            file: path.into(),
+            source,
+        })?
+        .len();
     if size > xml::MAX_DOCUMENT_BYTES as u64 {
-        return Err(SspError::Xml { file: path.into(), line: 1, why: format!("the file has {size} bytes, more than the limit of {} bytes (64 MiB)", xml::MAX_DOCUMENT_BYTES) });
+        return Err(SspError::Xml {
+            file: path.into(),
+            line: 1,
+            why: format!(
+                "the file has {size} bytes, more than the limit of {} bytes (64 MiB)",
+                xml::MAX_DOCUMENT_BYTES
+            ),
+        });
     }
-    let bytes = std::fs::read(path).map_err(|source| SspError::Io { file: path.into(), source })?;
-    String::from_utf8(bytes).map_err(|e| SspError::Io { file: path.into(), source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8: {e}")) })
+    let bytes = std::fs::read(path).map_err(|source| SspError::Io {
+        file: path.into(),
+        source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| SspError::Io {
+        file: path.into(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8: {e}")),
+    })
 }
 
 /// Reads a `SystemStructure.ssd` file; component sources resolve against its folder.
@@ -29,11 +47,23 @@ pub fn load_ssd(path: &Path) -> Result<SystemStructure, SspError> {
 /// Unpacks an `.ssp` archive safely and reads its `SystemStructure.ssd` (section 8); sources
 /// resolve inside the archive.
 pub fn load_ssp(path: &Path) -> Result<SystemStructure, SspError> {
-    let dir = tempfile::Builder::new().prefix("gust-ssp-").tempdir().map_err(|source| SspError::Io { file: path.into(), source })?;
+    let dir = tempfile::Builder::new()
+        .prefix("gust-ssp-")
+        .tempdir()
+        .map_err(|source| SspError::Io {
+            file: path.into(),
+            source,
+        })?;
     archive::extract(path, dir.path(), &ExtractLimits::default())?;
     let ssd = dir.path().join("SystemStructure.ssd");
     if !ssd.is_file() {
-        return Err(SspError::Io { file: path.into(), source: std::io::Error::new(std::io::ErrorKind::NotFound, "the archive has no SystemStructure.ssd at its root") });
+        return Err(SspError::Io {
+            file: path.into(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "the archive has no SystemStructure.ssd at its root",
+            ),
+        });
     }
     let text = read_text(&ssd)?;
     let shown = PathBuf::from(format!("{}!/SystemStructure.ssd", path.display()));
@@ -49,33 +79,79 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn need<'e>(&self, e: &'e Element, attribute: &'static str) -> Result<&'e str, SspError> {
-        e.attr(attribute).ok_or_else(|| SspError::MissingAttribute { file: self.file.into(), line: e.line, element: e.name.clone(), attribute })
+        e.attr(attribute).ok_or_else(|| SspError::MissingAttribute {
+            file: self.file.into(),
+            line: e.line,
+            element: e.name.clone(),
+            attribute,
+        })
     }
 
-    fn invalid(&self, e: &Element, attribute: &str, value: &str, expected: &'static str) -> SspError {
-        SspError::InvalidValue { file: self.file.into(), line: e.line, element: e.name.clone(), attribute: attribute.into(), value: value.into(), expected }
+    fn invalid(
+        &self,
+        e: &Element,
+        attribute: &str,
+        value: &str,
+        expected: &'static str,
+    ) -> SspError {
+        SspError::InvalidValue {
+            file: self.file.into(),
+            line: e.line,
+            element: e.name.clone(),
+            attribute: attribute.into(),
+            value: value.into(),
+            expected,
+        }
     }
 
     fn real(&self, e: &Element, attribute: &'static str) -> Result<Option<f64>, SspError> {
         match e.attr(attribute) {
             None => Ok(None),
-            Some(v) => v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).map(Some).ok_or_else(|| self.invalid(e, attribute, v, "a finite number")),
+            Some(v) => v
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| self.invalid(e, attribute, v, "a finite number")),
         }
     }
 
     fn unsupported(&self, e: &Element, what: impl Into<String>) -> SspError {
-        SspError::Unsupported { file: self.file.into(), line: e.line, what: what.into() }
+        SspError::Unsupported {
+            file: self.file.into(),
+            line: e.line,
+            what: what.into(),
+        }
     }
 }
 
 /// Parses SSD text. `file` names it in errors; `base` is where relative sources resolve.
 pub fn parse_ssd(text: &str, file: &Path, base: &Path) -> Result<SystemStructure, SspError> {
-    let root = xml::parse(text).map_err(|e| SspError::Xml { file: file.into(), line: e.line, why: e.why })?;
+    let root = xml::parse(text).map_err(|e| SspError::Xml {
+        file: file.into(),
+        line: e.line,
+        why: e.why,
+    })?;
     let cx = Ctx { file, base };
     if root.name != "SystemStructureDescription" {
-        return Err(SspError::Xml { file: file.into(), line: root.line, why: format!("root element is <{}>, expected <ssd:SystemStructureDescription>", root.name) });
+        return Err(SspError::Xml {
+            file: file.into(),
+            line: root.line,
+            why: format!(
+                "root element is <{}>, expected <ssd:SystemStructureDescription>",
+                root.name
+            ),
+        });
     }
-    let system_el = root.child("System").ok_or_else(|| SspError::MissingElement { file: file.into(), line: root.line, element: root.name.clone(), child: "System" })?;
+    let system_el = root
+        .child("System")
+        .ok_or_else(|| SspError::MissingElement {
+            file: file.into(),
+            line: root.line,
+            element: root.name.clone(),
+            child: "System",
+        })?;
     let system = read_system(&cx, system_el)?;
     let mut experiment = Experiment::default();
     if let Some(de) = root.child("DefaultExperiment") {
@@ -103,7 +179,11 @@ fn read_annotations(cx: &Ctx<'_>, el: &Element, exp: &mut Experiment) {
     for anns in el.children_named("Annotations") {
         for ann in anns.children_named("Annotation") {
             let kind = ann.attr("type").unwrap_or("").to_string();
-            for d in ann.descendants().into_iter().filter(|d| !std::ptr::eq(*d, ann)) {
+            for d in ann
+                .descendants()
+                .into_iter()
+                .filter(|d| !std::ptr::eq(*d, ann))
+            {
                 exp.annotations.push(AnnotationElement {
                     annotation_type: kind.clone(),
                     name: d.name.clone(),
@@ -134,7 +214,10 @@ fn step_annotation(cx: &Ctx<'_>, el: &Element) -> Result<Option<f64>, SspError> 
 }
 
 fn read_system(cx: &Ctx<'_>, el: &Element) -> Result<SystemDef, SspError> {
-    let mut sys = SystemDef { name: el.attr("name").unwrap_or("system").to_string(), ..Default::default() };
+    let mut sys = SystemDef {
+        name: el.attr("name").unwrap_or("system").to_string(),
+        ..Default::default()
+    };
     if let Some(c) = el.child("Connectors") {
         sys.connectors = read_connectors(cx, c)?;
     }
@@ -144,19 +227,31 @@ fn read_system(cx: &Ctx<'_>, el: &Element) -> Result<SystemDef, SspError> {
                 "Component" => {
                     let c = read_component(cx, e)?;
                     if sys.components.iter().any(|o| o.name == c.name) {
-                        return Err(SspError::DuplicateComponent { file: cx.file.into(), line: e.line, name: c.name });
+                        return Err(SspError::DuplicateComponent {
+                            file: cx.file.into(),
+                            line: e.line,
+                            name: c.name,
+                        });
                     }
                     sys.components.push(c);
                 }
                 "System" => return Err(cx.unsupported(e, "a nested <ssd:System>")),
-                "SignalDictionaryReference" => return Err(cx.unsupported(e, "<ssd:SignalDictionaryReference>")),
-                other => return Err(cx.unsupported(e, format!("element <{other}> in <ssd:Elements>"))),
+                "SignalDictionaryReference" => {
+                    return Err(cx.unsupported(e, "<ssd:SignalDictionaryReference>"))
+                }
+                other => {
+                    return Err(cx.unsupported(e, format!("element <{other}> in <ssd:Elements>")))
+                }
             }
         }
     }
     if let Some(conns) = el.child("Connections") {
         for c in conns.children_named("Connection") {
-            if c.child("LinearTransformation").is_some() || c.child("BooleanMappingTransformation").is_some() || c.child("IntegerMappingTransformation").is_some() || c.child("EnumerationMappingTransformation").is_some() {
+            if c.child("LinearTransformation").is_some()
+                || c.child("BooleanMappingTransformation").is_some()
+                || c.child("IntegerMappingTransformation").is_some()
+                || c.child("EnumerationMappingTransformation").is_some()
+            {
                 return Err(cx.unsupported(c, "a connection with a transformation"));
             }
             sys.connections.push(Connection {
@@ -179,7 +274,10 @@ fn read_component(cx: &Ctx<'_>, e: &Element) -> Result<ComponentDef, SspError> {
     let source = cx.need(e, "source")?.to_string();
     if let Some(ty) = e.attr("type") {
         if ty != FMU_TYPE {
-            return Err(cx.unsupported(e, format!("component `{name}` of type {ty:?} (only {FMU_TYPE:?})")));
+            return Err(cx.unsupported(
+                e,
+                format!("component `{name}` of type {ty:?} (only {FMU_TYPE:?})"),
+            ));
         }
     }
     let path = resolve_source(cx, e, &source)?;
@@ -191,7 +289,14 @@ fn read_component(cx: &Ctx<'_>, e: &Element) -> Result<ComponentDef, SspError> {
         Some(b) => read_bindings(cx, b)?,
         None => Vec::new(),
     };
-    Ok(ComponentDef { name, source, path, connectors, parameters, line: e.line })
+    Ok(ComponentDef {
+        name,
+        source,
+        path,
+        connectors,
+        parameters,
+        line: e.line,
+    })
 }
 
 /// A relative path or a `file:` URI, resolved against the base folder; it may not leave
@@ -199,13 +304,21 @@ fn read_component(cx: &Ctx<'_>, e: &Element) -> Result<ComponentDef, SspError> {
 /// unless written as such).
 fn resolve_source(cx: &Ctx<'_>, e: &Element, source: &str) -> Result<PathBuf, SspError> {
     if source.starts_with("file:") {
-        return fmi_export::resource::uri_to_path(source).map_err(|_| cx.invalid(e, "source", source, "a relative path or a file: URI"));
+        return fmi_export::resource::uri_to_path(source)
+            .map_err(|_| cx.invalid(e, "source", source, "a relative path or a file: URI"));
     }
     if source.contains("://") {
-        return Err(cx.unsupported(e, format!("the component source {source:?} (only local files)")));
+        return Err(cx.unsupported(
+            e,
+            format!("the component source {source:?} (only local files)"),
+        ));
     }
     let p = Path::new(source);
-    Ok(if p.is_absolute() { p.to_path_buf() } else { cx.base.join(p) })
+    Ok(if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        cx.base.join(p)
+    })
 }
 
 fn read_connectors(cx: &Ctx<'_>, el: &Element) -> Result<Vec<Connector>, SspError> {
@@ -220,12 +333,21 @@ fn read_connectors(cx: &Ctx<'_>, el: &Element) -> Result<Vec<Connector>, SspErro
             "calculatedParameter" => ConnectorKind::CalculatedParameter,
             "inout" => ConnectorKind::Inout,
             "unspecified" => ConnectorKind::Unspecified,
-            other => return Err(cx.invalid(c, "kind", other, "input, output, parameter, calculatedParameter, inout or unspecified")),
+            other => {
+                return Err(cx.invalid(
+                    c,
+                    "kind",
+                    other,
+                    "input, output, parameter, calculatedParameter, inout or unspecified",
+                ))
+            }
         };
         let mut ty = None;
         for t in &c.children {
             ty = match t.name.as_str() {
-                "Real" => Some(ConnectorType::Real { unit: t.attr("unit").map(str::to_string) }),
+                "Real" => Some(ConnectorType::Real {
+                    unit: t.attr("unit").map(str::to_string),
+                }),
                 "Integer" => Some(ConnectorType::Integer),
                 "Boolean" => Some(ConnectorType::Boolean),
                 "String" => Some(ConnectorType::String),
@@ -234,7 +356,12 @@ fn read_connectors(cx: &Ctx<'_>, el: &Element) -> Result<Vec<Connector>, SspErro
                 _ => continue,
             };
         }
-        out.push(Connector { name, kind, ty, line: c.line });
+        out.push(Connector {
+            name,
+            kind,
+            ty,
+            line: c.line,
+        });
     }
     Ok(out)
 }
@@ -256,21 +383,53 @@ fn read_bindings(cx: &Ctx<'_>, el: &Element) -> Result<Vec<ParameterValue>, SspE
                 let path = resolve_source(cx, b, src)?;
                 // A missing or unreadable parameter file names the binding that wants it.
                 let text = read_text(&path).map_err(|e| match e {
-                    SspError::Io { file, source } => SspError::Io { file: PathBuf::from(format!("{} (parameter file of {}:{})", file.display(), cx.file.display(), b.line)), source },
+                    SspError::Io { file, source } => SspError::Io {
+                        file: PathBuf::from(format!(
+                            "{} (parameter file of {}:{})",
+                            file.display(),
+                            cx.file.display(),
+                            b.line
+                        )),
+                        source,
+                    },
                     e => e,
                 })?;
                 parse_ssv(&text, &path)?
             }
             (None, Some(pv)) => {
-                let set = pv.child("ParameterSet").ok_or_else(|| SspError::MissingElement { file: cx.file.into(), line: pv.line, element: pv.name.clone(), child: "ParameterSet" })?;
+                let set = pv
+                    .child("ParameterSet")
+                    .ok_or_else(|| SspError::MissingElement {
+                        file: cx.file.into(),
+                        line: pv.line,
+                        element: pv.name.clone(),
+                        child: "ParameterSet",
+                    })?;
                 read_parameter_set(cx, set)?
             }
-            (Some(_), Some(_)) => return Err(cx.invalid(b, "source", b.attr("source").unwrap_or(""), "either source= or inline <ssd:ParameterValues>, not both")),
-            (None, None) => return Err(SspError::MissingElement { file: cx.file.into(), line: b.line, element: b.name.clone(), child: "ParameterValues" }),
+            (Some(_), Some(_)) => {
+                return Err(cx.invalid(
+                    b,
+                    "source",
+                    b.attr("source").unwrap_or(""),
+                    "either source= or inline <ssd:ParameterValues>, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(SspError::MissingElement {
+                    file: cx.file.into(),
+                    line: b.line,
+                    element: b.name.clone(),
+                    child: "ParameterValues",
+                })
+            }
         };
         for v in values.drain(..) {
             if let Some(name) = v.name.strip_prefix(prefix) {
-                out.push(ParameterValue { name: name.to_string(), ..v });
+                out.push(ParameterValue {
+                    name: name.to_string(),
+                    ..v
+                });
             }
         }
     }
@@ -279,27 +438,63 @@ fn read_bindings(cx: &Ctx<'_>, el: &Element) -> Result<Vec<ParameterValue>, SspE
 
 /// Parses an `.ssv` file (SSP 1.0 section 6): `ssv:ParameterSet/ssv:Parameters/ssv:Parameter`.
 pub fn parse_ssv(text: &str, file: &Path) -> Result<Vec<ParameterValue>, SspError> {
-    let root = xml::parse(text).map_err(|e| SspError::Xml { file: file.into(), line: e.line, why: e.why })?;
-    let cx = Ctx { file, base: Path::new("") };
+    let root = xml::parse(text).map_err(|e| SspError::Xml {
+        file: file.into(),
+        line: e.line,
+        why: e.why,
+    })?;
+    let cx = Ctx {
+        file,
+        base: Path::new(""),
+    };
     if root.name != "ParameterSet" {
-        return Err(SspError::Xml { file: file.into(), line: root.line, why: format!("root element is <{}>, expected <ssv:ParameterSet>", root.name) });
+        return Err(SspError::Xml {
+            file: file.into(),
+            line: root.line,
+            why: format!(
+                "root element is <{}>, expected <ssv:ParameterSet>",
+                root.name
+            ),
+        });
     }
     read_parameter_set(&cx, &root)
 }
 
 fn read_parameter_set(cx: &Ctx<'_>, set: &Element) -> Result<Vec<ParameterValue>, SspError> {
     let mut out = Vec::new();
-    let Some(params) = set.child("Parameters") else { return Ok(out) };
+    let Some(params) = set.child("Parameters") else {
+        return Ok(out);
+    };
     for p in params.children_named("Parameter") {
         let name = cx.need(p, "name")?.to_string();
-        let Some(v) = p.children.iter().find(|c| matches!(c.name.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary")) else {
-            return Err(SspError::MissingElement { file: cx.file.into(), line: p.line, element: format!("Parameter name=\"{name}\""), child: "Real" });
+        let Some(v) = p.children.iter().find(|c| {
+            matches!(
+                c.name.as_str(),
+                "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary"
+            )
+        }) else {
+            return Err(SspError::MissingElement {
+                file: cx.file.into(),
+                line: p.line,
+                element: format!("Parameter name=\"{name}\""),
+                child: "Real",
+            });
         };
         let raw = cx.need(v, "value")?;
         let value = match v.name.as_str() {
             // Overflowing literals (1e999) and NaN/INF would be silent wrong parameters.
-            "Real" => Value::Real(raw.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| cx.invalid(v, "value", raw, "a finite number"))?),
-            "Integer" => Value::Integer(raw.trim().parse::<i32>().map_err(|_| cx.invalid(v, "value", raw, "a 32-bit integer"))?),
+            "Real" => Value::Real(
+                raw.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| cx.invalid(v, "value", raw, "a finite number"))?,
+            ),
+            "Integer" => Value::Integer(
+                raw.trim()
+                    .parse::<i32>()
+                    .map_err(|_| cx.invalid(v, "value", raw, "a 32-bit integer"))?,
+            ),
             "Boolean" => Value::Boolean(match raw.trim() {
                 "true" | "1" => true,
                 "false" | "0" => false,
@@ -308,7 +503,12 @@ fn read_parameter_set(cx: &Ctx<'_>, set: &Element) -> Result<Vec<ParameterValue>
             "String" => Value::String(raw.to_string()),
             other => return Err(cx.unsupported(v, format!("the {other} parameter `{name}`"))),
         };
-        out.push(ParameterValue { name, value, unit: v.attr("unit").map(str::to_string), origin: format!("{}:{}", cx.file.display(), p.line) });
+        out.push(ParameterValue {
+            name,
+            value,
+            unit: v.attr("unit").map(str::to_string),
+            origin: format!("{}:{}", cx.file.display(), p.line),
+        });
     }
     Ok(out)
 }
@@ -350,12 +550,20 @@ mod tests {
         assert_eq!(s.system.components.len(), 2);
         let c = &s.system.components[0];
         assert_eq!(c.path, PathBuf::from("/base/fmus/source.fmu"));
-        assert_eq!(c.connectors[0].ty, Some(ConnectorType::Real { unit: Some("m".into()) }));
+        assert_eq!(
+            c.connectors[0].ty,
+            Some(ConnectorType::Real {
+                unit: Some("m".into())
+            })
+        );
         assert_eq!(c.parameters[0].value, Value::Real(2.5));
         assert_eq!(c.parameters[1].value, Value::Boolean(true));
         assert_eq!(s.system.connections[0].describe(), "src.y -> g.u");
         let e = &s.experiment;
-        assert_eq!((e.start, e.stop, e.step), (Some(0.0), Some(2.0), Some(0.25)));
+        assert_eq!(
+            (e.start, e.stop, e.step),
+            (Some(0.0), Some(2.0), Some(0.25))
+        );
         // The annotation's elements are kept for the tool that owns its type.
         let kept: Vec<_> = e.annotation_elements("org.gust-uq.master").collect();
         assert_eq!(kept.len(), 1);
@@ -366,10 +574,20 @@ mod tests {
     #[test]
     fn bad_values_name_file_line_and_attribute() {
         let bad = SSD.replace("value=\"2.5\"", "value=\"two\"");
-        let e = parse_ssd(&bad, Path::new("x.ssd"), Path::new("/b")).unwrap_err().to_string();
-        assert!(e.contains("x.ssd:11") && e.contains("`value`") && e.contains("\"two\""), "{e}");
-        let nested = SSD.replace("<ssd:Component name=\"g\" source=\"fmus/gain.fmu\"/>", "<ssd:System name=\"inner\"/>");
-        let e = parse_ssd(&nested, Path::new("x.ssd"), Path::new("/b")).unwrap_err().to_string();
+        let e = parse_ssd(&bad, Path::new("x.ssd"), Path::new("/b"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("x.ssd:11") && e.contains("`value`") && e.contains("\"two\""),
+            "{e}"
+        );
+        let nested = SSD.replace(
+            "<ssd:Component name=\"g\" source=\"fmus/gain.fmu\"/>",
+            "<ssd:System name=\"inner\"/>",
+        );
+        let e = parse_ssd(&nested, Path::new("x.ssd"), Path::new("/b"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("nested"), "{e}");
     }
 }

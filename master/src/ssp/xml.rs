@@ -38,7 +38,10 @@ pub struct Element {
 impl Element {
     /// The attribute called `name`.
     pub fn attr(&self, name: &str) -> Option<&str> {
-        self.attributes.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.attributes
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
     }
 
     /// The first child called `name`.
@@ -75,7 +78,11 @@ pub struct XmlError {
 
 fn line_of(text: &str, offset: usize) -> usize {
     let offset = offset.min(text.len());
-    text.as_bytes()[..offset].iter().filter(|&&b| b == b'\n').count() + 1
+    text.as_bytes()[..offset]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
 }
 
 fn local(name: &[u8]) -> String {
@@ -98,9 +105,15 @@ impl Lines<'_> {
     fn at(&mut self, offset: usize) -> usize {
         let offset = offset.min(self.text.len());
         if offset < self.offset {
-            return line_of(std::str::from_utf8(&self.text[..offset]).unwrap_or(""), offset);
+            return line_of(
+                std::str::from_utf8(&self.text[..offset]).unwrap_or(""),
+                offset,
+            );
         }
-        self.line += self.text[self.offset..offset].iter().filter(|&&b| b == b'\n').count();
+        self.line += self.text[self.offset..offset]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
         self.offset = offset;
         self.line
     }
@@ -109,7 +122,10 @@ impl Lines<'_> {
 fn element(e: &BytesStart<'_>, line: usize) -> Result<Element, XmlError> {
     let mut attributes = Vec::new();
     for a in e.attributes() {
-        let a = a.map_err(|err| XmlError { line, why: format!("bad attribute: {err}") })?;
+        let a = a.map_err(|err| XmlError {
+            line,
+            why: format!("bad attribute: {err}"),
+        })?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
         if a.value.len() > MAX_ATTRIBUTE_BYTES {
             return Err(XmlError { line, why: format!("attribute `{key}` has {} bytes, more than the limit of {MAX_ATTRIBUTE_BYTES} bytes (1 MiB)", a.value.len()) });
@@ -117,10 +133,21 @@ fn element(e: &BytesStart<'_>, line: usize) -> Result<Element, XmlError> {
         if key == "xmlns" || key.starts_with("xmlns:") {
             continue;
         }
-        let value = a.unescape_value().map_err(|err| XmlError { line, why: format!("attribute `{key}`: {err}") })?.into_owned();
+        let value = a
+            .unescape_value()
+            .map_err(|err| XmlError {
+                line,
+                why: format!("attribute `{key}`: {err}"),
+            })?
+            .into_owned();
         attributes.push((local(key.as_bytes()), value));
     }
-    Ok(Element { name: local(e.name().as_ref()), attributes, children: Vec::new(), line })
+    Ok(Element {
+        name: local(e.name().as_ref()),
+        attributes,
+        children: Vec::new(),
+        line,
+    })
 }
 
 /// Parses `text` and returns its root element.
@@ -133,20 +160,39 @@ pub fn parse(text: &str) -> Result<Element, XmlError> {
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
     let mut count = 0usize;
-    let mut lines = Lines { text: text.as_bytes(), offset: 0, line: 1 };
+    let mut lines = Lines {
+        text: text.as_bytes(),
+        offset: 0,
+        line: 1,
+    };
     loop {
         // With trimmed text the next event starts at the first non-blank byte.
         let pos = (reader.buffer_position() as usize).min(text.len());
-        let offset = pos + text.as_bytes()[pos..].iter().take_while(|b| b.is_ascii_whitespace()).count();
+        let offset = pos
+            + text.as_bytes()[pos..]
+                .iter()
+                .take_while(|b| b.is_ascii_whitespace())
+                .count();
         let line = lines.at(offset);
-        let ev = reader.read_event().map_err(|e| XmlError { line: line_of(text, reader.buffer_position() as usize), why: e.to_string() })?;
+        let ev = reader.read_event().map_err(|e| XmlError {
+            line: line_of(text, reader.buffer_position() as usize),
+            why: e.to_string(),
+        })?;
         if let Event::Start(_) | Event::Empty(_) = ev {
             count += 1;
             if count > MAX_ELEMENTS {
-                return Err(XmlError { line, why: format!("more than {MAX_ELEMENTS} elements, the limit of this reader") });
+                return Err(XmlError {
+                    line,
+                    why: format!("more than {MAX_ELEMENTS} elements, the limit of this reader"),
+                });
             }
             if stack.len() >= MAX_DEPTH {
-                return Err(XmlError { line, why: format!("elements nested deeper than {MAX_DEPTH} levels, the limit of this reader") });
+                return Err(XmlError {
+                    line,
+                    why: format!(
+                        "elements nested deeper than {MAX_DEPTH} levels, the limit of this reader"
+                    ),
+                });
             }
         }
         match ev {
@@ -156,15 +202,28 @@ pub fn parse(text: &str) -> Result<Element, XmlError> {
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
-                    None => return Err(XmlError { line: el.line, why: "more than one root element".into() }),
+                    None => {
+                        return Err(XmlError {
+                            line: el.line,
+                            why: "more than one root element".into(),
+                        })
+                    }
                 }
             }
             Event::End(_) => {
-                let el = stack.pop().ok_or_else(|| XmlError { line, why: "closing tag without an opening one".into() })?;
+                let el = stack.pop().ok_or_else(|| XmlError {
+                    line,
+                    why: "closing tag without an opening one".into(),
+                })?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
-                    None => return Err(XmlError { line: el.line, why: "more than one root element".into() }),
+                    None => {
+                        return Err(XmlError {
+                            line: el.line,
+                            why: "more than one root element".into(),
+                        })
+                    }
                 }
             }
             Event::Eof => break,
@@ -172,9 +231,15 @@ pub fn parse(text: &str) -> Result<Element, XmlError> {
         }
     }
     if let Some(open) = stack.last() {
-        return Err(XmlError { line: open.line, why: format!("<{}> is never closed", open.name) });
+        return Err(XmlError {
+            line: open.line,
+            why: format!("<{}> is never closed", open.name),
+        });
     }
-    root.ok_or(XmlError { line: 1, why: "the document has no root element".into() })
+    root.ok_or(XmlError {
+        line: 1,
+        why: "the document has no root element".into(),
+    })
 }
 
 #[cfg(test)]

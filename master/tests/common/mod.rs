@@ -10,20 +10,33 @@ pub const PACKAGE: &str = "cargo xtask package --fixtures";
 
 /// The workspace root.
 pub fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// `target/fmu/<id>.fmu`; panics with the packaging command when it is missing.
 pub fn fmu(id: &str) -> PathBuf {
-    let dir = std::env::var_os("GUST_UQ_FMU_DIR").map(PathBuf::from).unwrap_or_else(|| workspace().join("target").join("fmu"));
+    let dir = std::env::var_os("GUST_UQ_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace().join("target").join("fmu"));
     let p = dir.join(format!("{id}.fmu"));
-    assert!(p.is_file(), "{} is missing: run `{PACKAGE}` (from {}) before `cargo test --release -p master`", p.display(), workspace().display());
+    assert!(
+        p.is_file(),
+        "{} is missing: run `{PACKAGE}` (from {}) before `cargo test --release -p master`",
+        p.display(),
+        workspace().display()
+    );
     p
 }
 
 /// A crafted input from `master/tests/data/`.
 pub fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("data").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("data")
+        .join(name)
 }
 
 /// A temporary folder holding `ssd` (from tests/data) and, in `resources/`, the named
@@ -57,7 +70,8 @@ pub fn entries(path: &Path) -> Vec<(String, Vec<u8>)> {
 /// Writes a zip archive with the given entries (a name ending in `/` is a folder).
 pub fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
     let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
-    let o = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let o = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
     for (name, bytes) in entries {
         if name.ends_with('/') {
             z.add_directory(name.as_str(), o).unwrap();
@@ -70,7 +84,12 @@ pub fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
 }
 
 /// A copy of fixture `id` at `dir/<file>` with `edit` applied to its entries.
-pub fn crafted(dir: &Path, id: &str, file: &str, edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>)) -> PathBuf {
+pub fn crafted(
+    dir: &Path,
+    id: &str,
+    file: &str,
+    edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>),
+) -> PathBuf {
     let mut e = entries(&fmu(id));
     edit(&mut e);
     let p = dir.join(file);

@@ -8,7 +8,10 @@ use crate::model::{ModelDescription, SimpleTypeKind};
 
 pub(super) fn check(md: &ModelDescription, r: &mut Report) {
     if md.fmi_version != "2.0" {
-        r.general(Rule::FmiVersion, format!("fmiVersion is {:?}, expected \"2.0\"", md.fmi_version));
+        r.general(
+            Rule::FmiVersion,
+            format!("fmiVersion is {:?}, expected \"2.0\"", md.fmi_version),
+        );
     }
     if md.model_name.trim().is_empty() {
         r.general(Rule::Header, "modelName is empty");
@@ -17,11 +20,24 @@ pub(super) fn check(md: &ModelDescription, r: &mut Report) {
         r.general(Rule::Header, "guid is empty");
     }
     if md.model_exchange.is_none() && md.co_simulation.is_none() {
-        r.general(Rule::MissingInterface, "neither <ModelExchange> nor <CoSimulation> is present");
+        r.general(
+            Rule::MissingInterface,
+            "neither <ModelExchange> nor <CoSimulation> is present",
+        );
     }
     let identifiers = [
-        ("ModelExchange", md.model_exchange.as_ref().map(|m| m.model_identifier.as_str())),
-        ("CoSimulation", md.co_simulation.as_ref().map(|c| c.model_identifier.as_str())),
+        (
+            "ModelExchange",
+            md.model_exchange
+                .as_ref()
+                .map(|m| m.model_identifier.as_str()),
+        ),
+        (
+            "CoSimulation",
+            md.co_simulation
+                .as_ref()
+                .map(|c| c.model_identifier.as_str()),
+        ),
     ];
     for (element, id) in identifiers {
         if let Some(id) = id {
@@ -39,26 +55,48 @@ pub(super) fn check(md: &ModelDescription, r: &mut Report) {
 
 fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
-    chars.next().is_some_and(|c| c == '_' || c.is_ascii_alphabetic()) && chars.all(|c| c == '_' || c.is_ascii_alphanumeric())
+    chars
+        .next()
+        .is_some_and(|c| c == '_' || c.is_ascii_alphabetic())
+        && chars.all(|c| c == '_' || c.is_ascii_alphanumeric())
 }
 
 fn default_experiment(md: &ModelDescription, r: &mut Report) {
-    let Some(d) = &md.default_experiment else { return };
-    for (name, value) in [("startTime", d.start_time), ("stopTime", d.stop_time), ("tolerance", d.tolerance), ("stepSize", d.step_size)] {
+    let Some(d) = &md.default_experiment else {
+        return;
+    };
+    for (name, value) in [
+        ("startTime", d.start_time),
+        ("stopTime", d.stop_time),
+        ("tolerance", d.tolerance),
+        ("stepSize", d.step_size),
+    ] {
         if value.is_some_and(|v| !v.is_finite()) {
-            r.general(Rule::DefaultExperiment, format!("DefaultExperiment {name} is not finite"));
+            r.general(
+                Rule::DefaultExperiment,
+                format!("DefaultExperiment {name} is not finite"),
+            );
         }
     }
     if let (Some(start), Some(stop)) = (d.start_time, d.stop_time) {
         if start >= stop {
-            r.general(Rule::DefaultExperiment, format!("DefaultExperiment startTime {start:?} is not below stopTime {stop:?}"));
+            r.general(
+                Rule::DefaultExperiment,
+                format!("DefaultExperiment startTime {start:?} is not below stopTime {stop:?}"),
+            );
         }
     }
     if let Some(tol) = d.tolerance.filter(|t| *t <= 0.0) {
-        r.general(Rule::DefaultExperiment, format!("DefaultExperiment tolerance {tol:?} is not positive"));
+        r.general(
+            Rule::DefaultExperiment,
+            format!("DefaultExperiment tolerance {tol:?} is not positive"),
+        );
     }
     if let Some(step) = d.step_size.filter(|s| *s <= 0.0) {
-        r.general(Rule::DefaultExperiment, format!("DefaultExperiment stepSize {step:?} is not positive"));
+        r.general(
+            Rule::DefaultExperiment,
+            format!("DefaultExperiment stepSize {step:?} is not positive"),
+        );
     }
 }
 
@@ -66,50 +104,100 @@ fn definitions(md: &ModelDescription, r: &mut Report) {
     let mut units = HashSet::new();
     for u in &md.unit_definitions {
         if !units.insert(u.name.as_str()) {
-            r.general(Rule::DuplicateDefinition, format!("unit {:?} is defined more than once", u.name));
+            r.general(
+                Rule::DuplicateDefinition,
+                format!("unit {:?} is defined more than once", u.name),
+            );
         }
         let mut displays = HashSet::new();
         for d in &u.display_units {
             if !displays.insert(d.name.as_str()) {
-                r.general(Rule::DuplicateDefinition, format!("unit {:?} has display unit {:?} more than once", u.name, d.name));
+                r.general(
+                    Rule::DuplicateDefinition,
+                    format!(
+                        "unit {:?} has display unit {:?} more than once",
+                        u.name, d.name
+                    ),
+                );
             }
         }
     }
-    let variable_names: HashSet<&str> = md.model_variables.iter().map(|v| v.name.as_str()).collect();
+    let variable_names: HashSet<&str> =
+        md.model_variables.iter().map(|v| v.name.as_str()).collect();
     let mut types = HashSet::new();
     for t in &md.type_definitions {
         if !types.insert(t.name.as_str()) {
-            r.general(Rule::DuplicateDefinition, format!("simple type {:?} is defined more than once", t.name));
+            r.general(
+                Rule::DuplicateDefinition,
+                format!("simple type {:?} is defined more than once", t.name),
+            );
         }
         if variable_names.contains(t.name.as_str()) {
-            r.general(Rule::DuplicateDefinition, format!("simple type {:?} has the name of a variable", t.name));
+            r.general(
+                Rule::DuplicateDefinition,
+                format!("simple type {:?} has the name of a variable", t.name),
+            );
         }
         match &t.kind {
-            SimpleTypeKind::Real { unit, display_unit, min, max, nominal, .. } => {
+            SimpleTypeKind::Real {
+                unit,
+                display_unit,
+                min,
+                max,
+                nominal,
+                ..
+            } => {
                 type_units(md, r, &t.name, unit.as_deref(), display_unit.as_deref());
-                if [*min, *max, *nominal].iter().flatten().any(|v| v.is_nan()) || nominal.is_some_and(f64::is_infinite) {
-                    r.general(Rule::NonFiniteValue, format!("simple type {:?} has a NaN min/max/nominal or an infinite nominal", t.name));
+                if [*min, *max, *nominal].iter().flatten().any(|v| v.is_nan())
+                    || nominal.is_some_and(f64::is_infinite)
+                {
+                    r.general(
+                        Rule::NonFiniteValue,
+                        format!(
+                            "simple type {:?} has a NaN min/max/nominal or an infinite nominal",
+                            t.name
+                        ),
+                    );
                 }
                 if let (Some(lo), Some(hi)) = (min, max) {
                     if lo > hi {
-                        r.general(Rule::MinGreaterThanMax, format!("simple type {:?} has min {lo:?} > max {hi:?}", t.name));
+                        r.general(
+                            Rule::MinGreaterThanMax,
+                            format!("simple type {:?} has min {lo:?} > max {hi:?}", t.name),
+                        );
                     }
                 }
             }
-            SimpleTypeKind::Integer { min: Some(lo), max: Some(hi), .. } if lo > hi => {
-                r.general(Rule::MinGreaterThanMax, format!("simple type {:?} has min {lo} > max {hi}", t.name));
+            SimpleTypeKind::Integer {
+                min: Some(lo),
+                max: Some(hi),
+                ..
+            } if lo > hi => {
+                r.general(
+                    Rule::MinGreaterThanMax,
+                    format!("simple type {:?} has min {lo} > max {hi}", t.name),
+                );
             }
             SimpleTypeKind::Enumeration { items, .. } => {
                 let mut names = HashSet::new();
                 let mut values: HashMap<i32, &str> = HashMap::new();
                 for item in items {
                     if !names.insert(item.name.as_str()) {
-                        r.general(Rule::DuplicateDefinition, format!("enumeration {:?} has item {:?} more than once", t.name, item.name));
+                        r.general(
+                            Rule::DuplicateDefinition,
+                            format!(
+                                "enumeration {:?} has item {:?} more than once",
+                                t.name, item.name
+                            ),
+                        );
                     }
                     if let Some(first) = values.insert(item.value, item.name.as_str()) {
                         r.general(
                             Rule::DuplicateDefinition,
-                            format!("enumeration {:?} gives items {:?} and {:?} the same value {}", t.name, first, item.name, item.value),
+                            format!(
+                                "enumeration {:?} gives items {:?} and {:?} the same value {}",
+                                t.name, first, item.name, item.value
+                            ),
                         );
                     }
                 }
@@ -120,16 +208,28 @@ fn definitions(md: &ModelDescription, r: &mut Report) {
     let mut categories = HashSet::new();
     for c in &md.log_categories {
         if !categories.insert(c.name.as_str()) {
-            r.general(Rule::DuplicateDefinition, format!("log category {:?} is defined more than once", c.name));
+            r.general(
+                Rule::DuplicateDefinition,
+                format!("log category {:?} is defined more than once", c.name),
+            );
         }
     }
 }
 
 /// The unit and display unit of a simple type must be declared.
-fn type_units(md: &ModelDescription, r: &mut Report, type_name: &str, unit: Option<&str>, display_unit: Option<&str>) {
+fn type_units(
+    md: &ModelDescription,
+    r: &mut Report,
+    type_name: &str,
+    unit: Option<&str>,
+    display_unit: Option<&str>,
+) {
     let declared = unit.and_then(|u| md.unit_definition(u));
     if let (Some(u), None) = (unit, declared) {
-        r.general(Rule::UndeclaredUnit, format!("simple type {type_name:?} uses unit {u:?}, which is not in UnitDefinitions"));
+        r.general(
+            Rule::UndeclaredUnit,
+            format!("simple type {type_name:?} uses unit {u:?}, which is not in UnitDefinitions"),
+        );
     }
     if let Some(d) = display_unit {
         let ok = declared.is_some_and(|u| u.display_units.iter().any(|x| x.name == d));

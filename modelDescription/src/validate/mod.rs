@@ -133,7 +133,11 @@ impl Report {
 
     /// A violation not about a single variable.
     pub(crate) fn general(&mut self, rule: Rule, message: impl Into<String>) {
-        self.violations.push(RuleViolation { variable: None, rule, message: message.into() });
+        self.violations.push(RuleViolation {
+            variable: None,
+            rule,
+            message: message.into(),
+        });
     }
 }
 
@@ -141,7 +145,9 @@ impl ModelDescription {
     /// Checks the description against the rules of FMI 2.0 (see [`Rule`]) and returns all
     /// violations found, in the order: header and definitions, variables, model structure.
     pub fn validate(&self) -> Result<(), Vec<RuleViolation>> {
-        let mut report = Report { violations: Vec::new() };
+        let mut report = Report {
+            violations: Vec::new(),
+        };
         header::check(self, &mut report);
         variables::check(self, &mut report);
         structure::check(self, &mut report);

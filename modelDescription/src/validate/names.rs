@@ -15,7 +15,10 @@
 /// Checks `name` against the grammar; the error says what is wrong and at which character.
 pub fn check_structured_name(name: &str) -> Result<(), String> {
     let chars: Vec<char> = name.chars().collect();
-    let mut p = Cursor { chars: &chars, pos: 0 };
+    let mut p = Cursor {
+        chars: &chars,
+        pos: 0,
+    };
     if let Some(rest) = name.strip_prefix("der(") {
         if !rest.is_empty() {
             p.pos = 4;
@@ -51,8 +54,14 @@ impl Cursor<'_> {
 
     fn fail<T>(&self, what: &str) -> Result<T, String> {
         match self.peek() {
-            Some(c) => Err(format!("{what} expected at character {} (found {c:?})", self.pos + 1)),
-            None => Err(format!("{what} expected at character {} (found the end of the name)", self.pos + 1)),
+            Some(c) => Err(format!(
+                "{what} expected at character {} (found {c:?})",
+                self.pos + 1
+            )),
+            None => Err(format!(
+                "{what} expected at character {} (found the end of the name)",
+                self.pos + 1
+            )),
         }
     }
 
@@ -88,7 +97,10 @@ impl Cursor<'_> {
         match self.peek() {
             Some('\'') => self.q_name(),
             Some(c) if is_nondigit(c) => {
-                while self.peek().is_some_and(|c| is_nondigit(c) || c.is_ascii_digit()) {
+                while self
+                    .peek()
+                    .is_some_and(|c| is_nondigit(c) || c.is_ascii_digit())
+                {
                     self.pos += 1;
                 }
                 Ok(())
@@ -109,8 +121,13 @@ impl Cursor<'_> {
                 Some('\\') => {
                     self.pos += 1;
                     match self.peek() {
-                        Some('\'' | '"' | '?' | '\\' | 'a' | 'b' | 'f' | 'n' | 'r' | 't' | 'v') => self.pos += 1,
-                        _ => return self.fail("an escape (\\' \\\" \\? \\\\ \\a \\b \\f \\n \\r \\t \\v)"),
+                        Some('\'' | '"' | '?' | '\\' | 'a' | 'b' | 'f' | 'n' | 'r' | 't' | 'v') => {
+                            self.pos += 1
+                        }
+                        _ => {
+                            return self
+                                .fail("an escape (\\' \\\" \\? \\\\ \\a \\b \\f \\n \\r \\t \\v)")
+                        }
                     }
                 }
                 Some(c) if is_q_char(c) => self.pos += 1,
@@ -154,14 +171,42 @@ mod tests {
 
     #[test]
     fn accepts_the_standard_forms() {
-        for name in ["x", "_x1", "wing.semi_span", "Fx[1,12]", "a.b[3].c", "der(x)", "der(a.b[2],2)", "'quoted name'", "a.'b c'[1]", "'it\\'s'"] {
+        for name in [
+            "x",
+            "_x1",
+            "wing.semi_span",
+            "Fx[1,12]",
+            "a.b[3].c",
+            "der(x)",
+            "der(a.b[2],2)",
+            "'quoted name'",
+            "a.'b c'[1]",
+            "'it\\'s'",
+        ] {
             assert_eq!(check(name), Ok(()), "{name}");
         }
     }
 
     #[test]
     fn rejects_malformed_names() {
-        for name in ["", "1x", "a..b", "a.", "Fx[1,]", "Fx[]", "Fx[1, 2]", "a b", "der(x", "der()", "der(x,)", "''", "'abc", "x[1]y", "a-b", "der(der(x))"] {
+        for name in [
+            "",
+            "1x",
+            "a..b",
+            "a.",
+            "Fx[1,]",
+            "Fx[]",
+            "Fx[1, 2]",
+            "a b",
+            "der(x",
+            "der()",
+            "der(x,)",
+            "''",
+            "'abc",
+            "x[1]y",
+            "a-b",
+            "der(der(x))",
+        ] {
             assert!(check(name).is_err(), "{name:?} must be rejected");
         }
     }

@@ -11,7 +11,11 @@ use crate::xml::write::causality_str;
 pub(super) fn check(md: &ModelDescription, r: &mut Report) {
     let vars = &md.model_variables;
     let ms = &md.model_structure;
-    for (list, unknowns) in [("Outputs", &ms.outputs), ("Derivatives", &ms.derivatives), ("InitialUnknowns", &ms.initial_unknowns)] {
+    for (list, unknowns) in [
+        ("Outputs", &ms.outputs),
+        ("Derivatives", &ms.derivatives),
+        ("InitialUnknowns", &ms.initial_unknowns),
+    ] {
         for u in unknowns {
             ranges(vars, list, u, r);
         }
@@ -24,21 +28,43 @@ pub(super) fn check(md: &ModelDescription, r: &mut Report) {
 /// `index` and `dependencies` in 1..=n, `dependenciesKind` matching `dependencies`.
 fn ranges(vars: &[ScalarVariable], list: &str, u: &Unknown, r: &mut Report) {
     let Some(i) = index_into(vars, u.index) else {
-        r.general(Rule::IndexOutOfRange, format!("ModelStructure/{list}: Unknown index {} is outside 1..={}", u.index, vars.len()));
+        r.general(
+            Rule::IndexOutOfRange,
+            format!(
+                "ModelStructure/{list}: Unknown index {} is outside 1..={}",
+                u.index,
+                vars.len()
+            ),
+        );
         return;
     };
     let name = &vars[i].name;
     if let Some(deps) = &u.dependencies {
         for &d in deps.iter().filter(|&&d| index_into(vars, d).is_none()) {
-            r.variable(name, Rule::DependencyOutOfRange, format!("ModelStructure/{list}: dependency {d} is outside 1..={}", vars.len()));
+            r.variable(
+                name,
+                Rule::DependencyOutOfRange,
+                format!(
+                    "ModelStructure/{list}: dependency {d} is outside 1..={}",
+                    vars.len()
+                ),
+            );
         }
     }
     match (&u.dependencies, &u.dependencies_kind) {
-        (None, Some(_)) => r.variable(name, Rule::DependenciesKind, format!("ModelStructure/{list}: dependenciesKind is given without dependencies")),
+        (None, Some(_)) => r.variable(
+            name,
+            Rule::DependenciesKind,
+            format!("ModelStructure/{list}: dependenciesKind is given without dependencies"),
+        ),
         (Some(d), Some(k)) if d.len() != k.len() => r.variable(
             name,
             Rule::DependenciesKind,
-            format!("ModelStructure/{list}: {} dependencies but {} dependenciesKind entries", d.len(), k.len()),
+            format!(
+                "ModelStructure/{list}: {} dependencies but {} dependenciesKind entries",
+                d.len(),
+                k.len()
+            ),
         ),
         _ => {}
     }
@@ -48,16 +74,29 @@ fn outputs(vars: &[ScalarVariable], listed: &[Unknown], r: &mut Report) {
     let mut seen = vec![false; vars.len()];
     let mut in_order = Vec::with_capacity(listed.len());
     for u in listed {
-        let Some(i) = index_into(vars, u.index) else { continue };
+        let Some(i) = index_into(vars, u.index) else {
+            continue;
+        };
         let v = &vars[i];
         if v.causality != Causality::Output {
             r.variable(
                 &v.name,
                 Rule::Outputs,
-                format!("listed in ModelStructure/Outputs (index {}) but its causality is {}", u.index, causality_str(v.causality)),
+                format!(
+                    "listed in ModelStructure/Outputs (index {}) but its causality is {}",
+                    u.index,
+                    causality_str(v.causality)
+                ),
             );
         } else if std::mem::replace(&mut seen[i], true) {
-            r.variable(&v.name, Rule::Outputs, format!("listed more than once in ModelStructure/Outputs (index {})", u.index));
+            r.variable(
+                &v.name,
+                Rule::Outputs,
+                format!(
+                    "listed more than once in ModelStructure/Outputs (index {})",
+                    u.index
+                ),
+            );
         } else {
             in_order.push(i);
         }
@@ -66,7 +105,14 @@ fn outputs(vars: &[ScalarVariable], listed: &[Unknown], r: &mut Report) {
     for (i, v) in vars.iter().enumerate() {
         if v.causality == Causality::Output && !seen[i] {
             missing = true;
-            r.variable(&v.name, Rule::Outputs, format!("an output (index {}) missing from ModelStructure/Outputs", i + 1));
+            r.variable(
+                &v.name,
+                Rule::Outputs,
+                format!(
+                    "an output (index {}) missing from ModelStructure/Outputs",
+                    i + 1
+                ),
+            );
         }
     }
     if !missing {
@@ -83,7 +129,9 @@ fn outputs(vars: &[ScalarVariable], listed: &[Unknown], r: &mut Report) {
 fn derivatives(vars: &[ScalarVariable], listed: &[Unknown], r: &mut Report) {
     let mut seen = vec![false; vars.len()];
     for u in listed {
-        let Some(i) = index_into(vars, u.index) else { continue };
+        let Some(i) = index_into(vars, u.index) else {
+            continue;
+        };
         let v = &vars[i];
         if derivative_of(v).is_none() {
             r.variable(
@@ -93,12 +141,24 @@ fn derivatives(vars: &[ScalarVariable], listed: &[Unknown], r: &mut Report) {
             );
         }
         if std::mem::replace(&mut seen[i], true) {
-            r.variable(&v.name, Rule::Derivatives, format!("listed more than once in ModelStructure/Derivatives (index {})", u.index));
+            r.variable(
+                &v.name,
+                Rule::Derivatives,
+                format!(
+                    "listed more than once in ModelStructure/Derivatives (index {})",
+                    u.index
+                ),
+            );
         }
     }
 }
 
-fn initial_unknowns(vars: &[ScalarVariable], derivatives: &[Unknown], listed: &[Unknown], r: &mut Report) {
+fn initial_unknowns(
+    vars: &[ScalarVariable],
+    derivatives: &[Unknown],
+    listed: &[Unknown],
+    r: &mut Report,
+) {
     let mut required = vec![false; vars.len()];
     for i in required_initial_unknowns(vars, derivatives) {
         required[i as usize - 1] = true;
@@ -106,10 +166,19 @@ fn initial_unknowns(vars: &[ScalarVariable], derivatives: &[Unknown], listed: &[
     let mut seen = vec![false; vars.len()];
     let mut previous: Option<u32> = None;
     for u in listed {
-        let Some(i) = index_into(vars, u.index) else { continue };
+        let Some(i) = index_into(vars, u.index) else {
+            continue;
+        };
         let v = &vars[i];
         if let Some(p) = previous.filter(|&p| p >= u.index) {
-            r.variable(&v.name, Rule::InitialUnknowns, format!("ModelStructure/InitialUnknowns is not strictly ascending: index {} after {p}", u.index));
+            r.variable(
+                &v.name,
+                Rule::InitialUnknowns,
+                format!(
+                    "ModelStructure/InitialUnknowns is not strictly ascending: index {} after {p}",
+                    u.index
+                ),
+            );
         }
         previous = Some(u.index);
         if !required[i] {

@@ -47,20 +47,31 @@ pub(crate) fn read(source: &str) -> Result<ModelDescription, ParseError> {
     // Count the variables before building any: a cheap upper bound (tags in comments count
     // too), so a description with too many is refused in one linear scan.
     if let Some((offset, _)) = source.match_indices("<ScalarVariable").nth(MAX_VARIABLES) {
-        let kind = ParseErrorKind::Xml(format!("more than {MAX_VARIABLES} ScalarVariable elements, this reader's limit"));
+        let kind = ParseErrorKind::Xml(format!(
+            "more than {MAX_VARIABLES} ScalarVariable elements, this reader's limit"
+        ));
         return Err(ParseError::at(source, offset, kind).in_element("ModelVariables"));
     }
     let source = source.strip_prefix('\u{FEFF}').unwrap_or(source);
-    let mut p = Parser { src: source, reader: Reader::from_str(source), depth: 0 };
+    let mut p = Parser {
+        src: source,
+        reader: Reader::from_str(source),
+        depth: 0,
+    };
     let mut model = None;
     loop {
         match p.next("document")? {
             Node::Start(e) | Node::Empty(e) if model.is_some() => {
-                return Err(p.error(e.offset, ParseErrorKind::UnexpectedElement { found: e.name }));
+                return Err(p.error(
+                    e.offset,
+                    ParseErrorKind::UnexpectedElement { found: e.name },
+                ));
             }
             Node::Start(e) => model = Some(p.root(e, false)?),
             Node::Empty(e) => model = Some(p.root(e, true)?),
-            Node::End(offset) => return Err(p.error(offset, ParseErrorKind::Xml("unmatched end tag".into()))),
+            Node::End(offset) => {
+                return Err(p.error(offset, ParseErrorKind::Xml("unmatched end tag".into())))
+            }
             Node::Eof => break,
         }
     }
@@ -94,7 +105,10 @@ impl<'a> Element<'a> {
     }
 
     fn get(&self, key: &str) -> Option<&str> {
-        self.attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
     }
 
     fn opt_string(&self, key: &str) -> Option<String> {
@@ -102,14 +116,26 @@ impl<'a> Element<'a> {
     }
 
     fn req_string(&self, key: &str) -> Result<String, ParseError> {
-        self.opt_string(key).ok_or_else(|| self.error(ParseErrorKind::MissingAttribute).in_attribute(key))
+        self.opt_string(key).ok_or_else(|| {
+            self.error(ParseErrorKind::MissingAttribute)
+                .in_attribute(key)
+        })
     }
 
-    fn typed<T>(&self, key: &str, expected: &'static str, parse: impl Fn(&str) -> Option<T>) -> Result<Option<T>, ParseError> {
+    fn typed<T>(
+        &self,
+        key: &str,
+        expected: &'static str,
+        parse: impl Fn(&str) -> Option<T>,
+    ) -> Result<Option<T>, ParseError> {
         match self.get(key) {
             None => Ok(None),
             Some(v) => parse(v).map(Some).ok_or_else(|| {
-                self.error(ParseErrorKind::InvalidValue { value: v.to_string(), expected }).in_attribute(key)
+                self.error(ParseErrorKind::InvalidValue {
+                    value: v.to_string(),
+                    expected,
+                })
+                .in_attribute(key)
             }),
         }
     }
@@ -123,11 +149,18 @@ impl<'a> Element<'a> {
     }
 
     fn opt_u32(&self, key: &str) -> Result<Option<u32>, ParseError> {
-        self.typed(key, "a non-negative 32-bit integer (xs:unsignedInt)", parse_u32)
+        self.typed(
+            key,
+            "a non-negative 32-bit integer (xs:unsignedInt)",
+            parse_u32,
+        )
     }
 
     fn req_u32(&self, key: &str) -> Result<u32, ParseError> {
-        self.opt_u32(key)?.ok_or_else(|| self.error(ParseErrorKind::MissingAttribute).in_attribute(key))
+        self.opt_u32(key)?.ok_or_else(|| {
+            self.error(ParseErrorKind::MissingAttribute)
+                .in_attribute(key)
+        })
     }
 
     fn opt_bool(&self, key: &str) -> Result<Option<bool>, ParseError> {
@@ -138,7 +171,11 @@ impl<'a> Element<'a> {
         Ok(self.opt_bool(key)?.unwrap_or(false))
     }
 
-    fn opt_enum<T: DeserializeOwned>(&self, key: &str, expected: &'static str) -> Result<Option<T>, ParseError> {
+    fn opt_enum<T: DeserializeOwned>(
+        &self,
+        key: &str,
+        expected: &'static str,
+    ) -> Result<Option<T>, ParseError> {
         self.typed(key, expected, |v| enum_value(v.trim()))
     }
 }
@@ -159,7 +196,9 @@ impl<'a> Parser<'a> {
         let offset = self.reader.error_position() as usize;
         let kind = match e {
             quick_xml::Error::Encoding(e) => ParseErrorKind::Encoding(e.to_string()),
-            quick_xml::Error::IllFormed(quick_xml::errors::IllFormedError::MissingEndTag(_)) => ParseErrorKind::UnexpectedEof,
+            quick_xml::Error::IllFormed(quick_xml::errors::IllFormedError::MissingEndTag(_)) => {
+                ParseErrorKind::UnexpectedEof
+            }
             e => ParseErrorKind::Xml(e.to_string()),
         };
         self.error(offset, kind).in_element(parent)
@@ -169,22 +208,42 @@ impl<'a> Parser<'a> {
         let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
         let mut attrs = Vec::new();
         for attr in e.attributes() {
-            let attr = attr.map_err(|err| self.error(offset, ParseErrorKind::Xml(err.to_string())).in_element(&name))?;
+            let attr = attr.map_err(|err| {
+                self.error(offset, ParseErrorKind::Xml(err.to_string()))
+                    .in_element(&name)
+            })?;
             let key = String::from_utf8_lossy(attr.key.as_ref()).into_owned();
             if attr.value.len() > MAX_ATTRIBUTE_BYTES {
                 let shown: String = String::from_utf8_lossy(&attr.value[..64]).into_owned();
-                let kind = ParseErrorKind::InvalidValue { value: format!("{shown}... ({} bytes)", attr.value.len()), expected: "at most 1 MiB (1048576 bytes), this reader's limit" };
-                return Err(self.error(offset, kind).in_element(&name).in_attribute(&key));
+                let kind = ParseErrorKind::InvalidValue {
+                    value: format!("{shown}... ({} bytes)", attr.value.len()),
+                    expected: "at most 1 MiB (1048576 bytes), this reader's limit",
+                };
+                return Err(self
+                    .error(offset, kind)
+                    .in_element(&name)
+                    .in_attribute(&key));
             }
             let raw = std::str::from_utf8(&attr.value).map_err(|err| {
-                self.error(offset, ParseErrorKind::Encoding(err.to_string())).in_element(&name).in_attribute(&key)
+                self.error(offset, ParseErrorKind::Encoding(err.to_string()))
+                    .in_element(&name)
+                    .in_attribute(&key)
             })?;
             let value = quick_xml::escape::unescape(&normalize_attribute(raw))
-                .map_err(|err| self.error(offset, ParseErrorKind::Xml(err.to_string())).in_element(&name).in_attribute(&key))?
+                .map_err(|err| {
+                    self.error(offset, ParseErrorKind::Xml(err.to_string()))
+                        .in_element(&name)
+                        .in_attribute(&key)
+                })?
                 .into_owned();
             attrs.push((key, value));
         }
-        Ok(Element { src: self.src, name, offset, attrs })
+        Ok(Element {
+            src: self.src,
+            name,
+            offset,
+            attrs,
+        })
     }
 
     /// The next element start, element end or end of input, skipping declarations,
@@ -192,7 +251,10 @@ impl<'a> Parser<'a> {
     fn next(&mut self, parent: &str) -> Result<Node<'a>, ParseError> {
         loop {
             let offset = self.reader.buffer_position() as usize;
-            let event = self.reader.read_event().map_err(|e| self.xml_error(e, parent))?;
+            let event = self
+                .reader
+                .read_event()
+                .map_err(|e| self.xml_error(e, parent))?;
             match event {
                 Event::Start(e) => return Ok(Node::Start(self.element(&e, offset)?)),
                 Event::Empty(e) => return Ok(Node::Empty(self.element(&e, offset)?)),
@@ -200,12 +262,20 @@ impl<'a> Parser<'a> {
                 Event::Eof => return Ok(Node::Eof),
                 Event::Text(t) if t.iter().all(u8::is_ascii_whitespace) => {}
                 Event::Text(t) => {
-                    let text: String = String::from_utf8_lossy(&t).trim().chars().take(40).collect();
-                    return Err(self.error(offset, ParseErrorKind::UnexpectedText { text }).in_element(parent));
+                    let text: String = String::from_utf8_lossy(&t)
+                        .trim()
+                        .chars()
+                        .take(40)
+                        .collect();
+                    return Err(self
+                        .error(offset, ParseErrorKind::UnexpectedText { text })
+                        .in_element(parent));
                 }
                 Event::CData(_) | Event::GeneralRef(_) => {
                     let text: String = self.src[offset..].chars().take(40).collect();
-                    return Err(self.error(offset, ParseErrorKind::UnexpectedText { text }).in_element(parent));
+                    return Err(self
+                        .error(offset, ParseErrorKind::UnexpectedText { text })
+                        .in_element(parent));
                 }
                 Event::Decl(_) | Event::Comment(_) | Event::PI(_) | Event::DocType(_) => {}
             }
@@ -246,7 +316,13 @@ impl<'a> Parser<'a> {
             Node::End(o) => *o,
             Node::Eof => self.src.len(),
         };
-        self.error(offset, ParseErrorKind::Xml(format!("elements nested deeper than {MAX_DEPTH} levels, this reader's limit"))).in_element(parent)
+        self.error(
+            offset,
+            ParseErrorKind::Xml(format!(
+                "elements nested deeper than {MAX_DEPTH} levels, this reader's limit"
+            )),
+        )
+        .in_element(parent)
     }
 
     /// An element that may have no children.
@@ -264,7 +340,11 @@ impl<'a> Parser<'a> {
         let mut depth = base;
         loop {
             let offset = self.reader.buffer_position() as usize;
-            match self.reader.read_event().map_err(|err| self.xml_error(err, &e.name))? {
+            match self
+                .reader
+                .read_event()
+                .map_err(|err| self.xml_error(err, &e.name))?
+            {
                 Event::Start(_) => {
                     depth += 1;
                     if depth > MAX_DEPTH {
@@ -285,7 +365,9 @@ impl<'a> Parser<'a> {
 
     fn root(&mut self, e: Element<'a>, empty: bool) -> Result<ModelDescription, ParseError> {
         if e.name != "fmiModelDescription" {
-            return Err(e.error(ParseErrorKind::WrongRoot { found: e.name.clone() }));
+            return Err(e.error(ParseErrorKind::WrongRoot {
+                found: e.name.clone(),
+            }));
         }
         let mut md = ModelDescription {
             fmi_version: e.req_string("fmiVersion")?,
@@ -298,7 +380,8 @@ impl<'a> Parser<'a> {
             license: e.opt_string("license"),
             generation_tool: e.opt_string("generationTool"),
             generation_date_and_time: e.opt_string("generationDateAndTime"),
-            variable_naming_convention: e.opt_enum("variableNamingConvention", "\"flat\" or \"structured\"")?,
+            variable_naming_convention: e
+                .opt_enum("variableNamingConvention", "\"flat\" or \"structured\"")?,
             number_of_event_indicators: e.opt_u32("numberOfEventIndicators")?,
             ..ModelDescription::default()
         };
@@ -306,7 +389,9 @@ impl<'a> Parser<'a> {
         let (mut has_variables, mut has_structure) = (false, false);
         self.children(&e, empty, |p, c, empty| {
             if seen.contains(&c.name) {
-                return Err(c.error(ParseErrorKind::DuplicateElement { child: c.name.clone() }));
+                return Err(c.error(ParseErrorKind::DuplicateElement {
+                    child: c.name.clone(),
+                }));
             }
             seen.push(c.name.clone());
             match c.name.as_str() {
@@ -338,22 +423,33 @@ impl<'a> Parser<'a> {
             Ok(())
         })?;
         if !has_variables {
-            return Err(e.error(ParseErrorKind::MissingElement { child: "ModelVariables" }));
+            return Err(e.error(ParseErrorKind::MissingElement {
+                child: "ModelVariables",
+            }));
         }
         if !has_structure {
-            return Err(e.error(ParseErrorKind::MissingElement { child: "ModelStructure" }));
+            return Err(e.error(ParseErrorKind::MissingElement {
+                child: "ModelStructure",
+            }));
         }
         Ok(md)
     }
 
-    fn source_files(&mut self, e: &Element<'a>, empty: bool, files: &mut Vec<String>) -> Result<(), ParseError> {
+    fn source_files(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+        files: &mut Vec<String>,
+    ) -> Result<(), ParseError> {
         let mut seen = false;
         self.children(e, empty, |p, c, empty| {
             if c.name != "SourceFiles" {
                 return Err(unexpected(c));
             }
             if std::mem::replace(&mut seen, true) {
-                return Err(c.error(ParseErrorKind::DuplicateElement { child: c.name.clone() }));
+                return Err(c.error(ParseErrorKind::DuplicateElement {
+                    child: c.name.clone(),
+                }));
             }
             p.children(&c, empty, |p, f, empty| {
                 if f.name != "File" {
@@ -369,12 +465,15 @@ impl<'a> Parser<'a> {
         let mut cs = CoSimulation {
             model_identifier: e.req_string("modelIdentifier")?,
             needs_execution_tool: e.flag("needsExecutionTool")?,
-            can_handle_variable_communication_step_size: e.flag("canHandleVariableCommunicationStepSize")?,
+            can_handle_variable_communication_step_size: e
+                .flag("canHandleVariableCommunicationStepSize")?,
             can_interpolate_inputs: e.flag("canInterpolateInputs")?,
             max_output_derivative_order: e.opt_u32("maxOutputDerivativeOrder")?.unwrap_or(0),
             can_run_asynchronuously: e.flag("canRunAsynchronuously")?,
-            can_be_instantiated_only_once_per_process: e.flag("canBeInstantiatedOnlyOncePerProcess")?,
-            can_not_use_memory_management_functions: e.flag("canNotUseMemoryManagementFunctions")?,
+            can_be_instantiated_only_once_per_process: e
+                .flag("canBeInstantiatedOnlyOncePerProcess")?,
+            can_not_use_memory_management_functions: e
+                .flag("canNotUseMemoryManagementFunctions")?,
             can_get_and_set_fmu_state: e.flag("canGetAndSetFMUstate")?,
             can_serialize_fmu_state: e.flag("canSerializeFMUstate")?,
             provides_directional_derivative: e.flag("providesDirectionalDerivative")?,
@@ -384,13 +483,19 @@ impl<'a> Parser<'a> {
         Ok(cs)
     }
 
-    fn model_exchange(&mut self, e: &Element<'a>, empty: bool) -> Result<ModelExchange, ParseError> {
+    fn model_exchange(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<ModelExchange, ParseError> {
         let mut me = ModelExchange {
             model_identifier: e.req_string("modelIdentifier")?,
             needs_execution_tool: e.flag("needsExecutionTool")?,
             completed_integrator_step_not_needed: e.flag("completedIntegratorStepNotNeeded")?,
-            can_be_instantiated_only_once_per_process: e.flag("canBeInstantiatedOnlyOncePerProcess")?,
-            can_not_use_memory_management_functions: e.flag("canNotUseMemoryManagementFunctions")?,
+            can_be_instantiated_only_once_per_process: e
+                .flag("canBeInstantiatedOnlyOncePerProcess")?,
+            can_not_use_memory_management_functions: e
+                .flag("canNotUseMemoryManagementFunctions")?,
             can_get_and_set_fmu_state: e.flag("canGetAndSetFMUstate")?,
             can_serialize_fmu_state: e.flag("canSerializeFMUstate")?,
             provides_directional_derivative: e.flag("providesDirectionalDerivative")?,
@@ -400,17 +505,27 @@ impl<'a> Parser<'a> {
         Ok(me)
     }
 
-    fn unit_definitions(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<UnitDefinition>, ParseError> {
+    fn unit_definitions(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<Vec<UnitDefinition>, ParseError> {
         let mut units = Vec::new();
         self.children(e, empty, |p, u, empty| {
             if u.name != "Unit" {
                 return Err(unexpected(u));
             }
-            let mut unit = UnitDefinition { name: u.req_string("name")?, base_unit: None, display_units: Vec::new() };
+            let mut unit = UnitDefinition {
+                name: u.req_string("name")?,
+                base_unit: None,
+                display_units: Vec::new(),
+            };
             p.children(&u, empty, |p, c, empty| {
                 match c.name.as_str() {
                     "BaseUnit" if unit.base_unit.is_some() => {
-                        return Err(c.error(ParseErrorKind::DuplicateElement { child: c.name.clone() }))
+                        return Err(c.error(ParseErrorKind::DuplicateElement {
+                            child: c.name.clone(),
+                        }))
                     }
                     "BaseUnit" => {
                         let exp = |k: &str| c.opt_i32(k).map(|v| v.unwrap_or(0));
@@ -442,7 +557,11 @@ impl<'a> Parser<'a> {
         Ok(units)
     }
 
-    fn type_definitions(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<SimpleType>, ParseError> {
+    fn type_definitions(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<Vec<SimpleType>, ParseError> {
         let mut types = Vec::new();
         self.children(e, empty, |p, t, empty| {
             if t.name != "SimpleType" {
@@ -456,14 +575,26 @@ impl<'a> Parser<'a> {
                 kind = Some(p.simple_type_kind(c, empty)?);
                 Ok(())
             })?;
-            let kind = kind.ok_or_else(|| t.error(ParseErrorKind::MissingElement { child: "Real|Integer|Boolean|String|Enumeration" }))?;
-            types.push(SimpleType { name: t.req_string("name")?, description: t.opt_string("description"), kind });
+            let kind = kind.ok_or_else(|| {
+                t.error(ParseErrorKind::MissingElement {
+                    child: "Real|Integer|Boolean|String|Enumeration",
+                })
+            })?;
+            types.push(SimpleType {
+                name: t.req_string("name")?,
+                description: t.opt_string("description"),
+                kind,
+            });
             Ok(())
         })?;
         Ok(types)
     }
 
-    fn simple_type_kind(&mut self, c: Element<'a>, empty: bool) -> Result<SimpleTypeKind, ParseError> {
+    fn simple_type_kind(
+        &mut self,
+        c: Element<'a>,
+        empty: bool,
+    ) -> Result<SimpleTypeKind, ParseError> {
         let kind = match c.name.as_str() {
             "Real" => SimpleTypeKind::Real {
                 quantity: c.opt_string("quantity"),
@@ -475,7 +606,11 @@ impl<'a> Parser<'a> {
                 nominal: c.opt_f64("nominal")?,
                 unbounded: c.flag("unbounded")?,
             },
-            "Integer" => SimpleTypeKind::Integer { quantity: c.opt_string("quantity"), min: c.opt_i32("min")?, max: c.opt_i32("max")? },
+            "Integer" => SimpleTypeKind::Integer {
+                quantity: c.opt_string("quantity"),
+                min: c.opt_i32("min")?,
+                max: c.opt_i32("max")?,
+            },
             "Boolean" => SimpleTypeKind::Boolean,
             "String" => SimpleTypeKind::String,
             "Enumeration" => {
@@ -484,14 +619,24 @@ impl<'a> Parser<'a> {
                     if i.name != "Item" {
                         return Err(unexpected(i));
                     }
-                    let value = i.opt_i32("value")?.ok_or_else(|| i.error(ParseErrorKind::MissingAttribute).in_attribute("value"))?;
-                    items.push(EnumItem { name: i.req_string("name")?, value, description: i.opt_string("description") });
+                    let value = i.opt_i32("value")?.ok_or_else(|| {
+                        i.error(ParseErrorKind::MissingAttribute)
+                            .in_attribute("value")
+                    })?;
+                    items.push(EnumItem {
+                        name: i.req_string("name")?,
+                        value,
+                        description: i.opt_string("description"),
+                    });
                     p.leaf(&i, empty)
                 })?;
                 if items.is_empty() {
                     return Err(c.error(ParseErrorKind::MissingElement { child: "Item" }));
                 }
-                return Ok(SimpleTypeKind::Enumeration { quantity: c.opt_string("quantity"), items });
+                return Ok(SimpleTypeKind::Enumeration {
+                    quantity: c.opt_string("quantity"),
+                    items,
+                });
             }
             _ => return Err(unexpected(c)),
         };
@@ -499,26 +644,39 @@ impl<'a> Parser<'a> {
         Ok(kind)
     }
 
-    fn log_categories(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<Category>, ParseError> {
+    fn log_categories(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<Vec<Category>, ParseError> {
         let mut categories = Vec::new();
         self.children(e, empty, |p, c, empty| {
             if c.name != "Category" {
                 return Err(unexpected(c));
             }
-            categories.push(Category { name: c.req_string("name")?, description: c.opt_string("description") });
+            categories.push(Category {
+                name: c.req_string("name")?,
+                description: c.opt_string("description"),
+            });
             p.leaf(&c, empty)
         })?;
         Ok(categories)
     }
 
-    fn model_variables(&mut self, e: &Element<'a>, empty: bool) -> Result<Vec<ScalarVariable>, ParseError> {
+    fn model_variables(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<Vec<ScalarVariable>, ParseError> {
         let mut vars = Vec::new();
         self.children(e, empty, |p, v, empty| {
             if v.name != "ScalarVariable" {
                 return Err(unexpected(v));
             }
             if vars.len() == MAX_VARIABLES {
-                return Err(v.error(ParseErrorKind::Xml(format!("more than {MAX_VARIABLES} ScalarVariable elements, this reader's limit"))));
+                return Err(v.error(ParseErrorKind::Xml(format!(
+                    "more than {MAX_VARIABLES} ScalarVariable elements, this reader's limit"
+                ))));
             }
             vars.push(p.scalar_variable(v, empty)?);
             Ok(())
@@ -526,7 +684,11 @@ impl<'a> Parser<'a> {
         Ok(vars)
     }
 
-    fn scalar_variable(&mut self, v: Element<'a>, empty: bool) -> Result<ScalarVariable, ParseError> {
+    fn scalar_variable(
+        &mut self,
+        v: Element<'a>,
+        empty: bool,
+    ) -> Result<ScalarVariable, ParseError> {
         let name = v.req_string("name")?;
         // Errors inside the variable name it (built only on the error path).
         let named = |mut err: ParseError| {
@@ -539,15 +701,25 @@ impl<'a> Parser<'a> {
         };
         let value_reference = v.req_u32("valueReference").map_err(named)?;
         let causality = v
-            .opt_enum("causality", "parameter, calculatedParameter, input, output, local or independent")
+            .opt_enum(
+                "causality",
+                "parameter, calculatedParameter, input, output, local or independent",
+            )
             .map_err(named)?
             .unwrap_or_default();
         let variability = v
-            .opt_enum("variability", "constant, fixed, tunable, discrete or continuous")
+            .opt_enum(
+                "variability",
+                "constant, fixed, tunable, discrete or continuous",
+            )
             .map_err(named)?
             .unwrap_or_default();
-        let initial = v.opt_enum("initial", "exact, approx or calculated").map_err(named)?;
-        let multiple_set = v.opt_bool("canHandleMultipleSetPerTimeInstant").map_err(named)?;
+        let initial = v
+            .opt_enum("initial", "exact, approx or calculated")
+            .map_err(named)?;
+        let multiple_set = v
+            .opt_bool("canHandleMultipleSetPerTimeInstant")
+            .map_err(named)?;
         let mut kind = None;
         let mut annotations = false;
         self.children(&v, empty, |p, c, empty| {
@@ -562,7 +734,11 @@ impl<'a> Parser<'a> {
             Ok(())
         })
         .map_err(named)?;
-        let kind = kind.ok_or_else(|| named(v.error(ParseErrorKind::MissingElement { child: "Real|Integer|Boolean|String|Enumeration" })))?;
+        let kind = kind.ok_or_else(|| {
+            named(v.error(ParseErrorKind::MissingElement {
+                child: "Real|Integer|Boolean|String|Enumeration",
+            }))
+        })?;
         Ok(ScalarVariable {
             name,
             value_reference,
@@ -598,8 +774,14 @@ impl<'a> Parser<'a> {
                 max: c.opt_i32("max")?,
                 start: c.opt_i32("start")?,
             }),
-            "Boolean" => VariableKind::Boolean { declared_type: c.opt_string("declaredType"), start: c.opt_bool("start")? },
-            "String" => VariableKind::String { declared_type: c.opt_string("declaredType"), start: c.opt_string("start") },
+            "Boolean" => VariableKind::Boolean {
+                declared_type: c.opt_string("declaredType"),
+                start: c.opt_bool("start")?,
+            },
+            "String" => VariableKind::String {
+                declared_type: c.opt_string("declaredType"),
+                start: c.opt_string("start"),
+            },
             "Enumeration" => VariableKind::Enumeration(EnumerationAttributes {
                 declared_type: c.req_string("declaredType")?,
                 quantity: c.opt_string("quantity"),
@@ -613,12 +795,18 @@ impl<'a> Parser<'a> {
         Ok(kind)
     }
 
-    fn model_structure(&mut self, e: &Element<'a>, empty: bool) -> Result<ModelStructure, ParseError> {
+    fn model_structure(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+    ) -> Result<ModelStructure, ParseError> {
         let mut ms = ModelStructure::default();
         let mut seen: Vec<String> = Vec::new();
         self.children(e, empty, |p, list, empty| {
             if seen.contains(&list.name) {
-                return Err(list.error(ParseErrorKind::DuplicateElement { child: list.name.clone() }));
+                return Err(list.error(ParseErrorKind::DuplicateElement {
+                    child: list.name.clone(),
+                }));
             }
             seen.push(list.name.clone());
             let target = match list.name.as_str() {
@@ -633,11 +821,19 @@ impl<'a> Parser<'a> {
                 }
                 target.push(Unknown {
                     index: u.req_u32("index")?,
-                    dependencies: u.typed("dependencies", "a space-separated list of variable indices", parse_u32_list)?,
+                    dependencies: u.typed(
+                        "dependencies",
+                        "a space-separated list of variable indices",
+                        parse_u32_list,
+                    )?,
                     dependencies_kind: u.typed(
                         "dependenciesKind",
                         "a space-separated list of dependent, constant, fixed, tunable, discrete",
-                        |s| s.split_ascii_whitespace().map(enum_value::<DependencyKind>).collect(),
+                        |s| {
+                            s.split_ascii_whitespace()
+                                .map(enum_value::<DependencyKind>)
+                                .collect()
+                        },
                     )?,
                 });
                 p.leaf(&u, empty)

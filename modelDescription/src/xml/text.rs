@@ -17,7 +17,9 @@ pub(crate) fn parse_double(s: &str) -> Option<f64> {
         "NaN" => return Some(f64::NAN),
         _ => {}
     }
-    let lexical = !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
+    let lexical = !s.is_empty()
+        && s.bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
     if !lexical {
         return None;
     }
@@ -120,14 +122,25 @@ mod tests {
         assert_eq!(parse_double("1."), Some(1.0));
         assert_eq!(parse_double("-INF"), Some(f64::NEG_INFINITY));
         assert!(parse_double("NaN").is_some_and(f64::is_nan));
-        for bad in ["", "inf", "nan", "infinity", "1,5", "0x10", "1_0", "abc", "."] {
+        for bad in [
+            "", "inf", "nan", "infinity", "1,5", "0x10", "1_0", "abc", ".",
+        ] {
             assert_eq!(parse_double(bad), None, "{bad:?} must be rejected");
         }
     }
 
     #[test]
     fn doubles_round_trip_bit_exactly() {
-        for x in [0.1, -0.0, 1e-320, f64::MAX, f64::MIN_POSITIVE, 1.0 / 3.0, 6.02214076e23, -9.81] {
+        for x in [
+            0.1,
+            -0.0,
+            1e-320,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            1.0 / 3.0,
+            6.02214076e23,
+            -9.81,
+        ] {
             let back = parse_double(&format_double(x)).unwrap();
             assert_eq!(back.to_bits(), x.to_bits(), "{x:?}");
         }

@@ -10,8 +10,12 @@ use crate::xml::text::{escape_attribute_into, format_double};
 
 /// Writes a complete model description.
 pub(crate) fn write(md: &ModelDescription) -> String {
-    let mut w = Writer { out: String::with_capacity(256 + 320 * md.model_variables.len()), depth: 0 };
-    w.out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut w = Writer {
+        out: String::with_capacity(256 + 320 * md.model_variables.len()),
+        depth: 0,
+    };
+    w.out
+        .push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let mut root = w.open("fmiModelDescription");
     root.str("fmiVersion", &md.fmi_version)
         .str("modelName", &md.model_name)
@@ -33,29 +37,53 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         let mut t = w.open("ModelExchange");
         t.str("modelIdentifier", &me.model_identifier)
             .flag("needsExecutionTool", me.needs_execution_tool)
-            .flag("completedIntegratorStepNotNeeded", me.completed_integrator_step_not_needed)
-            .flag("canBeInstantiatedOnlyOncePerProcess", me.can_be_instantiated_only_once_per_process)
-            .flag("canNotUseMemoryManagementFunctions", me.can_not_use_memory_management_functions)
+            .flag(
+                "completedIntegratorStepNotNeeded",
+                me.completed_integrator_step_not_needed,
+            )
+            .flag(
+                "canBeInstantiatedOnlyOncePerProcess",
+                me.can_be_instantiated_only_once_per_process,
+            )
+            .flag(
+                "canNotUseMemoryManagementFunctions",
+                me.can_not_use_memory_management_functions,
+            )
             .flag("canGetAndSetFMUstate", me.can_get_and_set_fmu_state)
             .flag("canSerializeFMUstate", me.can_serialize_fmu_state)
-            .flag("providesDirectionalDerivative", me.provides_directional_derivative);
+            .flag(
+                "providesDirectionalDerivative",
+                me.provides_directional_derivative,
+            );
         source_files(t, "ModelExchange", &me.source_files);
     }
     if let Some(cs) = &md.co_simulation {
         let mut t = w.open("CoSimulation");
         t.str("modelIdentifier", &cs.model_identifier)
             .flag("needsExecutionTool", cs.needs_execution_tool)
-            .flag("canHandleVariableCommunicationStepSize", cs.can_handle_variable_communication_step_size)
+            .flag(
+                "canHandleVariableCommunicationStepSize",
+                cs.can_handle_variable_communication_step_size,
+            )
             .flag("canInterpolateInputs", cs.can_interpolate_inputs);
         if cs.max_output_derivative_order != 0 {
             t.u32("maxOutputDerivativeOrder", cs.max_output_derivative_order);
         }
         t.flag("canRunAsynchronuously", cs.can_run_asynchronuously)
-            .flag("canBeInstantiatedOnlyOncePerProcess", cs.can_be_instantiated_only_once_per_process)
-            .flag("canNotUseMemoryManagementFunctions", cs.can_not_use_memory_management_functions)
+            .flag(
+                "canBeInstantiatedOnlyOncePerProcess",
+                cs.can_be_instantiated_only_once_per_process,
+            )
+            .flag(
+                "canNotUseMemoryManagementFunctions",
+                cs.can_not_use_memory_management_functions,
+            )
             .flag("canGetAndSetFMUstate", cs.can_get_and_set_fmu_state)
             .flag("canSerializeFMUstate", cs.can_serialize_fmu_state)
-            .flag("providesDirectionalDerivative", cs.provides_directional_derivative);
+            .flag(
+                "providesDirectionalDerivative",
+                cs.provides_directional_derivative,
+            );
         source_files(t, "CoSimulation", &cs.source_files);
     }
 
@@ -76,7 +104,10 @@ pub(crate) fn write(md: &ModelDescription) -> String {
     if !md.log_categories.is_empty() {
         w.open("LogCategories").start();
         for c in &md.log_categories {
-            w.open("Category").str("name", &c.name).opt_str("description", &c.description).empty();
+            w.open("Category")
+                .str("name", &c.name)
+                .opt_str("description", &c.description)
+                .empty();
         }
         w.close("LogCategories");
     }
@@ -105,7 +136,11 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         w.open("ModelStructure").empty();
     } else {
         w.open("ModelStructure").start();
-        for (name, list) in [("Outputs", &ms.outputs), ("Derivatives", &ms.derivatives), ("InitialUnknowns", &ms.initial_unknowns)] {
+        for (name, list) in [
+            ("Outputs", &ms.outputs),
+            ("Derivatives", &ms.derivatives),
+            ("InitialUnknowns", &ms.initial_unknowns),
+        ] {
             if !list.is_empty() {
                 w.open(name).start();
                 for u in list {
@@ -145,7 +180,16 @@ fn unit_definition(w: &mut Writer, unit: &UnitDefinition) {
     t.start();
     if let Some(b) = &unit.base_unit {
         let mut t = w.open("BaseUnit");
-        for (k, v) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("A", b.a), ("K", b.k), ("mol", b.mol), ("cd", b.cd), ("rad", b.rad)] {
+        for (k, v) in [
+            ("kg", b.kg),
+            ("m", b.m),
+            ("s", b.s),
+            ("A", b.a),
+            ("K", b.k),
+            ("mol", b.mol),
+            ("cd", b.cd),
+            ("rad", b.rad),
+        ] {
             if v != 0 {
                 t.i32(k, v);
             }
@@ -173,9 +217,21 @@ fn unit_definition(w: &mut Writer, unit: &UnitDefinition) {
 }
 
 fn simple_type(w: &mut Writer, t: &SimpleType) {
-    w.open("SimpleType").str("name", &t.name).opt_str("description", &t.description).start();
+    w.open("SimpleType")
+        .str("name", &t.name)
+        .opt_str("description", &t.description)
+        .start();
     match &t.kind {
-        SimpleTypeKind::Real { quantity, unit, display_unit, relative_quantity, min, max, nominal, unbounded } => {
+        SimpleTypeKind::Real {
+            quantity,
+            unit,
+            display_unit,
+            relative_quantity,
+            min,
+            max,
+            nominal,
+            unbounded,
+        } => {
             w.open("Real")
                 .opt_str("quantity", quantity)
                 .opt_str("unit", unit)
@@ -188,14 +244,22 @@ fn simple_type(w: &mut Writer, t: &SimpleType) {
                 .empty();
         }
         SimpleTypeKind::Integer { quantity, min, max } => {
-            w.open("Integer").opt_str("quantity", quantity).opt_i32("min", *min).opt_i32("max", *max).empty();
+            w.open("Integer")
+                .opt_str("quantity", quantity)
+                .opt_i32("min", *min)
+                .opt_i32("max", *max)
+                .empty();
         }
         SimpleTypeKind::Boolean => w.open("Boolean").empty(),
         SimpleTypeKind::String => w.open("String").empty(),
         SimpleTypeKind::Enumeration { quantity, items } => {
             w.open("Enumeration").opt_str("quantity", quantity).start();
             for item in items {
-                w.open("Item").str("name", &item.name).i32("value", item.value).opt_str("description", &item.description).empty();
+                w.open("Item")
+                    .str("name", &item.name)
+                    .i32("value", item.value)
+                    .opt_str("description", &item.description)
+                    .empty();
             }
             w.close("Enumeration");
         }
@@ -243,7 +307,10 @@ fn scalar_variable(w: &mut Writer, v: &ScalarVariable) {
                 .opt_i32("start", a.start)
                 .empty();
         }
-        VariableKind::Boolean { declared_type, start } => {
+        VariableKind::Boolean {
+            declared_type,
+            start,
+        } => {
             let mut t = w.open("Boolean");
             t.opt_str("declaredType", declared_type);
             if let Some(s) = start {
@@ -251,8 +318,14 @@ fn scalar_variable(w: &mut Writer, v: &ScalarVariable) {
             }
             t.empty();
         }
-        VariableKind::String { declared_type, start } => {
-            w.open("String").opt_str("declaredType", declared_type).opt_str("start", start).empty();
+        VariableKind::String {
+            declared_type,
+            start,
+        } => {
+            w.open("String")
+                .opt_str("declaredType", declared_type)
+                .opt_str("start", start)
+                .empty();
         }
         VariableKind::Enumeration(a) => {
             w.open("Enumeration")

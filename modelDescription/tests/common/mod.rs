@@ -10,7 +10,10 @@ pub fn data(name: &str) -> String {
 }
 
 pub fn real(start: Option<f64>) -> VariableKind {
-    VariableKind::Real(RealAttributes { start, ..Default::default() })
+    VariableKind::Real(RealAttributes {
+        start,
+        ..Default::default()
+    })
 }
 
 /// A valid, minimal Co-Simulation description around `vars`, with a unit "1" declared and
@@ -19,8 +22,15 @@ pub fn around(vars: Vec<ScalarVariable>) -> ModelDescription {
     let mut md = ModelDescription {
         model_name: "test".into(),
         guid: "{00000000-0000-0000-0000-000000000001}".into(),
-        co_simulation: Some(CoSimulation { model_identifier: "test".into(), ..Default::default() }),
-        unit_definitions: vec![UnitDefinition { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![] }],
+        co_simulation: Some(CoSimulation {
+            model_identifier: "test".into(),
+            ..Default::default()
+        }),
+        unit_definitions: vec![UnitDefinition {
+            name: "1".into(),
+            base_unit: Some(BaseUnit::default()),
+            display_units: vec![],
+        }],
         model_variables: vars,
         ..Default::default()
     };
@@ -50,41 +60,107 @@ pub fn rich_description() -> ModelDescription {
         SimpleType {
             name: "Count".into(),
             description: None,
-            kind: SimpleTypeKind::Integer { quantity: Some("Count".into()), min: Some(i32::MIN), max: Some(i32::MAX) },
+            kind: SimpleTypeKind::Integer {
+                quantity: Some("Count".into()),
+                min: Some(i32::MIN),
+                max: Some(i32::MAX),
+            },
         },
-        SimpleType { name: "Switch".into(), description: None, kind: SimpleTypeKind::Boolean },
-        SimpleType { name: "Label".into(), description: Some("text".into()), kind: SimpleTypeKind::String },
+        SimpleType {
+            name: "Switch".into(),
+            description: None,
+            kind: SimpleTypeKind::Boolean,
+        },
+        SimpleType {
+            name: "Label".into(),
+            description: Some("text".into()),
+            kind: SimpleTypeKind::String,
+        },
         SimpleType {
             name: "Mode".into(),
             description: None,
             kind: SimpleTypeKind::Enumeration {
                 quantity: Some("Mode".into()),
                 items: vec![
-                    EnumItem { name: "off".into(), value: -1, description: Some("switched off".into()) },
-                    EnumItem { name: "on".into(), value: 1, description: None },
+                    EnumItem {
+                        name: "off".into(),
+                        value: -1,
+                        description: Some("switched off".into()),
+                    },
+                    EnumItem {
+                        name: "on".into(),
+                        value: 1,
+                        description: None,
+                    },
                 ],
             },
         },
     ];
     let units = vec![
-        UnitDefinition { name: "s".into(), base_unit: Some(BaseUnit { s: 1, ..Default::default() }), display_units: vec![] },
+        UnitDefinition {
+            name: "s".into(),
+            base_unit: Some(BaseUnit {
+                s: 1,
+                ..Default::default()
+            }),
+            display_units: vec![],
+        },
         UnitDefinition {
             name: "N".into(),
-            base_unit: Some(BaseUnit { kg: 1, m: 1, s: -2, ..Default::default() }),
-            display_units: vec![DisplayUnit { name: "kN".into(), factor: 0.001, offset: 0.0 }],
+            base_unit: Some(BaseUnit {
+                kg: 1,
+                m: 1,
+                s: -2,
+                ..Default::default()
+            }),
+            display_units: vec![DisplayUnit {
+                name: "kN".into(),
+                factor: 0.001,
+                offset: 0.0,
+            }],
         },
         UnitDefinition {
             name: "weird".into(),
-            base_unit: Some(BaseUnit { kg: -1, m: 2, s: 3, a: -4, k: 5, mol: -6, cd: 7, rad: -8, factor: 0.1 + 0.2, offset: -273.15 }),
-            display_units: vec![DisplayUnit { name: "w&<>\"".into(), factor: 3.0, offset: 1e-300 }],
+            base_unit: Some(BaseUnit {
+                kg: -1,
+                m: 2,
+                s: 3,
+                a: -4,
+                k: 5,
+                mol: -6,
+                cd: 7,
+                rad: -8,
+                factor: 0.1 + 0.2,
+                offset: -273.15,
+            }),
+            display_units: vec![DisplayUnit {
+                name: "w&<>\"".into(),
+                factor: 3.0,
+                offset: 1e-300,
+            }],
         },
-        UnitDefinition { name: "empty".into(), base_unit: None, display_units: vec![] },
-        UnitDefinition { name: "1".into(), base_unit: Some(BaseUnit::default()), display_units: vec![DisplayUnit::new("%")] },
+        UnitDefinition {
+            name: "empty".into(),
+            base_unit: None,
+            display_units: vec![],
+        },
+        UnitDefinition {
+            name: "1".into(),
+            base_unit: Some(BaseUnit::default()),
+            display_units: vec![DisplayUnit::new("%")],
+        },
     ];
     let vars = vec![
-        ScalarVariable::new("time", 0, VariableKind::Real(RealAttributes { unit: Some("s".into()), ..Default::default() }))
-            .with(Causality::Independent, Variability::Continuous)
-            .with_description("time\twith\ttabs"),
+        ScalarVariable::new(
+            "time",
+            0,
+            VariableKind::Real(RealAttributes {
+                unit: Some("s".into()),
+                ..Default::default()
+            }),
+        )
+        .with(Causality::Independent, Variability::Continuous)
+        .with_description("time\twith\ttabs"),
         ScalarVariable::new(
             "Fx[1,12]",
             1,
@@ -105,16 +181,25 @@ pub fn rich_description() -> ModelDescription {
         )
         .with(Causality::Input, Variability::Continuous)
         .with_description("load on panel <1,12> & \"friends\"\nsecond line\r\nthird"),
-        ScalarVariable::new("x", 2, real(Some(-0.0))).with(Causality::Output, Variability::Continuous).with_initial(Some(Initial::Exact)),
+        ScalarVariable::new("x", 2, real(Some(-0.0)))
+            .with(Causality::Output, Variability::Continuous)
+            .with_initial(Some(Initial::Exact)),
         ScalarVariable::new(
             "der(x)",
             3,
-            VariableKind::Real(RealAttributes { derivative: Some(3), reinit: true, ..Default::default() }),
+            VariableKind::Real(RealAttributes {
+                derivative: Some(3),
+                reinit: true,
+                ..Default::default()
+            }),
         )
         .with(Causality::Local, Variability::Continuous)
         .with_initial(Some(Initial::Calculated)),
-        ScalarVariable::new("wing.semi_span", 4, real(Some(7.71))).with(Causality::Parameter, Variability::Fixed),
-        ScalarVariable::new("c", 5, real(Some(f64::MIN_POSITIVE))).with(Causality::CalculatedParameter, Variability::Tunable).with_initial(Some(Initial::Approx)),
+        ScalarVariable::new("wing.semi_span", 4, real(Some(7.71)))
+            .with(Causality::Parameter, Variability::Fixed),
+        ScalarVariable::new("c", 5, real(Some(f64::MIN_POSITIVE)))
+            .with(Causality::CalculatedParameter, Variability::Tunable)
+            .with_initial(Some(Initial::Approx)),
         ScalarVariable::new(
             "n",
             0,
@@ -130,15 +215,43 @@ pub fn rich_description() -> ModelDescription {
         .with_initial(Some(Initial::Exact)),
         ScalarVariable {
             can_handle_multiple_set_per_time_instant: Some(true),
-            ..ScalarVariable::new("on", 0, VariableKind::Boolean { declared_type: Some("Switch".into()), start: Some(true) })
-                .with(Causality::Input, Variability::Discrete)
+            ..ScalarVariable::new(
+                "on",
+                0,
+                VariableKind::Boolean {
+                    declared_type: Some("Switch".into()),
+                    start: Some(true),
+                },
+            )
+            .with(Causality::Input, Variability::Discrete)
         },
-        ScalarVariable::new("off", 1, VariableKind::Boolean { declared_type: None, start: None })
-            .with(Causality::Output, Variability::Discrete),
-        ScalarVariable::new("label", 0, VariableKind::String { declared_type: Some("Label".into()), start: Some("a <b> & 'c' \"d\" ü €".into()) })
-            .with(Causality::Parameter, Variability::Fixed),
-        ScalarVariable::new("empty", 1, VariableKind::String { declared_type: None, start: Some(String::new()) })
-            .with(Causality::Local, Variability::Constant),
+        ScalarVariable::new(
+            "off",
+            1,
+            VariableKind::Boolean {
+                declared_type: None,
+                start: None,
+            },
+        )
+        .with(Causality::Output, Variability::Discrete),
+        ScalarVariable::new(
+            "label",
+            0,
+            VariableKind::String {
+                declared_type: Some("Label".into()),
+                start: Some("a <b> & 'c' \"d\" ü €".into()),
+            },
+        )
+        .with(Causality::Parameter, Variability::Fixed),
+        ScalarVariable::new(
+            "empty",
+            1,
+            VariableKind::String {
+                declared_type: None,
+                start: Some(String::new()),
+            },
+        )
+        .with(Causality::Local, Variability::Constant),
         ScalarVariable::new(
             "mode",
             1,
@@ -151,7 +264,9 @@ pub fn rich_description() -> ModelDescription {
             }),
         )
         .with(Causality::Input, Variability::Discrete),
-        ScalarVariable::new("y", 6, real(None)).with(Causality::Output, Variability::Discrete).with_initial(Some(Initial::Calculated)),
+        ScalarVariable::new("y", 6, real(None))
+            .with(Causality::Output, Variability::Discrete)
+            .with_initial(Some(Initial::Calculated)),
     ];
     let mut md = ModelDescription {
         fmi_version: "2.0".into(),
@@ -194,10 +309,21 @@ pub fn rich_description() -> ModelDescription {
         unit_definitions: units,
         type_definitions: types,
         log_categories: vec![
-            Category { name: "logEvents".into(), description: Some("events".into()) },
-            Category { name: "logAll".into(), description: None },
+            Category {
+                name: "logEvents".into(),
+                description: Some("events".into()),
+            },
+            Category {
+                name: "logAll".into(),
+                description: None,
+            },
         ],
-        default_experiment: Some(DefaultExperiment { start_time: Some(0.0), stop_time: Some(1.0), tolerance: Some(1e-8), step_size: Some(0.01) }),
+        default_experiment: Some(DefaultExperiment {
+            start_time: Some(0.0),
+            stop_time: Some(1.0),
+            tolerance: Some(1e-8),
+            step_size: Some(0.01),
+        }),
         model_variables: vars,
         model_structure: ModelStructure::default(),
     };
@@ -206,7 +332,8 @@ pub fn rich_description() -> ModelDescription {
     md.model_structure.outputs[0].dependencies = Some(vec![]);
     md.model_structure.outputs[0].dependencies_kind = Some(vec![]);
     md.model_structure.outputs[1].dependencies = Some(vec![2, 8]);
-    md.model_structure.outputs[1].dependencies_kind = Some(vec![DependencyKind::Dependent, DependencyKind::Discrete]);
+    md.model_structure.outputs[1].dependencies_kind =
+        Some(vec![DependencyKind::Dependent, DependencyKind::Discrete]);
     md.model_structure.derivatives[0].dependencies = Some(vec![2, 3, 5, 6, 7]);
     md.model_structure.derivatives[0].dependencies_kind = Some(vec![
         DependencyKind::Dependent,
@@ -242,7 +369,11 @@ impl Rng {
     /// Any finite f64 (random bits), or a "nice" decimal.
     pub fn finite(&mut self) -> f64 {
         loop {
-            let x = if self.chance(50) { f64::from_bits(self.next()) } else { (self.below(2_000_001) as f64 - 1e6) / 1e3 };
+            let x = if self.chance(50) {
+                f64::from_bits(self.next())
+            } else {
+                (self.below(2_000_001) as f64 - 1e6) / 1e3
+            };
             if x.is_finite() {
                 return x;
             }
@@ -251,8 +382,13 @@ impl Rng {
 
     /// A string drawn from characters that need escaping, non-ASCII and whitespace.
     pub fn text(&mut self) -> String {
-        const ALPHABET: &[char] = &['a', 'Z', '0', ' ', '<', '>', '&', '"', '\'', '\n', '\t', '\r', 'é', '€', '😀', ';', '#', '[', ']'];
+        const ALPHABET: &[char] = &[
+            'a', 'Z', '0', ' ', '<', '>', '&', '"', '\'', '\n', '\t', '\r', 'é', '€', '😀', ';',
+            '#', '[', ']',
+        ];
         let n = self.below(12) as usize;
-        (0..n).map(|_| ALPHABET[self.below(ALPHABET.len() as u64) as usize]).collect()
+        (0..n)
+            .map(|_| ALPHABET[self.below(ALPHABET.len() as u64) as usize])
+            .collect()
     }
 }

@@ -2,7 +2,7 @@
 //! ([`SettingsVars`]): the `wing.*` geometry (`wing::fmi::WingParams`), the wing-box layout
 //! `box.*`, `material.*`, `mesh.*` ([`BoxVars`]), the time integration `rayleigh_alpha`,
 //! `rayleigh_beta`, `start_at_rest`, `time_step` and `tangents`, with the reference values
-//! (DESIGN.md section 4) and the units' shared meanings.
+//! (docs/design.md section 4) and the units' shared meanings.
 
 use crate::config::{Material, Settings, Start, WingBoxConfig};
 use fmi_export::{BooleanRef, IntegerRef, Kind, RealRef, TableBuilder, UnitError, Values};

@@ -11,7 +11,10 @@ use std::io::Write;
 use wing::panel_var;
 
 fn row(out: &mut impl Write, t: f64, l: &Loads, tangents: &[&Loads]) {
-    let mut s = format!("{t:?},{:?},{:?},{:?},{:?}", l.lift, l.cl, l.root_bending_moment, l.gust_velocity_root_le);
+    let mut s = format!(
+        "{t:?},{:?},{:?},{:?},{:?}",
+        l.lift, l.cl, l.root_bending_moment, l.gust_velocity_root_le
+    );
     for comp in [&l.fx, &l.fy, &l.fz] {
         for v in comp.iter() {
             s.push_str(&format!(",{v:?}"));
@@ -24,7 +27,10 @@ fn row(out: &mut impl Write, t: f64, l: &Loads, tangents: &[&Loads]) {
 }
 
 fn main() {
-    let a: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("numeric arguments")).collect();
+    let a: Vec<f64> = std::env::args()
+        .skip(1)
+        .map(|s| s.parse().expect("numeric arguments"))
+        .collect();
     let mut cfg = AeroConfig::reference();
     if a.len() >= 3 {
         cfg.v_inf = a[0];

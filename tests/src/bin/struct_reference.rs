@@ -8,13 +8,28 @@ use fmu_struct::model::{PanelLoads, SolverKind, StructConfig, StructModel, Struc
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let fz: f64 = a.first().map(|s| s.parse().expect("a number")).unwrap_or(100.0);
+    let fz: f64 = a
+        .first()
+        .map(|s| s.parse().expect("a number"))
+        .unwrap_or(100.0);
     let modes: usize = a.get(1).map(|s| s.parse().expect("a count")).unwrap_or(0);
-    let cfg = StructConfig { solver: if modes == 0 { SolverKind::Full } else { SolverKind::Modal { modes } }, ..StructConfig::default() };
+    let cfg = StructConfig {
+        solver: if modes == 0 {
+            SolverKind::Full
+        } else {
+            SolverKind::Modal { modes }
+        },
+        ..StructConfig::default()
+    };
     let n = cfg.nc * cfg.ns;
     let mut model = StructModel::new(cfg).unwrap_or_else(|e| panic!("{e}"));
-    let loads = PanelLoads { fz: vec![fz; n], ..PanelLoads::zeros(n) };
-    model.initialize(&loads, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let loads = PanelLoads {
+        fz: vec![fz; n],
+        ..PanelLoads::zeros(n)
+    };
+    model
+        .initialize(&loads, &[])
+        .unwrap_or_else(|e| panic!("{e}"));
     let o = model.outputs();
     println!("{:?} {:?} {:?}", o.tip_dz, o.strain_energy, model.mass());
 }

@@ -51,11 +51,18 @@ impl WorkerCommand {
             args.push("--study".into());
             args.push(s.display().to_string());
         }
-        WorkerCommand { program: program.to_path_buf(), args }
+        WorkerCommand {
+            program: program.to_path_buf(),
+            args,
+        }
     }
 
     fn describe(&self) -> String {
-        format!("{} {} (isolated worker)", self.program.display(), self.args.join(" "))
+        format!(
+            "{} {} (isolated worker)",
+            self.program.display(),
+            self.args.join(" ")
+        )
     }
 }
 
@@ -83,14 +90,18 @@ impl Worker {
             let mut r = BufReader::new(stdout);
             loop {
                 let mut buf = Vec::new();
-                match (&mut r).take(MAX_REPLY_BYTES + 1).read_until(b'\n', &mut buf) {
+                match (&mut r)
+                    .take(MAX_REPLY_BYTES + 1)
+                    .read_until(b'\n', &mut buf)
+                {
                     Ok(0) => return,
                     Ok(n) if n as u64 > MAX_REPLY_BYTES => {
                         let _ = tx.send(Err(format!("reply longer than {MAX_REPLY_BYTES} bytes")));
                         return;
                     }
                     Ok(_) => {
-                        let line = String::from_utf8(buf).map_err(|_| "reply is not UTF-8".to_string());
+                        let line =
+                            String::from_utf8(buf).map_err(|_| "reply is not UTF-8".to_string());
                         if tx.send(line).is_err() {
                             return;
                         }
@@ -115,21 +126,31 @@ impl Worker {
                     t.push('\n');
                     if t.len() > 4 * STDERR_TAIL {
                         let cut = t.len() - STDERR_TAIL;
-                        let cut = (cut..t.len()).find(|&i| t.is_char_boundary(i)).unwrap_or(t.len());
+                        let cut = (cut..t.len())
+                            .find(|&i| t.is_char_boundary(i))
+                            .unwrap_or(t.len());
                         t.drain(..cut);
                     }
                 }
             }
         });
         let stdin = child.stdin.take();
-        Ok(Worker { child, stdin, lines, stderr: tail })
+        Ok(Worker {
+            child,
+            stdin,
+            lines,
+            stderr: tail,
+        })
     }
 
     /// Waits for the next line, up to `timeout` (None: forever).
     fn next_line(&self, timeout: Option<Duration>) -> Result<String, Failure> {
         let r = match timeout {
             Some(t) => self.lines.recv_timeout(t),
-            None => self.lines.recv().map_err(|_| RecvTimeoutError::Disconnected),
+            None => self
+                .lines
+                .recv()
+                .map_err(|_| RecvTimeoutError::Disconnected),
         };
         match r {
             Ok(Ok(line)) => Ok(line),
@@ -148,12 +169,18 @@ impl Worker {
         let status = self.child.wait();
         // Give the stderr forwarder a moment to drain the last messages.
         std::thread::sleep(Duration::from_millis(20));
-        let tail = self.stderr.lock().map(|t| t.trim().to_string()).unwrap_or_default();
+        let tail = self
+            .stderr
+            .lock()
+            .map(|t| t.trim().to_string())
+            .unwrap_or_default();
         let tail = if tail.is_empty() {
             String::new()
         } else {
             let start = tail.len().saturating_sub(STDERR_TAIL);
-            let start = (start..tail.len()).find(|&i| tail.is_char_boundary(i)).unwrap_or(0);
+            let start = (start..tail.len())
+                .find(|&i| tail.is_char_boundary(i))
+                .unwrap_or(0);
             format!("; its last messages: {:?}", &tail[start..])
         };
         let how = match status {
@@ -235,20 +262,44 @@ impl IsolatedModel {
     /// Starts one worker with `command`, learns the model from its hello, and prepares a
     /// pool of up to `workers` processes (0 = one per core). Each run may take at most
     /// `run_timeout` (None: no limit).
-    pub fn spawn(command: WorkerCommand, workers: usize, run_timeout: Option<Duration>) -> Result<IsolatedModel, UqError> {
-        let size = if workers == 0 { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) } else { workers };
+    pub fn spawn(
+        command: WorkerCommand,
+        workers: usize,
+        run_timeout: Option<Duration>,
+    ) -> Result<IsolatedModel, UqError> {
+        let size = if workers == 0 {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        } else {
+            workers
+        };
         if let Some(t) = run_timeout {
             if t.is_zero() {
-                return Err(UqError::setting("--run-timeout", t.as_secs_f64(), "must be positive"));
+                return Err(UqError::setting(
+                    "--run-timeout",
+                    t.as_secs_f64(),
+                    "must be positive",
+                ));
             }
         }
         let what = command.describe();
-        let fail = |reason: String| UqError::Model(ModelError::Command { command: what.clone(), reason });
+        let fail = |reason: String| {
+            UqError::Model(ModelError::Command {
+                command: what.clone(),
+                reason,
+            })
+        };
         let worker = Worker::spawn(&command).map_err(fail)?;
         let hello = match worker.next_line(Some(Duration::from_secs_f64(HELLO_TIMEOUT_S))) {
             Ok(line) => match serde_json::from_str::<Hello>(&line) {
                 Ok(h) if h.gust_uq_worker == 1 => h,
-                _ => return Err(fail(format!("did not greet with a gust-uq worker hello: {}", line.trim()))),
+                _ => {
+                    return Err(fail(format!(
+                        "did not greet with a gust-uq worker hello: {}",
+                        line.trim()
+                    )))
+                }
             },
             Err(f) => {
                 let how = worker.finish(&f);
@@ -260,9 +311,16 @@ impl IsolatedModel {
             hello,
             size,
             timeout: run_timeout,
-            pool: Mutex::new(Pool { idle: vec![worker], live: 1, next_id: 1 }),
+            pool: Mutex::new(Pool {
+                idle: vec![worker],
+                live: 1,
+                next_id: 1,
+            }),
             freed: Condvar::new(),
-            counts: Mutex::new(IsolationCounts { started: 1, ..Default::default() }),
+            counts: Mutex::new(IsolationCounts {
+                started: 1,
+                ..Default::default()
+            }),
         })
     }
 
@@ -272,12 +330,18 @@ impl IsolatedModel {
     }
 
     fn error(&self, reason: String) -> ModelError {
-        ModelError::Command { command: self.command.describe(), reason }
+        ModelError::Command {
+            command: self.command.describe(),
+            reason,
+        }
     }
 
     /// Takes an idle worker, starts a new one if the pool has room, or waits.
     fn checkout(&self) -> Result<(Worker, u64), ModelError> {
-        let mut pool = self.pool.lock().map_err(|_| self.error("worker pool poisoned".into()))?;
+        let mut pool = self
+            .pool
+            .lock()
+            .map_err(|_| self.error("worker pool poisoned".into()))?;
         loop {
             pool.next_id += 1;
             let id = pool.next_id;
@@ -294,7 +358,10 @@ impl IsolatedModel {
                     self.freed.notify_one();
                 });
             }
-            pool = self.freed.wait(pool).map_err(|_| self.error("worker pool poisoned".into()))?;
+            pool = self
+                .freed
+                .wait(pool)
+                .map_err(|_| self.error("worker pool poisoned".into()))?;
         }
     }
 
@@ -304,10 +371,15 @@ impl IsolatedModel {
             c.started += 1;
         }
         match w.next_line(Some(Duration::from_secs_f64(HELLO_TIMEOUT_S))) {
-            Ok(line) if serde_json::from_str::<Hello>(&line).ok().as_ref() == Some(&self.hello) => Ok(w),
+            Ok(line) if serde_json::from_str::<Hello>(&line).ok().as_ref() == Some(&self.hello) => {
+                Ok(w)
+            }
             Ok(line) => {
                 let how = w.finish(&Failure::Garbage(String::new()));
-                Err(self.error(format!("restarted worker greeted differently ({}); {how}", line.trim())))
+                Err(self.error(format!(
+                    "restarted worker greeted differently ({}); {how}",
+                    line.trim()
+                )))
             }
             Err(f) => {
                 let how = w.finish(&f);
@@ -326,19 +398,38 @@ impl IsolatedModel {
         self.freed.notify_one();
     }
 
-    fn run_on(&self, w: &mut Worker, id: u64, x: &[f64], want_gradient: bool) -> Result<Reply, Failure> {
-        let req = serde_json::to_string(&Request { id, x: x.to_vec(), want_gradient }).map_err(|e| Failure::Garbage(e.to_string()))?;
-        let sent = w.stdin.as_mut().map(|s| writeln!(s, "{req}").and_then(|_| s.flush()));
+    fn run_on(
+        &self,
+        w: &mut Worker,
+        id: u64,
+        x: &[f64],
+        want_gradient: bool,
+    ) -> Result<Reply, Failure> {
+        let req = serde_json::to_string(&Request {
+            id,
+            x: x.to_vec(),
+            want_gradient,
+        })
+        .map_err(|e| Failure::Garbage(e.to_string()))?;
+        let sent = w
+            .stdin
+            .as_mut()
+            .map(|s| writeln!(s, "{req}").and_then(|_| s.flush()));
         if !matches!(sent, Some(Ok(()))) {
             return Err(Failure::Died);
         }
         let line = w.next_line(self.timeout)?;
         match serde_json::from_str::<Reply>(&line) {
             Ok(r) if r.id == id => Ok(r),
-            Ok(r) => Err(Failure::Garbage(format!("answered request {} to request {id}", r.id))),
+            Ok(r) => Err(Failure::Garbage(format!(
+                "answered request {} to request {id}",
+                r.id
+            ))),
             Err(e) => {
                 let shown: String = line.trim().chars().take(120).collect();
-                Err(Failure::Garbage(format!("answer {shown:?} is not a reply: {e}")))
+                Err(Failure::Garbage(format!(
+                    "answer {shown:?} is not a reply: {e}"
+                )))
             }
         }
     }
@@ -356,10 +447,19 @@ impl Model for IsolatedModel {
     }
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
         if x.len() != self.hello.inputs.len() {
-            return Err(ModelError::Dimension { model: self.command.describe(), expected: self.hello.inputs.len(), got: x.len() });
+            return Err(ModelError::Dimension {
+                model: self.command.describe(),
+                expected: self.hello.inputs.len(),
+                got: x.len(),
+            });
         }
         if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(ModelError::Domain { model: self.command.describe(), name: self.hello.inputs[i].name.clone(), value: *v, reason: "not finite".into() });
+            return Err(ModelError::Domain {
+                model: self.command.describe(),
+                name: self.hello.inputs[i].name.clone(),
+                value: *v,
+                reason: "not finite".into(),
+            });
         }
         let (mut w, id) = self.checkout()?;
         let t0 = Instant::now();
@@ -368,7 +468,10 @@ impl Model for IsolatedModel {
                 self.give_back(Some(w));
                 match (reply.values, reply.error) {
                     (_, Some(e)) => Err(self.error(e)),
-                    (Some(values), None) => Ok(Evaluation { values, gradients: reply.gradients }),
+                    (Some(values), None) => Ok(Evaluation {
+                        values,
+                        gradients: reply.gradients,
+                    }),
                     (None, None) => Err(self.error("reply has neither values nor error".into())),
                 }
             }
@@ -384,7 +487,12 @@ impl Model for IsolatedModel {
                     }
                     Failure::Timeout => {
                         c.timed_out += 1;
-                        format!("timeout: no answer within {} s, worker {how}", self.timeout.map(|t| t.as_secs_f64()).unwrap_or(f64::INFINITY))
+                        format!(
+                            "timeout: no answer within {} s, worker {how}",
+                            self.timeout
+                                .map(|t| t.as_secs_f64())
+                                .unwrap_or(f64::INFINITY)
+                        )
                     }
                     Failure::Garbage(why) => {
                         c.garbage += 1;

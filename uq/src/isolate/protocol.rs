@@ -56,14 +56,22 @@ pub struct Reply {
 /// Answers requests read from `input` with replies on `output` until `input` ends. Model
 /// errors and panics become error replies; an unreadable request line gets an error reply
 /// with id 0.
-pub fn serve(model: &dyn Model, input: impl BufRead, mut output: impl Write) -> std::io::Result<()> {
+pub fn serve(
+    model: &dyn Model,
+    input: impl BufRead,
+    mut output: impl Write,
+) -> std::io::Result<()> {
     let hello = Hello {
         gust_uq_worker: 1,
         inputs: model.inputs().to_vec(),
         qois: model.qoi_names().to_vec(),
         gradients: model.provides_gradients(),
     };
-    writeln!(output, "{}", serde_json::to_string(&hello).map_err(std::io::Error::other)?)?;
+    writeln!(
+        output,
+        "{}",
+        serde_json::to_string(&hello).map_err(std::io::Error::other)?
+    )?;
     output.flush()?;
     let name = model.qoi_names().join(",");
     for line in input.lines() {
@@ -72,21 +80,57 @@ pub fn serve(model: &dyn Model, input: impl BufRead, mut output: impl Write) -> 
             continue;
         }
         let reply = match serde_json::from_str::<Request>(&line) {
-            Err(e) => Reply { id: 0, values: None, gradients: None, error: Some(format!("worker cannot read request: {e}")) },
+            Err(e) => Reply {
+                id: 0,
+                values: None,
+                gradients: None,
+                error: Some(format!("worker cannot read request: {e}")),
+            },
             Ok(r) => {
-                let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.evaluate(&r.x, r.want_gradient)));
+                let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    model.evaluate(&r.x, r.want_gradient)
+                }));
                 let outcome = match run {
-                    Ok(Ok(e)) => check_evaluation(&name, model.inputs().len(), model.qoi_names().len(), &r.x, r.want_gradient, &e).map(|_| e).map_err(|e| e.to_string()),
+                    Ok(Ok(e)) => check_evaluation(
+                        &name,
+                        model.inputs().len(),
+                        model.qoi_names().len(),
+                        &r.x,
+                        r.want_gradient,
+                        &e,
+                    )
+                    .map(|_| e)
+                    .map_err(|e| e.to_string()),
                     Ok(Err(e)) => Err(e.to_string()),
-                    Err(p) => Err(format!("model panicked: {}", p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default())),
+                    Err(p) => Err(format!(
+                        "model panicked: {}",
+                        p.downcast_ref::<&str>()
+                            .map(|s| s.to_string())
+                            .or_else(|| p.downcast_ref::<String>().cloned())
+                            .unwrap_or_default()
+                    )),
                 };
                 match outcome {
-                    Ok(e) => Reply { id: r.id, values: Some(e.values), gradients: e.gradients, error: None },
-                    Err(why) => Reply { id: r.id, values: None, gradients: None, error: Some(why) },
+                    Ok(e) => Reply {
+                        id: r.id,
+                        values: Some(e.values),
+                        gradients: e.gradients,
+                        error: None,
+                    },
+                    Err(why) => Reply {
+                        id: r.id,
+                        values: None,
+                        gradients: None,
+                        error: Some(why),
+                    },
                 }
             }
         };
-        writeln!(output, "{}", serde_json::to_string(&reply).map_err(std::io::Error::other)?)?;
+        writeln!(
+            output,
+            "{}",
+            serde_json::to_string(&reply).map_err(std::io::Error::other)?
+        )?;
         output.flush()?;
     }
     Ok(())
@@ -99,7 +143,12 @@ pub fn worker_main(spec: &str, study: &Study) -> Result<(), UqError> {
     let protocol = protocol_stdout()?;
     let (model, _) = crate::models::model_from_spec(spec, study)?;
     let stdin = std::io::stdin();
-    serve(model.as_ref(), stdin.lock(), std::io::BufWriter::new(protocol)).map_err(|e| UqError::io("serve requests on", "stdin/stdout", e))
+    serve(
+        model.as_ref(),
+        stdin.lock(),
+        std::io::BufWriter::new(protocol),
+    )
+    .map_err(|e| UqError::io("serve requests on", "stdin/stdout", e))
 }
 
 #[cfg(unix)]
@@ -108,18 +157,29 @@ fn protocol_stdout() -> Result<std::fs::File, UqError> {
     extern "C" {
         fn dup2(old: i32, new: i32) -> i32;
     }
-    let owned = std::io::stdout().as_fd().try_clone_to_owned().map_err(|e| UqError::io("duplicate", "stdout", e))?;
+    let owned = std::io::stdout()
+        .as_fd()
+        .try_clone_to_owned()
+        .map_err(|e| UqError::io("duplicate", "stdout", e))?;
     // SAFETY: dup2 on the process's own descriptors 2 and 1; Rust's stdout handle keeps
     // working (it now writes to standard error).
     if unsafe { dup2(2, 1) } < 0 {
-        return Err(UqError::io("redirect stdout to stderr", "fd 1", std::io::Error::last_os_error()));
+        return Err(UqError::io(
+            "redirect stdout to stderr",
+            "fd 1",
+            std::io::Error::last_os_error(),
+        ));
     }
     Ok(std::fs::File::from(owned))
 }
 
 #[cfg(not(unix))]
 fn protocol_stdout() -> Result<std::fs::File, UqError> {
-    Err(UqError::setting("worker", "this platform", "process isolation needs a Unix system"))
+    Err(UqError::setting(
+        "worker",
+        "this platform",
+        "process isolation needs a Unix system",
+    ))
 }
 
 #[cfg(test)]
@@ -139,12 +199,14 @@ mod tests {
         assert_eq!(hello.inputs.len(), 3);
         let r: Reply = serde_json::from_str(lines[1]).unwrap();
         let direct = m.evaluate(&[0.1, 0.2, 0.3], false).unwrap().values;
-        assert_eq!((r.id, r.values.as_deref().map(|v| v[0].to_bits())), (7, Some(direct[0].to_bits())));
+        assert_eq!(
+            (r.id, r.values.as_deref().map(|v| v[0].to_bits())),
+            (7, Some(direct[0].to_bits()))
+        );
         let r: Reply = serde_json::from_str(lines[2]).unwrap();
         assert!(r.error.unwrap().contains("cannot read request"));
         let r: Reply = serde_json::from_str(lines[3]).unwrap();
         assert_eq!(r.id, 8);
         assert!(r.error.unwrap().contains("expects 3 inputs"));
     }
-
 }

@@ -11,7 +11,10 @@
 //!
 //! all computed from the inputs present when the step is taken (direct feedthrough).
 
-use fmi_export::{BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit,
+    UnitError, UnitInfo, Values,
+};
 
 /// Handles into the value store.
 pub struct AllTypesVars {
@@ -39,11 +42,19 @@ impl AllTypes {
     fn outputs(&self, v: &AllTypesVars, values: &mut Values, t: f64) {
         let y = values.get(v.p_real) * values.get(v.u_real) + t.sin();
         values.set(v.y_real, y);
-        let i = values.get_int(v.p_int).wrapping_mul(values.get_int(v.u_int)).wrapping_add(self.n);
+        let i = values
+            .get_int(v.p_int)
+            .wrapping_mul(values.get_int(v.u_int))
+            .wrapping_add(self.n);
         values.set_int(v.y_int, i);
         let b = values.get_bool(v.u_bool) ^ values.get_bool(v.p_bool) ^ (self.n % 2 == 1);
         values.set_bool(v.y_bool, b);
-        let s = format!("{}/{}/{}", values.get_str(v.p_str), values.get_str(v.u_str), self.n);
+        let s = format!(
+            "{}/{}/{}",
+            values.get_str(v.p_str),
+            values.get_str(v.u_str),
+            self.n
+        );
         values.set_str(v.y_str, &s);
         values.set(v.time, t);
     }
@@ -65,14 +76,27 @@ impl Unit for AllTypes {
             u_str: t.string("u_str", Kind::DISCRETE_INPUT, Some("u"), "String input"),
             y_real: t.real("y_real", Kind::OUTPUT, None, "N", "p_real u_real + sin(t)"),
             y_int: t.integer("y_int", Kind::DISCRETE_OUTPUT, None, "p_int u_int + steps"),
-            y_bool: t.boolean("y_bool", Kind::DISCRETE_OUTPUT, None, "u_bool xor p_bool xor (steps odd)"),
+            y_bool: t.boolean(
+                "y_bool",
+                Kind::DISCRETE_OUTPUT,
+                None,
+                "u_bool xor p_bool xor (steps odd)",
+            ),
             y_str: t.string("y_str", Kind::DISCRETE_OUTPUT, None, "p_str/u_str/steps"),
-            time: t.real("time_out", Kind::OUTPUT, None, "s", "The communication point t"),
+            time: t.real(
+                "time_out",
+                Kind::OUTPUT,
+                None,
+                "s",
+                "The communication point t",
+            ),
         };
         let info = UnitInfo {
             model_name: "AllTypes".into(),
             model_identifier: "alltypes".into(),
-            description: "Real, Integer, Boolean and String parameters, inputs and outputs (test fixture)".into(),
+            description:
+                "Real, Integer, Boolean and String parameters, inputs and outputs (test fixture)"
+                    .into(),
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 1.0, 0.1)),
@@ -84,14 +108,25 @@ impl Unit for AllTypes {
     fn initialize(v: &AllTypesVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let p = values.get(v.p_real);
         if !p.is_finite() {
-            return Err(UnitError::Parameter { name: "p_real".into(), value: p.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "p_real".into(),
+                value: p.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         let unit = AllTypes { n: 0 };
         unit.outputs(v, values, ctx.start_time);
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &AllTypesVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &AllTypesVars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         self.n += 1;
         self.outputs(v, values, t + h);
         Ok(())

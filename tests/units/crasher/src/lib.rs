@@ -12,7 +12,9 @@
 //! No master can survive the first and third in-process; the second never returns. They
 //! stand for third-party FMUs that do such things.
 
-use fmi_export::{Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values,
+};
 use std::ops::Range;
 
 /// Values of `x` for which the unit segfaults.
@@ -30,7 +32,9 @@ pub fn smooth(x: f64) -> f64 {
 
 /// Handles into the value store.
 pub struct CrasherVars {
+    /// Input x [1]: the values listed in the module documentation make the unit misbehave.
     pub x: RealRef,
+    /// Output y = sin(2π x) + x² [1] where x does not misbehave ([`smooth`]).
     pub y: RealRef,
 }
 
@@ -45,7 +49,13 @@ impl Unit for Crasher {
     fn describe() -> Description<CrasherVars> {
         let mut t = TableBuilder::new();
         let vars = CrasherVars {
-            x: t.real("x", Kind::PARAMETER, Some(0.0), "1", "Input x (crashes in some ranges)"),
+            x: t.real(
+                "x",
+                Kind::PARAMETER,
+                Some(0.0),
+                "1",
+                "Input x (crashes in some ranges)",
+            ),
             y: t.real("y", Kind::OUTPUT, None, "1", "Output y = sin(2 pi x) + x^2"),
         };
         let info = UnitInfo {
@@ -63,17 +73,28 @@ impl Unit for Crasher {
     fn initialize(v: &CrasherVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         let x = values.get(v.x);
         if !x.is_finite() {
-            return Err(UnitError::Parameter { name: "x".into(), value: x.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "x".into(),
+                value: x.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         values.set(v.y, smooth(x));
         Ok(Crasher { x })
     }
 
-    fn do_step(&mut self, v: &CrasherVars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &CrasherVars,
+        values: &mut Values,
+        _t: f64,
+        _h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         let x = self.x;
         if SEGFAULT.contains(&x) {
-            // SAFETY: none: this is the deliberate crash the fixture exists for.
             let p: *mut u64 = std::hint::black_box(std::ptr::null_mut());
+            // SAFETY: none: this is the deliberate crash the fixture exists for.
             unsafe { std::ptr::write_volatile(p, 0xdead) };
         }
         if HANG.contains(&x) {

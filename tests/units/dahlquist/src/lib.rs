@@ -5,7 +5,10 @@
 //! `fail.panic_in_step` makes `fmi2DoStep` panic, which the export layer must turn into a
 //! logged `fmi2Error` without taking the host process down.
 
-use fmi_export::{BooleanRef, Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    BooleanRef, Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo,
+    Values,
+};
 
 /// Handles into the value store.
 pub struct DahlquistVars {
@@ -30,14 +33,26 @@ impl Unit for Dahlquist {
         let vars = DahlquistVars {
             k: t.real("k", Kind::PARAMETER, Some(1.0), "1/s", "Decay rate k"),
             x0: t.real("x0", Kind::PARAMETER, Some(1.0), "1", "Initial state x(t0)"),
-            x: t.real("x", Kind::OUTPUT, None, "1", "State x(t) = x0 exp(-k (t - t0))"),
+            x: t.real(
+                "x",
+                Kind::OUTPUT,
+                None,
+                "1",
+                "State x(t) = x0 exp(-k (t - t0))",
+            ),
             der_x: t.real("der_x", Kind::OUTPUT, None, "1/s", "Rate x'(t) = -k x(t)"),
-            panic_in_step: t.boolean("fail.panic_in_step", Kind::PARAMETER, Some(false), "Test switch: panic inside fmi2DoStep"),
+            panic_in_step: t.boolean(
+                "fail.panic_in_step",
+                Kind::PARAMETER,
+                Some(false),
+                "Test switch: panic inside fmi2DoStep",
+            ),
         };
         let info = UnitInfo {
             model_name: "Dahlquist".into(),
             model_identifier: "dahlquist".into(),
-            description: "Dahlquist test equation x' = -k x, solved exactly per step (test fixture)".into(),
+            description:
+                "Dahlquist test equation x' = -k x, solved exactly per step (test fixture)".into(),
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 10.0, 0.1)),
@@ -46,10 +61,18 @@ impl Unit for Dahlquist {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &DahlquistVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
+    fn initialize(
+        v: &DahlquistVars,
+        values: &mut Values,
+        _ctx: &Context,
+    ) -> Result<Self, UnitError> {
         let k = values.get(v.k);
         if !k.is_finite() {
-            return Err(UnitError::Parameter { name: "k".into(), value: k.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "k".into(),
+                value: k.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         let x = values.get(v.x0);
         values.set(v.x, x);
@@ -57,7 +80,14 @@ impl Unit for Dahlquist {
         Ok(Dahlquist { x, k })
     }
 
-    fn do_step(&mut self, v: &DahlquistVars, values: &mut Values, _t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &DahlquistVars,
+        values: &mut Values,
+        _t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         if values.get_bool(v.panic_in_step) {
             panic!("deliberate panic in Dahlquist::do_step (fail.panic_in_step = true)");
         }

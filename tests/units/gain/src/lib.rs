@@ -5,12 +5,17 @@
 //! `y` is computed from the input present when the step is taken: with a Gauss-Seidel
 //! master that is the upstream output at the end of the step, so a chain has no lag.
 
-use fmi_export::{Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values,
+};
 
 /// Handles into the value store.
 pub struct GainVars {
+    /// Parameter k [1].
     pub k: RealRef,
+    /// Input u [1].
     pub u: RealRef,
+    /// Output y = k u [1].
     pub y: RealRef,
 }
 
@@ -44,13 +49,24 @@ impl Unit for Gain {
     fn initialize(v: &GainVars, values: &mut Values, _ctx: &Context) -> Result<Self, UnitError> {
         let k = values.get(v.k);
         if !k.is_finite() {
-            return Err(UnitError::Parameter { name: "k".into(), value: k.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "k".into(),
+                value: k.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         values.set(v.y, k * values.get(v.u));
         Ok(Gain { k })
     }
 
-    fn do_step(&mut self, v: &GainVars, values: &mut Values, _t: f64, _h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &GainVars,
+        values: &mut Values,
+        _t: f64,
+        _h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         values.set(v.y, self.k * values.get(v.u));
         Ok(())
     }

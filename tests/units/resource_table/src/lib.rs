@@ -7,7 +7,10 @@
 //! table linearly interpolated in time and held constant outside its range; `rows`, the
 //! number of rows read; `title`, the title.
 
-use fmi_export::{Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit, UnitError,
+    UnitInfo, Values,
+};
 
 /// Handles into the value store.
 pub struct ResourceTableVars {
@@ -64,7 +67,12 @@ pub fn parse_table(text: &str) -> Result<(String, Vec<f64>, Vec<f64>), String> {
                 ts.push(t);
                 ws.push(w);
             }
-            _ => return Err(format!("line {}: expected two finite numbers, got {line:?}", k + 1)),
+            _ => {
+                return Err(format!(
+                    "line {}: expected two finite numbers, got {line:?}",
+                    k + 1
+                ))
+            }
         }
     }
     if ts.is_empty() {
@@ -79,15 +87,38 @@ impl Unit for ResourceTable {
     fn describe() -> Description<ResourceTableVars> {
         let mut t = TableBuilder::new();
         let vars = ResourceTableVars {
-            scale: t.real("scale", Kind::PARAMETER, Some(1.0), "1", "Factor on the tabulated values"),
-            w: t.real("w", Kind::OUTPUT, None, "m/s", "scale * table(t), linearly interpolated"),
-            rows: t.integer("rows", Kind::DISCRETE_OUTPUT, None, "Rows read from resources/table.txt"),
-            title: t.string("title", Kind::DISCRETE_OUTPUT, None, "Title line of the table"),
+            scale: t.real(
+                "scale",
+                Kind::PARAMETER,
+                Some(1.0),
+                "1",
+                "Factor on the tabulated values",
+            ),
+            w: t.real(
+                "w",
+                Kind::OUTPUT,
+                None,
+                "m/s",
+                "scale * table(t), linearly interpolated",
+            ),
+            rows: t.integer(
+                "rows",
+                Kind::DISCRETE_OUTPUT,
+                None,
+                "Rows read from resources/table.txt",
+            ),
+            title: t.string(
+                "title",
+                Kind::DISCRETE_OUTPUT,
+                None,
+                "Title line of the table",
+            ),
         };
         let info = UnitInfo {
             model_name: "ResourceTable".into(),
             model_identifier: "resource_table".into(),
-            description: "Interpolates a table read from its resources folder (test fixture)".into(),
+            description: "Interpolates a table read from its resources folder (test fixture)"
+                .into(),
             version: env!("CARGO_PKG_VERSION").into(),
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.05)),
@@ -96,14 +127,28 @@ impl Unit for ResourceTable {
         Description::new(info, t.finish(), vars)
     }
 
-    fn initialize(v: &ResourceTableVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
-        let dir = ctx.resources.as_ref().ok_or_else(|| UnitError::Other("no fmuResourceLocation was given, so resources/table.txt cannot be read".into()))?;
+    fn initialize(
+        v: &ResourceTableVars,
+        values: &mut Values,
+        ctx: &Context,
+    ) -> Result<Self, UnitError> {
+        let dir = ctx.resources.as_ref().ok_or_else(|| {
+            UnitError::Other(
+                "no fmuResourceLocation was given, so resources/table.txt cannot be read".into(),
+            )
+        })?;
         let path = dir.join("table.txt");
-        let text = std::fs::read_to_string(&path).map_err(|e| UnitError::Other(format!("{}: {e}", path.display())))?;
-        let (title, t, w) = parse_table(&text).map_err(|e| UnitError::Other(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| UnitError::Other(format!("{}: {e}", path.display())))?;
+        let (title, t, w) =
+            parse_table(&text).map_err(|e| UnitError::Other(format!("{}: {e}", path.display())))?;
         let scale = values.get(v.scale);
         if !scale.is_finite() {
-            return Err(UnitError::Parameter { name: "scale".into(), value: scale.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "scale".into(),
+                value: scale.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         values.set_int(v.rows, t.len() as i32);
         values.set_str(v.title, &title);
@@ -112,7 +157,14 @@ impl Unit for ResourceTable {
         Ok(unit)
     }
 
-    fn do_step(&mut self, v: &ResourceTableVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &ResourceTableVars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         values.set(v.w, self.scale * self.at(t + h));
         Ok(())
     }

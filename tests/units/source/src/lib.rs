@@ -5,7 +5,10 @@
 //! binary floating point for dyadic `t` and `a`, so a test can state the sequence a
 //! Gauss-Seidel master must produce by hand.
 
-use fmi_export::{Context, Description, IntegerRef, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo, Values};
+use fmi_export::{
+    Context, Description, IntegerRef, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo,
+    Values,
+};
 
 /// Handles into the value store.
 pub struct SourceVars {
@@ -26,9 +29,26 @@ impl Unit for Source {
     fn describe() -> Description<SourceVars> {
         let mut t = TableBuilder::new();
         let vars = SourceVars {
-            a: t.real("a", Kind::PARAMETER, Some(1.0), "m/s2", "Coefficient a of y = a t^2"),
-            y: t.real("y", Kind::OUTPUT, None, "m", "y = a t^2 at the communication point"),
-            count: t.integer("count", Kind::DISCRETE_OUTPUT, None, "Steps taken since initialisation"),
+            a: t.real(
+                "a",
+                Kind::PARAMETER,
+                Some(1.0),
+                "m/s2",
+                "Coefficient a of y = a t^2",
+            ),
+            y: t.real(
+                "y",
+                Kind::OUTPUT,
+                None,
+                "m",
+                "y = a t^2 at the communication point",
+            ),
+            count: t.integer(
+                "count",
+                Kind::DISCRETE_OUTPUT,
+                None,
+                "Steps taken since initialisation",
+            ),
         };
         let info = UnitInfo {
             model_name: "Source".into(),
@@ -45,7 +65,11 @@ impl Unit for Source {
     fn initialize(v: &SourceVars, values: &mut Values, ctx: &Context) -> Result<Self, UnitError> {
         let a = values.get(v.a);
         if !a.is_finite() {
-            return Err(UnitError::Parameter { name: "a".into(), value: a.to_string(), reason: "must be finite".into() });
+            return Err(UnitError::Parameter {
+                name: "a".into(),
+                value: a.to_string(),
+                reason: "must be finite".into(),
+            });
         }
         let t = ctx.start_time;
         values.set(v.y, a * t * t);
@@ -53,7 +77,14 @@ impl Unit for Source {
         Ok(Source { a, count: 0 })
     }
 
-    fn do_step(&mut self, v: &SourceVars, values: &mut Values, t: f64, h: f64, _ctx: &Context) -> Result<(), UnitError> {
+    fn do_step(
+        &mut self,
+        v: &SourceVars,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), UnitError> {
         let t1 = t + h;
         self.count += 1;
         values.set(v.y, self.a * t1 * t1);
