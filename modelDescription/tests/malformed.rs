@@ -183,7 +183,7 @@ fn bad_numbers_name_element_attribute_and_line() {
     );
     let e = err(&doc("").replace(
         "<CoSimulation modelIdentifier=\"m\"/>",
-        "<CoSimulation modelIdentifier=\"m\"/><UnitDefinitions><UnitDefinition name=\"u\"><BaseUnit kg=\"x\"/></Unit></UnitDefinitions>",
+        "<CoSimulation modelIdentifier=\"m\"/><UnitDefinitions><Unit name=\"u\"><BaseUnit kg=\"x\"/></Unit></UnitDefinitions>",
     ));
     assert_eq!(
         (e.element.as_deref(), e.attribute.as_deref()),

@@ -28,13 +28,13 @@
   </CoSimulation>
 
   <UnitDefinitions>
-    <UnitDefinition name="m">
+    <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
-    <UnitDefinition name="m/s">
+    <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
-    <UnitDefinition name="m/s2">
+    <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>

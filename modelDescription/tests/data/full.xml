@@ -48,28 +48,28 @@
   </CoSimulation>
 
   <UnitDefinitions>
-    <UnitDefinition name="m">
+    <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
-    <UnitDefinition name="s">
+    <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
-    <UnitDefinition name="N">
+    <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
       <DisplayUnit name="kN" factor="0.001"/>
     </Unit>
-    <UnitDefinition name="rad">
+    <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
-    <UnitDefinition name="degC">
+    <Unit name="degC">
       <BaseUnit K="1" offset="273.15"/>
       <DisplayUnit name="degF" factor="1.8" offset="32"/>
     </Unit>
-    <UnitDefinition name="all">
+    <Unit name="all">
       <BaseUnit kg="1" m="2" s="-3" A="-1" K="4" mol="5" cd="6" rad="-7" factor="2.5" offset="-0.5"/>
     </Unit>
-    <UnitDefinition name="none"/>
+    <Unit name="none"/>
   </UnitDefinitions>
 
   <TypeDefinitions>

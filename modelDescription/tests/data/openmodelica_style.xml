@@ -17,21 +17,21 @@
     </SourceFiles>
   </ModelExchange>
   <UnitDefinitions>
-    <UnitDefinition name="rad">
+    <Unit name="rad">
       <BaseUnit rad="1" />
       <DisplayUnit name="deg" factor="57.29577951308232" />
     </Unit>
-    <UnitDefinition name="rad/s">
+    <Unit name="rad/s">
       <BaseUnit s="-1" rad="1" />
       <DisplayUnit name="rev/min" factor="9.549296585513721" />
     </Unit>
-    <UnitDefinition name="rad/s2">
+    <Unit name="rad/s2">
       <BaseUnit s="-2" rad="1" />
     </Unit>
-    <UnitDefinition name="N.m">
+    <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2" />
     </Unit>
-    <UnitDefinition name="kg.m2">
+    <Unit name="kg.m2">
       <BaseUnit kg="1" m="2" />
     </Unit>
   </UnitDefinitions>
