@@ -97,7 +97,7 @@ pub enum Fmi2StatusKind {
     /// `fmi2PendingStatus`: asked with `fmi2GetStringStatus`, a text describing the
     /// progress of a pending `fmi2DoStep`.
     PendingStatus = 1,
-    /// `fmi2LastSuccessfulTime`: asked with `fmi2GetRealStatus`, the end time [s] of the
+    /// `fmi2LastSuccessfulTime`: asked with `fmi2GetRealStatus`, the end time \[s\] of the
     /// last communication step the slave completed (of use after `fmi2Discard`).
     LastSuccessfulTime = 2,
     /// `fmi2Terminated`: asked with `fmi2GetBooleanStatus`, whether the slave wants to end

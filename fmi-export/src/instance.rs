@@ -16,9 +16,9 @@ pub struct Context {
     pub instance_name: String,
     /// The FMU's `resources/` folder, decoded from `fmuResourceLocation`, if given.
     pub resources: Option<PathBuf>,
-    /// Start time from `fmi2SetupExperiment` [s] (0 when not called).
+    /// Start time from `fmi2SetupExperiment` \[s\] (0 when not called).
     pub start_time: f64,
-    /// Stop time from `fmi2SetupExperiment` [s], when defined.
+    /// Stop time from `fmi2SetupExperiment` \[s\], when defined.
     pub stop_time: Option<f64>,
     /// Tolerance from `fmi2SetupExperiment`, when defined.
     pub tolerance: Option<f64>,

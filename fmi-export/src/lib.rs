@@ -44,22 +44,22 @@ pub enum UnitError {
         /// Why the model cannot use it.
         reason: String,
     },
-    /// An input value that the model cannot use at time `time` [s].
+    /// An input value that the model cannot use at time `time` \[s\].
     #[error("input `{name}` = {value} at t = {time} s: {reason}")]
     Input {
         /// The input's variable name, as in the model description.
         name: String,
         /// The refused value, as text.
         value: String,
-        /// Simulation time at which the value was seen [s].
+        /// Simulation time at which the value was seen \[s\].
         time: f64,
         /// Why the model cannot use it.
         reason: String,
     },
-    /// A failure while stepping from `time` [s].
+    /// A failure while stepping from `time` \[s\].
     #[error("step from t = {time} s failed: {reason}")]
     Step {
-        /// Start of the failed communication step [s].
+        /// Start of the failed communication step \[s\].
         time: f64,
         /// What went wrong.
         reason: String,
@@ -83,7 +83,7 @@ pub trait Unit: Sized + Send + 'static {
     fn initialize(vars: &Self::Vars, values: &mut Values, ctx: &Context)
         -> Result<Self, UnitError>;
 
-    /// Advances from `t` to `t + h` [s]. The inputs in `values` are the latest ones set by
+    /// Advances from `t` to `t + h` \[s\]. The inputs in `values` are the latest ones set by
     /// the importer (with a Gauss-Seidel master: the upstream outputs at `t + h`); the unit
     /// writes its outputs at `t + h`.
     fn do_step(

@@ -30,7 +30,7 @@ pub struct UnitInfo {
     pub version: String,
     /// `author`.
     pub author: String,
-    /// DefaultExperiment: start, stop, step [s].
+    /// DefaultExperiment: start, stop, step \[s\].
     pub default_experiment: Option<(f64, f64, f64)>,
     /// Whether the unit steps only with its own fixed communication step (declared as
     /// `canHandleVariableCommunicationStepSize="false"`).

@@ -52,11 +52,11 @@ pub struct GustConfig {
     pub profile: GustProfile,
     /// Amplitude convention of the 1-cos profile.
     pub convention: GustConvention,
-    /// Gust length l_g [m] (the full wavelength of the 1-cos; unused by [`GustProfile::Step`]).
+    /// Gust length l_g \[m\] (the full wavelength of the 1-cos; unused by [`GustProfile::Step`]).
     pub length: f64,
     /// Peak vertical velocity Vp [m/s], positive up.
     pub peak: f64,
-    /// Time T0 [s] at which the gust front reaches the root leading edge.
+    /// Time T0 \[s\] at which the gust front reaches the root leading edge.
     pub onset: f64,
 }
 
@@ -96,7 +96,7 @@ pub struct AeroConfig {
     pub ns: usize,
     /// Free-stream speed V_inf [m/s] (tangent lane 0).
     pub v_inf: f64,
-    /// Angle of attack α [deg] of the free stream in the wing frame, positive nose up
+    /// Angle of attack α \[deg\] of the free stream in the wing frame, positive nose up
     /// (free stream direction (cos α, 0, sin α)).
     pub alpha_deg: f64,
     /// Air density ρ [kg/m³].
@@ -109,7 +109,7 @@ pub struct AeroConfig {
     pub dynamic_pressure_speed: Option<f64>,
     /// The gust (length: tangent lane 1, peak: tangent lane 2).
     pub gust: GustConfig,
-    /// Internal time step Δt [s]; one wake row of length V_inf Δt is shed per step.
+    /// Internal time step Δt \[s\]; one wake row of length V_inf Δt is shed per step.
     pub dt: f64,
     /// Number of wake rows kept (the frozen wake is `wake_rows · V_inf · dt` long).
     pub wake_rows: usize,

@@ -3,7 +3,7 @@
 //!
 //! Parameters: `V_inf`, `alpha_deg`, `rho`, `dynamic_pressure_speed`, `gust_convention`,
 //! `gust_length`, `gust_peak`, `gust_onset`, the `wing.*` geometry, `time_step` (internal step), `wake_rows`, `tangents`. Outputs: the panel
-//! loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N] on the 6 x 24 load grid, `lift`, `CL`,
+//! loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` \[N\] on the 6 x 24 load grid, `lift`, `CL`,
 //! `root_bending_moment`, `gust_velocity` (at the root leading edge) and, with
 //! `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1: V_inf,
 //! 2: gust_length, 3: gust_peak), each the derivative per unit change of that parameter.
@@ -19,9 +19,9 @@ use wing::fmi::{tangent_prefix, unit_info, PanelVars, WingParams, LOAD_GRID, TAN
 
 /// Scalar outputs of one set of loads.
 pub struct LoadVars {
-    /// The panel forces `{prefix}Fx[i,j]`, `Fy`, `Fz` [N] on the load grid.
+    /// The panel forces `{prefix}Fx[i,j]`, `Fy`, `Fz` \[N\] on the load grid.
     pub panels: PanelVars,
-    /// `{prefix}lift`: lift of the half wing, normal to the free stream [N].
+    /// `{prefix}lift`: lift of the half wing, normal to the free stream \[N\].
     pub lift: RealRef,
     /// `{prefix}CL`: lift coefficient on the half-wing area [-].
     pub cl: RealRef,

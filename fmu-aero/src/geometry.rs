@@ -21,28 +21,28 @@ pub struct VortexLattice {
     pub nc: usize,
     /// Spanwise panel count.
     pub ns: usize,
-    /// Ring corner nodes [m], `(nc+1) x (ns+1)`. Row i < nc lies on the quarter-chord line
+    /// Ring corner nodes \[m\], `(nc+1) x (ns+1)`. Row i < nc lies on the quarter-chord line
     /// of panel row i; row nc lies a quarter panel behind the trailing edge.
     pub ring_nodes: Vec<[f64; 3]>,
-    /// Collocation points [m] (three-quarter chord of each panel, on the camber surface).
+    /// Collocation points \[m\] (three-quarter chord of each panel, on the camber surface).
     pub collocation: Vec<[f64; 3]>,
     /// Unit normals of the rings (upward for an upright wing) [-].
     pub normals: Vec<[f64; 3]>,
-    /// Load points [m]: midpoints of the bound (leading) ring segments (from `wing::Lattice`).
+    /// Load points \[m\]: midpoints of the bound (leading) ring segments (from `wing::Lattice`).
     pub load_points: Vec<[f64; 3]>,
-    /// Panel areas ΔS [m²].
+    /// Panel areas ΔS \[m²\].
     pub area: Vec<f64>,
     /// Unit chordwise tangents τ_i of the panels [-].
     pub tau_chord: Vec<[f64; 3]>,
-    /// Chordwise panel lengths Δc [m].
+    /// Chordwise panel lengths Δc \[m\].
     pub chord_len: Vec<f64>,
     /// Unit spanwise tangents τ_j of the panels (along the bound segment) [-].
     pub tau_span: Vec<[f64; 3]>,
-    /// Spanwise panel lengths Δb [m] (length of the bound segment).
+    /// Spanwise panel lengths Δb \[m\] (length of the bound segment).
     pub span_len: Vec<f64>,
-    /// x of the root leading edge [m], the reference point of the gust convection.
+    /// x of the root leading edge \[m\], the reference point of the gust convection.
     pub x_le_root: f64,
-    /// Half-wing area S/2 [m²] (the reference area of CL).
+    /// Half-wing area S/2 \[m²\] (the reference area of CL).
     pub half_area: f64,
 }
 
@@ -147,12 +147,12 @@ impl VortexLattice {
         self.nc * self.ns
     }
 
-    /// Ring node (i, j) [m].
+    /// Ring node (i, j) \[m\].
     pub fn node(&self, i: usize, j: usize) -> [f64; 3] {
         self.ring_nodes[i * (self.ns + 1) + j]
     }
 
-    /// Trailing-edge ring nodes (row nc), where the wake is attached [m].
+    /// Trailing-edge ring nodes (row nc), where the wake is attached \[m\].
     pub fn wake_attachment(&self) -> &[[f64; 3]] {
         &self.ring_nodes[self.nc * (self.ns + 1)..]
     }

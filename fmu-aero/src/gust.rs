@@ -4,7 +4,7 @@
 //!
 //! A point at x sees the gust velocity of the root leading edge delayed by its convection
 //! time, Vg(t − (x − x_LE,root)/V_inf). Both profiles are written in terms of the distance
-//! the gust front has travelled past the point, ξ = (t − T0) V_inf − (x − x_LE,root) [m]:
+//! the gust front has travelled past the point, ξ = (t − T0) V_inf − (x − x_LE,root) \[m\]:
 //!
 //! * 1-cos: w = a Vp (1 − cos(2π ξ / l_g)) for 0 < ξ < l_g, else 0, with a = ½ in the
 //!   paper's convention and a = 1 in its companion script's ([`GustConvention`]);
@@ -26,13 +26,13 @@ pub struct Gust<S> {
     pub convention: GustConvention,
     /// Free-stream speed V_inf [m/s] (convection speed of the gust).
     pub v_inf: S,
-    /// Gust length l_g [m].
+    /// Gust length l_g \[m\].
     pub length: S,
     /// Peak velocity Vp [m/s].
     pub peak: S,
-    /// Onset time T0 at the root leading edge [s].
+    /// Onset time T0 at the root leading edge \[s\].
     pub onset: f64,
-    /// x of the root leading edge [m].
+    /// x of the root leading edge \[m\].
     pub x_le_root: f64,
 }
 
@@ -68,7 +68,7 @@ impl Gust<Dual3> {
 }
 
 impl<S: Real> Gust<S> {
-    /// Vertical gust velocity w [m/s] at streamwise position `x` [m] and time `t` [s].
+    /// Vertical gust velocity w [m/s] at streamwise position `x` \[m\] and time `t` \[s\].
     pub fn velocity(&self, x: f64, t: f64) -> S {
         // Distance travelled by the gust front past the point [m].
         let xi = self.v_inf * (t - self.onset) - (x - self.x_le_root);

@@ -58,11 +58,11 @@ pub enum AeroError {
     /// `advance` was called with a step that is not a whole multiple of the internal step.
     #[error("communication step {dt_comm} s at t = {time} s is not a whole positive multiple of the internal step dt = {dt} s")]
     CommunicationStep {
-        /// The requested communication step [s].
+        /// The requested communication step \[s\].
         dt_comm: f64,
-        /// The internal step [s].
+        /// The internal step \[s\].
         dt: f64,
-        /// Time at which the step was requested [s].
+        /// Time at which the step was requested \[s\].
         time: f64,
     },
     /// A linear system could not be solved to finite values.
@@ -76,7 +76,7 @@ pub enum AeroError {
     NonFinite {
         /// Which quantity.
         what: &'static str,
-        /// Time [s].
+        /// Time \[s\].
         time: f64,
     },
 }

@@ -1,7 +1,7 @@
 //! Panel loads from the unsteady Bernoulli equation (Katz & Plotkin, *Low-Speed
 //! Aerodynamics*, 2nd ed., section 13.12, eq. 13.37).
 //!
-//! Pressure jump across panel (i, j) [Pa]:
+//! Pressure jump across panel (i, j) \[Pa\]:
 //!
 //! Δp = ρ [ (Q·τ_i) (Γ_ij − Γ_(i−1)j)/Δc + (Q·τ_j) (Γ_ij − Γ_i(j−1))/Δb + ∂Γ_ij/∂t ],
 //!
@@ -12,10 +12,10 @@
 //! prescribed wake is left out of Q: for a planar wake it has no tangential component in
 //! the wake plane, and keeping it out keeps the loads linear in the circulations.
 //!
-//! Panel force [N] (wing frame): F_ij = s Δp ΔS n_ij, with s = (V_q / V_inf)² when the
+//! Panel force \[N\] (wing frame): F_ij = s Δp ΔS n_ij, with s = (V_q / V_inf)² when the
 //! pressure coefficients are turned into loads at the dynamic pressure of another speed V_q
 //! (the companion script's convention, [`crate::AeroConfig::dynamic_pressure_speed`]), else
-//! s = 1. Totals: lift ⟂ free stream L = Σ (F_z cos α − F_x sin α) [N];
+//! s = 1. Totals: lift ⟂ free stream L = Σ (F_z cos α − F_x sin α) \[N\];
 //! CL = L / (½ ρ V_q² S/2) on the half-wing area [-] (V_q = V_inf by default), so CL is the
 //! lattice's own lift coefficient whatever the convention;
 //! root bending moment about the x axis at y = 0, M_x = Σ (y F_z − z F_y) at the load points
@@ -27,15 +27,15 @@ use crate::geometry::VortexLattice;
 /// Loads of the half wing at one time.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Loads {
-    /// Time t [s] (for a tangent: the time of the loads it differentiates).
+    /// Time t \[s\] (for a tangent: the time of the loads it differentiates).
     pub time: f64,
-    /// Panel forces F_x [N], index `i * ns + j` (FMI `Fx[i+1,j+1]`).
+    /// Panel forces F_x \[N\], index `i * ns + j` (FMI `Fx[i+1,j+1]`).
     pub fx: Vec<f64>,
-    /// Panel forces F_y [N], index `i * ns + j`.
+    /// Panel forces F_y \[N\], index `i * ns + j`.
     pub fy: Vec<f64>,
-    /// Panel forces F_z [N], index `i * ns + j`.
+    /// Panel forces F_z \[N\], index `i * ns + j`.
     pub fz: Vec<f64>,
-    /// Lift of the half wing, perpendicular to the free stream [N].
+    /// Lift of the half wing, perpendicular to the free stream \[N\].
     pub lift: f64,
     /// Lift coefficient on the half-wing area [-].
     pub cl: f64,
@@ -67,7 +67,7 @@ pub struct FlowState<'a, S> {
     pub q_speed: S,
     /// Free-stream direction d [-].
     pub dir: [f64; 3],
-    /// Internal time step Δt [s] of the backward difference ∂Γ/∂t.
+    /// Internal time step Δt \[s\] of the backward difference ∂Γ/∂t.
     pub dt: f64,
     /// Ring circulations Γ at this step [m²/s].
     pub gamma: &'a [S],
@@ -79,7 +79,7 @@ pub struct FlowState<'a, S> {
 
 /// Totals returned by [`panel_loads`].
 pub struct Totals<S> {
-    /// Lift [N].
+    /// Lift \[N\].
     pub lift: S,
     /// Lift coefficient [-].
     pub cl: S,
@@ -87,7 +87,7 @@ pub struct Totals<S> {
     pub root_bending_moment: S,
 }
 
-/// Evaluates K&P eq. 13.37 panel by panel; `put(k, F)` receives the force of panel k [N].
+/// Evaluates K&P eq. 13.37 panel by panel; `put(k, F)` receives the force of panel k \[N\].
 pub fn panel_loads<S: Real>(
     lat: &VortexLattice,
     st: &FlowState<'_, S>,

@@ -246,7 +246,7 @@ impl AeroSolver {
         &self.wake
     }
 
-    /// Current time t = n Δt [s].
+    /// Current time t = n Δt \[s\].
     pub fn time(&self) -> f64 {
         self.step as f64 * self.cfg.dt
     }
@@ -275,7 +275,7 @@ impl AeroSolver {
             .collect()
     }
 
-    /// Advances by `dt_comm` [s], a whole positive multiple k of the internal step `dt`:
+    /// Advances by `dt_comm` \[s\], a whole positive multiple k of the internal step `dt`:
     /// k internal steps, then the loads at the new time.
     pub fn advance(&mut self, dt_comm: f64) -> Result<(), AeroError> {
         let dt = self.cfg.dt;

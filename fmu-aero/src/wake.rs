@@ -37,7 +37,7 @@ use faer::Mat;
 pub struct FrozenWake {
     /// Number of rows W.
     pub rows: usize,
-    /// Row length Δ = V_inf Δt [m].
+    /// Row length Δ = V_inf Δt \[m\].
     pub row_length: f64,
     /// Wake blocks side by side, N x (ns·W) column-major: row p = collocation point, column
     /// `(W − 1 − k)·ns + j` = strip j of row k (oldest row first, so that a window of the

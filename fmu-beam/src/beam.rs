@@ -45,9 +45,9 @@ pub struct Element {
 pub struct PointMass {
     /// Node.
     pub node: usize,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Offset of its centre of mass from the node (global) [m].
+    /// Offset of its centre of mass from the node (global) \[m\].
     pub offset: [f64; 3],
     /// Inertia tensor about its centre of mass (global) [kg·m²].
     pub inertia: [[f64; 3]; 3],
@@ -56,7 +56,7 @@ pub struct PointMass {
 /// An assembled beam: dense K and M on all 6 n_nodes dofs, and the clamped dofs.
 #[derive(Debug, Clone)]
 pub struct Beam {
-    /// Node positions [m].
+    /// Node positions \[m\].
     pub nodes: Vec<[f64; 3]>,
     /// The elements.
     pub elements: Vec<Element>,
@@ -80,8 +80,8 @@ pub fn element_axes(from: [f64; 3], to: [f64; 3], up: [f64; 3]) -> [[f64; 3]; 3]
 
 impl Beam {
     /// Assembles K and M (element matrices rotated to the global frame, T_eᵀ k T_e), adds the
-    /// point masses (rigid-body mass matrix [m I, −m[e]×; m[e]×, J_c − m[e]×[e]×]) and
-    /// clamps `fixed`.
+    /// point masses (rigid-body mass matrix
+    /// [m I, −m\[e\]×; m\[e\]×, J_c − m\[e\]×\[e\]×]) and clamps `fixed`.
     pub fn assemble(
         nodes: Vec<[f64; 3]>,
         elements: Vec<Element>,
@@ -144,7 +144,7 @@ impl Beam {
             .collect()
     }
 
-    /// Total mass [kg]: e_xᵀ M e_x with e_x the rigid translation along x.
+    /// Total mass \[kg\]: e_xᵀ M e_x with e_x the rigid translation along x.
     pub fn total_mass(&self) -> f64 {
         let n = self.nodes.len();
         let mut s = 0.0;
@@ -278,7 +278,7 @@ impl BoxBeam {
         })
     }
 
-    /// tip_dz [m] of a full dof vector `u`.
+    /// tip_dz \[m\] of a full dof vector `u`.
     pub fn tip_dz(&self, u: &[f64]) -> f64 {
         self.tip_functional.iter().map(|&(d, c)| c * u[d]).sum()
     }

@@ -28,7 +28,7 @@ use struct_interface::add_congruence;
 /// Stiffness and inertia of one element (constant along it), in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElementProperties {
-    /// Axial stiffness EA [N].
+    /// Axial stiffness EA \[N\].
     pub ea: f64,
     /// Torsional stiffness GJ [N·m²].
     pub gj: f64,
@@ -36,9 +36,9 @@ pub struct ElementProperties {
     pub ei_3: f64,
     /// Bending stiffness for deflection along e₂ (about e₃), EI₃ [N·m²] (lag).
     pub ei_2: f64,
-    /// Shear stiffness along e₃, G A_s [N]; `f64::INFINITY` gives Euler-Bernoulli.
+    /// Shear stiffness along e₃, G A_s \[N\]; `f64::INFINITY` gives Euler-Bernoulli.
     pub gas_3: f64,
-    /// Shear stiffness along e₂ [N].
+    /// Shear stiffness along e₂ \[N\].
     pub gas_2: f64,
     /// Mass per length μ [kg/m].
     pub mu: f64,
@@ -48,7 +48,7 @@ pub struct ElementProperties {
     pub rotary_3: f64,
     /// Rotary inertia per length for bending along e₂ (about e₃) [kg·m].
     pub rotary_2: f64,
-    /// Offset of the mass axis from the reference axis in the element frame (e₂, e₃) [m].
+    /// Offset of the mass axis from the reference axis in the element frame (e₂, e₃) \[m\].
     pub mass_offset: [f64; 2],
 }
 

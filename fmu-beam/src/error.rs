@@ -11,7 +11,7 @@ pub enum BeamFailure {
     /// The wing-box section at a span station cannot carry load (degenerate wall contour).
     #[error("section at y = {y} m is degenerate: {why}")]
     Section {
-        /// Span station [m].
+        /// Span station \[m\].
         y: f64,
         /// What is wrong.
         why: &'static str,
@@ -33,9 +33,9 @@ pub enum BeamFailure {
     LoadPointOutside {
         /// Load point index `i * ns + j`.
         index: usize,
-        /// Its span station [m].
+        /// Its span station \[m\].
         y: f64,
-        /// The semi-span [m].
+        /// The semi-span \[m\].
         span: f64,
     },
 }

@@ -23,14 +23,14 @@ use wing::vec3::cross;
 /// The map G of every load point: two nodes, their weights and the lever arm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadMap {
-    /// Per load point: (node i, node i + 1, η, r = x_p − a [m]).
+    /// Per load point: (node i, node i + 1, η, r = x_p − a \[m\]).
     pub points: Vec<(usize, usize, f64, [f64; 3])>,
     /// Full dof count of the beam (6 per node).
     pub n_dof: usize,
 }
 
 impl LoadMap {
-    /// The map of `load_points` [m] onto the beam with nodes `nodes` [m] (increasing y).
+    /// The map of `load_points` \[m\] onto the beam with nodes `nodes` \[m\] (increasing y).
     pub fn new(nodes: &[[f64; 3]], load_points: &[[f64; 3]]) -> Result<Self, BeamError> {
         let (y0, y1) = (nodes[0][1], nodes[nodes.len() - 1][1]);
         let tol = 1e-9 * (y1 - y0).abs().max(1.0);
@@ -78,7 +78,7 @@ impl LoadMap {
         }
     }
 
-    /// u_lp = Gᵀ u: load-point displacements (3 per point) [m] of the full dof vector `u`.
+    /// u_lp = Gᵀ u: load-point displacements (3 per point) \[m\] of the full dof vector `u`.
     pub fn gather(&self, u: &[f64], u_lp: &mut [f64]) {
         for (p, &(i, j, eta, r)) in self.points.iter().enumerate() {
             let mut out = [0.0; 3];

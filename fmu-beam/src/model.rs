@@ -2,15 +2,15 @@
 //! structural interface out (`struct_interface::StructOutputs`, docs/design.md section 3), defined
 //! as the shell unit defines them:
 //!
-//! - `tip_dz` [m]: vertical displacement of the rigid tip section at the box centre (mid-way
+//! - `tip_dz` \[m\]: vertical displacement of the rigid tip section at the box centre (mid-way
 //!   between the spars), the beam counterpart of the shell's mean u_z of the tip-rib nodes
 //!   (whose mean position is that point);
-//! - `strain_energy` [J] = ½ uᵀKu; `kinetic_energy` [J] = ½ vᵀMv;
+//! - `strain_energy` \[J\] = ½ uᵀKu; `kinetic_energy` \[J\] = ½ vᵀMv;
 //! - `root_bending_moment` [N·m]: with r = K u + M a + C v − f on the clamped root dofs (the
 //!   forces the support exerts), M_x = −ρᵀ r, ρ the rigid rotation about the x axis through
 //!   the origin (u = e_x × x, θ = e_x) at the root node; in static equilibrium it equals
 //!   Σ_p (y_p F_z − z_p F_y);
-//! - `ux`, `uy`, `uz` per load point [m] = Gᵀu ([`crate::loadmap`]);
+//! - `ux`, `uy`, `uz` per load point \[m\] = Gᵀu ([`crate::loadmap`]);
 //! - per tangent channel the derivatives of the four scalars along the channel's load
 //!   direction (linear system: tangent states obey the same Newmark recursion),
 //!   d(½uᵀKu) = uᵀK du, d(½vᵀMv) = vᵀM dv.
@@ -55,11 +55,11 @@ pub struct BeamConfig {
     pub elements: usize,
     /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
     pub rayleigh_alpha: f64,
-    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
+    /// Rayleigh stiffness coefficient β \[s\] (`rayleigh_beta`).
     pub rayleigh_beta: f64,
     /// Initial state (`start_at_rest`).
     pub start: Start,
-    /// Time step Δt [s] (`dt`; the FMI parameter `time_step`, the communication step).
+    /// Time step Δt \[s\] (`dt`; the FMI parameter `time_step`, the communication step).
     pub dt: f64,
     /// Number of tangent channels, 0 (off) to 3 (`tangent_channels`; the FMI parameter
     /// `tangents` gives 0 or 3).
@@ -356,7 +356,7 @@ impl StructuralModel for BeamModel {
         &self.outputs
     }
 
-    /// Total structural mass [kg] (skins, webs, ribs).
+    /// Total structural mass \[kg\] (skins, webs, ribs).
     fn mass(&self) -> f64 {
         self.mass
     }

@@ -23,9 +23,10 @@
 //!   centre is where the resultant of q = q_b + q₀ acts: ξ_sc = ∮ q (r × ds) / S_ζ (and the same
 //!   for S_ξ);
 //! - shear stiffness (for the Timoshenko beam) from the complementary energy of that flow per
-//!   unit length, ½ S²/(G A_s) = ½ ∮ q²/(G t) ds, so A_s = S² / ∮ q²/t ds [m²] (the energy-
-//!   consistent shear area, the thin-walled form of Cowper, J. Appl. Mech. 33 (1966) 335);
-//! - torsion constant by Bredt-Batho, J = 4 A_e² / ∮ ds/t [m⁴], A_e the area enclosed by the
+//!   unit length, ½ S²/(G A_s) = ½ ∮ q²/(G t) ds, so A_s = S² / ∮ q²/t ds \[m²\] (the
+//!   energy-consistent shear area, the thin-walled form of Cowper, J. Appl. Mech. 33 (1966)
+//!   335);
+//! - torsion constant by Bredt-Batho, J = 4 A_e² / ∮ ds/t \[m⁴\], A_e the area enclosed by the
 //!   wall midline (ch. 17, single-cell closed sections);
 //! - mass per length μ = ρ A [kg/m], acting at the centroid, with the mass moments of inertia
 //!   per length ρ I_ξ, ρ I_ζ and the polar ρ (I_xx + I_zz) about the centroid [kg·m].
@@ -41,14 +42,14 @@ use wing::Wing;
 pub const SKIN_PIECES: usize = 100;
 
 /// A straight wall piece of a thin-walled section: midline from `a` to `b` in section
-/// coordinates (x, z) [m], thickness `t` [m].
+/// coordinates (x, z) \[m\], thickness `t` \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wall {
-    /// Start point (x, z) [m].
+    /// Start point (x, z) \[m\].
     pub a: [f64; 2],
-    /// End point (x, z) [m].
+    /// End point (x, z) \[m\].
     pub b: [f64; 2],
-    /// Wall thickness [m].
+    /// Wall thickness \[m\].
     pub t: f64,
 }
 
@@ -61,31 +62,31 @@ impl Wall {
 /// Geometric properties of a closed single-cell thin-walled section (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellProperties {
-    /// Wall area A = ∮ t ds [m²].
+    /// Wall area A = ∮ t ds \[m²\].
     pub area: f64,
-    /// Centroid (x̄, z̄) [m].
+    /// Centroid (x̄, z̄) \[m\].
     pub centroid: [f64; 2],
-    /// I_xx = ∮ t (z − z̄)² ds, about the chordwise axis through the centroid [m⁴].
+    /// I_xx = ∮ t (z − z̄)² ds, about the chordwise axis through the centroid \[m⁴\].
     pub i_xx: f64,
-    /// I_zz = ∮ t (x − x̄)² ds, about the vertical axis through the centroid [m⁴].
+    /// I_zz = ∮ t (x − x̄)² ds, about the vertical axis through the centroid \[m⁴\].
     pub i_zz: f64,
-    /// Product I_xz = ∮ t (x − x̄)(z − z̄) ds [m⁴].
+    /// Product I_xz = ∮ t (x − x̄)(z − z̄) ds \[m⁴\].
     pub i_xz: f64,
-    /// Angle φ [rad] from the x axis to the principal axis ξ (positive from x toward z).
+    /// Angle φ \[rad\] from the x axis to the principal axis ξ (positive from x toward z).
     pub principal_angle: f64,
-    /// Principal flap second moment I_ξ = ∮ t ζ² ds [m⁴] (bending about ξ ≈ x).
+    /// Principal flap second moment I_ξ = ∮ t ζ² ds \[m⁴\] (bending about ξ ≈ x).
     pub i_flap: f64,
-    /// Principal lag second moment I_ζ = ∮ t ξ² ds [m⁴] (bending about ζ ≈ z).
+    /// Principal lag second moment I_ζ = ∮ t ξ² ds \[m⁴\] (bending about ζ ≈ z).
     pub i_lag: f64,
-    /// Area enclosed by the wall midline A_e [m²].
+    /// Area enclosed by the wall midline A_e \[m²\].
     pub enclosed_area: f64,
-    /// Bredt-Batho torsion constant J = 4 A_e² / ∮ ds/t [m⁴].
+    /// Bredt-Batho torsion constant J = 4 A_e² / ∮ ds/t \[m⁴\].
     pub torsion_constant: f64,
-    /// Shear centre (x, z) [m].
+    /// Shear centre (x, z) \[m\].
     pub shear_centre: [f64; 2],
-    /// Energy-consistent shear area for shear along ζ (flap), A_s = S²/∮ q²/t ds [m²].
+    /// Energy-consistent shear area for shear along ζ (flap), A_s = S²/∮ q²/t ds \[m²\].
     pub shear_area_flap: f64,
-    /// Energy-consistent shear area for shear along ξ (lag) [m²].
+    /// Energy-consistent shear area for shear along ξ (lag) \[m²\].
     pub shear_area_lag: f64,
 }
 
@@ -250,7 +251,7 @@ pub fn cell_properties(walls: &[Wall], y: f64) -> Result<CellProperties, BeamErr
     })
 }
 
-/// The wall contour of the box at span station `y` [m] (module docs), with `skin_pieces`
+/// The wall contour of the box at span station `y` \[m\] (module docs), with `skin_pieces`
 /// straight pieces per skin, in the global (x, z) coordinates of that station.
 pub fn box_walls(wing: &Wing, cfg: &WingBoxConfig, y: f64, skin_pieces: usize) -> Vec<Wall> {
     let n = skin_pieces.max(1);
@@ -290,11 +291,11 @@ pub fn box_walls(wing: &Wing, cfg: &WingBoxConfig, y: f64, skin_pieces: usize) -
 /// Stiffness and inertia of the box beam at one span station (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoxSection {
-    /// Span station [m].
+    /// Span station \[m\].
     pub y: f64,
     /// The geometric properties (global x, z coordinates of the station).
     pub cell: CellProperties,
-    /// Axial stiffness E A [N].
+    /// Axial stiffness E A \[N\].
     pub ea: f64,
     /// Flap bending stiffness E I_ξ [N·m²].
     pub ei_flap: f64,
@@ -302,9 +303,9 @@ pub struct BoxSection {
     pub ei_lag: f64,
     /// Torsional stiffness G J [N·m²], G = E / (2 (1 + ν)).
     pub gj: f64,
-    /// Flap shear stiffness G A_s,ζ [N].
+    /// Flap shear stiffness G A_s,ζ \[N\].
     pub gas_flap: f64,
-    /// Lag shear stiffness G A_s,ξ [N].
+    /// Lag shear stiffness G A_s,ξ \[N\].
     pub gas_lag: f64,
     /// Mass per length μ = ρ A [kg/m] (ribs excluded, see [`rib_mass`]).
     pub mass_per_length: f64,
@@ -314,11 +315,11 @@ pub struct BoxSection {
     pub lag_rotary_inertia: f64,
     /// Polar mass moment per length about the centroid, ρ (I_xx + I_zz) [kg·m].
     pub polar_inertia: f64,
-    /// x of the box centre, mid-way between the spars [m] (where `tip_dz` is taken).
+    /// x of the box centre, mid-way between the spars \[m\] (where `tip_dz` is taken).
     pub box_centre_x: f64,
 }
 
-/// The box section of `wing` with the layout and sizing of `cfg` at span station `y` [m].
+/// The box section of `wing` with the layout and sizing of `cfg` at span station `y` \[m\].
 pub fn box_section(wing: &Wing, cfg: &WingBoxConfig, y: f64) -> Result<BoxSection, BeamError> {
     let cell = cell_properties(&box_walls(wing, cfg, y, SKIN_PIECES), y)?;
     let m = cfg.material;
@@ -345,11 +346,11 @@ pub fn box_section(wing: &Wing, cfg: &WingBoxConfig, y: f64) -> Result<BoxSectio
 /// section in the plane y = y_r.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RibMass {
-    /// Span station [m].
+    /// Span station \[m\].
     pub y: f64,
-    /// Mass ρ t_r A_e [kg].
+    /// Mass ρ t_r A_e \[kg\].
     pub mass: f64,
-    /// Centroid (x, z) [m].
+    /// Centroid (x, z) \[m\].
     pub centroid: [f64; 2],
     /// Inertia tensor about the centroid in the global frame [kg·m²], rows/columns x, y, z:
     /// J_xx = ρ t ∫ z'² dA, J_yy = ρ t ∫ (x'² + z'²) dA, J_zz = ρ t ∫ x'² dA, J_xz = −ρ t ∫ x' z' dA.
@@ -387,7 +388,7 @@ pub fn polygon_moments(p: &[[f64; 2]]) -> (f64, [f64; 2], [f64; 3]) {
     )
 }
 
-/// The rib at span station `y` [m] of the box of `wing` and `cfg`.
+/// The rib at span station `y` \[m\] of the box of `wing` and `cfg`.
 pub fn rib_mass(wing: &Wing, cfg: &WingBoxConfig, y: f64) -> RibMass {
     let poly: Vec<[f64; 2]> = box_walls(wing, cfg, y, SKIN_PIECES)
         .iter()

@@ -1,6 +1,6 @@
 //! Global assembly of the shell stiffness and mass matrices, and the constraint map.
 //!
-//! Standard direct-stiffness assembly ([FEP] section 4.2.1): every element's 24×24 matrices
+//! Standard direct-stiffness assembly (\[FEP\] section 4.2.1): every element's 24×24 matrices
 //! are scattered to the global dofs `6 n + d` of its four nodes as triplets, which are summed
 //! into compressed sparse columns. The loop is sequential, so the result is deterministic.
 //! The shell mass couples only equal dof components of a node pair, so the pattern of M is a
@@ -54,7 +54,7 @@ fn check_mesh(mesh: &Mesh) -> Result<(), StructError> {
     Ok(())
 }
 
-/// Corner coordinates of cell `c` [m].
+/// Corner coordinates of cell `c` \[m\].
 pub fn cell_coordinates(mesh: &Mesh, c: usize) -> [[f64; 3]; 4] {
     let q = mesh.quads[c];
     [

@@ -5,7 +5,7 @@
 //! above. The Lanczos recursion in the M inner product with full (twice-applied, Gram-Schmidt)
 //! reorthogonalisation follows Ericsson & Ruhe, Math. Comp. 35 (1980) 1251-1268, and
 //! Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228-272; see also
-//! [FEP] section 11.6. A Ritz pair is accepted when its residual bound `β_j |s_ji|` is below
+//! \[FEP\] section 11.6. A Ritz pair is accepted when its residual bound `β_j |s_ji|` is below
 //! 10⁻¹⁰ θ_i. One sparse Cholesky factorisation of K − σM serves all iterations.
 //!
 //! Limitation: in exact arithmetic a single-vector Lanczos sees one vector per repeated
@@ -39,7 +39,7 @@ pub struct Modes {
 }
 
 impl Modes {
-    /// Frequencies f = ω / 2π [Hz].
+    /// Frequencies f = ω / 2π \[Hz\].
     pub fn frequencies_hz(&self) -> Vec<f64> {
         self.omega
             .iter()

@@ -2,19 +2,19 @@
 //!
 //! References:
 //! - E. N. Dvorkin, K. J. Bathe, "A continuum mechanics based four-node shell element for
-//!   general nonlinear analysis", Eng. Comput. 1 (1984) 77-88 (cited as [DB84]);
+//!   general nonlinear analysis", Eng. Comput. 1 (1984) 77-88 (cited as \[DB84\]);
 //! - K. J. Bathe, E. N. Dvorkin, "A formulation of general shell elements — the use of mixed
 //!   interpolation of tensorial components", IJNME 22 (1986) 697-722;
-//! - K. J. Bathe, *Finite Element Procedures* (1996/2014), section 5.4 (cited as [FEP]).
+//! - K. J. Bathe, *Finite Element Procedures* (1996/2014), section 5.4 (cited as \[FEP\]).
 //!
-//! Formulation (degenerated continuum, linear kinematics, [FEP] section 5.4.2, degenerated shell elements):
-//! the geometry is `X(r,s,t) = Σ h_k (x_k + t a/2 V_k)` with bilinear `h_k`, shell thickness
-//! `a` and unit nodal directors `V_k` (the element's own surface normals at its corners), and
-//! the displacement is `U = Σ h_k (u_k + t a/2 θ_k × V_k)`, with the *global* rotation vector
-//! θ_k of node k as its three rotational dofs. The covariant strains
+//! Formulation (degenerated continuum, linear kinematics, \[FEP\] section 5.4.2, degenerated
+//! shell elements): the geometry is `X(r,s,t) = Σ h_k (x_k + t a/2 V_k)` with bilinear `h_k`,
+//! shell thickness `a` and unit nodal directors `V_k` (the element's own surface normals at its
+//! corners), and the displacement is `U = Σ h_k (u_k + t a/2 θ_k × V_k)`, with the *global*
+//! rotation vector θ_k of node k as its three rotational dofs. The covariant strains
 //! `e_ij = ½(g_i·U_,j + g_j·U_,i)` are transformed to a local Cartesian frame `(e1, e2, e3)`
 //! (e3 normal to `g_r, g_s`) where the plane-stress law with shear factor κ = 5/6 applies.
-//! Transverse shear uses the MITC4 tying ([DB84]; [FEP] section 5.4.2, MITC4):
+//! Transverse shear uses the MITC4 tying (\[DB84\]; \[FEP\] section 5.4.2, MITC4):
 //! `e_rt = ½(1+s) e_rt|A + ½(1−s) e_rt|C`, A = (0, 1), C = (0, −1),
 //! `e_st = ½(1+r) e_st|D + ½(1−r) e_st|B`, D = (1, 0), B = (−1, 0),
 //! which removes shear locking. Integration is 2×2 Gauss in the surface and 2-point Gauss
@@ -43,7 +43,7 @@ use wing::vec3::{cross, dot, norm, scale};
 /// (dimensionless; the brief's 10⁻³..10⁻⁴ range).
 pub const DRILLING_RATIO: f64 = 1e-4;
 
-/// Shear correction factor κ of the Reissner-Mindlin theory (5/6, [FEP] section 5.4.2).
+/// Shear correction factor κ of the Reissner-Mindlin theory (5/6, \[FEP\] section 5.4.2).
 pub const SHEAR_CORRECTION: f64 = 5.0 / 6.0;
 
 /// Element stiffness or mass matrix, 24×24, in the global dof order described in the module doc.
@@ -365,10 +365,11 @@ fn drilling_row(geo: &Geometry, r: f64, s: f64) -> ([f64; 24], f64) {
 }
 
 /// MITC4 stiffness matrix [N/m, N, N·m per dof pair] in global dofs, including the small
-/// drilling penalty (module doc). `x`: corner coordinates [m], counter-clockwise about the
+/// drilling penalty (module doc). `x`: corner coordinates \[m\], counter-clockwise about the
 /// normal; `s`: thickness and material.
 ///
-/// K = Σ_gp Bᵀ D B det J (2×2×2 Gauss), [FEP] section 5.4.2, with B from the MITC4 assumed strains.
+/// K = Σ_gp Bᵀ D B det J (2×2×2 Gauss), \[FEP\] section 5.4.2, with B from the MITC4 assumed
+/// strains.
 pub fn stiffness(x: &[[f64; 3]; 4], s: &Section) -> Result<Matrix24, ElementError> {
     let geo = Geometry::new(x, s)?;
     let d = material_matrix(s);
@@ -459,9 +460,10 @@ fn add_drilling(geo: &Geometry, k: &mut Matrix24) {
 ///
 /// Consistent (`lumped = false`): translational `ρ h ∫ h_k h_j dA · I₃` and rotary inertia
 /// `ρ h³/12 ∫ h_k h_j dA · I₃` on the three rotation components (Mindlin plate mass,
-/// [FEP] section 4.2.1, M = ∫ ρ Hᵀ H dV, with the shell displacement field integrated through the thickness; the
-/// drilling component gets the same rotary inertia so that M is positive definite).
-/// Lumped (`lumped = true`): the row sums, `ρ h ∫ h_k dA` and `ρ h³/12 ∫ h_k dA` on the diagonal.
+/// \[FEP\] section 4.2.1, M = ∫ ρ Hᵀ H dV, with the shell displacement field integrated
+/// through the thickness; the drilling component gets the same rotary inertia so that M is
+/// positive definite). Lumped (`lumped = true`): the row sums, `ρ h ∫ h_k dA` and
+/// `ρ h³/12 ∫ h_k dA` on the diagonal.
 pub fn mass(x: &[[f64; 3]; 4], s: &Section, lumped: bool) -> Result<Matrix24, ElementError> {
     let geo = Geometry::new(x, s)?;
     let rho = s.material.rho;
@@ -507,7 +509,7 @@ pub fn mass(x: &[[f64; 3]; 4], s: &Section, lumped: bool) -> Result<Matrix24, El
     Ok(m)
 }
 
-/// Mid-surface area of the element [m²] (2×2 Gauss of |g_r × g_s|).
+/// Mid-surface area of the element \[m²\] (2×2 Gauss of |g_r × g_s|).
 pub fn area(x: &[[f64; 3]; 4]) -> f64 {
     let mut a = 0.0;
     for &r in &[-GAUSS, GAUSS] {
@@ -526,7 +528,7 @@ pub fn area(x: &[[f64; 3]; 4]) -> f64 {
     a
 }
 
-/// Strain energy ½ qᵀ K q of one element [J] for element dofs `q` (global frame).
+/// Strain energy ½ qᵀ K q of one element \[J\] for element dofs `q` (global frame).
 pub fn strain_energy(x: &[[f64; 3]; 4], s: &Section, q: &[f64; 24]) -> Result<f64, ElementError> {
     let k = stiffness(x, s)?;
     let mut e = 0.0;
@@ -543,12 +545,12 @@ pub fn strain_energy(x: &[[f64; 3]; 4], s: &Section, q: &[f64; 24]) -> Result<f6
 pub struct PointStress {
     /// Local frame: e1 (along ∂X/∂r), e2, e3 (normal), unit vectors in the global frame.
     pub frame: [[f64; 3]; 3],
-    /// [σ11, σ22, τ12, τ13, τ23] [Pa] (τ13, τ23 from the MITC4 assumed shear strains).
+    /// [σ11, σ22, τ12, τ13, τ23] \[Pa\] (τ13, τ23 from the MITC4 assumed shear strains).
     pub stress: [f64; 5],
 }
 
 /// Stresses at natural point (r, s) and thickness coordinate t ∈ [−1, 1] (t = ±1: top/bottom
-/// surface) for element dofs `q`: σ = D B q ([FEP] section 5.4.2).
+/// surface) for element dofs `q`: σ = D B q (\[FEP\] section 5.4.2).
 pub fn stress_at(
     x: &[[f64; 3]; 4],
     s: &Section,

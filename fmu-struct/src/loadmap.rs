@@ -29,9 +29,9 @@ pub enum LoadMapError {
     OutsideSpan {
         /// Load point index (`i * ns + j`).
         index: usize,
-        /// Its span station [m].
+        /// Its span station \[m\].
         y: f64,
-        /// The box span b/2 [m].
+        /// The box span b/2 \[m\].
         span: f64,
     },
     /// The connected nodes are (nearly) collinear, so the moment cannot be distributed.
@@ -81,7 +81,7 @@ fn inverse3(a: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
 }
 
 impl LoadMap {
-    /// Builds G for `load_points` [m] (order of the lattice, `i * ns + j`) on the box `wb`.
+    /// Builds G for `load_points` \[m\] (order of the lattice, `i * ns + j`) on the box `wb`.
     pub fn rbe3(wb: &WingBox, load_points: &[[f64; 3]]) -> Result<Self, LoadMapError> {
         let nodes = &wb.mesh.nodes;
         let st = &wb.stations;
@@ -153,7 +153,7 @@ impl LoadMap {
         })
     }
 
-    /// Nodal forces f = G F [N]: `loads` holds (F_x, F_y, F_z) of each load point in turn
+    /// Nodal forces f = G F \[N\]: `loads` holds (F_x, F_y, F_z) of each load point in turn
     /// (length 3 n_lp); `f` (length n_dof) is overwritten.
     pub fn spread(&self, loads: &[f64], f: &mut [f64]) {
         f.iter_mut().for_each(|x| *x = 0.0);
@@ -166,7 +166,7 @@ impl LoadMap {
         }
     }
 
-    /// Load-point displacements u_lp = Gᵀ u [m] (length 3 n_lp, (u_x, u_y, u_z) per point) of
+    /// Load-point displacements u_lp = Gᵀ u \[m\] (length 3 n_lp, (u_x, u_y, u_z) per point) of
     /// the full displacement vector `u`; `u_lp` is overwritten.
     pub fn gather(&self, u: &[f64], u_lp: &mut [f64]) {
         for (col, out) in u_lp.iter_mut().enumerate().take(3 * self.n_points) {

@@ -10,7 +10,7 @@ pub use struct_interface::config::Material;
 /// Shell section: a thickness and a material.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
-    /// Shell thickness h [m].
+    /// Shell thickness h \[m\].
     pub thickness: f64,
     /// The section's material.
     pub material: Material,
@@ -19,7 +19,7 @@ pub struct Section {
 /// A quadrilateral shell mesh.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
-    /// Node coordinates [m].
+    /// Node coordinates \[m\].
     pub nodes: Vec<[f64; 3]>,
     /// Cells as four node indices, counter-clockwise about the shell normal.
     pub quads: Vec<[usize; 4]>,

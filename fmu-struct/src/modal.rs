@@ -21,7 +21,7 @@
 //! ΦᵀKΦ = Ω²; ΦᵀK R = Φᵀ − Ω²Ω⁻²Φᵀ = 0 (the static correction is K-orthogonal to the modes);
 //! R K R = K⁻¹ − 2ΦΩ⁻²Φᵀ + ΦΩ⁻²(ΦᵀKΦ)Ω⁻²Φᵀ = R. Hence
 //!
-//! U = ½ qᵀΩ²q + ½ Fᵀ R_G F  [J],   dU = qᵀΩ² dq + Fᵀ R_G dF (tangent direction d).
+//! U = ½ qᵀΩ²q + ½ Fᵀ R_G F  \[J\],   dU = qᵀΩ² dq + Fᵀ R_G dF (tangent direction d).
 //!
 //! Kinetic energy T = ½ q̇ᵀq̇ (the quasi-static correction carries no velocity in this method).
 
@@ -51,7 +51,7 @@ pub struct ModalBasis {
     pub phi_g: Vec<f64>,
     /// Residual flexibility R_G = Gᵀ(K⁻¹ − ΦΩ⁻²Φᵀ)G, row-major 3 n_lp × 3 n_lp [m/N].
     pub r_g: Vec<f64>,
-    /// For each output functional c: (cᵀΦ [m], cᵀ R G [m/N]).
+    /// For each output functional c: (cᵀΦ \[m\], cᵀ R G [m/N]).
     pub functionals: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
@@ -175,7 +175,7 @@ impl ModalBasis {
         );
     }
 
-    /// Static-correction displacements of the load points w = R_G F [m] into `w`.
+    /// Static-correction displacements of the load points w = R_G F \[m\] into `w`.
     pub fn residual(&self, f_lp: &[f64], w: &mut [f64]) {
         let n = self.n_f;
         // R_G is symmetric, so its row-major storage read column-major is R_G itself.
@@ -191,7 +191,7 @@ impl ModalBasis {
         );
     }
 
-    /// Load-point displacements u_lp = Φ_G q + w [m] (w from [`ModalBasis::residual`]).
+    /// Load-point displacements u_lp = Φ_G q + w \[m\] (w from [`ModalBasis::residual`]).
     pub fn load_point_displacements(&self, q: &[f64], w: &[f64], u_lp: &mut [f64]) {
         u_lp.copy_from_slice(w);
         let q = MatRef::from_column_major_slice(q, self.m, 1);
@@ -205,14 +205,15 @@ impl ModalBasis {
         );
     }
 
-    /// Strain energy U = ½ qᵀΩ²q + ½ Fᵀw [J] with w = R_G F (module docs).
+    /// Strain energy U = ½ qᵀΩ²q + ½ Fᵀw \[J\] with w = R_G F (module docs).
     pub fn strain_energy(&self, q: &[f64], f_lp: &[f64], w: &[f64]) -> f64 {
         let modal: f64 = q.iter().zip(&self.omega).map(|(q, w)| w * w * q * q).sum();
         0.5 * modal + 0.5 * dot(f_lp, w)
     }
 
-    /// Its derivative along a tangent direction: dU = qᵀΩ²dq + Fᵀ R_G dF = qᵀΩ²dq + dFᵀ w [J]
-    /// (R_G symmetric), with `w` = R_G F of the physical load, so no second product is needed.
+    /// Its derivative along a tangent direction: dU = qᵀΩ²dq + Fᵀ R_G dF = qᵀΩ²dq + dFᵀ w
+    /// \[J\] (R_G symmetric), with `w` = R_G F of the physical load, so no second product is
+    /// needed.
     pub fn strain_energy_tangent(&self, q: &[f64], dq: &[f64], df_lp: &[f64], w: &[f64]) -> f64 {
         let modal: f64 = (0..self.m)
             .map(|i| self.omega[i] * self.omega[i] * q[i] * dq[i])
@@ -244,7 +245,7 @@ impl ModalBasis {
 }
 
 /// Average-acceleration Newmark for the decoupled modal equations
-/// q̈_i + (α + β ω_i²) q̇_i + ω_i² q_i = p_i ([FEP] section 9.2.4, the scalar form of the
+/// q̈_i + (α + β ω_i²) q̇_i + ω_i² q_i = p_i (\[FEP\] section 9.2.4, the scalar form of the
 /// full-model recursion in `struct_interface::newmark`).
 #[derive(Debug, Clone)]
 pub struct ModalNewmark {
@@ -266,7 +267,7 @@ pub struct ModalState {
 }
 
 impl ModalNewmark {
-    /// Integrator for frequencies `omega` [rad/s], step `dt` [s], Rayleigh α [1/s], β [s].
+    /// Integrator for frequencies `omega` [rad/s], step `dt` \[s\], Rayleigh α [1/s], β \[s\].
     pub fn new(omega: &[f64], dt: f64, alpha: f64, beta: f64) -> Self {
         let omega2: Vec<f64> = omega.iter().map(|w| w * w).collect();
         let damp: Vec<f64> = omega2.iter().map(|w2| alpha + beta * w2).collect();

@@ -9,8 +9,8 @@
 //! models in threads give bit-identical results to serial ones.
 //!
 //! Outputs (at the current time t):
-//! - `tip_dz` [m]: mean u_z of the tip-rib nodes;
-//! - `strain_energy` [J] = ½ uᵀKu; `kinetic_energy` [J] = ½ vᵀMv;
+//! - `tip_dz` \[m\]: mean u_z of the tip-rib nodes;
+//! - `strain_energy` \[J\] = ½ uᵀKu; `kinetic_energy` \[J\] = ½ vᵀMv;
 //! - `root_bending_moment` [N·m]: from the root reaction. With r = K u + M a + C v − f on the
 //!   clamped dofs (the forces the supports exert on the box), the root bending moment is
 //!   the moment about the x axis (through the origin, the root leading edge) of everything
@@ -18,7 +18,7 @@
 //!   (u = e_x × x, θ = e_x), so that moment of r = Σ (y r_z − z r_y) + r_θx. In static
 //!   equilibrium it equals Σ_p (y_p F_z − z_p F_y), the moment of the applied loads; in
 //!   motion it includes the inertia (and damping) forces of the box.
-//! - `ux`, `uy`, `uz` per load point [m] = Gᵀu (RBE3 transpose, [`crate::loadmap`]);
+//! - `ux`, `uy`, `uz` per load point \[m\] = Gᵀu (RBE3 transpose, [`crate::loadmap`]);
 //! - per tangent channel k the derivatives of the four scalars along the direction of the
 //!   channel's load tangents (linear system: the tangent states obey the same recursion),
 //!   d(½uᵀKu) = uᵀK du, d(½vᵀMv) = vᵀM dv.
@@ -108,11 +108,11 @@ pub struct StructConfig {
     pub wing_box: WingBoxConfig,
     /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
     pub rayleigh_alpha: f64,
-    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
+    /// Rayleigh stiffness coefficient β \[s\] (`rayleigh_beta`).
     pub rayleigh_beta: f64,
     /// Initial state (`start`).
     pub start: Start,
-    /// Time step Δt [s] (the communication step, `dt`).
+    /// Time step Δt \[s\] (the communication step, `dt`).
     pub dt: f64,
     /// Full or modal solution (`solver`, `modes`).
     pub solver: SolverKind,
@@ -571,7 +571,7 @@ impl StructuralModel for StructModel {
         &self.outputs
     }
 
-    /// Total structural mass [kg].
+    /// Total structural mass \[kg\].
     fn mass(&self) -> f64 {
         self.prep.mass
     }

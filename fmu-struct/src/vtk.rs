@@ -2,9 +2,9 @@
 //! (`.vtu`, ASCII; VTK File Formats, "XML File Formats", Kitware VTK User's Guide) per state,
 //! and a `.pvd` collection naming each file with its time for a time series.
 //!
-//! Point data: `displacement` (u_x, u_y, u_z) [m] and `rotation` (θ_x, θ_y, θ_z) [rad] from a
-//! full dof vector (node n's dofs at `6 n .. 6 n + 6`). Cell data: `section_id` (index into
-//! [`Mesh::sections`]) and `thickness` [m]. Cells are VTK_QUAD (type 9).
+//! Point data: `displacement` (u_x, u_y, u_z) \[m\] and `rotation` (θ_x, θ_y, θ_z) \[rad\]
+//! from a full dof vector (node n's dofs at `6 n .. 6 n + 6`). Cell data: `section_id` (index into
+//! [`Mesh::sections`]) and `thickness` \[m\]. Cells are VTK_QUAD (type 9).
 
 use crate::mesh::Mesh;
 use std::fmt::Write as _;
@@ -161,7 +161,7 @@ impl VtkSeries {
         self.entries.is_empty()
     }
 
-    /// Writes the state `u` at time `t` [s] and updates `series.pvd`.
+    /// Writes the state `u` at time `t` \[s\] and updates `series.pvd`.
     pub fn write(&mut self, t: f64, mesh: &Mesh, u: &[f64]) -> Result<(), VtkError> {
         let file = format!("step_{:06}.vtu", self.entries.len());
         write_vtu(&self.dir.join(&file), mesh, Some(u))?;

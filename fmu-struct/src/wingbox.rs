@@ -28,7 +28,7 @@ pub use struct_interface::error::WingBoxError;
 /// One spanwise grid line of the box: the closed ring of skin and spar nodes at span `y`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Station {
-    /// Span station [m].
+    /// Span station \[m\].
     pub y: f64,
     /// Ring nodes in order around the section: lower skin front to rear, rear spar upward,
     /// upper skin rear to front, front spar downward.
@@ -245,7 +245,7 @@ impl WingBox {
             .collect()
     }
 
-    /// Mean vertical displacement of the tip-rib nodes [m] from a full dof vector `u`
+    /// Mean vertical displacement of the tip-rib nodes \[m\] from a full dof vector `u`
     /// (node n's u_z is `u[6 n + 2]`).
     pub fn tip_dz(&self, u: &[f64]) -> f64 {
         self.tip_rib_nodes
@@ -255,7 +255,7 @@ impl WingBox {
             / self.tip_rib_nodes.len() as f64
     }
 
-    /// Structural mass from the mesh geometry, Σ ρ h A over the cells [kg]; each cell's area
+    /// Structural mass from the mesh geometry, Σ ρ h A over the cells \[kg\]; each cell's area
     /// is that of its bilinear surface by 2x2 Gauss quadrature.
     pub fn mesh_mass(&self) -> f64 {
         let m = &self.mesh;
@@ -270,8 +270,8 @@ impl WingBox {
     }
 }
 
-/// Area [m²] of the bilinear quadrilateral through four corners: ∫∫ |x_ξ × x_η| dξ dη with
-/// 2x2 Gauss points (exact for flat parallelograms, accurate for mildly warped cells).
+/// Area \[m²\] of the bilinear quadrilateral through four corners: ∫∫ |x_ξ × x_η| dξ dη
+/// with 2x2 Gauss points (exact for flat parallelograms, accurate for mildly warped cells).
 pub fn quad_area(x: [[f64; 3]; 4]) -> f64 {
     let g = 1.0 / 3f64.sqrt();
     let mut area = 0.0;

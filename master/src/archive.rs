@@ -19,13 +19,13 @@ use std::path::{Component, Path, PathBuf};
 /// are far above any FMU of this project (a few MiB) and far below what would fill a disk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ExtractLimits {
-    /// Largest archive file accepted [bytes].
+    /// Largest archive file accepted \[bytes\].
     pub max_archive_bytes: u64,
     /// Most entries (files and folders) accepted.
     pub max_entries: usize,
-    /// Largest uncompressed size of one entry [bytes].
+    /// Largest uncompressed size of one entry \[bytes\].
     pub max_entry_bytes: u64,
-    /// Largest uncompressed size of all entries together [bytes].
+    /// Largest uncompressed size of all entries together \[bytes\].
     pub max_total_bytes: u64,
 }
 
@@ -88,7 +88,7 @@ pub enum ArchiveError {
         archive: PathBuf,
         /// What is too large: the archive file, the number of entries, an entry, the total.
         what: String,
-        /// Its size [bytes] (for the number of entries, the count).
+        /// Its size \[bytes\] (for the number of entries, the count).
         size: u64,
         /// The limit of [`ExtractLimits`] it exceeds, in the same unit.
         limit: u64,

@@ -34,11 +34,11 @@ use std::time::{Duration, Instant};
 /// What to run.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
-    /// Start time [s]; default: the system's DefaultExperiment, else 0.
+    /// Start time \[s\]; default: the system's DefaultExperiment, else 0.
     pub start: Option<f64>,
-    /// Stop time [s]; default: the system's DefaultExperiment.
+    /// Stop time \[s\]; default: the system's DefaultExperiment.
     pub stop: Option<f64>,
-    /// Communication step [s]; default: the system's step size (see [`crate::ssp`]).
+    /// Communication step \[s\]; default: the system's step size (see [`crate::ssp`]).
     pub step: Option<f64>,
     /// Tolerance passed to `fmi2SetupExperiment`.
     pub tolerance: Option<f64>,
@@ -125,7 +125,7 @@ struct Recorded {
 #[derive(Debug)]
 pub struct Plan<'s> {
     system: &'s System,
-    /// Communication points [s].
+    /// Communication points \[s\].
     pub times: Vec<f64>,
     start: f64,
     stop: f64,

@@ -87,7 +87,7 @@ pub enum FmiError {
         function: &'static str,
         /// The status it returned (FMI 2.0.2 section 2.1.3).
         status: fmi_export::abi::Fmi2Status,
-        /// The instance's current communication point [s].
+        /// The instance's current communication point \[s\].
         time: f64,
         /// The last messages the FMU logged for this instance, oldest first.
         messages: Vec<String>,

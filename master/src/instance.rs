@@ -178,7 +178,7 @@ impl Instance {
         &self.name
     }
 
-    /// The last communication point reached [s].
+    /// The last communication point reached \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -299,7 +299,7 @@ impl Instance {
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`: advances from `t` to
-    /// `t + h` [s].
+    /// `t + h` \[s\].
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         self.guard("fmi2DoStep")?;
         self.time = t;

@@ -1,7 +1,7 @@
 //! The Rust half of the importer's logger (FMI 2.0.2 section 2.1.5, `fmi2CallbackLogger`).
 //!
 //! The C shim `csrc/logger.c` receives the FMU's variadic call, formats it with `vsnprintf`
-//! and calls [`sink`] with the finished text. Each instance owns one [`LogBook`]; its
+//! and calls `sink` with the finished text. Each instance owns one [`LogBook`]; its
 //! address is the `componentEnvironment` given to `fmi2Instantiate`, so every message lands
 //! in the book of the instance that sent it. The book keeps the most recent messages, which
 //! an error report quotes, and prints warnings and errors to standard error when asked to.

@@ -100,7 +100,7 @@ pub struct Column {
 /// Recorded trajectories of one run.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trajectories {
-    /// Communication points [s].
+    /// Communication points \[s\].
     pub time: Vec<f64>,
     /// The recorded variables.
     pub columns: Vec<Column>,

@@ -99,7 +99,7 @@ fn draw<DB: DrawingBackend>(
 }
 
 /// Draws `fig` into `dir/<name>.png` and `dir/<name>.svg` from the communication points
-/// `time` [s] and the recorded `histories` (looked up by the figure's variable names);
+/// `time` \[s\] and the recorded `histories` (looked up by the figure's variable names);
 /// returns both paths.
 pub fn draw_figure(
     fig: &FigureDef,

@@ -8,7 +8,7 @@
 //! A unit's configuration (`fmu_struct::model::StructConfig`, `fmu_beam::BeamConfig`) has
 //! the fields of [`Settings`] under the same names, beside its own; [`unit_config!`](crate::unit_config) builds
 //! one from a [`Settings`] and the unit's own fields (and fails to compile if a name differs).
-//! Names: the time step is `dt` [s], the number of tangent channels `tangent_channels`
+//! Names: the time step is `dt` \[s\], the number of tangent channels `tangent_channels`
 //! (0 to [`MAX_TANGENT_CHANNELS`]); errors name them so. Their FMI variables are `time_step`
 //! and the Boolean `tangents` (3 channels or none), see `fmi::fmi_parameter_name` with the
 //! feature `fmi`.
@@ -22,7 +22,7 @@ use wing::Wing;
 /// Isotropic linear-elastic material.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub e: f64,
     /// Poisson's ratio ν [-].
     pub nu: f64,
@@ -48,11 +48,11 @@ pub struct WingBoxConfig {
     pub rear_spar: f64,
     /// Number of ribs, evenly spaced from the root (y = 0) to the tip (y = b/2) (`box.ribs`).
     pub ribs: usize,
-    /// Skin thickness [m] (`box.skin_thickness`).
+    /// Skin thickness \[m\] (`box.skin_thickness`).
     pub skin_thickness: f64,
-    /// Spar web thickness [m] (`box.spar_thickness`).
+    /// Spar web thickness \[m\] (`box.spar_thickness`).
     pub spar_thickness: f64,
-    /// Rib thickness [m] (`box.rib_thickness`).
+    /// Rib thickness \[m\] (`box.rib_thickness`).
     pub rib_thickness: f64,
     /// Material of every part (`material.E`, `material.nu`, `material.rho`).
     pub material: Material,
@@ -183,8 +183,8 @@ pub enum Start {
 pub const MAX_TANGENT_CHANNELS: usize = 3;
 
 /// Checks the settings every structural unit's configuration has: the load grid `nc` x `ns`
-/// (at least one panel each way), the time step `dt` [s] (finite, > 0), the Rayleigh
-/// coefficients `rayleigh_alpha` [1/s] and `rayleigh_beta` [s] (finite, ≥ 0) and
+/// (at least one panel each way), the time step `dt` \[s\] (finite, > 0), the Rayleigh
+/// coefficients `rayleigh_alpha` [1/s] and `rayleigh_beta` \[s\] (finite, ≥ 0) and
 /// `tangent_channels` (0 to [`MAX_TANGENT_CHANNELS`]); an error names the setting.
 pub fn check_settings<E>(
     nc: usize,
@@ -239,11 +239,11 @@ pub struct Settings {
     pub wing_box: WingBoxConfig,
     /// Rayleigh mass coefficient α [1/s] (`rayleigh_alpha`).
     pub rayleigh_alpha: f64,
-    /// Rayleigh stiffness coefficient β [s] (`rayleigh_beta`).
+    /// Rayleigh stiffness coefficient β \[s\] (`rayleigh_beta`).
     pub rayleigh_beta: f64,
     /// Initial state (FMI `start_at_rest`).
     pub start: Start,
-    /// Time step Δt [s] (FMI `time_step`, the communication step).
+    /// Time step Δt \[s\] (FMI `time_step`, the communication step).
     pub dt: f64,
     /// Number of tangent channels, 0 (off) to 3 (FMI `tangents`: 0 or 3).
     pub tangent_channels: usize,

@@ -23,7 +23,7 @@ pub enum ElementError {
     NonFiniteCoordinate {
         /// Local node index 0..4.
         node: usize,
-        /// The coordinate [m].
+        /// The coordinate \[m\].
         coord: [f64; 3],
     },
     /// The quadrilateral is degenerate, inverted or too warped (Jacobian ≤ 0 somewhere).
@@ -35,7 +35,7 @@ pub enum ElementError {
         r: f64,
         /// Natural coordinate s of the failing point.
         s: f64,
-        /// Determinant found [m³].
+        /// Determinant found \[m³\].
         det_j: f64,
     },
 }
@@ -193,7 +193,7 @@ pub enum ModelError<E> {
         variable: String,
         /// The value.
         value: f64,
-        /// Time of the load [s].
+        /// Time of the load \[s\].
         time: f64,
     },
     /// `step` was called before `initialize`.

@@ -8,7 +8,7 @@
 //! communication step must be the model's time step ([`check_time_step`]) and model errors
 //! reach the importer with the FMI parameter named ([`refuse`]).
 //!
-//! Inputs: the panel loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N] of the 6 x 24 load grid and,
+//! Inputs: the panel loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` \[N\] of the 6 x 24 load grid and,
 //! with `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1..3; a unit
 //! does not know which parameter a channel follows: it propagates directions). Inputs set
 //! before `fmi2DoStep(t, h)` are the loads at t + h (with a Gauss-Seidel master, the upstream
@@ -53,19 +53,19 @@ pub struct TangentVars {
 /// these, so that it can replace `gust_struct` in a system file
 /// (`examples/lpc_gust/STRUCTURAL_INTERFACE.md`).
 pub struct Interface {
-    /// Inputs `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` [N].
+    /// Inputs `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` \[N\].
     pub loads: PanelVars,
-    /// Output `tip_dz` [m].
+    /// Output `tip_dz` \[m\].
     pub tip_dz: RealRef,
-    /// Output `strain_energy` [J].
+    /// Output `strain_energy` \[J\].
     pub strain_energy: RealRef,
-    /// Output `kinetic_energy` [J].
+    /// Output `kinetic_energy` \[J\].
     pub kinetic_energy: RealRef,
     /// Output `root_bending_moment` [N·m].
     pub root_bending_moment: RealRef,
-    /// Output `mass` [kg].
+    /// Output `mass` \[kg\].
     pub mass: RealRef,
-    /// Outputs `ux[i,j]`, `uy[i,j]`, `uz[i,j]` [m].
+    /// Outputs `ux[i,j]`, `uy[i,j]`, `uz[i,j]` \[m\].
     pub displacements: PanelVars,
     /// The three tangent channels.
     pub tangent: Vec<TangentVars>,
@@ -225,7 +225,7 @@ impl Interface {
     }
 }
 
-/// Refuses a communication step `h` [s] at time `t` that is not the model's Newmark step
+/// Refuses a communication step `h` \[s\] at time `t` that is not the model's Newmark step
 /// `dt` (the structural units integrate with a fixed step, factorised once).
 pub fn check_time_step(t: f64, h: f64, dt: f64) -> Result<(), UnitError> {
     if (h - dt).abs() > 1e-9 * dt {
@@ -277,7 +277,7 @@ impl<M: StructuralModel> Running<M> {
         Ok(r)
     }
 
-    /// One communication step from `t` to `t + h` [s] (h must be the model's time step).
+    /// One communication step from `t` to `t + h` \[s\] (h must be the model's time step).
     pub fn step(
         &mut self,
         io: &Interface,

@@ -1,4 +1,4 @@
-//! The load grid of the structural interface: per-panel forces [N] of the aerodynamic
+//! The load grid of the structural interface: per-panel forces \[N\] of the aerodynamic
 //! lattice (docs/design.md section 3; 6 x 24 panels in the FMI interface, `wing::fmi::LOAD_GRID`),
 //! their gathering into load-point vectors, checked, with the FMI variable named in errors,
 //! and the load vectors a model keeps ([`LoadVectors`]).
@@ -7,14 +7,14 @@ use crate::config::MAX_TANGENT_CHANNELS;
 use crate::error::ModelError;
 use wing::panel_var;
 
-/// Per-panel loads [N] of the load grid, index `i * ns + j` (docs/design.md section 3).
+/// Per-panel loads \[N\] of the load grid, index `i * ns + j` (docs/design.md section 3).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PanelLoads {
-    /// F_x per panel [N].
+    /// F_x per panel \[N\].
     pub fx: Vec<f64>,
-    /// F_y per panel [N].
+    /// F_y per panel \[N\].
     pub fy: Vec<f64>,
-    /// F_z per panel [N].
+    /// F_z per panel \[N\].
     pub fz: Vec<f64>,
 }
 
@@ -30,7 +30,7 @@ impl PanelLoads {
 
     /// Copies the loads of an `nc` x `ns` grid into `out`, 3 per load point (x, y, z of point
     /// `i * ns + j`), checking the lengths and that every value is finite; `what` prefixes the
-    /// variable names in errors (e.g. `tangent 2 of `), reported with the time [s].
+    /// variable names in errors (e.g. `tangent 2 of `), reported with the time \[s\].
     pub fn gather<E>(
         &self,
         nc: usize,
@@ -73,7 +73,7 @@ impl PanelLoads {
 /// each tangent channel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadVectors {
-    /// Physical loads at the load points [N], 3 per point.
+    /// Physical loads at the load points \[N\], 3 per point.
     pub f_lp: Vec<f64>,
     /// Tangent loads at the load points [N per unit of the channel's parameter], per channel.
     pub df_lp: Vec<Vec<f64>>,
@@ -95,7 +95,7 @@ impl LoadVectors {
         }
     }
 
-    /// Gathers the loads at `time` [s] of an `nc` x `ns` grid at the load points: `loads` into
+    /// Gathers the loads at `time` \[s\] of an `nc` x `ns` grid at the load points: `loads` into
     /// [`LoadVectors::f_lp`] and tangent channel k into [`LoadVectors::df_lp`]`[k]`, after
     /// checking that there is one tangent load set per channel. Allocates nothing unless it
     /// fails.

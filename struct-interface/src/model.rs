@@ -35,9 +35,9 @@ pub trait StructuralModel: Send + 'static {
     /// `tangents` have one entry per tangent channel of the configuration.
     fn outputs(&self) -> &StructOutputs;
 
-    /// Total structural mass [kg].
+    /// Total structural mass \[kg\].
     fn mass(&self) -> f64;
 
-    /// The fixed time step Δt [s] (the configuration's `dt`).
+    /// The fixed time step Δt \[s\] (the configuration's `dt`).
     fn time_step(&self) -> f64;
 }

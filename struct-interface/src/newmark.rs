@@ -2,7 +2,7 @@
 //! structure given by its assembled K and M ([`Assembled`]) and its supports ([`DofMap`]):
 //! the shell wing box and the box beam step with this one integrator.
 //!
-//! Newmark's method with β = ¼, γ = ½ ([FEP] section 9.2.4; Hughes,
+//! Newmark's method with β = ¼, γ = ½ (\[FEP\] section 9.2.4; Hughes,
 //! *The Finite Element Method*, 2000, section 9.1), in the effective-stiffness form:
 //!
 //! ```text
@@ -15,13 +15,13 @@
 //! conserves `½ vᵀMv + ½ uᵀKu` exactly when f = 0 and in general satisfies the discrete
 //! energy balance `ΔE = ½ Δuᵀ (f₀ + f₁) − ½ Δuᵀ C (v₀ + v₁)` exactly, which the state books
 //! as [`NewmarkState::external_work`] and [`NewmarkState::damping_work`]. The period is
-//! lengthened by the relative error (ωΔt)²/12 + O(Δt⁴) ([FEP] section 9.4.4).
+//! lengthened by the relative error (ωΔt)²/12 + O(Δt⁴) (\[FEP\] section 9.4.4).
 //!
 //! K_eff is factorised once in [`Newmark::new`]; the integrator is immutable afterwards and
 //! `Send + Sync`, so one `Arc<Newmark>` can step any number of states (the physical state and
 //! the tangent states of a linear system obey the same recursion). Steps do not allocate.
 //!
-//! Reference: K. J. Bathe, *Finite Element Procedures* (1996/2014), cited as [FEP].
+//! Reference: K. J. Bathe, *Finite Element Procedures* (1996/2014), cited as \[FEP\].
 
 // Index loops mirror the textbook index notation; `!(x > y)` comparisons deliberately
 // reject NaN as well.
@@ -83,10 +83,11 @@ pub struct NewmarkState {
     pub v: Vec<f64>,
     /// Accelerations a [m/s², rad/s²].
     pub a: Vec<f64>,
-    /// Work done by the external loads since the start [J], trapezoidal
+    /// Work done by the external loads since the start \[J\], trapezoidal
     /// `Σ ½ (u₁ − u₀)·(f₀ + f₁)` (exact for this scheme).
     pub external_work: f64,
-    /// Energy dissipated by the Rayleigh damping since the start [J], `Σ ½ (u₁ − u₀)·C (v₀ + v₁)`.
+    /// Energy dissipated by the Rayleigh damping since the start \[J\],
+    /// `Σ ½ (u₁ − u₀)·C (v₀ + v₁)`.
     pub damping_work: f64,
     /// Number of steps taken.
     pub steps: usize,
@@ -174,7 +175,7 @@ impl NewmarkState {
 
 impl Newmark {
     /// Factorises K_eff = K + 4/Δt² M + 2/Δt C on the free dofs, C = α M + β K.
-    /// `dt` [s] > 0; `alpha` [1/s] ≥ 0 and `beta` [s] ≥ 0 are the Rayleigh coefficients.
+    /// `dt` \[s\] > 0; `alpha` [1/s] ≥ 0 and `beta` \[s\] ≥ 0 are the Rayleigh coefficients.
     pub fn new(
         asm: &Assembled,
         dofs: &DofMap,
@@ -227,12 +228,12 @@ impl Newmark {
         })
     }
 
-    /// Time step Δt [s].
+    /// Time step Δt \[s\].
     pub fn dt(&self) -> f64 {
         self.dt
     }
 
-    /// Rayleigh coefficients (α [1/s], β [s]).
+    /// Rayleigh coefficients (α [1/s], β \[s\]).
     pub fn rayleigh(&self) -> (f64, f64) {
         (self.alpha, self.beta)
     }
@@ -247,23 +248,23 @@ impl Newmark {
         self.dofs.dof_count()
     }
 
-    /// Strain energy ½ uᵀ K u [J].
+    /// Strain energy ½ uᵀ K u \[J\].
     pub fn strain_energy(&self, u: &[f64]) -> f64 {
         0.5 * sparse_quadratic(&self.k, u, u)
     }
 
-    /// Kinetic energy ½ vᵀ M v [J].
+    /// Kinetic energy ½ vᵀ M v \[J\].
     pub fn kinetic_energy(&self, v: &[f64]) -> f64 {
         0.5 * sparse_quadratic(&self.m, v, v)
     }
 
-    /// Mechanical energy ½ vᵀMv + ½ uᵀKu of a state [J].
+    /// Mechanical energy ½ vᵀMv + ½ uᵀKu of a state \[J\].
     pub fn total_energy(&self, s: &NewmarkState) -> f64 {
         self.strain_energy(&s.u) + self.kinetic_energy(&s.v)
     }
 
-    /// Energy balance residual `E − E₀ − W_ext + W_damp` [J] of a state relative to its start
-    /// energy `e0` (zero to round-off for this scheme).
+    /// Energy balance residual `E − E₀ − W_ext + W_damp` \[J\] of a state relative to its
+    /// start energy `e0` (zero to round-off for this scheme).
     pub fn energy_balance(&self, s: &NewmarkState, e0: f64) -> f64 {
         self.total_energy(s) - e0 - s.external_work + s.damping_work
     }

@@ -19,21 +19,21 @@ pub struct ScalarTangents {
 /// The outputs at the current time.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StructOutputs {
-    /// Time t [s].
+    /// Time t \[s\].
     pub time: f64,
-    /// Vertical displacement of the tip section [m] (the shell: mean u_z of the tip-rib nodes).
+    /// Vertical displacement of the tip section \[m\] (the shell: mean u_z of the tip-rib nodes).
     pub tip_dz: f64,
-    /// ½ uᵀKu [J].
+    /// ½ uᵀKu \[J\].
     pub strain_energy: f64,
-    /// ½ vᵀMv [J].
+    /// ½ vᵀMv \[J\].
     pub kinetic_energy: f64,
     /// Root bending moment about the x axis [N·m] (from the root reaction).
     pub root_bending_moment: f64,
-    /// Load-point displacement u_x [m], index `i * ns + j`.
+    /// Load-point displacement u_x \[m\], index `i * ns + j`.
     pub ux: Vec<f64>,
-    /// Load-point displacement u_y [m].
+    /// Load-point displacement u_y \[m\].
     pub uy: Vec<f64>,
-    /// Load-point displacement u_z [m].
+    /// Load-point displacement u_z \[m\].
     pub uz: Vec<f64>,
     /// Per tangent channel, the tangents of the four scalars.
     pub tangents: Vec<ScalarTangents>,
@@ -52,7 +52,7 @@ impl StructOutputs {
         }
     }
 
-    /// Sets `ux`, `uy`, `uz` from the load-point displacements `u_lp` [m], 3 per point
+    /// Sets `ux`, `uy`, `uz` from the load-point displacements `u_lp` \[m\], 3 per point
     /// (x, y, z of point p at `3 p`, `3 p + 1`, `3 p + 2`).
     pub fn set_displacements(&mut self, u_lp: &[f64]) {
         for p in 0..self.ux.len() {

@@ -50,10 +50,10 @@ pub struct CosimSpec {
     /// Further settings applied to every run, `component.variable=value`.
     #[serde(default)]
     pub settings: Vec<String>,
-    /// End time [s]; default: the system's DefaultExperiment.
+    /// End time \[s\]; default: the system's DefaultExperiment.
     #[serde(default)]
     pub stop_time: Option<f64>,
-    /// Communication step [s]; default: the system's.
+    /// Communication step \[s\]; default: the system's.
     #[serde(default)]
     pub step: Option<f64>,
 }

@@ -35,6 +35,9 @@ struct Cli {
     command: Cmd,
 }
 
+// The variants' doc comments are printed verbatim by `--help`, so their brackets (TOML tables,
+// optional parts of a spec, JSON index order) stay unescaped; rustdoc must not read them as links.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Subcommand)]
 enum Cmd {
     /// Run a study (default: the paper's) and write OUT/report.md, OUT/results.json,

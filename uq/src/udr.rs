@@ -239,7 +239,7 @@ pub fn surrogate_p95(
         .collect())
 }
 
-/// UDR value on the tensor grid node k: Σᵢ y_i[kᵢ] − (d − 1) y(μ).
+/// UDR value on the tensor grid node k: Σᵢ y_i\[kᵢ\] − (d − 1) y(μ).
 pub fn udr_grid_value(data: &UnivariateData, k: &[usize]) -> Vec<f64> {
     let d = data.center.len();
     (0..data.y_center.len())

@@ -7,11 +7,11 @@ use crate::GeometryError;
 /// thickness t = TT/100. All lengths in chords.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Naca4 {
-    /// Maximum camber m [chords].
+    /// Maximum camber m \[chords\].
     pub m: f64,
-    /// Chordwise position of maximum camber p [chords].
+    /// Chordwise position of maximum camber p \[chords\].
     pub p: f64,
-    /// Maximum thickness t [chords].
+    /// Maximum thickness t \[chords\].
     pub t: f64,
 }
 

@@ -9,15 +9,15 @@ use fmi_export::{Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Va
 /// Handles of the `wing.*` geometry parameters.
 #[derive(Debug, Clone)]
 pub struct WingParams {
-    /// `wing.semi_span`: half span b/2 [m].
+    /// `wing.semi_span`: half span b/2 \[m\].
     pub semi_span: RealRef,
-    /// `wing.root_chord`: root chord c_r [m].
+    /// `wing.root_chord`: root chord c_r \[m\].
     pub root_chord: RealRef,
     /// `wing.taper`: taper ratio λ = c_t / c_r [-].
     pub taper: RealRef,
-    /// `wing.sweep_le_deg`: leading-edge sweep Λ_LE [deg].
+    /// `wing.sweep_le_deg`: leading-edge sweep Λ_LE \[deg\].
     pub sweep_le_deg: RealRef,
-    /// `wing.dihedral_deg`: dihedral Γ [deg].
+    /// `wing.dihedral_deg`: dihedral Γ \[deg\].
     pub dihedral_deg: RealRef,
     /// `wing.section`: the section name, parsed by [`Section::parse`].
     pub section: StringRef,

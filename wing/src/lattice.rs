@@ -16,11 +16,11 @@ pub struct Lattice {
     pub ns: usize,
     /// Chord fractions of the (nc+1) chordwise grid lines, 0 at the LE, 1 at the TE.
     pub xc: Vec<f64>,
-    /// Span stations of the (ns+1) spanwise grid lines [m], 0 at the root.
+    /// Span stations of the (ns+1) spanwise grid lines \[m\], 0 at the root.
     pub y: Vec<f64>,
-    /// Panel corners [m], `(nc+1) x (ns+1)`, row-major in i: `corners[i * (ns + 1) + j]`.
+    /// Panel corners \[m\], `(nc+1) x (ns+1)`, row-major in i: `corners[i * (ns + 1) + j]`.
     pub corners: Vec<[f64; 3]>,
-    /// Load point of panel (i, j) [m]: midpoint of its bound vortex segment, which lies on
+    /// Load point of panel (i, j) \[m\]: midpoint of its bound vortex segment, which lies on
     /// the panel's quarter-chord line (docs/design.md section 3). Row-major: `i * ns + j`.
     pub load_points: Vec<[f64; 3]>,
 }
@@ -72,7 +72,7 @@ impl Lattice {
         })
     }
 
-    /// Corner (i, j), i in 0..=nc, j in 0..=ns [m].
+    /// Corner (i, j), i in 0..=nc, j in 0..=ns \[m\].
     pub fn corner(&self, i: usize, j: usize) -> [f64; 3] {
         self.corners[i * (self.ns + 1) + j]
     }

@@ -67,13 +67,13 @@ impl Wing {
         self.planform.validate()
     }
 
-    /// Point on the mean camber surface [m] at chord fraction `xc` in \[0, 1\] and span
-    /// station `y` [m] (0 at the root, `semi_span` at the tip).
+    /// Point on the mean camber surface \[m\] at chord fraction `xc` in \[0, 1\] and span
+    /// station `y` \[m\] (0 at the root, `semi_span` at the tip).
     pub fn camber_point(&self, xc: f64, y: f64) -> [f64; 3] {
         self.surface_point(xc, y, self.airfoil.camber(xc))
     }
 
-    /// Point on the upper (`upper = true`) or lower skin [m], thickness applied
+    /// Point on the upper (`upper = true`) or lower skin \[m\], thickness applied
     /// vertically about the camber line (the structural box convention).
     pub fn skin_point(&self, xc: f64, y: f64, upper: bool) -> [f64; 3] {
         let zc = if upper {

@@ -8,15 +8,15 @@ use crate::GeometryError;
 /// `wing.taper`, `wing.sweep_le_deg`, `wing.dihedral_deg`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Planform {
-    /// Half span b/2 [m].
+    /// Half span b/2 \[m\].
     pub semi_span: f64,
-    /// Root chord c_r [m].
+    /// Root chord c_r \[m\].
     pub root_chord: f64,
     /// Taper ratio λ = c_t / c_r [-].
     pub taper: f64,
-    /// Leading-edge sweep Λ_LE [deg].
+    /// Leading-edge sweep Λ_LE \[deg\].
     pub sweep_le_deg: f64,
-    /// Dihedral Γ [deg].
+    /// Dihedral Γ \[deg\].
     pub dihedral_deg: f64,
 }
 
@@ -67,28 +67,28 @@ impl Planform {
         Ok(())
     }
 
-    /// Tip chord c_t = λ c_r [m].
+    /// Tip chord c_t = λ c_r \[m\].
     pub fn tip_chord(&self) -> f64 {
         self.taper * self.root_chord
     }
 
-    /// Chord at span station y [m]: linear from c_r at y = 0 to c_t at y = b/2.
+    /// Chord at span station y \[m\]: linear from c_r at y = 0 to c_t at y = b/2.
     pub fn chord(&self, y: f64) -> f64 {
         let eta = y / self.semi_span;
         self.root_chord * (1.0 - (1.0 - self.taper) * eta)
     }
 
-    /// Leading-edge x [m] at span station y: x_LE = y tan Λ_LE.
+    /// Leading-edge x \[m\] at span station y: x_LE = y tan Λ_LE.
     pub fn x_le(&self, y: f64) -> f64 {
         y * self.sweep_le_deg.to_radians().tan()
     }
 
-    /// Leading-edge z [m] at span station y: z_LE = y tan Γ.
+    /// Leading-edge z \[m\] at span station y: z_LE = y tan Γ.
     pub fn z_le(&self, y: f64) -> f64 {
         y * self.dihedral_deg.to_radians().tan()
     }
 
-    /// Half-wing area S/2 = (b/2) c_r (1 + λ) / 2 [m²].
+    /// Half-wing area S/2 = (b/2) c_r (1 + λ) / 2 \[m²\].
     pub fn half_area(&self) -> f64 {
         0.5 * self.semi_span * self.root_chord * (1.0 + self.taper)
     }
@@ -99,7 +99,7 @@ impl Planform {
         b * b / (2.0 * self.half_area())
     }
 
-    /// Mean aerodynamic chord of the trapezoid, (2/3) c_r (1 + λ + λ²)/(1 + λ) [m].
+    /// Mean aerodynamic chord of the trapezoid, (2/3) c_r (1 + λ + λ²)/(1 + λ) \[m\].
     pub fn mean_aerodynamic_chord(&self) -> f64 {
         let l = self.taper;
         2.0 / 3.0 * self.root_chord * (1.0 + l + l * l) / (1.0 + l)

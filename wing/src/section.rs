@@ -103,7 +103,7 @@ impl Section {
         }
     }
 
-    /// Zero-lift angle of the camber line by thin-airfoil theory [deg], relative to the
+    /// Zero-lift angle of the camber line by thin-airfoil theory \[deg\], relative to the
     /// x axis of the section coordinates (Anderson, *Fundamentals of Aerodynamics*, 6th ed.,
     /// eq. 4.61): α_L0 = −(1/π) ∫₀^π (dz_c/dx)(cos θ₀ − 1) dθ₀ with x = (1 − cos θ₀)/2.
     /// Integrated by 12-point Gauss-Legendre rules on the θ₀ intervals between the

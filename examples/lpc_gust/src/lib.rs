@@ -27,7 +27,7 @@ pub use setup::Setup;
 pub struct FlightPoint {
     /// Flight speed V_inf [m/s].
     pub v_inf: f64,
-    /// Gust length l_g [m].
+    /// Gust length l_g \[m\].
     pub gust_length: f64,
     /// Gust peak velocity Vp [m/s].
     pub gust_peak: f64,
@@ -50,9 +50,9 @@ impl FlightPoint {
 /// Run options beyond the flight point; the defaults are the reference case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseOptions {
-    /// End time [s].
+    /// End time \[s\].
     pub stop_time: f64,
-    /// Communication step Δt [s].
+    /// Communication step Δt \[s\].
     pub step: f64,
     /// 0: full shell model; m > 0: modal model with m modes.
     pub modes: usize,
@@ -63,7 +63,7 @@ pub struct CaseOptions {
     /// Coarsening of the wing box mesh for fast tests: (chord, height, bay) cells; `None`
     /// keeps the reference mesh.
     pub mesh_cells: Option<(usize, usize, usize)>,
-    /// Aerodynamic internal step [s] and wake rows; `None` keeps the reference values.
+    /// Aerodynamic internal step \[s\] and wake rows; `None` keeps the reference values.
     pub aero_step: Option<(f64, usize)>,
     /// Lattice refinement r of the aerodynamic unit: a (6r) x (24r) lattice whose forces are
     /// summed onto the 6 x 24 load grid (`aero.lattice.refine`; 1: the reference lattice).

@@ -8,19 +8,19 @@ use post::Reduction;
 /// Histories at the communication points t_k = k Δt.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Histories {
-    /// t_k [s].
+    /// t_k \[s\].
     pub time: Vec<f64>,
     /// Gust velocity at the root leading edge [m/s].
     pub gust_velocity: Vec<f64>,
-    /// Aerodynamic lift of the half wing [N].
+    /// Aerodynamic lift of the half wing \[N\].
     pub lift: Vec<f64>,
-    /// Mean vertical displacement of the tip rib [m].
+    /// Mean vertical displacement of the tip rib \[m\].
     pub tip_dz: Vec<f64>,
-    /// Strain energy [J].
+    /// Strain energy \[J\].
     pub strain_energy: Vec<f64>,
-    /// Kinetic energy [J].
+    /// Kinetic energy \[J\].
     pub kinetic_energy: Vec<f64>,
-    /// Work term Σ_p F_p · u_p of the current loads on the load-point displacements [J]
+    /// Work term Σ_p F_p · u_p of the current loads on the load-point displacements \[J\]
     /// (so that SE + KE − this is the total energy of the structure under constant loads).
     pub load_work: Vec<f64>,
     /// With tangents: d tip_dz / d p_k at each step, k = 0..3 (V_inf, l_g, Vp).
@@ -32,11 +32,11 @@ pub struct Histories {
 /// The two QoIs and, with tangents, their gradients w.r.t. (V_inf, l_g, Vp).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Qois {
-    /// max_k tip_dz(t_k) [m].
+    /// max_k tip_dz(t_k) \[m\].
     pub max_tip_dz: f64,
-    /// Average of strain_energy(t_k) [J] (mean or step average, as the setup says).
+    /// Average of strain_energy(t_k) \[J\] (mean or step average, as the setup says).
     pub avg_strain_energy: f64,
-    /// Communication point of the maximum [s].
+    /// Communication point of the maximum \[s\].
     pub time_of_max: f64,
     /// Gradient of `max_tip_dz`: the tangent at the arg-max step.
     pub max_tip_dz_gradient: Option<[f64; 3]>,

@@ -14,9 +14,9 @@ use post::Reduction;
 pub struct Setup {
     /// Wing section (`wing.section` of both units).
     pub section: String,
-    /// Angle of attack of the free stream [deg] (`aero.alpha_deg`).
+    /// Angle of attack of the free stream \[deg\] (`aero.alpha_deg`).
     pub alpha_deg: f64,
-    /// Gust onset T0 at the root leading edge [s] (`aero.gust_onset`).
+    /// Gust onset T0 at the root leading edge \[s\] (`aero.gust_onset`).
     pub gust_onset: f64,
     /// Amplitude convention of the 1-cos gust (`aero.gust_convention`).
     pub gust_convention: GustConvention,
@@ -25,7 +25,7 @@ pub struct Setup {
     pub dynamic_pressure_speed: Option<f64>,
     /// Structure at rest at t = 0 instead of in static equilibrium (`struct.start_at_rest`).
     pub start_at_rest: bool,
-    /// Rib thickness [m] (`struct.box.rib_thickness`).
+    /// Rib thickness \[m\] (`struct.box.rib_thickness`).
     pub rib_thickness: f64,
     /// Gravity [m/s²] on the box and the boom weights, 0 for none (`struct.gravity`).
     pub gravity: f64,
@@ -38,7 +38,7 @@ pub struct Setup {
 /// Mach 0.18 at 1 m altitude in the standard atmosphere (a = 340.29 m/s): the companion
 /// script's cruise speed, whose dynamic pressure it applies to the pressure coefficients.
 pub const CRUISE_SPEED: f64 = 61.25;
-/// The companion script's cruise pitch angle [deg].
+/// The companion script's cruise pitch angle \[deg\].
 pub const CRUISE_PITCH_DEG: f64 = 2.69268;
 /// Standard gravity [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;

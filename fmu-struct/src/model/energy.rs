@@ -20,13 +20,13 @@ pub struct EnergyForms {
 /// Energies of one state and their tangents (see [`EnergyForms::evaluate`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Energies {
-    /// ½ uᵀKu [J].
+    /// ½ uᵀKu \[J\].
     pub strain: f64,
-    /// ½ vᵀMv [J].
+    /// ½ vᵀMv \[J\].
     pub kinetic: f64,
-    /// uᵀK du_k [J] per tangent.
+    /// uᵀK du_k \[J\] per tangent.
     pub strain_tangent: Vec<f64>,
-    /// vᵀM dv_k [J] per tangent.
+    /// vᵀM dv_k \[J\] per tangent.
     pub kinetic_tangent: Vec<f64>,
 }
 

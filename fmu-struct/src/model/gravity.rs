@@ -23,9 +23,9 @@ use wing::Wing;
 /// A weight carried by the wing at one point (a boom, an engine, a store).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointWeight {
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Span station y [m].
+    /// Span station y \[m\].
     pub y: f64,
     /// Chordwise position, fraction of the local chord [-]; the point lies on the camber line.
     pub chord_fraction: f64,
@@ -106,7 +106,7 @@ impl Gravity {
         k
     }
 
-    /// The nodal force vector f_c [N] (full length).
+    /// The nodal force vector f_c \[N\] (full length).
     pub fn nodal_forces(
         &self,
         wing: &Wing,
@@ -142,11 +142,11 @@ impl Gravity {
 pub struct ModalConstant {
     /// Modal force p_c = Φᵀ f_c.
     pub p: Vec<f64>,
-    /// Residual load-point displacements w_c = Gᵀ R f_c [m].
+    /// Residual load-point displacements w_c = Gᵀ R f_c \[m\].
     pub w: Vec<f64>,
-    /// e_c = f_cᵀ R f_c [J].
+    /// e_c = f_cᵀ R f_c \[J\].
     pub energy: f64,
-    /// Residual tip displacement t_c = cᵀ R f_c [m].
+    /// Residual tip displacement t_c = cᵀ R f_c \[m\].
     pub tip: f64,
     /// Its share of the root bending moment: ρᵀ f_c on the clamped dofs − (Kρ)ᵀ R f_c [N·m].
     pub root_moment: f64,

@@ -35,7 +35,7 @@ pub enum Integrator {
         rbm_v: Vec<f64>,
         /// Coefficients of q̈, −(Mρ)ᵀΦ.
         rbm_a: Vec<f64>,
-        /// Coefficients of F [m]: Gᵀρ (loads taken directly by the supports) − Gᵀ R Kρ.
+        /// Coefficients of F \[m\]: Gᵀρ (loads taken directly by the supports) − Gᵀ R Kρ.
         rbm_f: Vec<f64>,
         /// The gravity load projected onto the modes, if gravity is on.
         constant: Option<ModalConstant>,
@@ -46,11 +46,11 @@ pub enum Integrator {
 /// with k_row = Kρ, m_row = Mρ restricted to the free dofs and f_row = ρ on the clamped dofs.
 #[derive(Debug, Clone)]
 pub struct RootMoment {
-    /// (dof, (Kρ)_dof) on free dofs [N].
+    /// (dof, (Kρ)_dof) on free dofs \[N\].
     pub k_row: Vec<(usize, f64)>,
     /// (dof, (Mρ)_dof) on free dofs [kg·m].
     pub m_row: Vec<(usize, f64)>,
-    /// (dof, ρ_dof) on clamped dofs [m].
+    /// (dof, ρ_dof) on clamped dofs \[m\].
     pub f_row: Vec<(usize, f64)>,
 }
 
@@ -61,7 +61,7 @@ pub struct Prepared {
     pub wing_box: WingBox,
     /// The RBE3 map G.
     pub load_map: LoadMap,
-    /// Load points [m] of the load grid, index `i * ns + j`.
+    /// Load points \[m\] of the load grid, index `i * ns + j`.
     pub load_points: Vec<[f64; 3]>,
     /// K and M.
     pub assembled: Assembled,
@@ -75,9 +75,9 @@ pub struct Prepared {
     pub root_moment: RootMoment,
     /// The energy quadratic forms.
     pub energy_forms: EnergyForms,
-    /// Total structural mass 1ₓᵀ M 1ₓ [kg].
+    /// Total structural mass 1ₓᵀ M 1ₓ \[kg\].
     pub mass: f64,
-    /// The constant gravity load f_c [N] (full length), if gravity is on.
+    /// The constant gravity load f_c \[N\] (full length), if gravity is on.
     pub gravity_load: Option<Vec<f64>>,
     /// M_ff factorisation for the consistent rest start, made on first use.
     mass_factor: OnceLock<Result<SparseCholesky, StructError>>,

@@ -207,11 +207,11 @@ pub struct ParameterValue {
 /// `ssd:DefaultExperiment` plus the step size annotation; all in seconds.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Experiment {
-    /// `startTime` [s].
+    /// `startTime` \[s\].
     pub start: Option<f64>,
-    /// `stopTime` [s].
+    /// `stopTime` \[s\].
     pub stop: Option<f64>,
-    /// Communication step size [s].
+    /// Communication step size \[s\].
     pub step: Option<f64>,
     /// The elements of the DefaultExperiment's annotations, for the tools that own them
     /// (the QoIs and figures of `org.gust-uq.master` are read by the `cosim-post` crate).

@@ -13,8 +13,8 @@
 //! * answers garbage (not JSON, wrong id, overlong line): it is killed and the run fails,
 //!
 //! costs only that run; the next run starts a fresh worker. The failure is an ordinary
-//! [`ModelError`], so the [`crate::engine::Engine`] records it in the results file with its
-//! reason and counts it, and the study carries on.
+//! [`ModelError`](crate::ModelError), so the [`crate::engine::Engine`] records it in the
+//! results file with its reason and counts it, and the study carries on.
 //!
 //! # Protocol (one JSON document per line)
 //! * worker → parent, once at start: [`Hello`] `{"gust_uq_worker":1,"inputs":[..],"qois":[..],"gradients":b}`

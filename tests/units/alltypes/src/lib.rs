@@ -3,11 +3,11 @@
 //! value reference can be checked against another importer (FMPy).
 //!
 //! With `n` the number of steps taken and `t` the communication point, the outputs are
-//! - `y_real = p_real u_real + sin t` [N],
+//! - `y_real = p_real u_real + sin t` \[N\],
 //! - `y_int = p_int u_int + n`,
 //! - `y_bool = u_bool xor p_bool xor (n odd)`,
 //! - `y_str = p_str + "/" + u_str + "/" + n`,
-//! - `time = t` [s],
+//! - `time = t` \[s\],
 //!
 //! all computed from the inputs present when the step is taken (direct feedthrough).
 

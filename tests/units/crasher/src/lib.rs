@@ -32,9 +32,9 @@ pub fn smooth(x: f64) -> f64 {
 
 /// Handles into the value store.
 pub struct CrasherVars {
-    /// Input x [1]: the values listed in the module documentation make the unit misbehave.
+    /// Input x \[1\]: the values listed in the module documentation make the unit misbehave.
     pub x: RealRef,
-    /// Output y = sin(2π x) + x² [1] where x does not misbehave ([`smooth`]).
+    /// Output y = sin(2π x) + x² \[1\] where x does not misbehave ([`smooth`]).
     pub y: RealRef,
 }
 

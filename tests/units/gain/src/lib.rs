@@ -11,11 +11,11 @@ use fmi_export::{
 
 /// Handles into the value store.
 pub struct GainVars {
-    /// Parameter k [1].
+    /// Parameter k \[1\].
     pub k: RealRef,
-    /// Input u [1].
+    /// Input u \[1\].
     pub u: RealRef,
-    /// Output y = k u [1].
+    /// Output y = k u \[1\].
     pub y: RealRef,
 }
 

@@ -1,6 +1,6 @@
 //! Test fixture (not product): a signal source for the co-simulation ordering tests.
 //!
-//! Outputs, at every communication point `t`: `y = a t²` [m] and `count`, the number of
+//! Outputs, at every communication point `t`: `y = a t²` \[m\] and `count`, the number of
 //! steps taken since initialisation; `a` [m/s²] is a parameter. The values are exact in
 //! binary floating point for dyadic `t` and `a`, so a test can state the sequence a
 //! Gauss-Seidel master must produce by hand.
