@@ -5,6 +5,15 @@
 //! validates the instance handle against the registry of live instances, checks the call
 //! against the FMI state machine, and reports every failure through the importer's logger
 //! with the instance name and the function before returning `fmi2Error` (or `fmi2Fatal`).
+//!
+//! # Handles
+//!
+//! Every function that takes an instance handle `c` accepts null or any other value: one that
+//! is not a live instance of this library is refused with `fmi2Error` (ignored by
+//! [`free_instance`]) and never dereferenced. A live `c` must come from [`instantiate`] with the
+//! same `U` (as [`export_fmu!`](crate::export_fmu) guarantees), no other call may use it at the
+//! same time, and the logger callback and environment given to `fmi2Instantiate` must still be
+//! callable, since any call may log through them.
 
 use crate::abi::*;
 use crate::instance::{self, CallError, CallResult, Instance, State};
@@ -137,7 +146,13 @@ pub fn get_version() -> *const c_char {
 /// any failure, after saying why through the logger when there is one.
 ///
 /// # Safety
-/// Pointers as the FMI standard defines them (each may be null; then the call fails).
+/// `instance_name`, `guid` and `resource_location` must each be null or a NUL-terminated
+/// string valid until the call returns (they are copied); a null or empty name or a null GUID
+/// makes the call fail, a null resource location means no resources. `functions` may be null
+/// (the call then fails without logging); otherwise it must point to an
+/// `fmi2CallbackFunctions` readable during the call. The struct is copied, but its `logger`
+/// (may be null: nothing is logged) and `componentEnvironment` must stay valid until the
+/// instance is freed.
 // The parameters are those of `fmi2Instantiate` (FMI 2.0.2 section 2.1.5) one for one, plus
 // the unit's description, so that `export_fmu!` forwards the C arguments unchanged.
 #[allow(clippy::too_many_arguments)]
@@ -233,7 +248,9 @@ pub unsafe fn instantiate<U: Unit>(
 /// `fmi2FreeInstance`.
 ///
 /// # Safety
-/// `c` as handed out by [`instantiate`] (anything else is ignored).
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles) (a value that
+/// is not live is ignored); the handle and the strings `fmi2GetString` handed out for it are
+/// invalid afterwards.
 pub unsafe fn free_instance<U: Unit>(c: Fmi2Component) {
     if c.is_null() || !instance::unregister(c as usize) {
         return;
@@ -249,7 +266,10 @@ pub unsafe fn free_instance<U: Unit>(c: Fmi2Component) {
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c` must meet the [handle contract](crate::entry#handles).
+/// `categories` may be null only when `n` = 0 (a null with `n` > 0 is refused); otherwise it
+/// must point to `n` readable `fmi2String`s, each null (refused) or a NUL-terminated string,
+/// all valid until the call returns (the names are copied).
 pub unsafe fn set_debug_logging<U: Unit>(
     c: Fmi2Component,
     on: Fmi2Boolean,
@@ -280,7 +300,7 @@ pub unsafe fn set_debug_logging<U: Unit>(
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn setup_experiment<U: Unit>(
     c: Fmi2Component,
     tol_defined: Fmi2Boolean,
@@ -307,7 +327,7 @@ pub unsafe fn setup_experiment<U: Unit>(
 /// `fmi2EnterInitializationMode`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn enter_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2EnterInitializationMode", |inst| {
         inst.require("fmi2EnterInitializationMode", &[State::Instantiated])?;
@@ -320,7 +340,7 @@ pub unsafe fn enter_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
 /// `fmi2ExitInitializationMode`: builds the model if needed; the outputs hold their start-time values after it.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2ExitInitializationMode", |inst| {
         inst.require("fmi2ExitInitializationMode", &[State::InitializationMode])?;
@@ -336,7 +356,7 @@ pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
 /// `fmi2Terminate`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn terminate<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2Terminate", |inst| {
         inst.require("fmi2Terminate", &[State::StepComplete, State::StepFailed])?;
@@ -351,7 +371,7 @@ pub unsafe fn terminate<U: Unit>(c: Fmi2Component) -> c_int {
 /// `fmi2Reset`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn reset<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2Reset", |inst| {
         inst.reset();
@@ -426,7 +446,14 @@ fn set<U: Unit, T: Copy>(
 
 macro_rules! getter_setter {
     ($get:ident, $set:ident, $ty:ty, $slot:expr, $gname:literal, $sname:literal, |$i:ident, $k:ident| $read:expr, |$wi:ident, $wk:ident, $wv:ident| $write:expr, $check:expr) => {
-        #[doc = concat!("`", $gname, "`.\n\n# Safety\nFMI pointers: `vr` and `value` hold `nvr` elements.")]
+        #[doc = concat!(
+            "`", $gname, "`.\n\n# Safety\n",
+            "`c` must meet the [handle contract](crate::entry#handles).\n",
+            "`vr` and `value` may be null only when `nvr` = 0 (a null with `nvr` > 0 is\n",
+            "refused); otherwise `vr` must point to `nvr` readable value references and `value`\n",
+            "to `nvr` writable elements that nothing else accesses, both until the call\n",
+            "returns."
+        )]
         pub unsafe fn $get<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut $ty) -> c_int {
             with_instance::<U>(c, $gname, |inst| {
                 // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
@@ -438,7 +465,14 @@ macro_rules! getter_setter {
                 get(inst, $gname, $slot, vrs, out, |$i, $k| $read)
             })
         }
-        #[doc = concat!("`", $sname, "`.\n\n# Safety\nFMI pointers: `vr` and `value` hold `nvr` elements.")]
+        #[doc = concat!(
+            "`", $sname, "`.\n\n# Safety\n",
+            "`c` must meet the [handle contract](crate::entry#handles).\n",
+            "`vr` and `value` may be null only when `nvr` = 0 (a null with `nvr` > 0 is\n",
+            "refused); otherwise `vr` must point to `nvr` readable value references and `value`\n",
+            "to `nvr` readable values, both valid until the call returns (the values are\n",
+            "copied)."
+        )]
         pub unsafe fn $set<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const $ty) -> c_int {
             with_instance::<U>(c, $sname, |inst| {
                 // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
@@ -506,7 +540,11 @@ getter_setter!(
 /// `fmi2GetString`: the returned pointers stay valid until the next call on this instance.
 ///
 /// # Safety
-/// FMI pointers: `vr` and `value` hold `nvr` elements.
+/// `c` must meet the [handle contract](crate::entry#handles).
+/// `vr` and `value` may be null only when `nvr` = 0 (a null with `nvr` > 0 is refused);
+/// otherwise `vr` must point to `nvr` readable value references and `value` to `nvr` writable
+/// `fmi2String` slots that nothing else accesses, both until the call returns. The strings
+/// written into `value` belong to the instance: read them before the next call on it.
 pub unsafe fn get_string<U: Unit>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -538,7 +576,11 @@ pub unsafe fn get_string<U: Unit>(
 /// `fmi2SetString`: copies each string.
 ///
 /// # Safety
-/// FMI pointers: `vr` and `value` hold `nvr` elements, each a NUL-terminated string.
+/// `c` must meet the [handle contract](crate::entry#handles).
+/// `vr` and `value` may be null only when `nvr` = 0 (a null with `nvr` > 0 is refused);
+/// otherwise `vr` must point to `nvr` readable value references and `value` to `nvr`
+/// `fmi2String`s, each null (refused) or a NUL-terminated string, all valid until the call
+/// returns (the texts are copied).
 pub unsafe fn set_string<U: Unit>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -577,7 +619,7 @@ pub unsafe fn set_string<U: Unit>(
 /// `fmi2DoStep`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn do_step<U: Unit>(
     c: Fmi2Component,
     t: f64,
@@ -609,7 +651,7 @@ pub unsafe fn do_step<U: Unit>(
 /// input/output derivatives, asynchronous stepping): each logs why and returns `fmi2Error`.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn unsupported<U: Unit>(c: Fmi2Component, func: &str, why: &str) -> c_int {
     with_instance::<U>(c, func, |_| {
         Err(CallError::error(format!("not supported: {why}")))
@@ -620,7 +662,7 @@ pub unsafe fn unsupported<U: Unit>(c: Fmi2Component, func: &str, why: &str) -> c
 /// pending, so no such status exists (`fmi2Discard`, FMI 2.0.2 section 4.2.3).
 ///
 /// # Safety
-/// FMI pointers.
+/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn get_status_discard<U: Unit>(c: Fmi2Component, func: &str) -> c_int {
     with_instance::<U>(c, func, |_| {
         Err(CallError::discard(
@@ -632,7 +674,9 @@ pub unsafe fn get_status_discard<U: Unit>(c: Fmi2Component, func: &str) -> c_int
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` gives the current communication point.
 ///
 /// # Safety
-/// FMI pointers.
+/// `c` must meet the [handle contract](crate::entry#handles).
+/// `value` may be null (refused); otherwise it must point to one writable `fmi2Real` that
+/// nothing else accesses until the call returns.
 pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mut f64) -> c_int {
     with_instance::<U>(c, "fmi2GetRealStatus", |inst| {
         if value.is_null() {
@@ -653,7 +697,9 @@ pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mu
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the unit never ends a run).
 ///
 /// # Safety
-/// FMI pointers.
+/// `c` must meet the [handle contract](crate::entry#handles).
+/// `value` may be null (refused); otherwise it must point to one writable `fmi2Boolean` that
+/// nothing else accesses until the call returns.
 pub unsafe fn get_boolean_status<U: Unit>(
     c: Fmi2Component,
     kind: c_int,

@@ -137,7 +137,8 @@ impl<V> Description<V> {
         &self.model_description
     }
 
-    /// Its GUID.
+    /// The GUID `fmi2Instantiate` must be given: a hash of the description's XML, so it
+    /// changes with any change to the variables (docs/design.md section 2).
     pub fn guid(&self) -> &str {
         &self.model_description.guid
     }

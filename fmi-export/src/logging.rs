@@ -106,7 +106,8 @@ impl Logger {
         self.log(Fmi2Status::Ok, message);
     }
 
-    /// Warning.
+    /// Sends `message` as `fmi2Warning` (category `logStatusWarning`), whether or not debug
+    /// logging is on.
     pub fn warn(&self, message: &str) {
         self.log(Fmi2Status::Warning, message);
     }

@@ -71,7 +71,7 @@ impl Kind {
         variability: Variability::Tunable,
         initial: Some(Initial::Exact),
     };
-    /// A continuous input.
+    /// A Real input the importer may set before each step (no `initial`; needs a start value).
     pub const INPUT: Kind = Kind {
         causality: Causality::Input,
         variability: Variability::Continuous,
@@ -89,7 +89,8 @@ impl Kind {
         variability: Variability::Discrete,
         initial: Some(Initial::Calculated),
     };
-    /// A discrete input.
+    /// An input whose value changes only at communication points: the kind for Integer,
+    /// Boolean and String inputs, which cannot be continuous (no `initial`; needs a start).
     pub const DISCRETE_INPUT: Kind = Kind {
         causality: Causality::Input,
         variability: Variability::Discrete,
