@@ -5,7 +5,7 @@ use crate::AeroError;
 /// Shape of the vertical gust.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GustProfile {
-    /// 1-minus-cosine gust of docs/design.md section 4:
+    /// 1-minus-cosine gust of docs/design.md section 5:
     /// `Vg(τ) = ½ Vp (1 − cos(2π (τ − T0) V_inf / l_g))` for `T0 < τ < T0 + l_g / V_inf`.
     #[default]
     OneMinusCosine,
@@ -48,7 +48,7 @@ impl GustConvention {
 /// `gust_length`, `gust_peak`, `gust_onset`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GustConfig {
-    /// Profile.
+    /// Shape of the gust: 1-cos (the only one the FMU offers) or the sharp-edged step.
     pub profile: GustProfile,
     /// Amplitude convention of the 1-cos profile.
     pub convention: GustConvention,
@@ -78,7 +78,7 @@ impl Default for GustConfig {
 pub enum Start {
     /// Converged steady solution with a wake of the same finite length (`wake_rows` rows,
     /// all carrying the steady trailing-edge circulation): the exact fixed point of the
-    /// marching scheme without gust (docs/design.md section 4, "aero: converged steady wake").
+    /// marching scheme without gust (docs/design.md section 5, time marching).
     #[default]
     SteadyWake,
     /// Impulsive start: the wing is set in motion at t = 0 with no wake (Wagner problem).
@@ -113,7 +113,7 @@ pub struct AeroConfig {
     pub dt: f64,
     /// Number of wake rows kept (the frozen wake is `wake_rows · V_inf · dt` long).
     pub wake_rows: usize,
-    /// Initial state.
+    /// Circulation and wake at t = 0 (the FMU always starts from [`Start::SteadyWake`]).
     pub start: Start,
     /// Compute the tangents with respect to (V_inf, gust_length, gust_peak).
     pub tangents: bool,

@@ -41,7 +41,7 @@ pub trait Real:
 {
     /// A constant (all tangents zero).
     fn cst(x: f64) -> Self;
-    /// The value part.
+    /// The value without its tangents (`self` for `f64`).
     fn value(self) -> f64;
     /// Tangent lane `k` (always 0 for `f64`).
     fn tangent(self, k: usize) -> f64;
@@ -83,7 +83,7 @@ impl Real for f64 {
 /// Dual number v + Σ_k d_k ε_k with ε_k ε_l = 0: value and three tangent lanes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Dual3 {
-    /// Value.
+    /// Value v of the quantity, the part a plain `f64` run computes.
     pub v: f64,
     /// Tangents ∂v/∂p_k, k = 0..3 (see [`LANE_V_INF`], [`LANE_GUST_LENGTH`], [`LANE_GUST_PEAK`]).
     pub d: [f64; TANGENT_LANES],
@@ -264,7 +264,7 @@ impl MulAssign for Dual3 {
 /// no identically-zero lanes are carried (Griewank & Walther, ch. 3).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Dual1 {
-    /// Value.
+    /// Value v of the quantity, the part a plain `f64` run computes.
     pub v: f64,
     /// Tangent ∂v/∂p for the one parameter p.
     pub d: f64,

@@ -1,4 +1,4 @@
-//! Vertical gust convected with the free stream (docs/design.md section 4; Hoblit, *Gust Loads
+//! Vertical gust convected with the free stream (docs/design.md section 5; Hoblit, *Gust Loads
 //! on Aircraft*, section 2.3; Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, section 5-7
 //! for the sharp-edged gust).
 //!
@@ -20,7 +20,7 @@ use crate::dual::{Dual3, Real, LANE_GUST_LENGTH, LANE_GUST_PEAK, LANE_V_INF};
 /// Gust parameters on scalar type `S` (plain values, or seeded dual numbers).
 #[derive(Debug, Clone, Copy)]
 pub struct Gust<S> {
-    /// Profile.
+    /// Shape of the gust: 1-cos or sharp-edged step (module documentation).
     pub profile: GustProfile,
     /// Amplitude convention of the 1-cos profile.
     pub convention: GustConvention,

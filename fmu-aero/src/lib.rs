@@ -47,7 +47,7 @@ pub enum AeroError {
     Parameter {
         /// FMI name of the parameter, e.g. `V_inf`.
         name: &'static str,
-        /// The refused value.
+        /// The refused value, in the parameter's own unit (deg for `alpha_deg`, SI otherwise).
         value: f64,
         /// What is required.
         why: &'static str,
@@ -68,15 +68,16 @@ pub enum AeroError {
     /// A linear system could not be solved to finite values.
     #[error("the {what} is singular (non-finite solution); check the wing geometry and lattice")]
     Singular {
-        /// Which system.
+        /// The system that failed: the bound influence matrix or the steady vortex-lattice
+        /// system of the initial state.
         what: &'static str,
     },
     /// A non-finite value appeared in the results.
     #[error("non-finite {what} at t = {time} s")]
     NonFinite {
-        /// Which quantity.
+        /// The quantity that became non-finite (the panel loads or their tangents).
         what: &'static str,
-        /// Time \[s\].
+        /// Simulation time of the step that produced it \[s\].
         time: f64,
     },
 }

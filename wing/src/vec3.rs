@@ -23,7 +23,7 @@ pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// c a.
+/// c a: the vector a scaled by the factor c.
 #[inline(always)]
 pub fn scale(a: [f64; 3], c: f64) -> [f64; 3] {
     [c * a[0], c * a[1], c * a[2]]
