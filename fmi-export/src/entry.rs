@@ -18,7 +18,7 @@
 use crate::abi::*;
 use crate::instance::{self, CallError, CallResult, Instance, State};
 use crate::logging::Logger;
-use crate::{Context, Description, Unit};
+use crate::{Context, Description, Unit, UnitError};
 use model_description::{ScalarVariable, VariableKind};
 use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -35,7 +35,7 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Runs `f` on the live instance behind `c`, turning errors and panics into a logged status.
-fn with_instance<U: Unit>(
+pub(crate) fn with_instance<U: Unit>(
     c: Fmi2Component,
     func: &str,
     f: impl FnOnce(&mut Instance<U>) -> CallResult,
@@ -616,7 +616,9 @@ pub unsafe fn set_string<U: Unit>(
     })
 }
 
-/// `fmi2DoStep`.
+/// `fmi2DoStep`: `fmi2Discard` when the unit ends the simulation ([`UnitError::Terminate`],
+/// after which `fmi2GetBooleanStatus(fmi2Terminated)` answers true) or discards the step
+/// ([`UnitError::Discard`]); the communication point stays at `t` in both cases.
 ///
 /// # Safety
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
@@ -640,15 +642,18 @@ pub unsafe fn do_step<U: Unit>(
         };
         // A panic inside the unit leaves it in an unknown state: the guard marks the instance failed.
         inst.state = State::StepFailed;
-        unit.do_step(&inst.desc.vars, &mut inst.values, t, h, &inst.ctx)?;
+        if let Err(e) = unit.do_step(&inst.desc.vars, &mut inst.values, t, h, &inst.ctx) {
+            inst.terminated |= matches!(e, UnitError::Terminate { .. });
+            return Err(e.into());
+        }
         inst.state = State::StepComplete;
         inst.time = t + h;
         Ok(Fmi2Status::Ok)
     })
 }
 
-/// The functions this layer does not support (FMU state, directional derivatives,
-/// input/output derivatives, asynchronous stepping): each logs why and returns `fmi2Error`.
+/// The functions this layer does not support (directional derivatives, input/output
+/// derivatives, asynchronous stepping): each logs why and returns `fmi2Error`.
 ///
 /// # Safety
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
@@ -694,7 +699,8 @@ pub unsafe fn get_real_status<U: Unit>(c: Fmi2Component, kind: c_int, value: *mu
     })
 }
 
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the unit never ends a run).
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` answers whether the unit asked to end the
+/// simulation ([`UnitError::Terminate`] from its last step).
 ///
 /// # Safety
 /// `c` must meet the [handle contract](crate::entry#handles).
@@ -705,7 +711,7 @@ pub unsafe fn get_boolean_status<U: Unit>(
     kind: c_int,
     value: *mut Fmi2Boolean,
 ) -> c_int {
-    with_instance::<U>(c, "fmi2GetBooleanStatus", |_| {
+    with_instance::<U>(c, "fmi2GetBooleanStatus", |inst| {
         if value.is_null() {
             return Err(CallError::error("value is a null pointer"));
         }
@@ -716,7 +722,13 @@ pub unsafe fn get_boolean_status<U: Unit>(
         }
         // SAFETY: `value` is non-null (checked above) and, by the FMI contract, points to an
         // `fmi2Boolean` the caller owns for the duration of the call.
-        unsafe { *value = FMI2_FALSE };
+        unsafe {
+            *value = if inst.terminated {
+                FMI2_TRUE
+            } else {
+                FMI2_FALSE
+            }
+        };
         Ok(Fmi2Status::Ok)
     })
 }

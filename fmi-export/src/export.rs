@@ -174,58 +174,46 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: Fmi2Component,
-                _s: *mut Fmi2FmuState,
+                s: *mut Fmi2FmuState,
             ) -> c_int {
-                entry::unsupported::<U>(c, "fmi2GetFMUstate", "canGetAndSetFMUstate=\"false\"")
+                $crate::fmu_state::get_fmu_state::<U>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, _s: Fmi2FmuState) -> c_int {
-                entry::unsupported::<U>(c, "fmi2SetFMUstate", "canGetAndSetFMUstate=\"false\"")
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> c_int {
+                $crate::fmu_state::set_fmu_state::<U>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: Fmi2Component,
-                _s: *mut Fmi2FmuState,
+                s: *mut Fmi2FmuState,
             ) -> c_int {
-                entry::unsupported::<U>(c, "fmi2FreeFMUstate", "canGetAndSetFMUstate=\"false\"")
+                $crate::fmu_state::free_fmu_state::<U>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _n: *mut usize,
+                s: Fmi2FmuState,
+                n: *mut usize,
             ) -> c_int {
-                entry::unsupported::<U>(
-                    c,
-                    "fmi2SerializedFMUstateSize",
-                    "canSerializeFMUstate=\"false\"",
-                )
+                $crate::fmu_state::serialized_fmu_state_size::<U>(c, s, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _b: *mut Fmi2Byte,
-                _n: usize,
+                s: Fmi2FmuState,
+                b: *mut Fmi2Byte,
+                n: usize,
             ) -> c_int {
-                entry::unsupported::<U>(
-                    c,
-                    "fmi2SerializeFMUstate",
-                    "canSerializeFMUstate=\"false\"",
-                )
+                $crate::fmu_state::serialize_fmu_state::<U>(c, s, b, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Fmi2Component,
-                _b: *const Fmi2Byte,
-                _n: usize,
-                _s: *mut Fmi2FmuState,
+                b: *const Fmi2Byte,
+                n: usize,
+                s: *mut Fmi2FmuState,
             ) -> c_int {
-                entry::unsupported::<U>(
-                    c,
-                    "fmi2DeSerializeFMUstate",
-                    "canSerializeFMUstate=\"false\"",
-                )
+                $crate::fmu_state::deserialize_fmu_state::<U>(c, b, n, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(

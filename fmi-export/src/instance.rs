@@ -27,7 +27,7 @@ pub struct Context {
 }
 
 /// FMI 2.0 Co-Simulation states (FMI 2.0.2 figure 9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub(crate) enum State {
     Instantiated,
     InitializationMode,
@@ -62,7 +62,12 @@ impl CallError {
 
 impl From<UnitError> for CallError {
     fn from(e: UnitError) -> Self {
-        CallError::error(e.to_string())
+        match e {
+            UnitError::Terminate { .. } | UnitError::Discard { .. } => {
+                CallError::discard(e.to_string())
+            }
+            _ => CallError::error(e.to_string()),
+        }
     }
 }
 
@@ -76,6 +81,11 @@ pub(crate) struct Instance<U: Unit> {
     pub state: State,
     /// A parameter or input changed since the model was (re)built in initialisation mode.
     pub dirty: bool,
+    /// The value store the model was built from (before [`Unit::initialize`] wrote its
+    /// outputs), so a saved state can rebuild the same model elsewhere.
+    pub built_from: Option<Values>,
+    /// The model asked to end the simulation (`fmi2GetBooleanStatus(fmi2Terminated)`).
+    pub terminated: bool,
     /// Current communication point [s].
     pub time: f64,
     /// Owners of the strings handed out by `fmi2GetString` (valid until the next call).
@@ -113,6 +123,8 @@ impl<U: Unit> Instance<U> {
             unit: None,
             state: State::Instantiated,
             dirty: true,
+            built_from: None,
+            terminated: false,
             time: 0.0,
             string_out: Vec::new(),
         }
@@ -133,8 +145,10 @@ impl<U: Unit> Instance<U> {
     /// Builds the model if a parameter or input changed during initialisation.
     pub fn ensure_initialized(&mut self) -> Result<(), CallError> {
         if matches!(self.state, State::InitializationMode) && (self.dirty || self.unit.is_none()) {
+            let built_from = self.values.clone();
             let unit = U::initialize(&self.desc.vars, &mut self.values, &self.ctx)?;
             self.unit = Some(unit);
+            self.built_from = Some(built_from);
             self.dirty = false;
         }
         Ok(())
@@ -187,6 +201,8 @@ impl<U: Unit> Instance<U> {
     pub fn reset(&mut self) {
         self.values = self.desc.table.start_values();
         self.unit = None;
+        self.built_from = None;
+        self.terminated = false;
         self.state = State::Instantiated;
         self.dirty = true;
         self.time = 0.0;

@@ -15,9 +15,11 @@
 pub mod abi;
 pub mod entry;
 mod export;
+pub mod fmu_state;
 mod instance;
 pub mod logging;
 pub mod resource;
+pub mod state;
 mod table;
 
 pub use instance::Context;
@@ -64,6 +66,25 @@ pub enum UnitError {
         /// What went wrong.
         reason: String,
     },
+    /// The model asks to end the simulation: the step from `time` [s] is not taken,
+    /// `fmi2DoStep` returns `fmi2Discard` and `fmi2GetBooleanStatus(fmi2Terminated)` answers
+    /// true (FMI 2.0.2 section 4.2.3), so the importer ends the run at `time`.
+    #[error("the model ends the simulation at t = {time} s: {reason}")]
+    Terminate {
+        /// The last communication point the model completed [s].
+        time: f64,
+        /// Why it ends (the model's stop condition), in words.
+        reason: String,
+    },
+    /// The step from `time` [s] could not be completed but the model is intact and still at
+    /// `time`: `fmi2DoStep` returns `fmi2Discard` and `fmi2Terminated` answers false.
+    #[error("step from t = {time} s discarded: {reason}")]
+    Discard {
+        /// Start of the discarded communication step [s].
+        time: f64,
+        /// Why the step was not completed.
+        reason: String,
+    },
     /// Anything else, in words.
     #[error("{0}")]
     Other(String),
@@ -94,6 +115,24 @@ pub trait Unit: Sized + Send + 'static {
         h: f64,
         ctx: &Context,
     ) -> Result<(), UnitError>;
+
+    /// The unit's dynamic state, everything [`Unit::do_step`] changes beyond the value store
+    /// (for example with [`state::encode`]). Called by `fmi2GetFMUstate` when the unit
+    /// declares [`UnitInfo::can_save_state`]; the default refuses.
+    fn save_state(&self) -> Result<Vec<u8>, UnitError> {
+        Err(UnitError::Other(
+            "this unit cannot save its state (canGetAndSetFMUstate=\"false\")".into(),
+        ))
+    }
+
+    /// Puts back a state from [`Unit::save_state`] into a unit built (by
+    /// [`Unit::initialize`]) from the same parameter and input values as the one that saved
+    /// it; must refuse bytes of another shape with a reason instead of panicking.
+    fn restore_state(&mut self, _vars: &Self::Vars, _state: &[u8]) -> Result<(), UnitError> {
+        Err(UnitError::Other(
+            "this unit cannot restore a state (canGetAndSetFMUstate=\"false\")".into(),
+        ))
+    }
 
     /// Called by `fmi2Terminate`.
     fn terminate(

@@ -4,10 +4,14 @@ use crate::abi::{Fmi2CallbackFunctions, Fmi2Status};
 use std::ffi::CString;
 
 /// Log categories every unit declares, with their descriptions.
-pub const CATEGORIES: [(&str, &str); 4] = [
+pub const CATEGORIES: [(&str, &str); 5] = [
     (
         "logStatusWarning",
         "Warnings: the computation goes on, but something is off",
+    ),
+    (
+        "logStatusDiscard",
+        "Discarded steps: the step was not taken (the model ends the simulation, or cannot complete it)",
     ),
     (
         "logStatusError",
@@ -76,7 +80,8 @@ impl Logger {
     pub fn log(&self, status: Fmi2Status, message: &str) {
         let category = match status {
             Fmi2Status::Warning => "logStatusWarning",
-            Fmi2Status::Error | Fmi2Status::Discard => "logStatusError",
+            Fmi2Status::Discard => "logStatusDiscard",
+            Fmi2Status::Error => "logStatusError",
             Fmi2Status::Fatal => "logStatusFatal",
             _ => "logAll",
         };

@@ -35,6 +35,10 @@ pub struct UnitInfo {
     /// Whether the unit steps only with its own fixed communication step (declared as
     /// `canHandleVariableCommunicationStepSize="false"`).
     pub fixed_step: bool,
+    /// Whether the unit implements [`Unit::save_state`](crate::Unit::save_state) and
+    /// [`Unit::restore_state`](crate::Unit::restore_state) (declared as
+    /// `canGetAndSetFMUstate` and `canSerializeFMUstate`).
+    pub can_save_state: bool,
 }
 
 /// Builds the variable table. Value references are assigned densely per base type in
@@ -230,7 +234,7 @@ pub struct VariableTable {
 }
 
 /// Value store of one instance, indexed by value reference per base type.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Values {
     /// Real values (in the variables' SI units), indexed by value reference.
     pub real: Vec<f64>,
@@ -346,6 +350,8 @@ impl VariableTable {
                 can_handle_variable_communication_step_size: !info.fixed_step,
                 can_be_instantiated_only_once_per_process: false,
                 can_not_use_memory_management_functions: true,
+                can_get_and_set_fmu_state: info.can_save_state,
+                can_serialize_fmu_state: info.can_save_state,
                 ..Default::default()
             }),
             unit_definitions: self.units.iter().map(|u| unit_definition(u)).collect(),

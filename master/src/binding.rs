@@ -4,8 +4,8 @@
 //! missing, instead of failing halfway through a run.
 
 use fmi_export::abi::{
-    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Integer, Fmi2Real, Fmi2String,
-    Fmi2ValueReference, CO_SIMULATION_FUNCTIONS,
+    Fmi2Boolean, Fmi2Byte, Fmi2CallbackFunctions, Fmi2Component, Fmi2FmuState, Fmi2Integer,
+    Fmi2Real, Fmi2String, Fmi2ValueReference, CO_SIMULATION_FUNCTIONS,
 };
 use std::ffi::{c_char, c_int};
 use std::path::Path;
@@ -46,6 +46,20 @@ pub type SetFn<T> =
     unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const T) -> c_int;
 /// `fmi2DoStep`.
 pub type DoStepFn = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> c_int;
+/// `fmi2Get<T>Status(c, kind, value)`.
+pub type GetStatusFn<T> = unsafe extern "C" fn(Fmi2Component, c_int, *mut T) -> c_int;
+/// `fmi2GetFMUstate`, `fmi2FreeFMUstate`.
+pub type StatePtrFn = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> c_int;
+/// `fmi2SetFMUstate`.
+pub type SetStateFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> c_int;
+/// `fmi2SerializedFMUstateSize`.
+pub type StateSizeFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> c_int;
+/// `fmi2SerializeFMUstate`.
+pub type SerializeFn =
+    unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> c_int;
+/// `fmi2DeSerializeFMUstate`.
+pub type DeserializeFn =
+    unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> c_int;
 
 /// The resolved functions. The `Library` is kept alive alongside, so the pointers stay valid.
 pub struct Binding {
@@ -87,6 +101,22 @@ pub struct Binding {
     pub set_string: SetFn<Fmi2String>,
     /// `fmi2DoStep`.
     pub do_step: DoStepFn,
+    /// `fmi2GetRealStatus`.
+    pub get_real_status: GetStatusFn<Fmi2Real>,
+    /// `fmi2GetBooleanStatus`.
+    pub get_boolean_status: GetStatusFn<Fmi2Boolean>,
+    /// `fmi2GetFMUstate`.
+    pub get_fmu_state: StatePtrFn,
+    /// `fmi2SetFMUstate`.
+    pub set_fmu_state: SetStateFn,
+    /// `fmi2FreeFMUstate`.
+    pub free_fmu_state: StatePtrFn,
+    /// `fmi2SerializedFMUstateSize`.
+    pub serialized_fmu_state_size: StateSizeFn,
+    /// `fmi2SerializeFMUstate`.
+    pub serialize_fmu_state: SerializeFn,
+    /// `fmi2DeSerializeFMUstate`.
+    pub deserialize_fmu_state: DeserializeFn,
     /// The library itself (dropped last: fields drop in declaration order).
     _library: libloading::Library,
 }
@@ -154,6 +184,14 @@ impl Binding {
                 set_boolean: sym(&lib, "fmi2SetBoolean"),
                 set_string: sym(&lib, "fmi2SetString"),
                 do_step: sym(&lib, "fmi2DoStep"),
+                get_real_status: sym(&lib, "fmi2GetRealStatus"),
+                get_boolean_status: sym(&lib, "fmi2GetBooleanStatus"),
+                get_fmu_state: sym(&lib, "fmi2GetFMUstate"),
+                set_fmu_state: sym(&lib, "fmi2SetFMUstate"),
+                free_fmu_state: sym(&lib, "fmi2FreeFMUstate"),
+                serialized_fmu_state_size: sym(&lib, "fmi2SerializedFMUstateSize"),
+                serialize_fmu_state: sym(&lib, "fmi2SerializeFMUstate"),
+                deserialize_fmu_state: sym(&lib, "fmi2DeSerializeFMUstate"),
                 _library: lib,
             }
         };

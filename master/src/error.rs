@@ -92,6 +92,30 @@ pub enum FmiError {
         /// The last messages the FMU logged for this instance, oldest first.
         messages: Vec<String>,
     },
+    /// `fmi2DoStep` returned `fmi2Discard` without asking to end the simulation.
+    #[error("component `{instance}` ({fmu}): fmi2DoStep returned fmi2Discard at t = {time} s and fmi2GetBooleanStatus(fmi2Terminated) is {terminated}: the FMU neither completed the step nor ends the run (this master does not retry steps){}", quote(.messages))]
+    Discarded {
+        /// The component's instance name.
+        instance: String,
+        /// The `.fmu` archive the component was imported from.
+        fmu: PathBuf,
+        /// Start of the discarded step \[s\].
+        time: f64,
+        /// What `fmi2GetBooleanStatus(fmi2Terminated)` answered (`false`, or why it failed).
+        terminated: String,
+        /// The last messages the FMU logged for this instance, oldest first.
+        messages: Vec<String>,
+    },
+    /// `fmi2DoStep` returned `fmi2Pending`: the FMU steps asynchronously.
+    #[error("component `{instance}` ({fmu}): fmi2DoStep returned fmi2Pending at t = {time} s: asynchronous steps (canRunAsynchronuously) are not supported by this master")]
+    Pending {
+        /// The component's instance name.
+        instance: String,
+        /// The `.fmu` archive the component was imported from.
+        fmu: PathBuf,
+        /// Start of the step \[s\].
+        time: f64,
+    },
     /// `fmi2Instantiate` returned null.
     #[error("component `{instance}` ({fmu}): fmi2Instantiate failed (GUID {guid}){}", quote(.messages))]
     Instantiate {

@@ -30,6 +30,7 @@
 
 pub mod archive;
 pub mod binding;
+pub mod checkpoint;
 pub mod cosim;
 pub mod error;
 pub mod fmu;
@@ -43,10 +44,11 @@ pub mod system;
 pub mod units;
 
 pub use archive::ExtractLimits;
-pub use cosim::{Plan, RunError, RunOptions, RunStats};
+pub use checkpoint::{Checkpoint, CheckpointError};
+pub use cosim::{CheckpointEvery, Plan, RunControl, RunError, RunOptions, RunStats, Termination};
 pub use error::{FmiError, ImportError};
 pub use fmu::Fmu;
-pub use instance::{Instance, InstanceOptions};
+pub use instance::{Instance, InstanceOptions, SavedState, StepOutcome};
 pub use record::{Column, Series, Trajectories};
 pub use ssp::Value;
 pub use system::{Setting, System, SystemError};

@@ -20,6 +20,9 @@ Examples:
       override parameters (before initialisation) and choose the recorded columns
   master run loop.ssd --jacobi
       step a cyclic group Jacobi-style instead of refusing it
+  master run system.ssd --checkpoint run.ckpt --checkpoint-every 0.25 --out a.csv
+  master run system.ssd --resume run.ckpt --out a.csv
+      checkpoint a long run, and continue it after an interruption (same trajectories)
 
 The units of this workspace are built and packaged by `cargo xtask package`.";
 
@@ -56,51 +59,7 @@ enum Command {
     #[command(
         after_help = "Examples:\n  master run chain.ssd --stop 2 --step 0.25 --out chain.csv\n  master run target/fmu/dahlquist.fmu --set dahlquist.k=0.7 --record dahlquist.x"
     )]
-    Run {
-        /// The system file: SystemStructure.ssd, an .ssp archive, or an .fmu.
-        system: PathBuf,
-        /// Start time [s] (default: DefaultExperiment startTime, else 0).
-        #[arg(long)]
-        start: Option<f64>,
-        /// Stop time [s] (default: DefaultExperiment stopTime).
-        #[arg(long)]
-        stop: Option<f64>,
-        /// Communication step size [s].
-        #[arg(long)]
-        step: Option<f64>,
-        /// Set a parameter or input before initialisation: component.variable=value
-        /// (repeatable; overrides the system file).
-        #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
-        set: Vec<String>,
-        /// Record this variable (repeatable; default: every output of every component).
-        #[arg(long = "record", value_name = "COMP.VAR")]
-        record: Vec<String>,
-        /// Write the trajectories to this CSV file.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Step cyclic groups of components Jacobi-style (members see each other's outputs
-        /// from the previous communication point) instead of refusing the cycle.
-        #[arg(long)]
-        jacobi: bool,
-        /// Ask the FMUs for debug log messages (loggingOn = true).
-        #[arg(long)]
-        log: bool,
-        /// Do not show the progress bar.
-        #[arg(long)]
-        quiet: bool,
-        /// Print this quantity of interest after the run: REDUCTION:comp.var[=NAME] with
-        /// REDUCTION max, min, mean, step_average or last (repeatable; adds to the system file's
-        /// `org.gust-uq.master` annotation, e.g. max:struct.tip_dz=max_tip_displacement).
-        #[arg(long = "qoi", value_name = "SPEC")]
-        qoi: Vec<String>,
-        /// Folder for the figures named in the system file (PNG and SVG); default: the
-        /// folder of --out, else the current folder.
-        #[arg(long)]
-        figures: Option<PathBuf>,
-        /// Draw no figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
+    Run(Box<RunArgs>),
 }
 
 fn main() -> ExitCode {
@@ -125,35 +84,7 @@ fn main() -> ExitCode {
                 Err(v.problems.join("\nerror: "))
             }
         }
-        Command::Run {
-            system,
-            start,
-            stop,
-            step,
-            set,
-            record,
-            out,
-            jacobi,
-            log,
-            quiet,
-            qoi,
-            figures,
-            no_figures,
-        } => run(RunArgs {
-            system,
-            start,
-            stop,
-            step,
-            set,
-            record,
-            out,
-            jacobi,
-            log,
-            quiet,
-            qoi,
-            figures,
-            no_figures,
-        }),
+        Command::Run(args) => run(*args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -164,20 +95,64 @@ fn main() -> ExitCode {
     }
 }
 
+/// The options of `master run`.
+#[derive(clap::Args)]
 struct RunArgs {
+    /// The system file: SystemStructure.ssd, an .ssp archive, or an .fmu.
     system: PathBuf,
+    /// Start time [s] (default: DefaultExperiment startTime, else 0).
+    #[arg(long)]
     start: Option<f64>,
+    /// Stop time [s] (default: DefaultExperiment stopTime).
+    #[arg(long)]
     stop: Option<f64>,
+    /// Communication step size [s].
+    #[arg(long)]
     step: Option<f64>,
+    /// Set a parameter or input before initialisation: component.variable=value
+    /// (repeatable; overrides the system file).
+    #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
     set: Vec<String>,
+    /// Record this variable (repeatable; default: every output of every component).
+    #[arg(long = "record", value_name = "COMP.VAR")]
     record: Vec<String>,
+    /// Write the trajectories to this CSV file.
+    #[arg(long)]
     out: Option<PathBuf>,
+    /// Step cyclic groups of components Jacobi-style (members see each other's outputs
+    /// from the previous communication point) instead of refusing the cycle.
+    #[arg(long)]
     jacobi: bool,
+    /// Ask the FMUs for debug log messages (loggingOn = true).
+    #[arg(long)]
     log: bool,
+    /// Do not show the progress bar.
+    #[arg(long)]
     quiet: bool,
+    /// Print this quantity of interest after the run: REDUCTION:comp.var[=NAME] with
+    /// REDUCTION max, min, mean, step_average or last (repeatable; adds to the system file's
+    /// `org.gust-uq.master` annotation, e.g. max:struct.tip_dz=max_tip_displacement).
+    #[arg(long = "qoi", value_name = "SPEC")]
     qoi: Vec<String>,
+    /// Folder for the figures named in the system file (PNG and SVG); default: the
+    /// folder of --out, else the current folder.
+    #[arg(long)]
     figures: Option<PathBuf>,
+    /// Draw no figures.
+    #[arg(long)]
     no_figures: bool,
+    /// Write a checkpoint to this file every --checkpoint-every seconds of simulated time
+    /// (each overwrites the last; every component must declare canSerializeFMUstate).
+    #[arg(long, value_name = "FILE", requires = "checkpoint_every")]
+    checkpoint: Option<PathBuf>,
+    /// Simulated time between checkpoints [s].
+    #[arg(long, value_name = "T", requires = "checkpoint")]
+    checkpoint_every: Option<f64>,
+    /// Continue a run from a checkpoint written by --checkpoint (same system and the same
+    /// --start/--stop/--step/--record options; the parameters are those of the
+    /// checkpointed run). The trajectories are those of the uninterrupted run.
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
 }
 
 /// Steps below which no progress bar is drawn.
@@ -247,13 +222,33 @@ fn run(a: RunArgs) -> Result<(), String> {
     };
     let stride = (total / 200).max(1);
     let times = plan.times.clone();
+    let checkpoint = match (a.checkpoint.clone(), a.checkpoint_every) {
+        (Some(path), Some(interval)) if interval.is_finite() && interval > 0.0 => {
+            Some(master::CheckpointEvery { path, interval })
+        }
+        (Some(_), Some(interval)) => {
+            return Err(format!(
+                "--checkpoint-every {interval}: the interval must be finite and > 0 s"
+            ))
+        }
+        _ => None,
+    };
+    let resume = match &a.resume {
+        Some(p) => Some(master::Checkpoint::read(p).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let control = master::RunControl { checkpoint, resume };
     let (traj, stats) = plan
-        .run_with(&[], &mut |done, _| {
-            if done % stride == 0 || done == total {
-                bar.set_message(format!("{:.4}", times[done]));
-                bar.set_position(done as u64);
-            }
-        })
+        .run_controlled(
+            &[],
+            &mut |done, _| {
+                if done % stride == 0 || done == total {
+                    bar.set_message(format!("{:.4}", times[done]));
+                    bar.set_position(done as u64);
+                }
+            },
+            &control,
+        )
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     if let Some(out) = &a.out {
@@ -292,8 +287,8 @@ fn run(a: RunArgs) -> Result<(), String> {
     println!(
         "{} steps from t = {} s to t = {} s (h = {} s), {} columns, {} scalars exchanged per step",
         stats.steps,
-        times[0],
-        times[times.len() - 1],
+        traj.time[traj.time.len() - 1 - stats.steps],
+        traj.time[traj.time.len() - 1],
         if times.len() > 1 {
             times[1] - times[0]
         } else {
@@ -302,6 +297,25 @@ fn run(a: RunArgs) -> Result<(), String> {
         traj.columns.len(),
         stats.exchanged_per_step
     );
+    if let Some(t) = &stats.resumed_at {
+        println!("resumed from the checkpoint at t = {t} s");
+    }
+    if let Some(e) = &stats.ended_by {
+        println!(
+            "component `{}` ended the simulation at t = {} s (fmi2Discard with fmi2Terminated \
+             in the step from there); the results end at that time",
+            e.component, e.time
+        );
+    }
+    if stats.checkpoints > 0 {
+        if let Some(c) = &control.checkpoint {
+            println!(
+                "{} checkpoint(s) written, the last in {}",
+                stats.checkpoints,
+                c.path.display()
+            );
+        }
+    }
     println!(
         "wall time {:.3} s (stepping {:.3} s, {:.2} us per step)",
         stats.wall.as_secs_f64(),

@@ -9,7 +9,7 @@
 use std::io::Write;
 
 /// The values of one recorded variable over time.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Series {
     /// Samples of a Real variable.
     Real(Vec<f64>),
@@ -87,7 +87,7 @@ fn quote(s: &str, out: &mut String) {
 }
 
 /// One recorded variable.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Column {
     /// `component.variable`.
     pub name: String,
@@ -98,7 +98,7 @@ pub struct Column {
 }
 
 /// Recorded trajectories of one run.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Trajectories {
     /// Communication points \[s\].
     pub time: Vec<f64>,

@@ -171,5 +171,6 @@ pub fn unit_info(model_name: &str, model_identifier: &str, description: &str) ->
         author: "gust-uq".into(),
         default_experiment: Some((0.0, 1.0, 0.01)),
         fixed_step: true,
+        can_save_state: false,
     }
 }

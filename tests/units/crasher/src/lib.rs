@@ -66,6 +66,7 @@ impl Unit for Crasher {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 0.1, 0.05)),
             fixed_step: false,
+            can_save_state: false,
         };
         Description::new(info, t.finish(), vars)
     }

@@ -3,7 +3,11 @@
 //! importer's trajectory can be compared with x(t) = x0 e^(−k t) to round-off.
 //!
 //! `fail.panic_in_step` makes `fmi2DoStep` panic, which the export layer must turn into a
-//! logged `fmi2Error` without taking the host process down.
+//! logged `fmi2Error` without taking the host process down. `terminate_at` makes the unit
+//! end the simulation (FMI 2.0.2 section 4.2.3): the first step that would pass that time is
+//! not taken, `fmi2DoStep` returns `fmi2Discard` and `fmi2GetBooleanStatus(fmi2Terminated)`
+//! answers true; `fail.discard_at` discards that step the same way but without asking to
+//! terminate. The state x saves and restores through the FMU-state functions.
 
 use fmi_export::{
     BooleanRef, Context, Description, Kind, RealRef, TableBuilder, Unit, UnitError, UnitInfo,
@@ -17,6 +21,8 @@ pub struct DahlquistVars {
     x: RealRef,
     der_x: RealRef,
     panic_in_step: BooleanRef,
+    terminate_at: RealRef,
+    discard_at: RealRef,
 }
 
 /// The model: the current state.
@@ -47,6 +53,20 @@ impl Unit for Dahlquist {
                 Some(false),
                 "Test switch: panic inside fmi2DoStep",
             ),
+            terminate_at: t.real(
+                "terminate_at",
+                Kind::PARAMETER,
+                Some(-1.0),
+                "s",
+                "End the simulation before the first step that would pass this time (negative: never)",
+            ),
+            discard_at: t.real(
+                "fail.discard_at",
+                Kind::PARAMETER,
+                Some(-1.0),
+                "s",
+                "Test switch: discard (without terminating) the first step that would pass this time (negative: never)",
+            ),
         };
         let info = UnitInfo {
             model_name: "Dahlquist".into(),
@@ -57,6 +77,7 @@ impl Unit for Dahlquist {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 10.0, 0.1)),
             fixed_step: false,
+            can_save_state: true,
         };
         Description::new(info, t.finish(), vars)
     }
@@ -84,18 +105,47 @@ impl Unit for Dahlquist {
         &mut self,
         v: &DahlquistVars,
         values: &mut Values,
-        _t: f64,
+        t: f64,
         h: f64,
         _ctx: &Context,
     ) -> Result<(), UnitError> {
         if values.get_bool(v.panic_in_step) {
             panic!("deliberate panic in Dahlquist::do_step (fail.panic_in_step = true)");
         }
+        let terminate_at = values.get(v.terminate_at);
+        if passes(t + h, terminate_at) {
+            return Err(UnitError::Terminate {
+                time: t,
+                reason: format!("terminate_at = {terminate_at} s"),
+            });
+        }
+        let discard_at = values.get(v.discard_at);
+        if passes(t + h, discard_at) {
+            return Err(UnitError::Discard {
+                time: t,
+                reason: format!("fail.discard_at = {discard_at} s"),
+            });
+        }
         self.x *= (-self.k * h).exp();
         values.set(v.x, self.x);
         values.set(v.der_x, -self.k * self.x);
         Ok(())
     }
+
+    fn save_state(&self) -> Result<Vec<u8>, UnitError> {
+        fmi_export::state::encode(&self.x)
+    }
+
+    fn restore_state(&mut self, _v: &DahlquistVars, state: &[u8]) -> Result<(), UnitError> {
+        self.x = fmi_export::state::decode(state)?;
+        Ok(())
+    }
+}
+
+/// Whether a step ending at `end` [s] passes the time `at` [s] (a negative `at`: never); a
+/// step ending on `at` up to round-off (the master computes t_n = t0 + n h) does not.
+fn passes(end: f64, at: f64) -> bool {
+    at >= 0.0 && end > at + 1e-9 * at.max(1.0)
 }
 
 fmi_export::export_fmu!(Dahlquist);

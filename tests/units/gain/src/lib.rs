@@ -42,6 +42,7 @@ impl Unit for Gain {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 1.0, 0.01)),
             fixed_step: false,
+            can_save_state: false,
         };
         Description::new(info, t.finish(), vars)
     }

@@ -123,6 +123,7 @@ impl Unit for ResourceTable {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.05)),
             fixed_step: false,
+            can_save_state: false,
         };
         Description::new(info, t.finish(), vars)
     }

@@ -51,6 +51,7 @@ impl Unit for Sink {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.25)),
             fixed_step: false,
+            can_save_state: false,
         };
         Description::new(info, t.finish(), vars)
     }

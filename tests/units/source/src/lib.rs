@@ -58,6 +58,7 @@ impl Unit for Source {
             author: "gust-uq".into(),
             default_experiment: Some((0.0, 2.0, 0.25)),
             fixed_step: false,
+            can_save_state: false,
         };
         Description::new(info, t.finish(), vars)
     }

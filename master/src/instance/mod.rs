@@ -15,12 +15,15 @@ use crate::error::FmiError;
 use crate::fmu::Loaded;
 use crate::log::{gust_master_logger, LogBook, LogMessage};
 use fmi_export::abi::{
-    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2String, FMI2_CO_SIMULATION,
-    FMI2_FALSE, FMI2_TRUE,
+    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2StatusKind, Fmi2String,
+    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
 };
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
+
+mod state;
+pub use state::SavedState;
 
 /// How many of the latest log messages an error quotes.
 const QUOTED_MESSAGES: usize = 5;
@@ -64,6 +67,15 @@ unsafe extern "C" fn release(p: *mut c_void) {
     unsafe { free(p) }
 }
 
+/// How [`Instance::do_step`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// The step was taken: the instance is at `t + h`.
+    Completed,
+    /// The FMU ends the simulation: the step was not taken, the instance stays at `t`.
+    Terminated,
+}
+
 /// A live FMU instance. Freed (`fmi2FreeInstance`) on drop.
 pub struct Instance {
     fmu: Arc<Loaded>,
@@ -76,6 +88,8 @@ pub struct Instance {
     // The FMU may keep pointers to these until fmi2FreeInstance: boxed, dropped after it.
     _callbacks: Box<Fmi2CallbackFunctions>,
     log: Box<LogBook>,
+    /// FMU states handed out by [`Instance::save_state`] and not freed yet.
+    saved: Vec<usize>,
 }
 
 impl std::fmt::Debug for Instance {
@@ -170,6 +184,7 @@ impl Instance {
             strings: Vec::new(),
             _callbacks: callbacks,
             log,
+            saved: Vec::new(),
         })
     }
 
@@ -299,16 +314,61 @@ impl Instance {
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`: advances from `t` to
-    /// `t + h` \[s\].
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
+    /// `t + h` \[s\], or reports that the FMU ends the simulation at `t`: `fmi2Discard` with
+    /// `fmi2GetBooleanStatus(fmi2Terminated)` true (FMI 2.0.2 section 4.2.3). Any other
+    /// `fmi2Discard` is an error ([`FmiError::Discarded`]: this master does not retry
+    /// steps), and so is `fmi2Pending` ([`FmiError::Pending`]).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, FmiError> {
         self.guard("fmi2DoStep")?;
         self.time = t;
         // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
         // the other arguments are plain values.
         let raw = unsafe { (self.fmu.binding.do_step)(self.component, t, h, FMI2_TRUE) };
-        self.check("fmi2DoStep", raw)?;
-        self.time = t + h;
-        Ok(())
+        match Fmi2Status::from_raw(raw) {
+            Fmi2Status::Discard => {
+                let asks = self.terminated_status();
+                if matches!(asks, Ok(true)) {
+                    return Ok(StepOutcome::Terminated);
+                }
+                Err(FmiError::Discarded {
+                    instance: self.name.clone(),
+                    fmu: self.fmu.fmu_path(),
+                    time: t,
+                    terminated: match asks {
+                        Ok(_) => "false".into(),
+                        Err(e) => format!("not available ({e})"),
+                    },
+                    messages: self.log.last_texts(QUOTED_MESSAGES),
+                })
+            }
+            Fmi2Status::Pending => Err(FmiError::Pending {
+                instance: self.name.clone(),
+                fmu: self.fmu.fmu_path(),
+                time: t,
+            }),
+            _ => {
+                self.check("fmi2DoStep", raw)?;
+                self.time = t + h;
+                Ok(StepOutcome::Completed)
+            }
+        }
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the FMU asks to end the simulation.
+    pub fn terminated_status(&mut self) -> Result<bool, FmiError> {
+        self.guard("fmi2GetBooleanStatus")?;
+        let mut value = FMI2_FALSE;
+        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
+        // `value` is a local the FMU writes one fmi2Boolean to during the call.
+        let raw = unsafe {
+            (self.fmu.binding.get_boolean_status)(
+                self.component,
+                Fmi2StatusKind::Terminated as c_int,
+                &mut value,
+            )
+        };
+        self.check("fmi2GetBooleanStatus", raw)?;
+        Ok(value != FMI2_FALSE)
     }
 
     /// `fmi2Terminate`.
@@ -487,6 +547,7 @@ impl Drop for Instance {
             // instance's memory is leaked deliberately).
             return;
         }
+        self.free_saved_states();
         // SAFETY: `component` came from fmi2Instantiate and is freed exactly once.
         unsafe { (self.fmu.binding.free_instance)(self.component) };
     }

@@ -22,14 +22,20 @@
 //! recorded columns), so a UQ layer runs it many times with other settings; a run allocates
 //! its buffers once, and the stepping loop does not allocate (String values excepted).
 
+mod exchange;
+mod run;
+
+use crate::checkpoint::CheckpointError;
 use crate::error::FmiError;
-use crate::instance::{Instance, InstanceOptions};
+use crate::instance::InstanceOptions;
 use crate::record::{Column, Series, Trajectories};
-use crate::ssp::Value;
 use crate::system::{Setting, System, SystemError, VarRef};
+use exchange::{slot, Io};
 use model_description::{Causality, ValueKind};
 use std::collections::HashMap;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+pub use run::{CheckpointEvery, RunControl, Termination};
 
 /// What to run.
 #[derive(Debug, Clone, Default)]
@@ -69,46 +75,28 @@ pub enum RunError {
         /// What is wrong with the options.
         why: String,
     },
+    /// A checkpoint could not be written, read or used.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
 }
 
 /// Counters of one run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunStats {
-    /// Communication steps taken.
+    /// Communication steps taken (by this process, when resumed).
     pub steps: usize,
+    /// The component that ended the run before the stop time, and when.
+    pub ended_by: Option<Termination>,
+    /// The communication point the run was resumed at \[s\], if it was.
+    pub resumed_at: Option<f64>,
+    /// Checkpoints written.
+    pub checkpoints: usize,
     /// Scalars copied from outputs to inputs per step.
     pub exchanged_per_step: usize,
     /// Wall-clock time of the whole run (instantiation to free).
     pub wall: Duration,
     /// Wall-clock time of the stepping loop alone.
     pub stepping: Duration,
-}
-
-/// Values read from (outputs, recorded variables) and written to (inputs) one component,
-/// per base type, with where each input comes from.
-#[derive(Debug, Clone, Default)]
-struct Io {
-    out_vrs: [Vec<u32>; 4],
-    out_real: Vec<f64>,
-    out_int: Vec<i32>,
-    out_bool: Vec<bool>,
-    out_str: Vec<String>,
-    in_vrs: [Vec<u32>; 4],
-    /// (source component, index in its output buffer of the same type).
-    in_src: [Vec<(usize, usize)>; 4],
-    in_real: Vec<f64>,
-    in_int: Vec<i32>,
-    in_bool: Vec<bool>,
-    in_str: Vec<String>,
-}
-
-fn slot(k: ValueKind) -> usize {
-    match k {
-        ValueKind::Real => 0,
-        ValueKind::Integer => 1,
-        ValueKind::Boolean => 2,
-        ValueKind::String => 3,
-    }
 }
 
 /// A recorded column: where its value is read from.
@@ -321,85 +309,10 @@ impl<'s> Plan<'s> {
         extra: &[Setting],
         progress: &mut dyn FnMut(usize, usize),
     ) -> Result<(Trajectories, RunStats), RunError> {
-        let wall = Instant::now();
-        let sys = self.system;
-        let mut inst: Vec<Instance> = Vec::with_capacity(sys.components.len());
-        for c in &sys.components {
-            inst.push(c.fmu.instantiate(&c.name, &self.instance)?);
-        }
-        for i in &mut inst {
-            i.setup_experiment(self.tolerance, self.start, Some(self.stop))?;
-        }
-        for s in self.settings.iter().chain(extra) {
-            apply(&mut inst[s.var.component], s)?;
-        }
-        let mut io = self.io.clone();
-        for i in &mut inst {
-            i.enter_initialization_mode()?;
-        }
-        for (g, cyclic) in &self.groups {
-            if *cyclic {
-                for &k in g {
-                    get_outputs(&mut inst[k], &mut io[k])?;
-                }
-            }
-            for &k in g {
-                set_inputs(&mut inst[k], &mut io, k)?;
-            }
-            for &k in g {
-                get_outputs(&mut inst[k], &mut io[k])?;
-            }
-        }
-        for (g, _) in &self.groups {
-            for &k in g {
-                inst[k].exit_initialization_mode()?;
-            }
-        }
-        for (g, _) in &self.groups {
-            for &k in g {
-                set_inputs(&mut inst[k], &mut io, k)?;
-            }
-            for &k in g {
-                get_outputs(&mut inst[k], &mut io[k])?;
-            }
-        }
-        let mut traj = self.empty_trajectories();
-        self.record(&io, &mut traj, 0);
-        let total = self.times.len() - 1;
-        let stepping = Instant::now();
-        for n in 0..total {
-            let (t, h) = (self.times[n], self.times[n + 1] - self.times[n]);
-            for (g, _) in &self.groups {
-                for &k in g {
-                    set_inputs(&mut inst[k], &mut io, k)?;
-                }
-                for &k in g {
-                    inst[k].do_step(t, h)?;
-                }
-                for &k in g {
-                    get_outputs(&mut inst[k], &mut io[k])?;
-                }
-            }
-            self.record(&io, &mut traj, n + 1);
-            progress(n + 1, total);
-        }
-        let stepping = stepping.elapsed();
-        for i in &mut inst {
-            i.terminate()?;
-        }
-        drop(inst);
-        Ok((
-            traj,
-            RunStats {
-                steps: total,
-                exchanged_per_step: self.exchanged_per_step(),
-                wall: wall.elapsed(),
-                stepping,
-            },
-        ))
+        self.run_controlled(extra, progress, &RunControl::default())
     }
 
-    fn empty_trajectories(&self) -> Trajectories {
+    pub(crate) fn empty_trajectories(&self) -> Trajectories {
         let cap = self.times.len();
         let columns = self
             .recorded
@@ -421,7 +334,7 @@ impl<'s> Plan<'s> {
         }
     }
 
-    fn record(&self, io: &[Io], traj: &mut Trajectories, n: usize) {
+    pub(crate) fn record(&self, io: &[Io], traj: &mut Trajectories, n: usize) {
         traj.time.push(self.times[n]);
         for (r, c) in self.recorded.iter().zip(&mut traj.columns) {
             let b = &io[r.component];
@@ -433,88 +346,6 @@ impl<'s> Plan<'s> {
             }
         }
     }
-}
-
-/// Sets one value before initialisation.
-fn apply(i: &mut Instance, s: &Setting) -> Result<(), FmiError> {
-    let vr = [s.var.vr];
-    match &s.value {
-        Value::Real(x) => i.set_real(&vr, &[*x]),
-        Value::Integer(x) => i.set_integer(&vr, &[*x]),
-        Value::Boolean(x) => i.set_boolean(&vr, &[*x]),
-        Value::String(x) => i.set_string(&vr, &[x.as_str()]),
-    }
-}
-
-/// Copies the current source outputs into component `k`'s inputs and sets them.
-fn set_inputs(i: &mut Instance, io: &mut [Io], k: usize) -> Result<(), FmiError> {
-    // Take the target's buffers out, so the sources (possibly `k` itself in a Jacobi
-    // self-loop) can be read while they are filled; no allocation (a swap of vectors).
-    let mut b = std::mem::take(&mut io[k]);
-    for (j, &(c, x)) in b.in_src[0].iter().enumerate() {
-        b.in_real[j] = if c == k {
-            b.out_real[x]
-        } else {
-            io[c].out_real[x]
-        };
-    }
-    for (j, &(c, x)) in b.in_src[1].iter().enumerate() {
-        b.in_int[j] = if c == k {
-            b.out_int[x]
-        } else {
-            io[c].out_int[x]
-        };
-    }
-    for (j, &(c, x)) in b.in_src[2].iter().enumerate() {
-        b.in_bool[j] = if c == k {
-            b.out_bool[x]
-        } else {
-            io[c].out_bool[x]
-        };
-    }
-    for j in 0..b.in_src[3].len() {
-        let (c, x) = b.in_src[3][j];
-        let src = if c == k {
-            b.out_str[x].clone()
-        } else {
-            io[c].out_str[x].clone()
-        };
-        b.in_str[j] = src;
-    }
-    let r = (|| {
-        if !b.in_vrs[0].is_empty() {
-            i.set_real(&b.in_vrs[0], &b.in_real)?;
-        }
-        if !b.in_vrs[1].is_empty() {
-            i.set_integer(&b.in_vrs[1], &b.in_int)?;
-        }
-        if !b.in_vrs[2].is_empty() {
-            i.set_boolean(&b.in_vrs[2], &b.in_bool)?;
-        }
-        if !b.in_vrs[3].is_empty() {
-            i.set_string(&b.in_vrs[3], &b.in_str)?;
-        }
-        Ok(())
-    })();
-    io[k] = b;
-    r
-}
-
-/// Reads component `k`'s outputs (and recorded variables) into its buffers.
-fn get_outputs(i: &mut Instance, b: &mut Io) -> Result<(), FmiError> {
-    if !b.out_vrs[0].is_empty() {
-        i.get_real(&b.out_vrs[0], &mut b.out_real)?;
-    }
-    if !b.out_vrs[1].is_empty() {
-        i.get_integer(&b.out_vrs[1], &mut b.out_int)?;
-    }
-    if !b.out_vrs[2].is_empty() {
-        i.get_boolean(&b.out_vrs[2], &mut b.out_bool)?;
-    }
-    if !b.out_vrs[3].is_empty() {
-        i.get_string(&b.out_vrs[3], &mut b.out_str)?;
-    }
-    Ok(())
 }
 
 impl System {

@@ -1,0 +1,288 @@
+//! One run of a [`Plan`]: instantiation and initialisation (or the restore of a
+//! checkpoint), the Gauss-Seidel stepping loop with its checkpoints, the end of the run at
+//! the stop time or where a component ends the simulation, and `fmi2Terminate`.
+
+use super::exchange::{apply, get_outputs, set_inputs};
+use super::{Plan, RunError, RunStats};
+use crate::checkpoint::{Checkpoint, CheckpointError, ComponentCheckpoint};
+use crate::instance::{Instance, StepOutcome};
+use crate::record::Trajectories;
+use crate::system::Setting;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Where and how often a run writes checkpoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckpointEvery {
+    /// The checkpoint file (overwritten by each new checkpoint).
+    pub path: PathBuf,
+    /// Simulated time between checkpoints \[s\].
+    pub interval: f64,
+}
+
+/// What a run does beyond stepping: checkpoints, and a checkpoint to resume from.
+#[derive(Debug, Clone, Default)]
+pub struct RunControl {
+    /// Write checkpoints.
+    pub checkpoint: Option<CheckpointEvery>,
+    /// Continue from this checkpoint instead of initialising.
+    pub resume: Option<Checkpoint>,
+}
+
+/// A component that ended the simulation: `fmi2DoStep` returned `fmi2Discard` and
+/// `fmi2GetBooleanStatus(fmi2Terminated)` answered true (FMI 2.0.2 section 4.2.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Termination {
+    /// The component's name.
+    pub component: String,
+    /// The last communication point completed, where the run ends \[s\].
+    pub time: f64,
+}
+
+impl Plan<'_> {
+    /// Runs once with `extra` settings applied after the plan's, writing checkpoints and
+    /// resuming as `control` says; `progress(done, total)` is called after every
+    /// communication step. A component that ends the simulation ends the run at the last
+    /// completed communication point: the trajectories stop there and
+    /// [`RunStats::ended_by`] names it.
+    pub fn run_controlled(
+        &self,
+        extra: &[Setting],
+        progress: &mut dyn FnMut(usize, usize),
+        control: &RunControl,
+    ) -> Result<(Trajectories, RunStats), RunError> {
+        let wall = Instant::now();
+        let sys = self.system;
+        let mut inst: Vec<Instance> = Vec::with_capacity(sys.components.len());
+        for c in &sys.components {
+            inst.push(c.fmu.instantiate(&c.name, &self.instance)?);
+        }
+        if control.checkpoint.is_some() {
+            self.require_serializable(&inst)?;
+        }
+        for i in &mut inst {
+            i.setup_experiment(self.tolerance, self.start, Some(self.stop))?;
+        }
+        let mut io = self.io.clone();
+        let (mut traj, first) = match &control.resume {
+            Some(cp) => {
+                self.check_checkpoint(cp)?;
+                for ((i, b), c) in inst.iter_mut().zip(&mut io).zip(&cp.components) {
+                    i.restore_serialized_state(&c.state, cp.time)?;
+                    b.set_outputs(&c.outputs)
+                        .map_err(|kind| CheckpointError::Mismatch {
+                            why: format!(
+                                "component `{}` has another number of {kind} outputs",
+                                c.name
+                            ),
+                        })?;
+                }
+                (cp.trajectories.clone(), cp.step)
+            }
+            None => {
+                for s in self.settings.iter().chain(extra) {
+                    apply(&mut inst[s.var.component], s)?;
+                }
+                self.initialize(&mut inst, &mut io)?;
+                let mut traj = self.empty_trajectories();
+                self.record(&io, &mut traj, 0);
+                (traj, 0)
+            }
+        };
+        let total = self.times.len() - 1;
+        let mut next_checkpoint = control
+            .checkpoint
+            .as_ref()
+            .map(|c| self.times[first] + c.interval);
+        let mut checkpoints = 0;
+        let mut ended_by = None;
+        let stepping = Instant::now();
+        'steps: for n in first..total {
+            let (t, h) = (self.times[n], self.times[n + 1] - self.times[n]);
+            for (g, _) in &self.groups {
+                for &k in g {
+                    set_inputs(&mut inst[k], &mut io, k)?;
+                }
+                for &k in g {
+                    if inst[k].do_step(t, h)? == StepOutcome::Terminated {
+                        ended_by = Some(Termination {
+                            component: sys.components[k].name.clone(),
+                            time: t,
+                        });
+                        break 'steps;
+                    }
+                }
+                for &k in g {
+                    get_outputs(&mut inst[k], &mut io[k])?;
+                }
+            }
+            self.record(&io, &mut traj, n + 1);
+            if let (Some(c), Some(due)) = (&control.checkpoint, next_checkpoint.as_mut()) {
+                let now = self.times[n + 1];
+                if now >= *due - 1e-9 * due.abs().max(1.0) && n + 1 < total {
+                    self.capture(&mut inst, &io, &traj, n + 1)?.write(&c.path)?;
+                    checkpoints += 1;
+                    while *due <= now + 1e-9 * now.abs().max(1.0) {
+                        *due += c.interval;
+                    }
+                }
+            }
+            progress(n + 1, total);
+        }
+        let stepping = stepping.elapsed();
+        for i in &mut inst {
+            i.terminate()?;
+        }
+        drop(inst);
+        let steps = traj.time.len() - 1 - first;
+        Ok((
+            traj,
+            RunStats {
+                steps,
+                ended_by,
+                resumed_at: control.resume.as_ref().map(|c| c.time),
+                checkpoints,
+                exchanged_per_step: self.exchanged_per_step(),
+                wall: wall.elapsed(),
+                stepping,
+            },
+        ))
+    }
+
+    /// Initialisation mode: values propagate along the connections in the stepping order,
+    /// then every component leaves it and the outputs at the start time are read.
+    fn initialize(&self, inst: &mut [Instance], io: &mut [super::Io]) -> Result<(), RunError> {
+        for i in inst.iter_mut() {
+            i.enter_initialization_mode()?;
+        }
+        for (g, cyclic) in &self.groups {
+            if *cyclic {
+                for &k in g {
+                    get_outputs(&mut inst[k], &mut io[k])?;
+                }
+            }
+            for &k in g {
+                set_inputs(&mut inst[k], io, k)?;
+            }
+            for &k in g {
+                get_outputs(&mut inst[k], &mut io[k])?;
+            }
+        }
+        for (g, _) in &self.groups {
+            for &k in g {
+                inst[k].exit_initialization_mode()?;
+            }
+        }
+        for (g, _) in &self.groups {
+            for &k in g {
+                set_inputs(&mut inst[k], io, k)?;
+            }
+            for &k in g {
+                get_outputs(&mut inst[k], &mut io[k])?;
+            }
+        }
+        Ok(())
+    }
+
+    fn require_serializable(&self, inst: &[Instance]) -> Result<(), RunError> {
+        match inst.iter().find(|i| !i.can_serialize_state()) {
+            Some(i) => Err(RunError::Options {
+                file: self.system.file.clone(),
+                why: format!(
+                    "cannot checkpoint: component `{}` does not declare canGetAndSetFMUstate and \
+                     canSerializeFMUstate",
+                    i.name()
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// The checkpoint at communication point `step`.
+    fn capture(
+        &self,
+        inst: &mut [Instance],
+        io: &[super::Io],
+        traj: &Trajectories,
+        step: usize,
+    ) -> Result<Checkpoint, RunError> {
+        let mut components = Vec::with_capacity(inst.len());
+        for ((i, b), c) in inst.iter_mut().zip(io).zip(&self.system.components) {
+            components.push(ComponentCheckpoint {
+                name: c.name.clone(),
+                guid: c.fmu.description().guid.clone(),
+                state: i.serialize_state()?,
+                outputs: b.outputs(),
+            });
+        }
+        Ok(Checkpoint {
+            system: self.system.name.clone(),
+            start: self.start,
+            stop: self.stop,
+            points: self.times.len(),
+            step,
+            time: self.times[step],
+            components,
+            trajectories: traj.clone(),
+        })
+    }
+
+    /// Refuses a checkpoint of another system, set-up or recording.
+    fn check_checkpoint(&self, cp: &Checkpoint) -> Result<(), RunError> {
+        let mismatch = |why: String| RunError::from(CheckpointError::Mismatch { why });
+        let sys = self.system;
+        if cp.system != sys.name {
+            return Err(mismatch(format!(
+                "it was taken of system `{}`, this is `{}`",
+                cp.system, sys.name
+            )));
+        }
+        let names = |c: &[ComponentCheckpoint]| c.iter().map(|c| c.name.clone()).collect();
+        let ours: Vec<String> = sys.components.iter().map(|c| c.name.clone()).collect();
+        let theirs: Vec<String> = names(&cp.components);
+        if ours != theirs {
+            return Err(mismatch(format!(
+                "its components are {theirs:?}, this system's are {ours:?}"
+            )));
+        }
+        for (c, k) in cp.components.iter().zip(&sys.components) {
+            let guid = &k.fmu.description().guid;
+            if &c.guid != guid {
+                return Err(mismatch(format!(
+                    "component `{}` was FMU {} then, it is FMU {guid} now",
+                    c.name, c.guid
+                )));
+            }
+        }
+        let same_grid = cp.start.to_bits() == self.start.to_bits()
+            && cp.stop.to_bits() == self.stop.to_bits()
+            && cp.points == self.times.len()
+            && self.times.get(cp.step).map(|t| t.to_bits()) == Some(cp.time.to_bits());
+        if !same_grid {
+            return Err(mismatch(format!(
+                "it was taken at t = {} s of a run from {} s to {} s in {} points; this run goes \
+                 from {} s to {} s in {} points",
+                cp.time,
+                cp.start,
+                cp.stop,
+                cp.points,
+                self.start,
+                self.stop,
+                self.times.len()
+            )));
+        }
+        let columns: Vec<&str> = cp
+            .trajectories
+            .columns
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
+        let recorded: Vec<&str> = self.recorded.iter().map(|r| r.name.as_str()).collect();
+        if columns != recorded || cp.trajectories.time.len() != cp.step + 1 {
+            return Err(mismatch(
+                "it records other variables (give the same --record options)".into(),
+            ));
+        }
+        Ok(())
+    }
+}
