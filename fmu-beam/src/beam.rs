@@ -43,7 +43,7 @@ pub struct Element {
 /// A rigid body lumped at a node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointMass {
-    /// Node.
+    /// Index of the beam node the body is attached to rigidly.
     pub node: usize,
     /// Mass \[kg\].
     pub mass: f64,
@@ -58,9 +58,9 @@ pub struct PointMass {
 pub struct Beam {
     /// Node positions \[m\].
     pub nodes: Vec<[f64; 3]>,
-    /// The elements.
+    /// The two-node Timoshenko elements, each joining two entries of `nodes`.
     pub elements: Vec<Element>,
-    /// The lumped masses.
+    /// Rigid bodies lumped at nodes (the ribs of the box beam), included in `m`.
     pub point_masses: Vec<PointMass>,
     /// Stiffness K (all dofs) [N/m, N, N·m].
     pub k: Mat<f64>,

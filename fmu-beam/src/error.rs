@@ -25,7 +25,7 @@ pub enum BeamFailure {
     /// The symmetric eigensolver did not converge.
     #[error("the eigensolver did not converge on the beam's {n} x {n} problem")]
     Eigen {
-        /// Problem size.
+        /// Order n of the eigenproblem: the number of free dofs.
         n: usize,
     },
     /// A load point cannot be attached to the beam.

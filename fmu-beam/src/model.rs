@@ -206,7 +206,7 @@ impl BeamModel {
         })
     }
 
-    /// The configuration.
+    /// The parameters this model was built from, as validated.
     pub fn config(&self) -> &BeamConfig {
         &self.cfg
     }
@@ -216,7 +216,7 @@ impl BeamModel {
         &self.structure
     }
 
-    /// The load map.
+    /// The lever-rule map G from the load points to the beam nodes (`loadmap` module).
     pub fn load_map(&self) -> &LoadMap {
         &self.load_map
     }

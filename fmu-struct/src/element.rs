@@ -39,8 +39,9 @@ use crate::mesh::Section;
 use struct_interface::{add_congruence, ElementError};
 use wing::vec3::{cross, dot, norm, scale};
 
-/// Drilling penalty relative to the smallest nodal bending-rotation stiffness of the element
-/// (dimensionless; the brief's 10⁻³..10⁻⁴ range).
+/// Largest nodal drilling-penalty diagonal of an element relative to its smallest nodal
+/// bending-rotation diagonal (dimensionless; docs/design.md section 6): large enough to remove
+/// the zero pivot of the drilling rotation, small against the shell's own stiffness.
 pub const DRILLING_RATIO: f64 = 1e-4;
 
 /// Shear correction factor κ of the Reissner-Mindlin theory (5/6, \[FEP\] section 5.4.2).

@@ -258,11 +258,11 @@ pub struct ModalNewmark {
 /// Modal coordinates q [√kg·m], velocities q̇ and accelerations q̈.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalState {
-    /// q.
+    /// Modal coordinates q_i [√kg·m], one per retained mode (u = Φq + R f).
     pub q: Vec<f64>,
-    /// q̇.
+    /// Modal velocities q̇_i [√kg·m/s].
     pub v: Vec<f64>,
-    /// q̈.
+    /// Modal accelerations q̈_i [√kg·m/s²].
     pub a: Vec<f64>,
 }
 

@@ -279,7 +279,7 @@ impl StructModel {
         })
     }
 
-    /// The configuration.
+    /// The parameters this model was built from, as validated.
     pub fn config(&self) -> &StructConfig {
         &self.cfg
     }

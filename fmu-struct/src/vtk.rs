@@ -19,13 +19,13 @@ pub enum VtkError {
     Io {
         /// The file or folder.
         path: PathBuf,
-        /// The system error.
+        /// The operating-system error from creating or writing it.
         source: std::io::Error,
     },
     /// The dof vector does not match the mesh.
     #[error("dof vector of length {got} given for a mesh of {expected} dofs")]
     Length {
-        /// Given length.
+        /// Length of the dof vector passed in.
         got: usize,
         /// 6 n_nodes.
         expected: usize,

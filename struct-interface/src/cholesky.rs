@@ -155,7 +155,8 @@ impl SparseCholesky {
         })
     }
 
-    /// Matrix dimension.
+    /// Order n of the factorised matrix (reduced numbering): the length of the vectors it
+    /// solves for.
     pub fn dim(&self) -> usize {
         self.symbolic.nrows()
     }

@@ -15,7 +15,7 @@ pub enum ElementError {
     InvalidSection {
         /// Name of the offending property.
         what: &'static str,
-        /// Its value.
+        /// The refused value, in SI (thickness \[m\], E \[Pa\], ν [-], ρ [kg/m³]).
         value: f64,
     },
     /// A node coordinate is NaN or infinite.
@@ -58,7 +58,7 @@ pub enum StructError {
     /// A dof index is out of range.
     #[error("dof {dof} out of range (model has {n_dof} dofs) in {context}")]
     DofOutOfRange {
-        /// The offending dof.
+        /// The dof index given, in the model numbering `6 node + d`.
         dof: usize,
         /// Number of dofs of the model.
         n_dof: usize,
@@ -68,21 +68,21 @@ pub enum StructError {
     /// A vector or matrix has the wrong size.
     #[error("{what}: expected length {expected}, got {got}")]
     DimensionMismatch {
-        /// Which argument.
+        /// The argument and the call it was passed to, e.g. `"Newmark::new matrices vs DofMap"`.
         what: &'static str,
-        /// Required length.
+        /// The length the call needs (a dof or load-point count).
         expected: usize,
-        /// Given length.
+        /// The length the argument has.
         got: usize,
     },
     /// A non-finite number (NaN or ±∞) in an input vector.
     #[error("{what}: non-finite value {value} at index {index}")]
     NonFinite {
-        /// Which argument.
+        /// The argument and the call it was passed to, e.g. `"StaticSolver::solve_in_place loads"`.
         what: &'static str,
-        /// Position.
+        /// Index of the first non-finite entry in that vector.
         index: usize,
-        /// The value.
+        /// The non-finite entry itself (NaN, +∞ or −∞).
         value: f64,
     },
     /// The matrix to factorise is singular or not positive definite: usually a mechanism
@@ -104,9 +104,9 @@ pub enum StructError {
     /// A scalar parameter is non-physical (time step ≤ 0, negative damping, ...).
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
-        /// Parameter name.
+        /// The parameter as the solver calls it, e.g. `dt` or `rayleigh alpha`.
         name: &'static str,
-        /// Its value.
+        /// The refused value, in SI (\[s\] for `dt`).
         value: f64,
         /// Why it is rejected.
         reason: &'static str,
@@ -117,7 +117,7 @@ pub enum StructError {
     /// An error reported by the sparse linear-algebra library.
     #[error("sparse linear algebra ({context}): {message}")]
     Sparse {
-        /// The operation.
+        /// The operation that failed, e.g. `"assembling K"` or `"K - shift*M"`.
         context: &'static str,
         /// The library's message.
         message: String,
@@ -132,9 +132,9 @@ pub enum WingBoxError {
     Parameter {
         /// FMI-style parameter name.
         name: &'static str,
-        /// The refused value.
+        /// The refused value, in the parameter's SI unit (a count for `box.ribs` and `mesh.*`).
         value: f64,
-        /// The allowed range.
+        /// What the value must satisfy, e.g. `"must be in (-1, 0.5)"`.
         why: &'static str,
     },
     /// The wing geometry itself is invalid.
@@ -154,9 +154,10 @@ pub enum ModelError<E> {
     Parameter {
         /// Name of the setting.
         name: &'static str,
-        /// The refused value.
+        /// The refused value, in the setting's SI unit; a count (`modes`, `tangent_channels`)
+        /// as a number.
         value: f64,
-        /// The allowed range.
+        /// What the value must satisfy, e.g. `"must be finite and > 0 s"`.
         why: &'static str,
     },
     /// A wing-box parameter (`box.*`, `material.*`, `mesh.*`) is out of range.
@@ -175,7 +176,7 @@ pub enum ModelError<E> {
         what: String,
         /// Panel count nc ns.
         expected: usize,
-        /// Given length.
+        /// The number of values in the array given.
         got: usize,
     },
     /// The number of tangent load sets differs from the configured tangent channels.
@@ -191,7 +192,7 @@ pub enum ModelError<E> {
     NonFiniteLoad {
         /// FMI name of the load, e.g. `Fz[3,12]` or `tangent 1 of Fz[3,12]`.
         variable: String,
-        /// The value.
+        /// The non-finite value (NaN, +∞ or −∞) of that load or tangent load.
         value: f64,
         /// Time of the load \[s\].
         time: f64,

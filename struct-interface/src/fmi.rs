@@ -241,7 +241,8 @@ pub fn check_time_step(t: f64, h: f64, dt: f64) -> Result<(), UnitError> {
 /// This is the whole FMU body of a structural unit (its [`Unit`] with [`StructuralUnit`]);
 /// the unit only declares its parameters and builds its model.
 pub struct Running<M> {
-    /// The model.
+    /// The unit's structural model, built at initialisation and stepped with the loads that
+    /// the FMU's inputs hold.
     pub model: M,
     loads: PanelLoads,
     tangent_loads: Vec<PanelLoads>,

@@ -238,7 +238,8 @@ impl Newmark {
         (self.alpha, self.beta)
     }
 
-    /// The constraint map.
+    /// The split of the model dofs into clamped and free ones that the reduced matrices and
+    /// states use.
     pub fn dofs(&self) -> &DofMap {
         &self.dofs
     }

@@ -37,7 +37,8 @@ pub struct PointWeight {
 pub struct Gravity {
     /// Gravitational acceleration g [m/s²].
     pub g: f64,
-    /// Point weights.
+    /// Weights carried at points of the wing (e.g. [`LPC_BOOMS`]): loads m g in −z spread by the
+    /// RBE3 map, not masses of the structure.
     pub points: Vec<PointWeight>,
 }
 

@@ -57,7 +57,7 @@ pub struct RootMoment {
 /// Everything that depends only on the structure: built once, shared by `Arc`.
 #[derive(Debug)]
 pub struct Prepared {
-    /// The meshed box.
+    /// The shell mesh of the wing box with its root, tip-rib and station node sets.
     pub wing_box: WingBox,
     /// The RBE3 map G.
     pub load_map: LoadMap,
@@ -69,7 +69,8 @@ pub struct Prepared {
     pub dofs: DofMap,
     /// Factorised K_ff (static start, static correction).
     pub statics: StaticSolver,
-    /// The integrator.
+    /// The time integrator: full Newmark on K_eff or the modal model, chosen by the `modes`
+    /// parameter.
     pub integrator: Integrator,
     /// Root bending moment rows.
     pub root_moment: RootMoment,

@@ -35,7 +35,8 @@ pub fn gid(nx: usize, i: usize, j: usize) -> usize {
     i + j * (nx + 1)
 }
 
-/// Section helper.
+/// A shell section: thickness `h` \[m\] of an isotropic material with Young's modulus `e`
+/// \[Pa\], Poisson's ratio `nu` [-] and density `rho` [kg/m³].
 pub fn section(h: f64, e: f64, nu: f64, rho: f64) -> Section {
     Section {
         thickness: h,
