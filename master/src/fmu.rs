@@ -116,7 +116,7 @@ impl Fmu {
         })
     }
 
-    /// The model description.
+    /// The FMU's `modelDescription.xml`, parsed and checked against the FMI 2.0 rules on import.
     pub fn description(&self) -> &ModelDescription {
         &self.inner.description
     }

@@ -23,7 +23,8 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The cyclic groups.
+    /// The groups that are cycles (`cyclic`), in stepping order: the master steps them
+    /// Jacobi-style when asked to and refuses them otherwise.
     pub fn cycles(&self) -> impl Iterator<Item = &Vec<usize>> {
         self.groups
             .iter()

@@ -173,7 +173,8 @@ impl Instance {
         })
     }
 
-    /// The instance name.
+    /// The name given to `fmi2Instantiate` (the component's name in the system), which every
+    /// error and log message of the instance carries.
     pub fn name(&self) -> &str {
         &self.name
     }

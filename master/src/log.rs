@@ -35,7 +35,7 @@ pub struct LogMessage {
     pub status: Fmi2Status,
     /// The log category (e.g. `logStatusError`).
     pub category: String,
-    /// The formatted text.
+    /// The message with the FMU's printf-style arguments substituted (by the C shim).
     pub text: String,
 }
 

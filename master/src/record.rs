@@ -86,7 +86,8 @@ fn quote(s: &str, out: &mut String) {
     }
 }
 
-/// One recorded variable.
+/// The history of one recorded variable: its name, its unit and one sample per communication
+/// point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
     /// `component.variable`.
@@ -102,7 +103,7 @@ pub struct Column {
 pub struct Trajectories {
     /// Communication points \[s\].
     pub time: Vec<f64>,
-    /// The recorded variables.
+    /// One column per recorded variable, each with one sample per entry of `time`.
     pub columns: Vec<Column>,
 }
 

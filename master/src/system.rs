@@ -24,16 +24,16 @@ use std::path::{Path, PathBuf};
 pub struct VarRef {
     /// Index of the component in [`System::components`].
     pub component: usize,
-    /// Base type.
+    /// Base type of the variable: selects the `fmi2Get*`/`fmi2Set*` functions `vr` is for.
     pub kind: ValueKind,
-    /// Value reference.
+    /// Value reference, unique only within its base type (FMI 2.0).
     pub vr: u32,
 }
 
 /// A value to set before initialisation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Setting {
-    /// The variable.
+    /// The variable to set.
     pub var: VarRef,
     /// `component.variable`.
     pub name: String,
@@ -43,10 +43,11 @@ pub struct Setting {
     pub origin: String,
 }
 
-/// A checked connection.
+/// A connection from a component's output to another's input, checked for causality, base
+/// type and units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Link {
-    /// The output.
+    /// The output whose value is passed on.
     pub from: VarRef,
     /// The input it feeds.
     pub to: VarRef,
@@ -66,7 +67,7 @@ pub struct Component {
 /// A system ready to run.
 #[derive(Debug)]
 pub struct System {
-    /// The system file.
+    /// The file the system was loaded from (`.ssd`, `.ssp` or a single `.fmu`).
     pub file: PathBuf,
     /// The system's name.
     pub name: String,
@@ -76,7 +77,8 @@ pub struct System {
     pub links: Vec<Link>,
     /// Parameter and input values from the system file (and from system connectors).
     pub settings: Vec<Setting>,
-    /// Stepping order.
+    /// The order in which the components step: topological over the links, cycles grouped
+    /// (docs/design.md section 7).
     pub schedule: Schedule,
     /// DefaultExperiment (and step size annotation) of the system file.
     pub experiment: Experiment,
@@ -168,7 +170,7 @@ pub enum SystemError {
         start_type: &'static str,
         /// The end of the connection (or the FMU variable).
         end: String,
-        /// Its base type.
+        /// The end's base type, named the same way.
         end_type: &'static str,
     },
     /// The two ends have different units.

@@ -51,19 +51,20 @@ pub enum ParseErrorKind {
     /// An element the standard does not allow at this place.
     #[error("unexpected element <{found}>")]
     UnexpectedElement {
-        /// The element found.
+        /// Name of the element found there, as written.
         found: String,
     },
     /// A required child element is missing.
     #[error("required child element <{child}> is missing")]
     MissingElement {
-        /// The missing child.
+        /// Name of the required child, e.g. `ModelVariables` ([`ParseError::element`] names the
+        /// parent).
         child: &'static str,
     },
     /// A child element that may appear at most once appears again.
     #[error("element <{child}> appears more than once")]
     DuplicateElement {
-        /// The repeated child.
+        /// Name of the child that appears again; the error's position is its second start tag.
         child: String,
     },
     /// Character data where the standard allows only elements.

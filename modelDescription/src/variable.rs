@@ -35,7 +35,8 @@ pub enum Causality {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Variability {
-    /// Never changes.
+    /// The value never changes: it is the start value of the description (outputs and locals
+    /// only).
     Constant,
     /// Fixed after initialization.
     Fixed,

@@ -21,7 +21,7 @@ pub enum PackageError {
     /// A cargo command failed.
     #[error("`cargo {args}` failed: {why}")]
     Cargo {
-        /// Its arguments.
+        /// The arguments after `cargo`, e.g. `build --release -p gust-aero-fmu`.
         args: String,
         /// What it said.
         why: String,
@@ -29,7 +29,7 @@ pub enum PackageError {
     /// A built library cannot be loaded.
     #[error("{path}: cannot load the library: {why}")]
     Load {
-        /// The library.
+        /// The built unit library (`.so`) that was opened.
         path: PathBuf,
         /// The loader's message.
         why: String,
@@ -37,7 +37,7 @@ pub enum PackageError {
     /// A library carries no model description.
     #[error("{path}: the library exports no `{symbol}`, so it is not a unit of this project")]
     NoDescription {
-        /// The library.
+        /// The built library that lacks the symbol.
         path: PathBuf,
         /// The symbol looked for.
         symbol: &'static str,
@@ -45,7 +45,7 @@ pub enum PackageError {
     /// The model description is invalid.
     #[error("{path}: its model description is invalid: {why}")]
     Description {
-        /// The library.
+        /// The built library whose embedded description was read.
         path: PathBuf,
         /// The rules it breaks.
         why: String,
@@ -53,17 +53,17 @@ pub enum PackageError {
     /// A file operation failed.
     #[error("{path}: {source}")]
     Io {
-        /// The file.
+        /// The file or folder being read, written or created.
         path: PathBuf,
-        /// The error.
+        /// The operating-system error.
         source: std::io::Error,
     },
     /// Writing the archive failed.
     #[error("{path}: writing the archive failed: {source}")]
     Zip {
-        /// The archive.
+        /// The `.fmu` being written.
         path: PathBuf,
-        /// The error.
+        /// The zip writer's error.
         source: zip::result::ZipError,
     },
 }

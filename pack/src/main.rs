@@ -25,10 +25,10 @@ struct Cli {
 enum Cmd {
     /// Build the units (release) and write their .fmu archives into OUT.
     Package {
-        /// Output folder.
+        /// Folder the .fmu archives are written to.
         #[arg(long, default_value = "target/fmu")]
         out: PathBuf,
-        /// Workspace root.
+        /// Root of the gust-uq workspace whose units are built (the folder of its Cargo.toml).
         #[arg(long, default_value = ".")]
         workspace: PathBuf,
         /// Also package the test fixture units (tests/units/*).

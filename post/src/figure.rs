@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 pub struct FigureError {
     /// The file being written.
     pub path: PathBuf,
-    /// What failed.
+    /// What failed: the folder could not be created, or the plotting backend's message.
     pub why: String,
 }
 

@@ -32,7 +32,7 @@ pub struct QoiDef {
 pub struct FigureDef {
     /// File stem (`.png` and `.svg` are written).
     pub name: String,
-    /// Title.
+    /// Title drawn above the panels (the `title` attribute of the `Figure` element).
     pub title: String,
     /// The variables, top to bottom.
     pub variables: Vec<String>,

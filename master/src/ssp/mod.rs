@@ -34,7 +34,8 @@ pub struct SystemStructure {
     pub file: PathBuf,
     /// `SystemStructureDescription/@name`.
     pub name: String,
-    /// The system.
+    /// The file's one `ssd:System`: its connectors, components, connections and parameter
+    /// bindings.
     pub system: SystemDef,
     /// `DefaultExperiment` and the step size annotation.
     pub experiment: Experiment,
@@ -196,7 +197,8 @@ impl std::fmt::Display for Value {
 pub struct ParameterValue {
     /// `name` (prefix already stripped).
     pub name: String,
-    /// The value.
+    /// The value, typed by its `ssv:Real`, `ssv:Integer`, `ssv:Boolean` or `ssv:String`
+    /// element (a Real is finite).
     pub value: Value,
     /// `unit` of a Real value, if given.
     pub unit: Option<String>,
@@ -302,7 +304,7 @@ pub enum SspError {
         line: usize,
         /// The element's name, without namespace prefix.
         element: String,
-        /// The attribute.
+        /// The attribute's local name.
         attribute: String,
         /// Its value as written.
         value: String,
@@ -326,7 +328,7 @@ pub enum SspError {
         file: PathBuf,
         /// 1-based line of the second component's start tag.
         line: usize,
-        /// The shared name.
+        /// The name both components carry (`ssd:Component/@name`).
         name: String,
     },
 }

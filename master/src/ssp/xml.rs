@@ -22,14 +22,14 @@ pub const MAX_DEPTH: usize = 64;
 /// Longest attribute value read (bytes, as written).
 pub const MAX_ATTRIBUTE_BYTES: usize = 1 << 20;
 
-/// One element.
+/// An element of an SSP file with its attributes and children; [`parse`] returns the root.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Element {
     /// Local name (`ssd:Component` -> `Component`).
     pub name: String,
     /// Attributes by local name, unescaped, in document order.
     pub attributes: Vec<(String, String)>,
-    /// Child elements.
+    /// Child elements in document order (text content is not kept).
     pub children: Vec<Element>,
     /// 1-based line of the start tag.
     pub line: usize,

@@ -102,7 +102,7 @@ impl fmt::Display for Rule {
 pub struct RuleViolation {
     /// The name of the offending variable, if the rule is about a variable.
     pub variable: Option<String>,
-    /// The rule broken.
+    /// Which of the standard's rules is broken (its section is in the variant's doc).
     pub rule: Rule,
     /// What is wrong, naming the variable and the offending values.
     pub message: String,
@@ -116,7 +116,7 @@ impl fmt::Display for RuleViolation {
 
 impl std::error::Error for RuleViolation {}
 
-/// Collects violations.
+/// The violations one `validate` call finds, in the order of its checks; all are returned.
 pub(crate) struct Report {
     pub(crate) violations: Vec<RuleViolation>,
 }
