@@ -127,7 +127,7 @@ impl AnalyticModel {
         self
     }
 
-    /// The function.
+    /// Which analytic function this model evaluates, with its parameters.
     pub fn function(&self) -> AnalyticFunction {
         self.function
     }

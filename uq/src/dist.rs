@@ -34,7 +34,7 @@ pub enum Distribution {
 pub struct Input {
     /// Name, as the model knows it (for example `V_inf`).
     pub name: String,
-    /// Its distribution.
+    /// Probability distribution of the input, in the input's unit.
     pub distribution: Distribution,
     /// Unit, for reports (for example `m/s`).
     #[serde(default)]

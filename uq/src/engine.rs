@@ -29,7 +29,7 @@ use std::time::Instant;
 pub struct RunRecord {
     /// Exact-bit key: hex of every input's bits, then `g` (gradient asked) or `v`.
     pub key: String,
-    /// The input vector.
+    /// The input values of the run, in the model's input order and units.
     pub x: Vec<f64>,
     /// Whether a gradient was asked.
     pub gradient: bool,
@@ -275,7 +275,7 @@ impl<'m> Engine<'m> {
         self.show_progress = show && std::io::stderr().is_terminal();
     }
 
-    /// The model.
+    /// The model this engine evaluates.
     pub fn model(&self) -> &dyn Model {
         self.model
     }

@@ -143,7 +143,7 @@ pub enum UqError {
     /// A figure could not be drawn.
     #[error("plot `{path}`: {reason}")]
     Plot {
-        /// The figure file.
+        /// The figure file being drawn (`.png` or `.svg`).
         path: PathBuf,
         /// The drawing backend's message.
         reason: String,

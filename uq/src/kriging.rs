@@ -67,7 +67,7 @@ pub struct Kriging {
     pub x_offset: Vec<f64>,
     /// Input standard deviations (ddof = 1).
     pub x_scale: Vec<f64>,
-    /// Output mean.
+    /// Mean of the training outputs, used for standardisation.
     pub y_mean: f64,
     /// Output standard deviation (ddof = 1).
     pub y_std: f64,

@@ -122,16 +122,17 @@ enum Cmd {
     /// `qmc.Sobol(d, scramble=False)`).
     #[command(verbatim_doc_comment)]
     Design {
-        /// Design kind.
+        /// Which design: monte_carlo, latin_hypercube, sobol or sobol_unscrambled.
         #[arg(long, default_value = "sobol")]
         kind: String,
         /// Number of points.
         #[arg(long)]
         n: usize,
-        /// Dimension.
+        /// Coordinates per point (the number of inputs d).
         #[arg(long)]
         dim: usize,
-        /// Seed.
+        /// Seed of the random points or of the scrambling, used as given (sobol_unscrambled
+        /// has none).
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },

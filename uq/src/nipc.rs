@@ -37,7 +37,7 @@ pub struct NipcResult {
     pub runs: usize,
     /// Failed runs (left out of the regression).
     pub failed: usize,
-    /// The fitted expansion.
+    /// The expansion fitted at this order: its basis and one coefficient vector per QoI.
     pub pce: PolynomialChaos,
 }
 

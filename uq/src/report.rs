@@ -39,7 +39,8 @@ fn pct(v: f64) -> String {
     format!("{:.2} %", 100.0 * v)
 }
 
-/// The report text.
+/// The Markdown of `report.md` for `r`; the PNG files among `figures` are shown from the
+/// report's `figures/` folder.
 pub fn render_markdown(r: &StudyResults, figures: &[PathBuf]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# {}\n", r.title);

@@ -3,7 +3,7 @@
 //! the methods with a verdict computed from the convergence data (`[reproduction]` of a
 //! study file; the report's "Reproduction" section).
 //!
-//! The measures.
+//! The measures the findings are checked with:
 //! - Runs to τ: a method reaches a tolerance τ on a risk measure of a QoI with N model runs
 //!   when its relative error against the truth is at most τ at the budget that uses N runs
 //!   and at every larger budget of that method in the study (∞ when it never stays there).
@@ -30,13 +30,13 @@ pub enum Tail {
     Right,
 }
 
-/// A risk measure.
+/// One of the three risk measures every method reports per QoI (docs/design.md section 8).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Measure {
-    /// Mean.
+    /// Mean of the QoI.
     Mean,
-    /// Standard deviation.
+    /// Standard deviation of the QoI.
     Std,
     /// 95th percentile.
     P95,
@@ -50,7 +50,7 @@ impl Measure {
         self as usize
     }
 
-    /// Short name.
+    /// The name study files and reports use: `mean`, `std` or `p95`.
     pub fn name(self) -> &'static str {
         ["mean", "std", "p95"][self.index()]
     }
@@ -95,7 +95,7 @@ pub enum Test {
     Hardest {
         /// The QoI, by name.
         qoi: String,
-        /// The risk measure.
+        /// The risk measure claimed hardest on that QoI.
         measure: Measure,
     },
 }
@@ -120,7 +120,8 @@ pub struct ReproductionSpec {
     /// Published tail of each QoI's distribution.
     #[serde(default)]
     pub tails: std::collections::BTreeMap<String, Tail>,
-    /// Published findings.
+    /// The published statements about the methods, each with its test
+    /// (`[[reproduction.findings]]`).
     #[serde(default)]
     pub findings: Vec<Finding>,
 }
@@ -155,9 +156,9 @@ impl Verdict {
 /// A finding with its verdict and the numbers behind it.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Checked {
-    /// The claim.
+    /// The claim as the publication makes it (from the [`Finding`]).
     pub claim: String,
-    /// The verdict.
+    /// Whether our convergence data support, contradict or cannot decide the claim.
     pub verdict: Verdict,
     /// What was compared.
     pub evidence: String,
@@ -166,7 +167,8 @@ pub struct Checked {
 /// Runs to τ of every method on every (QoI, measure): `None` = never within τ to the end.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct RunsTo {
-    /// Method name.
+    /// The method, named as in [`MethodRun::method`]: `monte_carlo`, `nipc`, `kriging`, `udr`
+    /// or `gudr`.
     pub method: String,
     /// `[qoi][measure]`.
     pub runs: Vec<[Option<usize>; 3]>,

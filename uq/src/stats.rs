@@ -5,9 +5,10 @@ use serde::{Deserialize, Serialize};
 /// Risk measures of one QoI, in the QoI's unit.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RiskMeasures {
-    /// Mean.
+    /// Mean E\[y\].
     pub mean: f64,
-    /// Standard deviation.
+    /// Standard deviation √Var\[y\] (Bessel-corrected, ddof = 1, when estimated from a
+    /// sample).
     pub std: f64,
     /// 95th percentile.
     pub p95: f64,
@@ -29,7 +30,7 @@ impl RiskMeasures {
     }
 }
 
-/// Arithmetic mean.
+/// Arithmetic mean Σx / n of a sample (NaN when it is empty).
 pub fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64
 }

@@ -25,20 +25,20 @@ use std::time::Instant;
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PaperReference {
-    /// QoI name.
+    /// The QoI the values are for, named as in the study's `qois`.
     pub qoi: String,
-    /// Unit.
+    /// Unit of the published values, for the report (e.g. `m`).
     #[serde(default)]
     pub unit: Option<String>,
-    /// Mean.
+    /// Published mean.
     pub mean: f64,
-    /// Standard deviation.
+    /// Published standard deviation.
     pub std: f64,
-    /// 95th percentile.
+    /// Published 95th percentile.
     pub p95: f64,
 }
 
-/// Monte Carlo budgets.
+/// The Monte Carlo part of a study (`[monte_carlo]`): run counts and design.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct McStudy {
@@ -56,7 +56,8 @@ impl Default for McStudy {
     }
 }
 
-/// NIPC budgets.
+/// The NIPC part of a study (`[nipc]`): the orders fitted, the run count per order and the
+/// design.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct NipcStudy {
@@ -77,7 +78,8 @@ impl Default for NipcStudy {
     }
 }
 
-/// Kriging budgets.
+/// The kriging part of a study (`[kriging]`): training-run counts, design and likelihood
+/// starts.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct KrigingStudy {
@@ -98,7 +100,7 @@ impl Default for KrigingStudy {
     }
 }
 
-/// UDR or GUDR budgets.
+/// The UDR or GUDR part of a study (`[udr]`, `[gudr]`): Gauss points per input.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct UdrStudy {
@@ -133,22 +135,22 @@ pub struct Study {
     /// Points sampled on surrogates for the percentile.
     #[serde(default = "default_samples")]
     pub percentile_samples: usize,
-    /// Ground truth.
+    /// How the ground truth is computed (`[ground_truth]`).
     #[serde(default)]
     pub ground_truth: GroundTruth,
     /// Monte Carlo (absent = skipped).
     #[serde(default)]
     pub monte_carlo: Option<McStudy>,
-    /// NIPC.
+    /// NIPC by regression (absent = skipped).
     #[serde(default)]
     pub nipc: Option<NipcStudy>,
-    /// Kriging.
+    /// Kriging (absent = skipped).
     #[serde(default)]
     pub kriging: Option<KrigingStudy>,
-    /// UDR.
+    /// Univariate dimension reduction (absent = skipped).
     #[serde(default)]
     pub udr: Option<UdrStudy>,
-    /// GUDR.
+    /// Gradient-enhanced UDR (absent = skipped; needs a model with gradients).
     #[serde(default)]
     pub gudr: Option<UdrStudy>,
     /// Literature values shown beside ours.
@@ -304,17 +306,18 @@ pub struct MethodRun {
 /// Everything a study produced.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StudyResults {
-    /// Title.
+    /// The study's title, heading the report.
     pub title: String,
     /// Inputs of the model.
     pub inputs: Vec<Input>,
-    /// QoI names.
+    /// QoI names, in the order of every per-QoI vector of the results.
     pub qois: Vec<String>,
-    /// Ground truth.
+    /// The ground truth: direct Sobol' runs with intervals and shapes, and the kriging and
+    /// exact values when there are any.
     pub truth: TruthResults,
     /// Every method at every budget.
     pub methods: Vec<MethodRun>,
-    /// Literature values.
+    /// Published values shown beside the truth (`[[paper_reference]]`).
     pub paper_reference: Vec<PaperReference>,
     /// Engine counters (resumed, executed, failed, reused runs).
     pub counts: EngineCounts,

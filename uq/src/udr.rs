@@ -41,7 +41,7 @@ pub struct UdrResult {
 
 /// Model data along the univariate lines through the mean.
 pub struct UnivariateData {
-    /// Input distributions.
+    /// Distribution of each input, in the model's input order.
     pub distributions: Vec<Distribution>,
     /// Mean point μ.
     pub center: Vec<f64>,
@@ -57,7 +57,7 @@ pub struct UnivariateData {
     pub grad_center: Option<Vec<Vec<f64>>>,
     /// ∇y at the univariate nodes `[input][k][qoi][input]`, when asked.
     pub grads: Option<Vec<Vec<Vec<Vec<f64>>>>>,
-    /// Distinct runs.
+    /// Distinct model runs: d(n − 1) + 1 for odd n (the centre is a node), d·n + 1 for even n.
     pub runs: usize,
 }
 
@@ -249,7 +249,9 @@ pub fn udr_grid_value(data: &UnivariateData, k: &[usize]) -> Vec<f64> {
         .collect()
 }
 
-/// One UDR estimate.
+/// UDR estimate with `s.nodes` Gauss points per input (Rahman & Xu 2004): mean and variance
+/// from the univariate data, the 95th percentile from the tensor surrogate sampled at
+/// `s.percentile_samples` points.
 pub fn udr(engine: &Engine, s: &UdrSettings) -> Result<UdrResult, UqError> {
     let data = univariate_runs(engine, s.nodes, false, "UDR")?;
     let d = data.center.len();

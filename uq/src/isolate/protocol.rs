@@ -31,7 +31,7 @@ pub struct Hello {
 pub struct Request {
     /// Sequence number, echoed in the reply.
     pub id: u64,
-    /// The input vector.
+    /// The input values, in the model's input order (the JSON round-trips every float exactly).
     pub x: Vec<f64>,
     /// Whether gradients are wanted.
     pub want_gradient: bool,
