@@ -104,7 +104,7 @@ pub enum Mutation {
     SetByte {
         /// Byte position, taken modulo the length.
         at: usize,
-        /// The new byte.
+        /// The value written there.
         byte: u8,
     },
     /// Cut the file at `at`.

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-/// The workspace root.
+/// The workspace root (the parent of `tests/`), which holds the cargo target folder unless
+/// `CARGO_TARGET_DIR` moves it.
 pub fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()

@@ -77,7 +77,7 @@ impl CoSimCase {
         })
     }
 
-    /// The loaded system.
+    /// The system file as the master loaded it: FMUs imported, connections checked.
     pub fn system(&self) -> &System {
         &self.system
     }

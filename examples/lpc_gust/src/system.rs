@@ -47,7 +47,8 @@ pub struct Case {
     pub folder: &'static str,
     /// SSD system name.
     pub name: &'static str,
-    /// Its setup.
+    /// The setup whose parameter values the case's `.ssv` files carry (docs/design.md
+    /// section 4).
     pub setup: Setup,
 }
 
@@ -385,7 +386,8 @@ pub fn files() -> Vec<(String, String)> {
     v
 }
 
-/// This folder.
+/// The `examples/lpc_gust` folder (this crate's manifest directory), against which the case
+/// folders and [`FMU_DIR`] are resolved.
 pub fn folder() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
 }

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 /// The command that packages the fixture FMUs.
 pub const PACKAGE: &str = "cargo xtask package --fixtures";
 
-/// The workspace root.
+/// The workspace root (the parent of `master/`): the packaged fixtures are in its `target/fmu`
+/// unless `GUST_UQ_FMU_DIR` names another folder.
 pub fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()

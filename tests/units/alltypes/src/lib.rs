@@ -33,7 +33,7 @@ pub struct AllTypesVars {
     time: RealRef,
 }
 
-/// The step count.
+/// The all-types unit; it keeps the number of steps taken (`n` of the module documentation).
 pub struct AllTypes {
     n: i32,
 }

@@ -32,13 +32,14 @@ pub fn smooth(x: f64) -> f64 {
 
 /// Handles into the value store.
 pub struct CrasherVars {
-    /// Input x \[1\]: the values listed in the module documentation make the unit misbehave.
+    /// Parameter x \[1\]: the values listed in the module documentation make the unit misbehave.
     pub x: RealRef,
     /// Output y = sin(2π x) + x² \[1\] where x does not misbehave ([`smooth`]).
     pub y: RealRef,
 }
 
-/// The crasher.
+/// The misbehaving unit: its parameter `x`, read at initialisation, decides on the first step
+/// whether it crashes, hangs, aborts or answers [`smooth`].
 pub struct Crasher {
     x: f64,
 }

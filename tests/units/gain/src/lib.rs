@@ -13,13 +13,13 @@ use fmi_export::{
 pub struct GainVars {
     /// Parameter k \[1\].
     pub k: RealRef,
-    /// Input u \[1\].
+    /// Input u \[m\].
     pub u: RealRef,
-    /// Output y = k u \[1\].
+    /// Output y = k u \[m\].
     pub y: RealRef,
 }
 
-/// The gain.
+/// The gain unit, holding the parameter k read at initialisation.
 pub struct Gain {
     k: f64,
 }

@@ -15,7 +15,7 @@ pub struct SinkVars {
     integral: RealRef,
 }
 
-/// The running integral.
+/// The sink unit, holding the running integral Σ u h \[m·s\] of its input.
 pub struct Sink {
     integral: f64,
 }
