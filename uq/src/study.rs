@@ -30,11 +30,11 @@ pub struct PaperReference {
     /// Unit of the published values, for the report (e.g. `m`).
     #[serde(default)]
     pub unit: Option<String>,
-    /// Published mean.
+    /// Published mean, in `unit`.
     pub mean: f64,
-    /// Published standard deviation.
+    /// Published standard deviation, in `unit`.
     pub std: f64,
-    /// Published 95th percentile.
+    /// Published 95th percentile, in `unit`.
     pub p95: f64,
 }
 
