@@ -9,7 +9,8 @@
 //! 2: gust_length, 3: gust_peak), each the derivative per unit change of that parameter.
 
 use crate::{
-    AeroConfig, AeroError, AeroSolver, GustConfig, GustConvention, GustProfile, Loads, Start,
+    AeroConfig, AeroError, AeroSolver, AeroState, GustConfig, GustConvention, GustProfile, Loads,
+    Start,
 };
 use fmi_export::{
     BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit,
@@ -287,7 +288,8 @@ impl Unit for AeroUnit {
             gust_velocity,
             tangent,
         };
-        let info = unit_info("GustAero", "gust_aero", "Unsteady vortex-lattice wing (Katz & Plotkin ring vortices, frozen wake, symmetry plane) in a convected 1-cos gust; per-panel loads on the 6 x 24 grid");
+        let mut info = unit_info("GustAero", "gust_aero", "Unsteady vortex-lattice wing (Katz & Plotkin ring vortices, frozen wake, symmetry plane) in a convected 1-cos gust; per-panel loads on the 6 x 24 grid");
+        info.can_save_state = true;
         Description::new(info, t.finish(), vars)
     }
 
@@ -366,6 +368,15 @@ impl Unit for AeroUnit {
         })?;
         self.write_outputs(v, values);
         Ok(())
+    }
+
+    fn save_state(&self) -> Result<Vec<u8>, UnitError> {
+        fmi_export::state::encode(&self.solver.state())
+    }
+
+    fn restore_state(&mut self, _v: &AeroVars, state: &[u8]) -> Result<(), UnitError> {
+        let s: AeroState = fmi_export::state::decode(state)?;
+        self.solver.set_state(s).map_err(refuse)
     }
 }
 

@@ -35,7 +35,7 @@ pub mod wake;
 pub use config::{AeroConfig, GustConfig, GustConvention, GustProfile, Start};
 pub use dual::{Dual3, Real};
 pub use loads::Loads;
-pub use solver::AeroSolver;
+pub use solver::{AeroSolver, AeroState};
 
 use thiserror::Error;
 
@@ -71,6 +71,12 @@ pub enum AeroError {
         /// The system that failed: the bound influence matrix or the steady vortex-lattice
         /// system of the initial state.
         what: &'static str,
+    },
+    /// A saved state that does not fit this solver (another configuration).
+    #[error("the saved state does not fit this solver: {why}")]
+    State {
+        /// What differs.
+        why: String,
     },
     /// A non-finite value appeared in the results.
     #[error("non-finite {what} at t = {time} s")]

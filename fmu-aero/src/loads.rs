@@ -25,7 +25,7 @@ use crate::dual::Real;
 use crate::geometry::VortexLattice;
 
 /// Loads of the half wing at one time.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Loads {
     /// Time t \[s\] (for a tangent: the time of the loads it differentiates).
     pub time: f64,

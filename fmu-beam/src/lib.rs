@@ -28,5 +28,5 @@ pub mod section;
 
 pub use beam::{Beam, BoxBeam};
 pub use error::{BeamError, BeamFailure};
-pub use model::{BeamConfig, BeamModel, DEFAULT_ELEMENTS};
+pub use model::{BeamConfig, BeamModel, BeamState, DEFAULT_ELEMENTS};
 pub use section::{box_section, BoxSection, CellProperties};

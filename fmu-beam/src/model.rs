@@ -30,8 +30,9 @@ use crate::error::{BeamError, BeamFailure};
 use crate::loadmap::LoadMap;
 use faer::Mat;
 use struct_interface::{
-    check_settings, sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, LoadVectors,
-    Newmark, NewmarkState, Settings, StaticSolver, WingBoxConfig,
+    check_settings, same_length, same_load_shape, same_newmark_shape, same_output_shape,
+    sparse_matvec, sparse_quadratic, unit_config, Assembled, DofMap, LoadVectors, Newmark,
+    NewmarkState, Settings, StaticSolver, WingBoxConfig,
 };
 use wing::Wing;
 
@@ -364,4 +365,41 @@ impl StructuralModel for BeamModel {
     fn time_step(&self) -> f64 {
         self.cfg.dt
     }
+
+    type State = BeamState;
+
+    fn state(&self) -> Result<BeamState, BeamError> {
+        Ok(BeamState {
+            state: self.state.clone(),
+            loads: self.loads.clone(),
+            outputs: self.outputs.clone(),
+        })
+    }
+
+    /// Restores `saved` after checking its sizes (dofs, tangent channels, load points).
+    fn set_state(&mut self, saved: BeamState) -> Result<(), BeamError> {
+        if let Some((phys, tan)) = &saved.state {
+            let n = self.dofs.dof_count();
+            same_length("saved tangent states", tan.len(), self.cfg.tangent_channels)?;
+            for s in std::iter::once(phys).chain(tan) {
+                same_newmark_shape("saved", s, n)?;
+            }
+        }
+        same_load_shape(&saved.loads, &self.loads)?;
+        same_output_shape(&saved.outputs, &self.outputs)?;
+        self.state = saved.state;
+        self.loads = saved.loads;
+        self.outputs = saved.outputs;
+        Ok(())
+    }
+}
+
+/// A saved [`BeamModel`] state for restoring a run (FMU state, checkpoints): the Newmark
+/// states, the last loads and the outputs; the beam and its factors are rebuilt from the
+/// configuration.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct BeamState {
+    state: Option<(NewmarkState, Vec<NewmarkState>)>,
+    loads: LoadVectors,
+    outputs: StructOutputs,
 }

@@ -256,7 +256,7 @@ pub struct ModalNewmark {
 }
 
 /// Modal coordinates q [√kg·m], velocities q̇ and accelerations q̈.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModalState {
     /// Modal coordinates q_i [√kg·m], one per retained mode (u = Φq + R f).
     pub q: Vec<f64>,

@@ -26,12 +26,14 @@
 mod energy;
 mod gravity;
 mod prepared;
+mod state;
 
 pub use energy::{Energies, EnergyForms};
 pub use gravity::{Gravity, ModalConstant, PointWeight, LPC_BOOMS};
 pub use prepared::{
     clear_cache, factorisation_count, prepare, Integrator, Prepared, RootMoment, CACHE_CAPACITY,
 };
+pub use state::ShellState;
 
 // The interface types the model speaks (shared with the beam unit), re-exported for its users.
 pub use struct_interface::{
@@ -214,7 +216,7 @@ impl StructConfig {
 }
 
 /// Time-stepping state of one integrator.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 #[allow(clippy::large_enum_variant)] // one per model
 enum State {
     Empty,
@@ -578,6 +580,16 @@ impl StructuralModel for StructModel {
 
     fn time_step(&self) -> f64 {
         self.cfg.dt
+    }
+
+    type State = ShellState;
+
+    fn state(&self) -> Result<ShellState, ModelError> {
+        self.save()
+    }
+
+    fn set_state(&mut self, state: ShellState) -> Result<(), ModelError> {
+        self.restore(state)
     }
 }
 

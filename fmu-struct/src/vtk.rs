@@ -156,6 +156,17 @@ impl VtkSeries {
         self.entries.len()
     }
 
+    /// The states written so far: time \[s\] and file name, in order.
+    pub fn entries(&self) -> &[(f64, String)] {
+        &self.entries
+    }
+
+    /// Continues the series after the states `entries` (a restored run): the next state
+    /// gets the file number `entries.len()`.
+    pub fn resume_after(&mut self, entries: Vec<(f64, String)>) {
+        self.entries = entries;
+    }
+
     /// Whether no state has been written yet.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()

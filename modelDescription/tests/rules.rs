@@ -213,7 +213,7 @@ fn independent_variable_rules() {
 }
 
 #[test]
-fn start_rules_named_in_the_brief() {
+fn start_values_required_by_variability_and_initial() {
     // A constant needs a start value.
     let mut md = rich_description();
     var(&mut md, "empty").kind = VariableKind::String {

@@ -200,6 +200,12 @@ pub enum ModelError<E> {
     /// `step` was called before `initialize`.
     #[error("step called before initialize")]
     NotInitialized,
+    /// A saved state that does not fit this model (built with another configuration).
+    #[error("the saved state does not fit this model: {why}")]
+    State {
+        /// What differs, e.g. `displacements have 120 values, the model 96`.
+        why: String,
+    },
     /// A failure of the unit's own model.
     #[error(transparent)]
     Unit(E),

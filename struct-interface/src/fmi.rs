@@ -339,7 +339,9 @@ impl<M: StructuralUnit> Unit for Running<M> {
     fn describe() -> Description<Self::Vars> {
         let mut t = TableBuilder::new();
         let settings = SettingsVars::declare(&mut t);
-        let (info, parameters) = M::declare(&mut t);
+        let (mut info, parameters) = M::declare(&mut t);
+        // Every structural model saves its state (StructuralModel::state).
+        info.can_save_state = true;
         let io = Interface::declare(&mut t);
         Description::new(
             info,
@@ -368,6 +370,16 @@ impl<M: StructuralUnit> Unit for Running<M> {
         _ctx: &Context,
     ) -> Result<(), UnitError> {
         self.step(&v.io, values, t, h)
+    }
+
+    fn save_state(&self) -> Result<Vec<u8>, UnitError> {
+        let state = self.model.state().map_err(refuse)?;
+        fmi_export::state::encode(&state)
+    }
+
+    fn restore_state(&mut self, _v: &Self::Vars, state: &[u8]) -> Result<(), UnitError> {
+        let state: M::State = fmi_export::state::decode(state)?;
+        self.model.set_state(state).map_err(refuse)
     }
 }
 

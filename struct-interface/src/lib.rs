@@ -38,7 +38,9 @@ pub use config::{
 pub use dense::add_congruence;
 pub use error::{ElementError, ModelError, StructError, WingBoxError};
 pub use loads::{LoadVectors, PanelLoads};
-pub use model::StructuralModel;
+pub use model::{
+    same_length, same_load_shape, same_newmark_shape, same_output_shape, StructuralModel,
+};
 pub use newmark::{Newmark, NewmarkState};
 pub use outputs::{ScalarTangents, StructOutputs};
 pub use sparse::{sparse_matvec, sparse_quadratic, Assembled, DofMap};

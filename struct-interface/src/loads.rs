@@ -71,7 +71,7 @@ impl PanelLoads {
 /// step): the panel loads gathered at the load points, 3 per point ([`PanelLoads::gather`]),
 /// and mapped to the model's dofs by the unit's load map, for the physical loads and for
 /// each tangent channel.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadVectors {
     /// Physical loads at the load points \[N\], 3 per point.
     pub f_lp: Vec<f64>,

@@ -2,8 +2,10 @@
 //! feature `fmi`) or an in-process coupling needs of it. Loads in, [`StructOutputs`] out.
 
 use crate::error::ModelError;
-use crate::loads::PanelLoads;
+use crate::loads::{LoadVectors, PanelLoads};
+use crate::newmark::NewmarkState;
 use crate::outputs::StructOutputs;
+use serde::{de::DeserializeOwned, Serialize};
 
 /// A structural model of the wing (the shell wing box of `fmu-struct`, the box beam of
 /// `fmu-beam`): one instance per simulation.
@@ -40,4 +42,80 @@ pub trait StructuralModel: Send + 'static {
 
     /// The fixed time step Δt \[s\] (the configuration's `dt`).
     fn time_step(&self) -> f64;
+
+    /// Everything that evolves during a run (Newmark states, the last loads, the outputs),
+    /// enough to continue the run bit for bit from where it was saved; the configuration
+    /// and the factorised operators are not part of it.
+    type State: Serialize + DeserializeOwned;
+
+    /// The evolving state now (for `fmi2GetFMUstate` and checkpoints).
+    fn state(&self) -> Result<Self::State, ModelError<Self::Failure>>;
+
+    /// Puts the model back into a saved state; refuses ([`ModelError::State`]) a state whose
+    /// sizes do not fit this model's configuration and leaves the model unchanged then.
+    fn set_state(&mut self, state: Self::State) -> Result<(), ModelError<Self::Failure>>;
+}
+
+/// Refuses a saved vector `what` of `got` values where the model has `want`.
+pub fn same_length<E>(what: &str, got: usize, want: usize) -> Result<(), ModelError<E>> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(ModelError::State {
+            why: format!("{what} have {got} values, the model {want}"),
+        })
+    }
+}
+
+/// Refuses a saved Newmark state `what` whose displacement, velocity or acceleration vector
+/// has not `dofs` entries.
+pub fn same_newmark_shape<E>(
+    what: &str,
+    s: &NewmarkState,
+    dofs: usize,
+) -> Result<(), ModelError<E>> {
+    same_length(&format!("{what} displacements"), s.u.len(), dofs)?;
+    same_length(&format!("{what} velocities"), s.v.len(), dofs)?;
+    same_length(&format!("{what} accelerations"), s.a.len(), dofs)?;
+    same_length(&format!("{what} last loads"), s.last_load().len(), dofs)
+}
+
+/// Refuses saved load vectors whose sizes (load points, dofs, channels) differ from the
+/// model's `current` ones.
+pub fn same_load_shape<E>(saved: &LoadVectors, current: &LoadVectors) -> Result<(), ModelError<E>> {
+    same_length("load-point loads", saved.f_lp.len(), current.f_lp.len())?;
+    same_length("nodal loads", saved.f_full.len(), current.f_full.len())?;
+    same_length(
+        "tangent load channels",
+        saved.df_lp.len(),
+        current.df_lp.len(),
+    )?;
+    same_length(
+        "tangent nodal load channels",
+        saved.df_full.len(),
+        current.df_full.len(),
+    )?;
+    for (s, c) in saved.df_lp.iter().zip(&current.df_lp) {
+        same_length("tangent load-point loads", s.len(), c.len())?;
+    }
+    for (s, c) in saved.df_full.iter().zip(&current.df_full) {
+        same_length("tangent nodal loads", s.len(), c.len())?;
+    }
+    Ok(())
+}
+
+/// Refuses saved outputs whose sizes (load points, channels) differ from the model's
+/// `current` ones.
+pub fn same_output_shape<E>(
+    saved: &StructOutputs,
+    current: &StructOutputs,
+) -> Result<(), ModelError<E>> {
+    same_length("load-point displacements", saved.ux.len(), current.ux.len())?;
+    same_length("load-point displacements", saved.uy.len(), current.uy.len())?;
+    same_length("load-point displacements", saved.uz.len(), current.uz.len())?;
+    same_length(
+        "output tangent channels",
+        saved.tangents.len(),
+        current.tangents.len(),
+    )
 }

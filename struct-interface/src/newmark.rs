@@ -76,6 +76,8 @@ impl Workspace {
 ///
 /// Build it with [`NewmarkState::at_rest`], [`NewmarkState::static_equilibrium`] or
 /// [`Newmark::at_rest_with_load`]; it carries private scratch so that steps do not allocate.
+/// It serialises (serde) without its scratch, for saving and restoring a run.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct NewmarkState {
     /// Displacements u [m, rad].
     pub u: Vec<f64>,
@@ -92,6 +94,7 @@ pub struct NewmarkState {
     /// Number of steps taken.
     pub steps: usize,
     f_prev: Vec<f64>,
+    #[serde(skip, default = "Workspace::new")]
     work: Workspace,
 }
 

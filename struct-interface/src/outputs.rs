@@ -4,7 +4,7 @@
 //! `model` module docs).
 
 /// Tangents of the scalar outputs along one tangent channel.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ScalarTangents {
     /// d tip_dz [m per unit of the channel's parameter].
     pub tip_dz: f64,
@@ -17,7 +17,7 @@ pub struct ScalarTangents {
 }
 
 /// The outputs at the current time.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StructOutputs {
     /// Time t \[s\].
     pub time: f64,

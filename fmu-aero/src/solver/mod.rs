@@ -54,6 +54,9 @@ use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
+mod state;
+pub use state::AeroState;
+
 /// Lane of the V_inf derivative in the lane layout (lane 0 is the value).
 const V_LANE: usize = 1;
 
