@@ -46,6 +46,8 @@ fn check_isolated_crasher_study(model: &str, study: &str) -> (usize, usize, usiz
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("study.toml"), study).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_gust-uq"))
+        // FMUs are unpacked under TMPDIR: what a crashed worker leaves stays in the test's folder.
+        .env("TMPDIR", dir.path())
         .arg("study")
         .arg(dir.path().join("study.toml"))
         .arg("--model")

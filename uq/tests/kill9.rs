@@ -69,7 +69,9 @@ fn study(dir: &Path, model: &str, extra: &[&str]) -> Command {
         .arg(dir.join("out"))
         .arg("--threads")
         .arg("2")
-        .args(extra);
+        .args(extra)
+        // FMUs are unpacked under TMPDIR: what a killed process leaves stays in the test's folder.
+        .env("TMPDIR", dir);
     c.stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null());
     c

@@ -55,7 +55,9 @@ fn study(dir: &Path, model: &str) -> Command {
         .arg("--out")
         .arg(dir.join("out"))
         .arg("--threads")
-        .arg("2");
+        .arg("2")
+        // FMUs are unpacked under TMPDIR: what a killed process leaves stays in the test's folder.
+        .env("TMPDIR", dir);
     c.stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null());
     c
