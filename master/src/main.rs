@@ -20,6 +20,8 @@ Examples:
       override parameters (before initialisation) and choose the recorded columns
   master run loop.ssd --jacobi
       step a cyclic group Jacobi-style instead of refusing it
+  master pack examples/lpc_gust/system.ssd --out lpc_gust.ssp
+      one self-contained archive of the system, its FMUs and parameter files, to hand on
 
 The units of this workspace are built and packaged by `cargo xtask package`.";
 
@@ -101,6 +103,25 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
+    /// Pack a system file and every FMU and parameter file it names into one self-contained
+    /// SSP archive (SSP 1.0 section 8), to hand a case to someone else.
+    ///
+    /// The archive holds `SystemStructure.ssd` at its root (the system file with every
+    /// component and parameter-binding `source` rewritten to `resources/NAME`) and the FMUs
+    /// and .ssv files under `resources/`; components that share a source share one file, and
+    /// different files of the same name get `_2`, `_3`, ... The inputs are only read. A
+    /// missing source, a malformed .ssd, or an output path that is one of the inputs is
+    /// refused before anything is written. Run the archive with `master run NAME.ssp`.
+    #[command(
+        after_help = "Example:\n  master pack examples/lpc_gust/paper/system.ssd --out lpc_gust_paper.ssp\n  master run lpc_gust_paper.ssp --out paper.csv"
+    )]
+    Pack {
+        /// The system file (.ssd) to pack.
+        system: PathBuf,
+        /// The archive to write; its name ends in .ssp (an existing file is replaced).
+        #[arg(long, short)]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -154,6 +175,7 @@ fn main() -> ExitCode {
             figures,
             no_figures,
         }),
+        Command::Pack { system, out } => pack(&system, &out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -162,6 +184,49 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn pack(system: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+    let p = master::ssp::pack(system, out).map_err(|e| {
+        let hint = match &e {
+            master::ssp::PackError::Source { path, .. }
+                if !path.exists() && path.to_string_lossy().contains("target/fmu") =>
+            {
+                "\nhint: the workspace's units are built into target/fmu by `cargo xtask package`"
+            }
+            _ => "",
+        };
+        format!("{e}{hint}")
+    })?;
+    let size = |b: u64| match b {
+        0..1024 => format!("{b} B"),
+        1024..1048576 => format!("{:.1} KiB", b as f64 / 1024.0),
+        _ => format!("{:.2} MiB", b as f64 / 1048576.0),
+    };
+    println!(
+        "packed system {} ({}) into {} ({}):",
+        p.name,
+        system.display(),
+        p.archive.display(),
+        size(p.bytes)
+    );
+    println!(
+        "  {:<36} from {}",
+        master::ssp::pack::ROOT_SSD,
+        system.display()
+    );
+    for f in &p.files {
+        println!(
+            "  {:<36} from {} ({}, {}, used by {})",
+            f.entry,
+            f.from.display(),
+            f.kind.describe(),
+            size(f.bytes),
+            f.used_by.join(", ")
+        );
+    }
+    println!("run it with: master run {}", p.archive.display());
+    Ok(())
 }
 
 struct RunArgs {

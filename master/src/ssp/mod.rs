@@ -19,12 +19,18 @@
 //!   inside an `Annotations/Annotation` of the `DefaultExperiment` or of the `System` (as
 //!   OMSimulator writes `<oms:FixedStepMaster stepSize="1e-3"/>`); else the first
 //!   component's `DefaultExperiment/@stepSize` in its model description.
+//!
+//! [`pack::pack`] writes the other way: an `.ssd` and the files it names into one self-contained
+//! `.ssp` archive (section 8).
 
+pub mod pack;
 pub mod read;
+mod sources;
 pub mod xml;
 
 use std::path::PathBuf;
 
+pub use pack::{pack, PackError, Packed};
 pub use read::{load_ssd, load_ssp, parse_ssd, parse_ssv};
 
 /// A parsed SSD: the system, its experiment and where its files are.

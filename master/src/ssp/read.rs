@@ -9,7 +9,8 @@ use std::path::Path;
 /// The SSP 1.0 MIME type of an FMU component (section 5.3.4).
 pub const FMU_TYPE: &str = "application/x-fmu-sharedlibrary";
 
-fn read_text(path: &Path) -> Result<String, SspError> {
+/// The UTF-8 text of `path`, refused early when it is larger than the XML reader's limit.
+pub(crate) fn read_text(path: &Path) -> Result<String, SspError> {
     // Refuse an oversized file before reading it (the parser's own limit, checked early).
     let size = std::fs::metadata(path)
         .map_err(|source| SspError::Io {
@@ -299,25 +300,42 @@ fn read_component(cx: &Ctx<'_>, e: &Element) -> Result<ComponentDef, SspError> {
     })
 }
 
-/// A relative path or a `file:` URI, resolved against the base folder; it may not leave
-/// that folder when it comes from an archive (it is joined, never interpreted as absolute
-/// unless written as such).
-fn resolve_source(cx: &Ctx<'_>, e: &Element, source: &str) -> Result<PathBuf, SspError> {
+/// Why a `source` attribute names no local file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum SourceRefusal {
+    /// A `file:` URI that does not decode to a path.
+    BadFileUri,
+    /// A URI of another scheme (`http://`, ...).
+    NotLocal,
+}
+
+/// The file a `source` attribute names: a `file:` URI, an absolute path, or a path relative
+/// to `base` (joined, never interpreted as absolute unless written as such).
+pub(crate) fn source_path(base: &Path, source: &str) -> Result<PathBuf, SourceRefusal> {
     if source.starts_with("file:") {
-        return fmi_export::resource::uri_to_path(source)
-            .map_err(|_| cx.invalid(e, "source", source, "a relative path or a file: URI"));
+        return fmi_export::resource::uri_to_path(source).map_err(|_| SourceRefusal::BadFileUri);
     }
     if source.contains("://") {
-        return Err(cx.unsupported(
-            e,
-            format!("the component source {source:?} (only local files)"),
-        ));
+        return Err(SourceRefusal::NotLocal);
     }
     let p = Path::new(source);
     Ok(if p.is_absolute() {
         p.to_path_buf()
     } else {
-        cx.base.join(p)
+        base.join(p)
+    })
+}
+
+/// [`source_path`] against the SSD's folder, with the refusal as an error at `e`.
+fn resolve_source(cx: &Ctx<'_>, e: &Element, source: &str) -> Result<PathBuf, SspError> {
+    source_path(cx.base, source).map_err(|why| match why {
+        SourceRefusal::BadFileUri => {
+            cx.invalid(e, "source", source, "a relative path or a file: URI")
+        }
+        SourceRefusal::NotLocal => cx.unsupported(
+            e,
+            format!("the component source {source:?} (only local files)"),
+        ),
     })
 }
 

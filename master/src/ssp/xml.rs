@@ -76,7 +76,8 @@ pub struct XmlError {
     pub why: String,
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
+/// 1-based line of byte `offset` in `text`.
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
     let offset = offset.min(text.len());
     text.as_bytes()[..offset]
         .iter()
@@ -85,7 +86,8 @@ fn line_of(text: &str, offset: usize) -> usize {
         + 1
 }
 
-fn local(name: &[u8]) -> String {
+/// The local part of a qualified name (`ssd:Component` -> `Component`).
+pub(crate) fn local(name: &[u8]) -> String {
     let s = String::from_utf8_lossy(name);
     match s.rfind(':') {
         Some(i) => s[i + 1..].to_string(),
