@@ -1,5 +1,7 @@
 //! Writes the SSP system files of both cases: the baseline into `examples/lpc_gust/`, the
-//! paper case into `examples/lpc_gust/paper/`.
+//! paper case into `examples/lpc_gust/paper/`:
+//! `cargo run -p lpc-gust --example write_system`. The files are XML, whose comments cannot
+//! hold a double hyphen, so the header they carry points here for the command.
 fn main() {
     for (name, text) in lpc_gust::system::files() {
         let path = lpc_gust::system::folder().join(name);
