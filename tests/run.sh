@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The whole test suite of gust-uq, as CI runs it:
-#   1. a Python virtual environment (.venv) with FMPy, chaospy and SMT for the interop checks,
+#   1. a Python virtual environment (.venv) with FMPy, libcosim, ecos, chaospy and SMT for the
+#      interop checks,
 #   2. every unit and test fixture built in release and packaged as an .fmu into target/fmu,
 #   3. the Rust tests of every crate (release: the physics checks need optimised code),
 #   4. the interop checks: our model descriptions against FMPy's schema and rule checks, and
-#      tests/interop (FMPy, chaospy, SMT) against the packaged units and release binaries.
+#      tests/interop (FMPy, libcosim, ecos, chaospy, SMT) against the packaged units and
+#      release binaries; the agreement figures of the other masters close pytest's report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

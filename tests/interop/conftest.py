@@ -1,4 +1,5 @@
 """Shared fixtures of the interop checks: where the packaged FMUs and release binaries are."""
+import csv
 import json
 import os
 import pathlib
@@ -30,6 +31,44 @@ class LogRecorder:
 
     def text(self):
         return "\n".join(m[3] for m in self.messages)
+
+
+def master_binary() -> pathlib.Path:
+    """`target/release/master`; fails with the command that builds it when it is missing."""
+    path = RELEASE / "master"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
+    return path
+
+
+def run_master(system, tmp_path, *args, csv_name="out.csv"):
+    """Runs `master run SYSTEM ARGS --out tmp_path/csv_name`; returns {column: list of text cells}."""
+    out = tmp_path / csv_name
+    cmd = [str(master_binary()), "run", str(system), "--quiet", "--out", str(out), *map(str, args)]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    with open(out, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    assert header[0] == "time"
+    return {name: [r[k] for r in body] for k, name in enumerate(header)}
+
+
+_SUMMARY = []
+
+
+def report(line: str):
+    """Prints an agreement figure now (seen with `pytest -s`) and again in a section at the
+    end of the session, which `pytest -q` (as tests/run.sh runs it) shows as well."""
+    print(line)
+    _SUMMARY.append(line)
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _SUMMARY:
+        terminalreporter.section("agreement figures")
+        for line in _SUMMARY:
+            terminalreporter.write_line(line)
 
 
 GUST_UQ = RELEASE / "gust-uq"

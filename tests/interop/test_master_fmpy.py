@@ -5,39 +5,16 @@ trajectories to 1e-12.
 Run `cargo xtask package --fixtures` first (it also builds
 target/release/master).
 """
-import csv
 import math
-import pathlib
 import subprocess
 
 import numpy as np
-import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import RELEASE, fmu_path
+from conftest import fmu_path, master_binary, run_master
 
 TOL = 1e-12
-
-
-def master_binary() -> pathlib.Path:
-    path = RELEASE / "master"
-    if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
-    return path
-
-
-def run_master(system, tmp_path, *args):
-    """Runs `master run SYSTEM ARGS --out CSV`; returns {column: list of text cells}."""
-    out = tmp_path / "out.csv"
-    cmd = [str(master_binary()), "run", str(system), "--quiet", "--out", str(out), *map(str, args)]
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
-    with open(out, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    assert header[0] == "time"
-    return {name: [r[k] for r in body] for k, name in enumerate(header)}
 
 
 def compare(master_cols, prefix, fmpy_result, names):
