@@ -37,7 +37,7 @@ def master_binary() -> pathlib.Path:
     """`target/release/master`; fails with the command that builds it when it is missing."""
     path = RELEASE / "master"
     if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
+        pytest.fail(f"{path} is missing: build it with `cargo build --release -p master`")
     return path
 
 

@@ -2,8 +2,8 @@
 same packaged fixture FMUs, same parameters, same communication step, give the same
 trajectories to 1e-12.
 
-Run `cargo xtask package --fixtures` first (it also builds
-target/release/master).
+Run `cargo xtask package --fixtures` (the FMUs) and `cargo build --release -p master` (the
+binary) first; tests/run.sh does both.
 """
 import math
 import subprocess

@@ -59,7 +59,10 @@ def bound_values_off_defaults(ssd: pathlib.Path):
     ParameterBinding of `ssd` sets to other than the start value its FMU declares."""
     off = []
     for comp in ET.parse(ssd).getroot().iter(f"{SSD_NS}Component"):
-        with zipfile.ZipFile(ssd.parent / comp.get("source")) as fmu:
+        path = (ssd.parent / comp.get("source")).resolve()
+        if not path.exists():
+            pytest.fail(f"{path} is missing: run `cargo xtask package` first")
+        with zipfile.ZipFile(path) as fmu:
             md = ET.fromstring(fmu.read("modelDescription.xml"))
         start = {v.get("name"): v[0].get("start") for v in md.iter("ScalarVariable")}
         for binding in comp.iter(f"{SSD_NS}ParameterBinding"):
