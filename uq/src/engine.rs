@@ -7,6 +7,11 @@
 //! also answers a request without). Failed runs are recorded with their reason, counted,
 //! and answered as failures again on resume (models are deterministic).
 //!
+//! Where the runs of a batch execute is the engine's [`Executor`]: by default its own
+//! threads; [`Engine::set_executor`] hands them elsewhere (a cluster's scheduler,
+//! [`crate::executor`]), and the engine records what comes back exactly as if it had run
+//! it. [`Engine::dry_run`] lists the runs a computation would ask for without running any.
+//!
 //! # Results file
 //! Line 1 is a header `{"gust_uq_results":1,"inputs":[…],"qois":[…]}`; each further line
 //! is one [`RunRecord`]. A torn last line (the process killed mid-write) is cut off and
@@ -44,6 +49,39 @@ pub struct RunRecord {
     pub error: Option<String>,
     /// Wall time of the run (s).
     pub seconds: f64,
+    /// The run failed around the model, not in it (its cluster task was cancelled, timed
+    /// out or lost its node): the failure counts for this invocation, and the next one
+    /// runs it again (such records are skipped on resume).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub transient: bool,
+}
+
+/// Runs the pending runs of a batch somewhere else than the engine's threads (see
+/// [`Engine::set_executor`]).
+pub trait Executor: Sync {
+    /// Runs each of the distinct, not yet recorded runs `todo` (given by their
+    /// [`run_key`]s, which hold the exact input bits and the gradient flag) and passes every
+    /// finished run to `finished`, which records it and fails only when the results file
+    /// cannot be written. `label` names the batch. A run it does not answer is reported to
+    /// the caller as failed ("run missing after evaluation") and not recorded.
+    fn execute(
+        &self,
+        label: &str,
+        todo: &[String],
+        finished: &mut dyn FnMut(RunRecord) -> Result<(), UqError>,
+    ) -> Result<(), UqError>;
+}
+
+/// One batch a [`Engine::dry_run`] would have executed: its label, gradient flag and the
+/// distinct points not yet recorded, in request order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedBatch {
+    /// The batch's label (as on the progress bar).
+    pub label: String,
+    /// Whether gradients were asked.
+    pub gradient: bool,
+    /// The points that would run.
+    pub points: Vec<Vec<f64>>,
 }
 
 /// The outcome of one requested point: the evaluation or the failure reason.
@@ -114,6 +152,8 @@ pub struct Engine<'m> {
     store: Mutex<Store>,
     pool: rayon::ThreadPool,
     show_progress: bool,
+    executor: Option<&'m dyn Executor>,
+    planned: Mutex<Option<Vec<PlannedBatch>>>,
 }
 
 impl<'m> Engine<'m> {
@@ -133,6 +173,8 @@ impl<'m> Engine<'m> {
             }),
             pool,
             show_progress: std::io::stderr().is_terminal(),
+            executor: None,
+            planned: Mutex::new(None),
         })
     }
 
@@ -221,12 +263,16 @@ impl<'m> Engine<'m> {
             });
             match parsed {
                 Ok((r, true)) if r.x.len() == header.inputs.len() => {
+                    valid_len = offset;
+                    if r.transient {
+                        // Failed around the model: pending again.
+                        continue;
+                    }
                     counts.resumed += 1;
                     if r.error.is_some() {
                         counts.failed += 1;
                     }
                     done.insert(r.key.clone(), r);
-                    valid_len = offset;
                 }
                 Ok(_) if last => torn(&mut valid_len),
                 Ok((r, _)) => {
@@ -273,6 +319,33 @@ impl<'m> Engine<'m> {
     /// Turns the progress bar on or off (default: on when stderr is a terminal).
     pub fn set_progress(&mut self, show: bool) {
         self.show_progress = show && std::io::stderr().is_terminal();
+    }
+
+    /// Hands the runs of every later batch to `executor` instead of the engine's threads.
+    pub fn set_executor(&mut self, executor: &'m dyn Executor) {
+        self.executor = Some(executor);
+    }
+
+    /// Runs `f` on this engine without running the model: every run a batch would execute
+    /// is listed instead and answered as failed (`dry run: not executed`); nothing is
+    /// recorded and the counters are left as they were. Returns `f`'s value and the batches.
+    pub fn dry_run<T>(&self, f: impl FnOnce(&Engine) -> T) -> (T, Vec<PlannedBatch>) {
+        let counts = self.counts();
+        *self.planned.lock().expect("engine plan poisoned") = Some(Vec::new());
+        let value = f(self);
+        let batches = self
+            .planned
+            .lock()
+            .expect("engine plan poisoned")
+            .take()
+            .unwrap_or_default();
+        self.store.lock().expect("engine store poisoned").counts = counts;
+        (value, batches)
+    }
+
+    /// Whether a [`Engine::dry_run`] is in progress (callers may skip their reporting).
+    pub fn is_dry_run(&self) -> bool {
+        self.planned.lock().map(|p| p.is_some()).unwrap_or(false)
     }
 
     /// The model.
@@ -322,8 +395,6 @@ impl<'m> Engine<'m> {
         points: &[Vec<f64>],
         want_gradient: bool,
     ) -> Result<Vec<RunOutcome>, UqError> {
-        let n_in = self.model.inputs().len();
-        let n_q = self.model.qoi_names().len();
         // Distinct points still to run.
         let mut todo: Vec<Vec<f64>> = Vec::new();
         {
@@ -339,22 +410,122 @@ impl<'m> Engine<'m> {
                 }
             }
         }
-        let bar = if self.show_progress && !todo.is_empty() {
-            let b = ProgressBar::new(todo.len() as u64);
-            b.set_style(
-                ProgressStyle::with_template(
-                    "{prefix:>14} [{bar:30}] {pos}/{len} runs {elapsed_precise} eta {eta}",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-            );
-            b.set_prefix(label.to_string());
-            b
+        if let Some(plan) = self.planned.lock().expect("engine plan poisoned").as_mut() {
+            if !todo.is_empty() {
+                plan.push(PlannedBatch {
+                    label: label.to_string(),
+                    gradient: want_gradient,
+                    points: todo,
+                });
+            }
+            let s = self.store.lock().expect("engine store poisoned");
+            return Ok(points
+                .iter()
+                .map(|x| {
+                    Self::lookup(&s, x, want_gradient)
+                        .unwrap_or_else(|| Err("dry run: not executed".into()))
+                })
+                .collect());
+        }
+        let bar = self.progress_bar(label, todo.len());
+        if let Some(executor) = self.executor {
+            let keys: Vec<String> = todo.iter().map(|x| run_key(x, want_gradient)).collect();
+            self.execute_on(executor, label, &keys, &bar)?;
         } else {
-            ProgressBar::hidden()
+            self.run_here(&todo, want_gradient, &bar)?;
+        }
+        bar.finish_and_clear();
+        let s = self.store.lock().expect("engine store poisoned");
+        Ok(points
+            .iter()
+            .map(|x| {
+                Self::lookup(&s, x, want_gradient)
+                    .unwrap_or_else(|| Err("run missing after evaluation".into()))
+            })
+            .collect())
+    }
+
+    /// Runs every batch of `plan` (from [`Engine::dry_run`]) in one call of the executor:
+    /// the distinct runs not yet recorded, with and without gradients together, so that a
+    /// cluster sees the whole study as one submission. Without an executor the batches run
+    /// one after the other on the engine's threads. Later requests of these runs are
+    /// answered from the store.
+    pub fn run_plan(&self, label: &str, plan: &[PlannedBatch]) -> Result<(), UqError> {
+        let Some(executor) = self.executor else {
+            for b in plan {
+                self.evaluate(&b.label, &b.points, b.gradient)?;
+            }
+            return Ok(());
         };
+        let mut keys: Vec<String> = Vec::new();
+        {
+            let s = self.store.lock().expect("engine store poisoned");
+            let mut seen = std::collections::HashSet::new();
+            for b in plan {
+                for x in &b.points {
+                    if Self::lookup(&s, x, b.gradient).is_none() {
+                        let k = run_key(x, b.gradient);
+                        if seen.insert(k.clone()) {
+                            keys.push(k);
+                        }
+                    }
+                }
+            }
+        }
+        let bar = self.progress_bar(label, keys.len());
+        self.execute_on(executor, label, &keys, &bar)?;
+        bar.finish_and_clear();
+        Ok(())
+    }
+
+    /// Hands `keys` (not empty: nothing is submitted for nothing) to `executor`, recording
+    /// each run it answers and advancing `bar`.
+    fn execute_on(
+        &self,
+        executor: &dyn Executor,
+        label: &str,
+        keys: &[String],
+        bar: &ProgressBar,
+    ) -> Result<(), UqError> {
+        if keys.is_empty() {
+            return Ok(());
+        }
+        executor.execute(label, keys, &mut |record| {
+            self.record_run(record)?;
+            bar.inc(1);
+            Ok(())
+        })
+    }
+
+    /// A progress bar over `runs` runs named `label` (hidden when progress is off or there
+    /// is nothing to run).
+    fn progress_bar(&self, label: &str, runs: usize) -> ProgressBar {
+        if !self.show_progress || runs == 0 {
+            return ProgressBar::hidden();
+        }
+        let b = ProgressBar::new(runs as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>14} [{bar:30}] {pos}/{len} runs {elapsed_precise} eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b.set_prefix(label.to_string());
+        b
+    }
+
+    /// Runs `todo` on the engine's threads, recording each run as it finishes.
+    fn run_here(
+        &self,
+        todo: &[Vec<f64>],
+        want_gradient: bool,
+        bar: &ProgressBar,
+    ) -> Result<(), UqError> {
         let write_error: Mutex<Option<UqError>> = Mutex::new(None);
         let model = self.model;
+        let n_in = model.inputs().len();
+        let n_q = model.qoi_names().len();
         let name = model.qoi_names().join(",");
         self.pool.install(|| {
             todo.par_iter().for_each(|x| {
@@ -394,45 +565,44 @@ impl<'m> Engine<'m> {
                     }),
                     error: outcome.as_ref().err().cloned(),
                     seconds,
+                    transient: false,
                 };
-                let mut s = self.store.lock().expect("engine store poisoned");
-                // A non-finite input cannot be stored in JSON; it is no model run either.
-                let storable = x.iter().all(|v| v.is_finite());
-                if let (true, Some((path, file))) = (storable, s.file.as_mut()) {
-                    let line = serde_json::to_string(&record).expect("record serialises");
-                    let res = writeln!(file, "{line}")
-                        .and_then(|_| file.flush())
-                        .and_then(|_| file.sync_data());
-                    if let Err(e) = res {
-                        let err = UqError::io("append run to", path.clone(), e);
+                match self.record_run(record) {
+                    Ok(()) => bar.inc(1),
+                    Err(err) => {
                         if let Ok(mut w) = write_error.lock() {
                             *w = Some(err);
                         }
-                        return;
                     }
                 }
-                s.counts.executed += 1;
-                s.counts.model_seconds += seconds;
-                if record.error.is_some() {
-                    s.counts.failed += 1;
-                }
-                s.done.insert(record.key.clone(), record);
-                drop(s);
-                bar.inc(1);
             })
         });
-        bar.finish_and_clear();
-        if let Some(e) = write_error.into_inner().ok().flatten() {
-            return Err(e);
+        match write_error.into_inner().ok().flatten() {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        let s = self.store.lock().expect("engine store poisoned");
-        Ok(points
-            .iter()
-            .map(|x| {
-                Self::lookup(&s, x, want_gradient)
-                    .unwrap_or_else(|| Err("run missing after evaluation".into()))
-            })
-            .collect())
+    }
+
+    /// Appends one finished run to the results file (flushed and fsync'd) and to the
+    /// store, and counts it as executed.
+    fn record_run(&self, record: RunRecord) -> Result<(), UqError> {
+        let mut s = self.store.lock().expect("engine store poisoned");
+        // A non-finite input cannot be stored in JSON; it is no model run either.
+        let storable = record.x.iter().all(|v| v.is_finite());
+        if let (true, Some((path, file))) = (storable, s.file.as_mut()) {
+            let line = serde_json::to_string(&record).expect("record serialises");
+            writeln!(file, "{line}")
+                .and_then(|_| file.flush())
+                .and_then(|_| file.sync_data())
+                .map_err(|e| UqError::io("append run to", path.clone(), e))?;
+        }
+        s.counts.executed += 1;
+        s.counts.model_seconds += record.seconds;
+        if record.error.is_some() {
+            s.counts.failed += 1;
+        }
+        s.done.insert(record.key.clone(), record);
+        Ok(())
     }
 
     /// Like [`Engine::evaluate`], but keeps only the successful runs: returns the points
@@ -474,6 +644,72 @@ mod tests {
         let out = e.evaluate("t", &p[..1], false).unwrap();
         assert_eq!(e.counts().executed, 2);
         assert!(out[0].as_ref().unwrap().gradients.is_none());
+    }
+
+    /// An executor that answers the first run of each call and loses the others around
+    /// the model (as a cancelled cluster task does).
+    struct LosesAllButOne;
+    impl Executor for LosesAllButOne {
+        fn execute(
+            &self,
+            _label: &str,
+            todo: &[String],
+            finished: &mut dyn FnMut(RunRecord) -> Result<(), UqError>,
+        ) -> Result<(), UqError> {
+            for (i, key) in todo.iter().enumerate() {
+                let (x, gradient) = decode_key(key).unwrap();
+                let values = (i == 0).then(|| vec![x.iter().sum::<f64>()]);
+                finished(RunRecord {
+                    key: key.clone(),
+                    x,
+                    gradient,
+                    error: values.is_none().then(|| "task cancelled".to_string()),
+                    values,
+                    gradients: None,
+                    seconds: 0.0,
+                    transient: i > 0,
+                })?;
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_plan_lists_runs_and_transient_failures_run_again_on_resume() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("runs.jsonl");
+        let m = AnalyticModel::from_spec("sum").unwrap();
+        let pts: Vec<Vec<f64>> = (0..4).map(|i| vec![i as f64 * 0.1, 0.5, 0.5]).collect();
+        let lost = LosesAllButOne;
+        {
+            let mut e = Engine::with_results_file(&m, &path, 1).unwrap();
+            e.set_executor(&lost);
+            let (_, plan) = e.dry_run(|e| {
+                e.evaluate("a", &pts[..3], false).unwrap();
+                e.evaluate("b", &pts[1..], false).unwrap()
+            });
+            assert_eq!(
+                e.counts(),
+                EngineCounts::default(),
+                "a dry run runs nothing"
+            );
+            assert_eq!(plan.len(), 2);
+            assert_eq!(plan[0].points, pts[..3].to_vec());
+            assert_eq!(
+                plan[1].points,
+                pts[1..].to_vec(),
+                "nothing was recorded in between"
+            );
+            e.run_plan("study", &plan).unwrap();
+            assert_eq!(e.counts().executed, 4, "the distinct runs of both batches");
+            assert_eq!(e.counts().failed, 3);
+        }
+        // Resumed: the transient failures are pending again, the answered run is kept.
+        let e = Engine::with_results_file(&m, &path, 1).unwrap();
+        assert_eq!(e.counts().resumed, 1);
+        let out = e.evaluate("again", &pts, false).unwrap();
+        assert_eq!(e.counts().executed, 3);
+        assert!(out.iter().all(|o| o.is_ok()));
     }
 
     #[test]

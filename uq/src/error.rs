@@ -148,6 +148,9 @@ pub enum UqError {
         /// The drawing backend's message.
         reason: String,
     },
+    /// A cluster scheduler refused, lost or could not be asked for work.
+    #[error(transparent)]
+    Cluster(#[from] crate::executor::ClusterError),
     /// A model-level error outside of a recorded run (for example a bad model spec).
     #[error(transparent)]
     Model(#[from] ModelError),

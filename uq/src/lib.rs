@@ -10,7 +10,8 @@
 //!   [`mc::monte_carlo`], [`nipc::nipc`], [`kriging::kriging`], [`udr::udr`],
 //!   [`gudr::gudr`] (docs/design.md section 8),
 //! * a resumable, parallel evaluation [`engine`], with optional process isolation of
-//!   every run ([`isolate`]: crashing or hanging models cost only their run),
+//!   every run ([`isolate`]: crashing or hanging models cost only their run) and runs on
+//!   a Slurm cluster ([`executor`]),
 //! * a TOML [`study`] driver that writes a report with figures ([`report`], [`plots`]).
 //!
 //! Adding a new simulator is one file: implement [`Model`] for it.
@@ -23,6 +24,7 @@ pub mod design;
 pub mod dist;
 pub mod engine;
 pub mod error;
+pub mod executor;
 #[cfg(feature = "cosim")]
 pub mod fmu_model;
 pub mod gudr;

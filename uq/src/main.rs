@@ -84,6 +84,32 @@ enum Cmd {
         /// target/fmu first).
         #[arg(long)]
         no_package: bool,
+        #[command(flatten)]
+        cluster: ClusterArgs,
+    },
+    /// Evaluate one shard of a Slurm study: the runs of DIR/shard-TASK.json through
+    /// isolated workers (`gust-uq worker`), recorded to DIR/result-TASK.jsonl. This is what
+    /// each task of the array that `study --executor slurm` submits runs.
+    #[command(verbatim_doc_comment)]
+    Shard {
+        /// The model to evaluate (any --model of `study`).
+        #[arg(long)]
+        model: String,
+        /// Study file giving the inputs and QoIs of command: and fmu: models.
+        #[arg(long)]
+        study: Option<PathBuf>,
+        /// The array folder holding the shard files.
+        #[arg(long)]
+        dir: PathBuf,
+        /// The shard to run (default: $SLURM_ARRAY_TASK_ID).
+        #[arg(long)]
+        task: Option<usize>,
+        /// Worker processes (default: $SLURM_CPUS_PER_TASK, else 1).
+        #[arg(long)]
+        workers: Option<usize>,
+        /// The longest a single run may take (s) before its worker is killed.
+        #[arg(long)]
+        run_timeout: Option<f64>,
     },
     /// Serve model runs over stdin/stdout for `study --isolate` (one JSON request per
     /// line in, one JSON reply per line out; see the `uq::isolate` documentation).
@@ -340,6 +366,55 @@ fn load_study(study: &Option<PathBuf>) -> Result<Study, UqError> {
     }
 }
 
+/// Options of `study` about running on a cluster (they override the study file's
+/// `[executor]` table).
+#[derive(clap::Args)]
+struct ClusterArgs {
+    /// Where the model runs: `local` (this machine; default) or `slurm` (one
+    /// `sbatch --array` job whose tasks each evaluate a shard of the study's runs with
+    /// `gust-uq shard`; the output folder, the study's files and this executable must be
+    /// visible from the nodes, or see --slurm-workdir). Run the same command again to
+    /// resume: a running array is attached to, missing runs are resubmitted.
+    #[arg(long, verbatim_doc_comment)]
+    executor: Option<uq::executor::ExecutorKind>,
+    /// Slurm partition of the array (default: the cluster's default partition).
+    #[arg(long)]
+    slurm_partition: Option<String>,
+    /// Most array tasks running at once (default: no limit).
+    #[arg(long)]
+    slurm_max_tasks: Option<usize>,
+    /// Time limit of each array task, in Slurm's format (e.g. 30, 2:00:00).
+    #[arg(long)]
+    slurm_time: Option<String>,
+    /// Further sbatch options, e.g. "--account=uq --qos=short".
+    #[arg(long, allow_hyphen_values = true)]
+    slurm_extra: Option<String>,
+    /// Shared folder for the shards, task results and a copy of this executable, for
+    /// clusters whose nodes do not see the output folder (default: OUT/slurm).
+    #[arg(long)]
+    slurm_workdir: Option<PathBuf>,
+    /// Runs per array task (default: ceil(runs / 128)).
+    #[arg(long)]
+    slurm_shard_runs: Option<usize>,
+}
+
+impl ClusterArgs {
+    /// The study file's `[executor]` table with these options laid over it.
+    fn settings(self, study: &Study) -> uq::executor::ExecutorSettings {
+        let mut s = study.executor.clone().unwrap_or_default();
+        if let Some(k) = self.executor {
+            s.kind = k;
+        }
+        s.partition = self.slurm_partition.or(s.partition);
+        s.max_tasks = self.slurm_max_tasks.or(s.max_tasks);
+        s.time = self.slurm_time.or(s.time);
+        s.extra = self.slurm_extra.or(s.extra);
+        s.workdir = self.slurm_workdir.or(s.workdir);
+        s.shard_runs = self.slurm_shard_runs.or(s.shard_runs);
+        s
+    }
+}
+
 /// Options of `study` about process isolation.
 struct Isolation {
     on: bool,
@@ -393,9 +468,23 @@ fn run_study(
     out: &std::path::Path,
     threads: usize,
     iso: Isolation,
+    cluster: ClusterArgs,
 ) -> Result<(), UqError> {
     let s = load_study(&study)?;
-    let (m, exact): (Box<dyn uq::Model>, _) = if iso.on {
+    let settings = cluster.settings(&s);
+    // On a cluster every run happens in a task's isolated worker; the model here only
+    // names the inputs and QoIs.
+    let slurm = match settings.kind {
+        uq::executor::ExecutorKind::Slurm => Some(uq::executor::SlurmExecutor::new(
+            &settings,
+            model,
+            &s,
+            out,
+            iso.run_timeout,
+        )?),
+        uq::executor::ExecutorKind::Local => None,
+    };
+    let (m, exact): (Box<dyn uq::Model>, _) = if iso.on && slurm.is_none() {
         let timeout = match iso.run_timeout {
             Some(t) if t.is_finite() && t > 0.0 => Some(std::time::Duration::from_secs_f64(t)),
             Some(t) => {
@@ -431,7 +520,10 @@ fn run_study(
     if names != study_names {
         eprintln!("note: the model's inputs {names:?} are used (study file lists {study_names:?})");
     }
-    let results = s.run(m.as_ref(), out, threads, exact)?;
+    let results = match &slurm {
+        Some(executor) => uq::executor::run_study(&s, m.as_ref(), out, exact, executor)?,
+        None => s.run(m.as_ref(), out, threads, exact)?,
+    };
     if results.counts.failed > 0 {
         eprintln!(
             "{} run(s) failed; their reasons are in {}",
@@ -441,6 +533,53 @@ fn run_study(
     }
     uq::report::write_report(&results, out)?;
     eprintln!("report written to {}", out.join("report.md").display());
+    Ok(())
+}
+
+/// Reads a count from the environment variable `var` (Slurm's task variables).
+fn env_count(var: &str) -> Option<usize> {
+    std::env::var(var).ok().and_then(|v| v.trim().parse().ok())
+}
+
+fn run_shard(
+    model: String,
+    study: Option<PathBuf>,
+    dir: PathBuf,
+    task: Option<usize>,
+    workers: Option<usize>,
+    run_timeout: Option<f64>,
+) -> Result<(), UqError> {
+    let task = task
+        .or_else(|| env_count("SLURM_ARRAY_TASK_ID"))
+        .ok_or_else(|| {
+            UqError::setting(
+                "--task",
+                "none",
+                "give --task or run as a Slurm array task ($SLURM_ARRAY_TASK_ID)",
+            )
+        })?;
+    let run_timeout = match run_timeout {
+        Some(t) if t.is_finite() && t > 0.0 => Some(std::time::Duration::from_secs_f64(t)),
+        Some(t) => return Err(UqError::setting("--run-timeout", t, "must be positive")),
+        None => None,
+    };
+    let exe =
+        std::env::current_exe().map_err(|e| UqError::io("find own executable", "gust-uq", e))?;
+    let t = uq::executor::shard::ShardTask {
+        model,
+        study,
+        dir,
+        task,
+        workers: workers
+            .or_else(|| env_count("SLURM_CPUS_PER_TASK"))
+            .unwrap_or(1),
+        run_timeout,
+    };
+    let r = uq::executor::shard::shard_main(&exe, &t)?;
+    eprintln!(
+        "gust-uq shard: task {task} finished its {} run(s): startup {:.3} s, runs {:.3} s",
+        r.runs, r.startup_seconds, r.run_seconds
+    );
     Ok(())
 }
 
@@ -455,6 +594,7 @@ fn main() -> ExitCode {
             isolate,
             run_timeout,
             no_package,
+            cluster,
         } => {
             let packaged = if no_package {
                 Ok(())
@@ -471,9 +611,18 @@ fn main() -> ExitCode {
                         on: isolate,
                         run_timeout,
                     },
+                    cluster,
                 )
             })
         }
+        Cmd::Shard {
+            model,
+            study,
+            dir,
+            task,
+            workers,
+            run_timeout,
+        } => run_shard(model, study, dir, task, workers, run_timeout),
         Cmd::Worker { model, study } => load_study(&study).and_then(|s| worker_main(&model, &s)),
         Cmd::ExampleStudy { baseline } => {
             print!(

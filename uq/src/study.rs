@@ -160,6 +160,9 @@ pub struct Study {
     /// The published study this one reproduces: tails and findings to check.
     #[serde(default)]
     pub reproduction: Option<ReproductionSpec>,
+    /// Where the runs execute (absent: on this machine).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub executor: Option<crate::executor::ExecutorSettings>,
 }
 
 fn default_title() -> String {
@@ -276,6 +279,7 @@ impl Study {
             ],
             cosim: Some(crate::cosim::CosimSpec::lpc_gust()),
             reproduction: None,
+            executor: None,
         }
     }
 }
@@ -345,6 +349,9 @@ impl Study {
             i.distribution.validate(&i.name)?;
         }
         self.ground_truth.validate()?;
+        if let Some(e) = &self.executor {
+            e.validate()?;
+        }
         if self.percentile_samples < 1000 {
             return Err(UqError::setting(
                 "percentile_samples",
@@ -381,26 +388,47 @@ impl Study {
         exact: Option<Vec<RiskMeasures>>,
     ) -> Result<StudyResults, UqError> {
         self.validate()?;
-        let t0 = Instant::now();
         std::fs::create_dir_all(out_dir)
             .map_err(|e| UqError::io("create output folder", out_dir, e))?;
         let engine = Engine::with_results_file(model, &out_dir.join("runs.jsonl"), threads)?;
+        self.run_on(&engine, exact)
+    }
+
+    /// Runs the study on `engine` (its model, results file and executor) and returns the
+    /// results. Under [`Engine::dry_run`] it logs nothing and goes on past a ground truth
+    /// without runs, so that every batch the study asks for is listed.
+    pub fn run_on(
+        &self,
+        engine: &Engine,
+        exact: Option<Vec<RiskMeasures>>,
+    ) -> Result<StudyResults, UqError> {
+        self.validate()?;
+        let t0 = Instant::now();
+        let model = engine.model();
+        let dry = engine.is_dry_run();
         let inputs = model.inputs().to_vec();
         let qois = model.qoi_names().to_vec();
         let d = inputs.len();
         let ps = self.percentile_samples;
-        let log = |msg: String| eprintln!("[gust-uq {:>7.1} s] {msg}", t0.elapsed().as_secs_f64());
+        let log = |msg: String| {
+            if !dry {
+                eprintln!("[gust-uq {:>7.1} s] {msg}", t0.elapsed().as_secs_f64())
+            }
+        };
 
         // Ground truth: direct scrambled-Sobol runs with intervals.
         let gt = &self.ground_truth;
-        let mut truth_results = crate::truth::sobol_truth(&engine, gt, self.seed)?;
+        let mut truth_results = match crate::truth::sobol_truth(engine, gt, self.seed) {
+            Err(_) if dry => TruthResults::without_runs(gt),
+            r => r?,
+        };
         log(format!(
             "ground truth: {} Sobol runs in {} scrambling(s) ({} failed)",
             gt.sobol_runs, gt.replicates, truth_results.sobol_failed
         ));
         let kriging_truth = if gt.kriging_runs > 0 {
             let r = kriging(
-                &engine,
+                engine,
                 &KrigingSettings {
                     runs: gt.kriging_runs,
                     design: DesignKind::LatinHypercube,
@@ -408,9 +436,13 @@ impl Study {
                     percentile_samples: ps,
                     seed: derive_seed(self.seed, "truth-kriging"),
                 },
-            )?;
+            );
+            let r = match r {
+                Err(_) if dry => None,
+                r => Some(r?),
+            };
             log(format!("ground truth: kriging on {} runs", gt.kriging_runs));
-            Some(r.risk)
+            r.map(|r| r.risk)
         } else {
             None
         };
@@ -486,7 +518,7 @@ impl Study {
             for &n in &m.runs {
                 let t = Instant::now();
                 let r = monte_carlo(
-                    &engine,
+                    engine,
                     &McSettings {
                         runs: n,
                         design: m.design,
@@ -510,7 +542,7 @@ impl Study {
                 let runs =
                     ((m.oversampling * default_runs(d, p) as f64 / 2.0).ceil() as usize).max(1);
                 let r = nipc(
-                    &engine,
+                    engine,
                     &NipcSettings {
                         order: p,
                         runs: Some(runs),
@@ -532,7 +564,7 @@ impl Study {
             for &n in &m.runs {
                 let t = Instant::now();
                 let r = kriging(
-                    &engine,
+                    engine,
                     &KrigingSettings {
                         runs: n,
                         design: m.design,
@@ -554,7 +586,7 @@ impl Study {
             for &n in &m.nodes {
                 let t = Instant::now();
                 let r = udr(
-                    &engine,
+                    engine,
                     &UdrSettings {
                         nodes: n,
                         percentile_samples: ps,
@@ -574,7 +606,7 @@ impl Study {
             for &n in &m.nodes {
                 let t = Instant::now();
                 let r = gudr(
-                    &engine,
+                    engine,
                     &UdrSettings {
                         nodes: n,
                         percentile_samples: ps,

@@ -189,6 +189,26 @@ fn replicate_interval(centre: f64, reps: &[f64], confidence: f64) -> Interval {
     (centre - half, centre + half)
 }
 
+impl TruthResults {
+    /// A ground truth of `gt`'s size with no successful run: no risk measures, intervals or
+    /// samples (what a study goes on with when it only lists its runs).
+    pub fn without_runs(gt: &GroundTruth) -> TruthResults {
+        TruthResults {
+            sobol_runs: gt.sobol_runs,
+            replicates: gt.replicates,
+            sobol_failed: gt.sobol_runs,
+            sobol: vec![],
+            sobol_intervals: vec![],
+            shapes: vec![],
+            confidence: gt.confidence,
+            kriging: None,
+            exact: None,
+            used: gt.reference,
+            samples: vec![],
+        }
+    }
+}
+
 /// Runs the ground truth's direct runs on `engine` and returns the Sobol part of the
 /// results (kriging and exact values are added by the study).
 pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<TruthResults, UqError> {

@@ -1,0 +1,189 @@
+//! The ground truth of the paper's study (`Study::paper()`: 4096 scrambled-Sobol runs of the
+//! paper case in 16 scramblings, without the methods) run twice side by side on this
+//! machine: locally on the engine's threads and through a one-node Slurm started here
+//! (`--executor slurm`, the default shard size), with the ratio of the wall times, a check
+//! that both give the same runs bit for bit, and the overhead per array task:
+//!
+//! * submission: the `sbatch` call, as the coordinator reports it;
+//! * startup: a task's process and its isolated worker building the model, from the task
+//!   logs;
+//! * scheduling and read-back: the rest, measured with a model that costs nothing
+//!   (`analytic:sum`, as many runs in as many tasks), whose array is all overhead.
+//!
+//! ```text
+//! cargo build --release -p gust-uq && cargo xtask package --out target/fmu
+//! cargo run --release -p gust-uq --example bench_slurm [-- RUNS]
+//! ```
+//! Needs root and Slurm's packages, like the Slurm tests.
+
+#[path = "../tests/slurm_support/mod.rs"]
+mod slurm_support;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+fn gust_uq() -> PathBuf {
+    let exe = std::env::current_exe().expect("own path");
+    let bin = exe
+        .parent()
+        .and_then(Path::parent)
+        .map(|d| d.join("gust-uq"))
+        .expect("target folder");
+    assert!(
+        bin.is_file(),
+        "{} is missing: run `cargo build --release -p gust-uq` first",
+        bin.display()
+    );
+    bin
+}
+
+fn workspace() -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).to_path_buf()
+}
+
+/// Runs a study and returns its wall time (s) and standard error.
+fn timed_study(
+    cluster: &slurm_support::Cluster,
+    study: &Path,
+    model: &str,
+    out: &Path,
+    slurm: bool,
+) -> (f64, String) {
+    let mut c = Command::new(gust_uq());
+    c.arg("study")
+        .arg(study)
+        .args(["--model", model, "--no-package", "--threads", "0"])
+        .arg("--out")
+        .arg(out)
+        .current_dir(workspace());
+    if slurm {
+        c.args(["--executor", "slurm"]);
+        cluster.configure(&mut c);
+    }
+    let t0 = Instant::now();
+    let o = c.output().expect("gust-uq runs");
+    let secs = t0.elapsed().as_secs_f64();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{model} study failed:\n{err}");
+    (secs, err)
+}
+
+/// Every run's values by key.
+fn runs(out: &Path) -> BTreeMap<String, String> {
+    std::fs::read_to_string(out.join("runs.jsonl"))
+        .expect("runs.jsonl")
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).expect("record");
+            (
+                v["key"].as_str().unwrap().to_string(),
+                format!("{} {}", v["values"], v["error"]),
+            )
+        })
+        .collect()
+}
+
+/// The number after `what` in `text`.
+fn number_after(text: &str, what: &str) -> Option<f64> {
+    let rest = &text[text.find(what)? + what.len()..];
+    rest.split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .find(|s| !s.is_empty())?
+        .parse()
+        .ok()
+}
+
+/// Tasks of the array and the mean startup of a task (s), from the array folder's logs.
+fn task_startup(out: &Path) -> (usize, f64) {
+    let dir = out.join("slurm/array-1");
+    let mut startups = Vec::new();
+    for e in std::fs::read_dir(&dir).expect("array folder").flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with("task-") && name.ends_with(".log") {
+            let text = std::fs::read_to_string(e.path()).unwrap_or_default();
+            if let Some(s) = number_after(&text, "startup ") {
+                startups.push(s);
+            }
+        }
+    }
+    let n = startups.len();
+    (n, startups.iter().sum::<f64>() / n.max(1) as f64)
+}
+
+fn main() {
+    let runs_wanted: usize = std::env::args()
+        .nth(1)
+        .map(|a| a.parse().expect("RUNS is a number"))
+        .unwrap_or(4096);
+    let mut s = uq::study::Study::paper();
+    s.ground_truth.sobol_runs = runs_wanted;
+    s.ground_truth.kriging_runs = 0;
+    s.monte_carlo = None;
+    s.nipc = None;
+    s.kriging = None;
+    s.udr = None;
+    s.gudr = None;
+    s.reproduction = None;
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let study = dir.path().join("study.toml");
+    std::fs::write(&study, s.to_toml()).expect("study file");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+
+    let cluster = slurm_support::Cluster::start();
+    eprintln!("one-node Slurm up; {runs_wanted} paper-case runs on {cores} cores, local first");
+    let local = dir.path().join("local");
+    let (t_local, _) = timed_study(&cluster, &study, "cosim", &local, false);
+    let slurm = dir.path().join("slurm");
+    let (t_slurm, err) = timed_study(&cluster, &study, "cosim", &slurm, true);
+    let identical = runs(&local) == runs(&slurm);
+    let submission = err
+        .find("submitted Slurm array job")
+        .and_then(|i| number_after(&err[i..], " in "))
+        .unwrap_or(f64::NAN);
+    let (tasks, startup) = task_startup(&slurm);
+
+    // The same array shape over a model that costs nothing: all of it is overhead.
+    let empty = dir.path().join("empty");
+    let (t_empty, _) = timed_study(
+        &cluster,
+        &study_for_sum(dir.path(), runs_wanted),
+        "analytic:sum",
+        &empty,
+        true,
+    );
+    let (empty_tasks, _) = task_startup(&empty);
+    let per_task = t_empty * cores as f64 / empty_tasks.max(1) as f64;
+
+    println!("ground truth of the paper's study, {runs_wanted} Sobol runs of the paper case, {cores} cores");
+    println!("  local threads        {t_local:8.1} s");
+    println!(
+        "  one-node Slurm       {t_slurm:8.1} s   ({tasks} tasks of {} runs)",
+        uq::executor::auto_shard_runs(runs_wanted)
+    );
+    println!("  ratio Slurm / local  {:8.3}", t_slurm / t_local);
+    println!("  runs identical       {identical}");
+    println!("overhead per array task");
+    println!("  submission (sbatch, whole array)   {submission:.3} s");
+    println!("  startup (process + model)          {startup:.3} s");
+    println!("  all overhead (zero-cost model)     {per_task:.3} s core time per task ({empty_tasks} tasks, {t_empty:.1} s wall)");
+    println!(
+        "  scheduling + read-back             {:.3} s",
+        per_task - startup
+    );
+    assert!(identical, "the Slurm runs differ from the local ones");
+}
+
+/// The same ground truth over `analytic:sum` (three uniform inputs, as the paper case).
+fn study_for_sum(dir: &Path, runs: usize) -> PathBuf {
+    let path = dir.join("sum.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "seed = 2024\ninputs = []\nqois = []\npercentile_samples = 2000\n[ground_truth]\nsobol_runs = {runs}\nreplicates = 16\nkriging_runs = 0\n"
+        ),
+    )
+    .expect("study file");
+    path
+}
