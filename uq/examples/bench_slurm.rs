@@ -95,21 +95,35 @@ fn number_after(text: &str, what: &str) -> Option<f64> {
         .ok()
 }
 
-/// Tasks of the array and the mean startup of a task (s), from the array folder's logs.
-fn task_startup(out: &Path) -> (usize, f64) {
+/// What the tasks of a study's array spent: their number, the mean start-up of a task's
+/// process and worker (s, from the task logs), the mean first run of a task (s; the units'
+/// set-up happens in it) and the median later run (s), from the task results.
+fn task_times(out: &Path) -> (usize, f64, f64, f64) {
     let dir = out.join("slurm/array-1");
-    let mut startups = Vec::new();
+    let (mut startups, mut firsts, mut later) = (Vec::new(), Vec::new(), Vec::new());
     for e in std::fs::read_dir(&dir).expect("array folder").flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
+        let text = std::fs::read_to_string(e.path()).unwrap_or_default();
         if name.starts_with("task-") && name.ends_with(".log") {
-            let text = std::fs::read_to_string(e.path()).unwrap_or_default();
-            if let Some(s) = number_after(&text, "startup ") {
-                startups.push(s);
+            startups.extend(number_after(&text, "startup "));
+        } else if name.starts_with("result-") {
+            let secs: Vec<f64> = text
+                .lines()
+                .skip(1)
+                .filter_map(|l| {
+                    serde_json::from_str::<serde_json::Value>(l).ok()?["seconds"].as_f64()
+                })
+                .collect();
+            if let Some((first, rest)) = secs.split_first() {
+                firsts.push(*first);
+                later.extend_from_slice(rest);
             }
         }
     }
-    let n = startups.len();
-    (n, startups.iter().sum::<f64>() / n.max(1) as f64)
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    later.sort_by(f64::total_cmp);
+    let median = later.get(later.len() / 2).copied().unwrap_or(f64::NAN);
+    (startups.len(), mean(&startups), mean(&firsts), median)
 }
 
 fn main() {
@@ -142,7 +156,7 @@ fn main() {
         .find("submitted Slurm array job")
         .and_then(|i| number_after(&err[i..], " in "))
         .unwrap_or(f64::NAN);
-    let (tasks, startup) = task_startup(&slurm);
+    let (tasks, startup, first_run, later_run) = task_times(&slurm);
 
     // The same array shape over a model that costs nothing: all of it is overhead.
     let empty = dir.path().join("empty");
@@ -153,14 +167,14 @@ fn main() {
         &empty,
         true,
     );
-    let (empty_tasks, _) = task_startup(&empty);
+    let (empty_tasks, ..) = task_times(&empty);
     let per_task = t_empty * cores as f64 / empty_tasks.max(1) as f64;
 
     println!("ground truth of the paper's study, {runs_wanted} Sobol runs of the paper case, {cores} cores");
     println!("  local threads        {t_local:8.1} s");
     println!(
         "  one-node Slurm       {t_slurm:8.1} s   ({tasks} tasks of {} runs)",
-        uq::executor::auto_shard_runs(runs_wanted)
+        uq::executor::auto_shard_runs(runs_wanted, Some(cores), None)
     );
     println!("  ratio Slurm / local  {:8.3}", t_slurm / t_local);
     println!("  runs identical       {identical}");
@@ -171,6 +185,9 @@ fn main() {
     println!(
         "  scheduling + read-back             {:.3} s",
         per_task - startup
+    );
+    println!(
+        "  first run of a task (units' set-up) {first_run:.3} s; later runs {later_run:.3} s (median)"
     );
     assert!(identical, "the Slurm runs differ from the local ones");
 }

@@ -393,7 +393,8 @@ struct ClusterArgs {
     /// clusters whose nodes do not see the output folder (default: OUT/slurm).
     #[arg(long)]
     slurm_workdir: Option<PathBuf>,
-    /// Runs per array task (default: ceil(runs / 128)).
+    /// Runs per array task (default: one task per CPU of the partition, at most 128
+    /// tasks: each task pays the model's start-up once).
     #[arg(long)]
     slurm_shard_runs: Option<usize>,
 }

@@ -143,10 +143,12 @@ impl SlurmExecutor {
 
     /// Writes `keys` as shards into a new array folder and submits the array.
     fn submit(&self, label: &str, keys: &[String]) -> Result<ArrayJob, UqError> {
-        let per_task = self
-            .settings
-            .shard_runs
-            .unwrap_or_else(|| auto_shard_runs(keys.len()));
+        let per_task = self.settings.shard_runs.unwrap_or_else(|| {
+            let cpus = self
+                .slurm
+                .partition_cpus(self.settings.partition.as_deref());
+            auto_shard_runs(keys.len(), cpus, self.settings.max_tasks)
+        });
         let dir = (1..)
             .map(|k| self.workdir.join(format!("array-{k}")))
             .find(|d| !d.exists())

@@ -71,7 +71,7 @@ pub struct ExecutorSettings {
     /// Shared folder for shards, task results, the study file and a copy of the binary,
     /// for clusters whose nodes do not see the output folder (default: `OUT/slurm`).
     pub workdir: Option<PathBuf>,
-    /// Runs per array task (default: [`auto_shard_runs`]).
+    /// Runs per array task (default: [`auto_shard_runs`] of the partition's CPUs).
     pub shard_runs: Option<usize>,
     /// Seconds between two looks at the array's state and the tasks' results files.
     pub poll_seconds: f64,
@@ -95,14 +95,19 @@ impl Default for ExecutorSettings {
 /// Most tasks [`auto_shard_runs`] makes of one study.
 pub const AUTO_MAX_TASKS: usize = 128;
 
-/// Runs per array task when the study does not say: `ceil(runs / 128)`, so that an array
-/// has at most [`AUTO_MAX_TASKS`] tasks. Each task pays a fixed start-up (scheduling, the
-/// task's process and its worker building the model, a few tenths of a second on a local
-/// Slurm; `examples/bench_slurm.rs` measures it) that a shard of `runs / 128` runs amortises
-/// once a study has a few hundred runs, while 128 tasks still fill a cluster's free cores
-/// and keep the runs a lost task costs small.
-pub fn auto_shard_runs(runs: usize) -> usize {
-    runs.div_ceil(AUTO_MAX_TASKS).max(1)
+/// Runs per array task when the study does not say: as many tasks as the partition has
+/// CPUs (`cpus`; `max_tasks` when that is lower), at most [`AUTO_MAX_TASKS`], so
+/// `ceil(runs / tasks)` runs each. A task pays a fixed start-up — scheduling, its process,
+/// and its worker building the model, which for the co-simulation includes the first run's
+/// set-up of the units (tens of seconds for the paper case, against 0.05 s for each later
+/// run; `examples/bench_slurm.rs` measures both) — so tasks are made as long as the
+/// cluster's parallelism allows: one wave of tasks, each paying the start-up once.
+pub fn auto_shard_runs(runs: usize, cpus: Option<usize>, max_tasks: Option<usize>) -> usize {
+    let tasks = cpus
+        .unwrap_or(AUTO_MAX_TASKS)
+        .min(max_tasks.unwrap_or(usize::MAX))
+        .clamp(1, AUTO_MAX_TASKS);
+    runs.div_ceil(tasks).max(1)
 }
 
 impl ExecutorSettings {

@@ -133,6 +133,28 @@ impl Slurm {
         }
     }
 
+    /// The CPUs of `partition` (default: the default partition), from `sinfo`; None when
+    /// `sinfo` is missing or answers nothing readable.
+    pub fn partition_cpus(&self, partition: Option<&str>) -> Option<usize> {
+        let sinfo = self.scontrol.with_file_name("sinfo");
+        let mut cmd = Command::new(if sinfo.is_file() {
+            sinfo
+        } else {
+            "sinfo".into()
+        });
+        // `%C`: CPUs allocated/idle/other/total of each line.
+        cmd.args(["-h", "-o", "%C"]);
+        if let Some(p) = partition {
+            cmd.args(["-p", p]);
+        }
+        let total: usize = output(&mut cmd)
+            .ok()?
+            .lines()
+            .filter_map(|l| l.trim().rsplit('/').next()?.parse::<usize>().ok())
+            .sum();
+        (total > 0).then_some(total)
+    }
+
     /// Submits `script` as an array of `tasks` tasks (`0..tasks`), at most `max_tasks`
     /// running at once, with `options` (partition, time, extra) and the tasks' standard
     /// output in `log_pattern` (Slurm's `%A`/`%a` patterns). Returns the array's job id.

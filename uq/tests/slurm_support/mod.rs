@@ -276,7 +276,22 @@ impl Cluster {
 
 impl Drop for Cluster {
     fn drop(&mut self) {
-        // Stop slurmd, slurmctld, then munged: the daemons this cluster started, by pid.
+        // Cancel what still runs (a test that failed part way), then stop slurmd,
+        // slurmctld and munged: the daemons this cluster started, by pid.
+        let _ = self
+            .configure(&mut Command::new("scancel"))
+            .args(["--user=root", "--full"])
+            .status();
+        let t0 = Instant::now();
+        while t0.elapsed() < Duration::from_secs(15)
+            && self
+                .configure(&mut Command::new("squeue"))
+                .args(["-h", "-o", "%i"])
+                .output()
+                .is_ok_and(|o| !o.stdout.is_empty())
+        {
+            std::thread::sleep(Duration::from_millis(100));
+        }
         for (_, child) in self.daemons.iter_mut().rev() {
             let _ = Command::new("kill")
                 .arg("-TERM")
