@@ -5,10 +5,14 @@
 //! that both give the same runs bit for bit, and the overhead per array task:
 //!
 //! * submission: the `sbatch` call, as the coordinator reports it;
-//! * startup: a task's process and its isolated worker building the model, from the task
-//!   logs;
-//! * scheduling and read-back: the rest, measured with a model that costs nothing
-//!   (`analytic:sum`, as many runs in as many tasks), whose array is all overhead.
+//! * startup: a task's process and its isolated worker saying hello, from the task logs,
+//!   and the first run of a task, in which the units set themselves up;
+//! * per run: a model that costs nothing (`analytic:sum`, as many runs) locally and through
+//!   Slurm, whose difference is the worker's pipe, the task's results file and the
+//!   read-back.
+//!
+//! The default shard size (one task per CPU of the partition) is used: each task pays the
+//! units' set-up once.
 //!
 //! ```text
 //! cargo build --release -p gust-uq && cargo xtask package --out target/fmu
@@ -158,17 +162,22 @@ fn main() {
         .unwrap_or(f64::NAN);
     let (tasks, startup, first_run, later_run) = task_times(&slurm);
 
-    // The same array shape over a model that costs nothing: all of it is overhead.
-    let empty = dir.path().join("empty");
-    let (t_empty, _) = timed_study(
+    // The same study over a model that costs nothing, locally and through Slurm: the
+    // difference is what the cluster path adds (per-task costs, and per run the worker's
+    // pipe and the second results file).
+    let sum_study = study_for_sum(dir.path(), runs_wanted);
+    let (t_empty_local, _) = timed_study(
         &cluster,
-        &study_for_sum(dir.path(), runs_wanted),
+        &sum_study,
         "analytic:sum",
-        &empty,
-        true,
+        &dir.path().join("empty-local"),
+        false,
     );
-    let (empty_tasks, ..) = task_times(&empty);
-    let per_task = t_empty * cores as f64 / empty_tasks.max(1) as f64;
+    let empty = dir.path().join("empty");
+    let (t_empty, _) = timed_study(&cluster, &sum_study, "analytic:sum", &empty, true);
+    let (empty_tasks, empty_startup, ..) = task_times(&empty);
+    let added = t_empty - t_empty_local;
+    let per_run_ms = added * cores as f64 / runs_wanted as f64 * 1e3;
 
     println!("ground truth of the paper's study, {runs_wanted} Sobol runs of the paper case, {cores} cores");
     println!("  local threads        {t_local:8.1} s");
@@ -178,16 +187,17 @@ fn main() {
     );
     println!("  ratio Slurm / local  {:8.3}", t_slurm / t_local);
     println!("  runs identical       {identical}");
-    println!("overhead per array task");
-    println!("  submission (sbatch, whole array)   {submission:.3} s");
-    println!("  startup (process + model)          {startup:.3} s");
-    println!("  all overhead (zero-cost model)     {per_task:.3} s core time per task ({empty_tasks} tasks, {t_empty:.1} s wall)");
-    println!(
-        "  scheduling + read-back             {:.3} s",
-        per_task - startup
-    );
+    println!("overhead of the cluster path");
+    println!("  submission (sbatch, whole array)    {submission:.3} s");
+    println!("  task startup (process + worker)     {startup:.3} s");
     println!(
         "  first run of a task (units' set-up) {first_run:.3} s; later runs {later_run:.3} s (median)"
+    );
+    println!(
+        "  zero-cost model, {runs_wanted} runs: local {t_empty_local:.1} s, Slurm {t_empty:.1} s ({empty_tasks} tasks, startup {empty_startup:.3} s)"
+    );
+    println!(
+        "  added by Slurm: {added:.1} s wall, {per_run_ms:.2} ms core time per run (worker pipe, task results file, read-back)"
     );
     assert!(identical, "the Slurm runs differ from the local ones");
 }

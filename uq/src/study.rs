@@ -452,7 +452,7 @@ impl Study {
                     "ground_truth.reference = \"exact\" but the model has no exact values".into(),
                 ))
             }
-            TruthChoice::Kriging if kriging_truth.is_none() => {
+            TruthChoice::Kriging if kriging_truth.is_none() && !dry => {
                 return Err(UqError::Study(
                     "ground_truth.reference = \"kriging\" needs kriging_runs > 0".into(),
                 ))

@@ -413,6 +413,17 @@ fn a_restarted_coordinator_attaches_to_its_array() {
     );
     assert!(!err.contains("submitted"), "{err}");
     assert_eq!(cluster.job_ids().len(), jobs + 1, "no second array");
+    // Slurm's completion records (one per finished task) name one array only.
+    let comp = std::fs::read_to_string(cluster.jobcomp()).unwrap();
+    let arrays: BTreeSet<&str> = comp
+        .lines()
+        .filter_map(|l| {
+            l.split_whitespace()
+                .find_map(|t| t.strip_prefix("ArrayJobId="))
+        })
+        .collect();
+    let id = job_id.to_string();
+    assert_eq!(arrays, BTreeSet::from([id.as_str()]));
     let all = records(&out.join("runs.jsonl"));
     assert!(all.len() > merged_before_kill);
     let keys: Vec<&str> = all.iter().map(|r| r["key"].as_str().unwrap()).collect();
