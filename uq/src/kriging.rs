@@ -23,6 +23,10 @@ use faer::{Mat, Side};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// Random starts of the likelihood optimisation besides θ₀ by default: 10, as SMT's `KRG`
+/// (`n_start = 10`).
+pub const DEFAULT_STARTS: usize = 10;
+
 /// How the correlation lengths θ are chosen.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
@@ -53,7 +57,7 @@ impl Default for KrigingOptions {
         KrigingOptions {
             theta: Theta::Optimise,
             theta_bounds: (1e-6, 20.0),
-            n_start: 10,
+            n_start: DEFAULT_STARTS,
             nugget: 100.0 * f64::EPSILON,
             seed: 0,
         }

@@ -61,12 +61,7 @@ pub fn intervals(x: &[f64], conf: f64, bootstrap: usize, seed: u64) -> RiskInter
     let half = z * std_dev(x) / (n as f64).sqrt();
     let mut sorted = x.to_vec();
     sorted.sort_by(|a, b| a.total_cmp(b));
-    // Order-statistic interval for the q-quantile: ranks n q ∓ z √(n q (1 − q)).
-    let q = 0.95;
-    let nf = n as f64;
-    let spread = z * (nf * q * (1.0 - q)).sqrt();
-    let lo_rank = ((nf * q - spread).floor() as isize - 1).clamp(0, n as isize - 1) as usize;
-    let hi_rank = ((nf * q + spread).ceil() as isize).clamp(0, n as isize - 1) as usize;
+    let (lo_rank, hi_rank) = quantile_ranks(n, 0.95, z);
     // Bootstrap of the standard deviation.
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stds: Vec<f64> = (0..bootstrap.max(1))
@@ -85,6 +80,16 @@ pub fn intervals(x: &[f64], conf: f64, bootstrap: usize, seed: u64) -> RiskInter
         ),
         p95: (sorted[lo_rank], sorted[hi_rank]),
     }
+}
+
+/// 0-based order-statistic ranks (lo, hi) of the distribution-free interval for the
+/// q-quantile of n runs (Conover 1999, section 3.2, large-sample form): the 1-based ranks
+/// r = ⌈n q − z √(n q (1 − q))⌉ and s = ⌈n q + z √(n q (1 − q))⌉, clamped to 1..=n.
+pub fn quantile_ranks(n: usize, q: f64, z: f64) -> (usize, usize) {
+    let nf = n as f64;
+    let spread = z * (nf * q * (1.0 - q)).sqrt();
+    let rank = |v: f64| (v.ceil() as isize).clamp(1, n as isize) as usize - 1;
+    (rank(nf * q - spread), rank(nf * q + spread))
 }
 
 /// Monte Carlo estimate of the risk measures of every QoI.
@@ -132,4 +137,19 @@ pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError>
         runs: s.runs,
         failed,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Conover's ranks for n = 1000, q = 0.95 at 99 %: n q ∓ z √(n q (1 − q)) =
+    /// 950 ∓ 2.5758 · 6.892 = 932.25, 967.75, rounded up to the 1-based ranks 933 and 968.
+    #[test]
+    fn p95_interval_uses_conover_ranks() {
+        let x: Vec<f64> = (1..=1000).map(f64::from).collect();
+        let ci = intervals(&x, 0.99, 10, 1);
+        assert_eq!(ci.p95, (933.0, 968.0));
+        assert_eq!(quantile_ranks(10, 0.95, 2.5758), (7, 9));
+    }
 }

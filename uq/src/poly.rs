@@ -7,30 +7,41 @@ use crate::dist::{Distribution, Family};
 use serde::{Deserialize, Serialize};
 
 /// Values ψ_0(ξ) … ψ_p(ξ) of the orthonormal family at ξ, by the three-term recurrences
-/// (n+1) P_{n+1} = (2n+1) ξ P_n − n P_{n−1} and He_{n+1} = ξ He_n − n He_{n−1}.
+/// (n+1) P_{n+1} = (2n+1) ξ P_n − n P_{n−1} and He_{n+1} = ξ He_n − n He_{n−1}, and for
+/// Jacobi the orthonormal form √b_{n+1} ψ_{n+1} = (ξ − a_n) ψ_n − √b_n ψ_{n−1} of the
+/// monic recurrence ([`Family::recurrence`]).
 pub fn orthonormal_1d(family: Family, p: usize, xi: f64) -> Vec<f64> {
     let mut v = vec![0.0; p + 1];
     v[0] = 1.0;
+    if let Family::Jacobi { .. } = family {
+        for n in 0..p {
+            let (a, b) = family.recurrence(n);
+            let b_next = family.recurrence(n + 1).1;
+            let prev = if n > 0 { b.sqrt() * v[n - 1] } else { 0.0 };
+            v[n + 1] = ((xi - a) * v[n] - prev) / b_next.sqrt();
+        }
+        return v;
+    }
     if p >= 1 {
         v[1] = xi;
     }
     for n in 1..p {
         let nf = n as f64;
         v[n + 1] = match family {
-            Family::Legendre => ((2.0 * nf + 1.0) * xi * v[n] - nf * v[n - 1]) / (nf + 1.0),
             Family::Hermite => xi * v[n] - nf * v[n - 1],
+            _ => ((2.0 * nf + 1.0) * xi * v[n] - nf * v[n - 1]) / (nf + 1.0),
         };
     }
     let mut norm = 1.0f64;
     for (n, val) in v.iter_mut().enumerate() {
         match family {
-            Family::Legendre => *val *= (2.0 * n as f64 + 1.0).sqrt(),
             Family::Hermite => {
                 if n > 0 {
                     norm *= n as f64;
                 }
                 *val /= norm.sqrt();
             }
+            _ => *val *= (2.0 * n as f64 + 1.0).sqrt(),
         }
     }
     v
@@ -191,7 +202,18 @@ mod tests {
 
     #[test]
     fn bases_are_orthonormal() {
-        for fam in [Family::Legendre, Family::Hermite] {
+        for fam in [
+            Family::Legendre,
+            Family::Hermite,
+            Family::Jacobi {
+                alpha: 2.5,
+                beta: 0.7,
+            },
+            Family::Jacobi {
+                alpha: 1.0,
+                beta: 1.0,
+            },
+        ] {
             let (x, w) = gauss_rule(fam, 12).unwrap();
             for m in 0..=8 {
                 for n in 0..=8 {

@@ -1,8 +1,10 @@
 //! Sobol' low-discrepancy sequence (Sobol' 1967; Bratley & Fox 1988, ACM TOMS 659) with
-//! the Joe & Kuo (2008) direction numbers `new-joe-kuo-6.21201` for the first 21
-//! dimensions, in Gray-code order (Antonov & Saleev 1979), and linear matrix scrambling
-//! plus a digital shift (Matoušek 1998, "On the L2-discrepancy for anchored boxes"),
-//! the scrambling scipy's `qmc.Sobol` uses.
+//! the Joe & Kuo (2008) direction numbers `new-joe-kuo-6.21201` (S. Joe and F. Y. Kuo,
+//! "Constructing Sobol sequences with better two-dimensional projections", SIAM J. Sci.
+//! Comput. 30, 2635–2654; the table as shipped, gzip-compressed, by the `sobol` crate under
+//! its BSD-3-Clause licence), up to 21 201 dimensions, in Gray-code order (Antonov & Saleev
+//! 1979), and linear matrix scrambling plus a digital shift (Matoušek 1998, "On the
+//! L2-discrepancy for anchored boxes"), the scrambling scipy's `qmc.Sobol` uses.
 
 use crate::error::UqError;
 use rand::{Rng, SeedableRng};
@@ -11,46 +13,43 @@ use rand_chacha::ChaCha8Rng;
 /// Bits of precision of the generated points.
 const BITS: usize = 32;
 
-/// Joe–Kuo primitive polynomials (with leading and trailing 1) and initial direction
-/// numbers m₁…m_s for dimensions 2…21 (dimension 1 is the van der Corput sequence).
-const JOE_KUO: [(u32, &[u32]); 20] = [
-    (3, &[1]),
-    (7, &[1, 3]),
-    (11, &[1, 3, 1]),
-    (13, &[1, 1, 1]),
-    (19, &[1, 1, 3, 3]),
-    (25, &[1, 3, 5, 13]),
-    (37, &[1, 1, 5, 5, 17]),
-    (41, &[1, 1, 5, 5, 5]),
-    (47, &[1, 1, 7, 11, 19]),
-    (55, &[1, 1, 5, 1, 1]),
-    (59, &[1, 1, 1, 3, 11]),
-    (61, &[1, 3, 5, 5, 31]),
-    (67, &[1, 3, 3, 9, 7, 49]),
-    (91, &[1, 1, 1, 15, 21, 21]),
-    (97, &[1, 3, 1, 13, 27, 49]),
-    (103, &[1, 1, 1, 15, 7, 5]),
-    (109, &[1, 3, 1, 15, 13, 25]),
-    (115, &[1, 1, 5, 5, 19, 61]),
-    (131, &[1, 3, 7, 11, 23, 15, 103]),
-    (137, &[1, 3, 7, 13, 13, 15, 69]),
-];
+/// Largest supported dimension (the rows of `new-joe-kuo-6.21201` plus dimension 1).
+pub const MAX_DIM: usize = 21_201;
 
-/// Largest supported dimension.
-pub const MAX_DIM: usize = JOE_KUO.len() + 1;
+/// The Joe–Kuo parameters (degree s, coefficients a, initial m₁…m_s) of dimensions 2…`dim`,
+/// from the smallest of the crate's tables (100, 1000 or 21 201 dimensions) that holds
+/// them; each table is decompressed once.
+fn joe_kuo(dim: usize) -> &'static [sobol::params::JoeKuoD6Dim] {
+    use sobol::params::JoeKuoD6;
+    use std::sync::OnceLock;
+    static SMALL: OnceLock<JoeKuoD6> = OnceLock::new();
+    static STANDARD: OnceLock<JoeKuoD6> = OnceLock::new();
+    static EXTENDED: OnceLock<JoeKuoD6> = OnceLock::new();
+    let table = if dim <= 100 {
+        SMALL.get_or_init(JoeKuoD6::minimal)
+    } else if dim <= 1000 {
+        STANDARD.get_or_init(JoeKuoD6::standard)
+    } else {
+        EXTENDED.get_or_init(JoeKuoD6::extended)
+    };
+    &table.dim_params
+}
 
 /// Direction numbers v_{j,k} (k = 0…31) of dimension j as 32-bit integers, bit 31 − r
 /// holding row r of the generator matrix column k (Bratley & Fox 1988, eq. 2.3).
 fn direction_numbers(dim: usize) -> Vec<[u32; BITS]> {
+    let params = joe_kuo(dim);
     let mut out = Vec::with_capacity(dim);
     for j in 0..dim {
         let mut m = [0u64; BITS];
         if j == 0 {
             m = [1; BITS];
         } else {
-            let (poly, init) = JOE_KUO[j - 1];
-            let s = (32 - poly.leading_zeros() - 1) as usize;
-            for (k, &mk) in init.iter().enumerate() {
+            let p = &params[j - 1];
+            let s = p.m.len();
+            // The primitive polynomial with its leading and trailing 1: x^s + a₁x^{s−1} + … + 1.
+            let poly = (1u32 << s) | (p.a << 1) | 1;
+            for (k, &mk) in p.m.iter().enumerate().take(BITS) {
                 m[k] = mk as u64;
             }
             // m_k = 2^s m_{k−s} ⊕ m_{k−s} ⊕ ⊕_{i=1}^{s−1} 2^i a_i m_{k−i}, a_i = bit s−i of poly.
@@ -186,5 +185,20 @@ mod tests {
         }
         let mut other = Sobol::scrambled(10, 8).unwrap();
         assert_ne!(other.take(3), p[..3].to_vec());
+    }
+
+    /// Beyond the 21 dimensions of the old table up to the last of Joe–Kuo's: every 1-D
+    /// projection of the first 2^m unscrambled points is a (0, m, 1)-net.
+    #[test]
+    fn all_joe_kuo_dimensions_are_available() {
+        for dim in [22, 1111, MAX_DIM] {
+            let p = Sobol::new(dim).unwrap().take(64);
+            for j in [0, 21, dim / 2, dim - 1] {
+                let mut k: Vec<usize> = p.iter().map(|x| (x[j] * 64.0) as usize).collect();
+                k.sort();
+                assert_eq!(k, (0..64).collect::<Vec<_>>(), "dimension {dim}, coordinate {j}");
+            }
+        }
+        assert!(Sobol::new(MAX_DIM + 1).is_err());
     }
 }

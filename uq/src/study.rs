@@ -93,7 +93,7 @@ impl Default for KrigingStudy {
         KrigingStudy {
             runs: vec![10, 20, 30, 40, 60, 80, 100, 120],
             design: DesignKind::LatinHypercube,
-            n_start: 5,
+            n_start: crate::kriging::DEFAULT_STARTS,
         }
     }
 }
@@ -404,7 +404,7 @@ impl Study {
                 &KrigingSettings {
                     runs: gt.kriging_runs,
                     design: DesignKind::LatinHypercube,
-                    n_start: 5,
+                    n_start: crate::kriging::DEFAULT_STARTS,
                     percentile_samples: ps,
                     seed: derive_seed(self.seed, "truth-kriging"),
                 },
