@@ -189,10 +189,7 @@ impl Model for CommandModel {
             if !out.status.success() {
                 let err = String::from_utf8_lossy(&out.stderr);
                 let last = err.lines().last().unwrap_or("").to_string();
-                return Err(self.fail(format!(
-                    "exit status {} at x = {x:?}; stderr: {last}",
-                    out.status
-                )));
+                return Err(self.fail(format!("{}; stderr: {last}", exit_reason(out.status))));
             }
             let text = match std::fs::read_to_string(&out_path) {
                 Ok(t) if !t.trim().is_empty() => t,
@@ -203,6 +200,19 @@ impl Model for CommandModel {
         let _ = std::fs::remove_file(&in_path);
         let _ = std::fs::remove_file(&out_path);
         result
+    }
+}
+
+/// What an unsuccessful exit status means, in words: the shell's 127 and 126 (POSIX
+/// `sh`, section 2.8.2: command not found, found but not executable), a signal, or the code.
+fn exit_reason(status: std::process::ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    match (status.code(), status.signal()) {
+        (Some(127), _) => "command not found (exit status 127 from sh)".into(),
+        (Some(126), _) => "command found but not executable (exit status 126 from sh)".into(),
+        (Some(c), _) => format!("exit status {c}"),
+        (None, Some(sig)) => format!("killed by signal {sig}"),
+        (None, None) => "no exit status".into(),
     }
 }
 
@@ -250,5 +260,18 @@ mod tests {
             m.evaluate(&[0.1, 0.2], true),
             Err(ModelError::NoGradients { .. })
         ));
+    }
+
+    /// A command that does not exist says so, once: no "exit status exit status".
+    #[test]
+    fn missing_command_says_command_not_found() {
+        let m = CommandModel::new("/nonexistent/sim", inputs(), vec!["q".into()], false);
+        let e = m.evaluate(&[0.1, 0.2], false).unwrap_err().to_string();
+        assert!(
+            e.contains("command not found (exit status 127 from sh)"),
+            "{e}"
+        );
+        assert!(!e.contains("exit status exit status"), "{e}");
+        assert!(e.contains("/nonexistent/sim"), "{e}");
     }
 }

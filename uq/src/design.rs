@@ -1,5 +1,6 @@
 //! Sampling designs on [0, 1)^d, mapped to the input distributions by the inverse CDF
-//! (independent inputs; Rosenblatt 1952 transformation for the product measure).
+//! (independent inputs; Rosenblatt 1952 transformation for the product measure) or, for a
+//! model with correlated inputs, by its Nataf transformation ([`crate::copula`]).
 
 use crate::dist::Input;
 use crate::error::UqError;
@@ -86,6 +87,28 @@ pub fn sample(
     Ok(map_to_inputs(
         &unit_design(kind, n, inputs.len(), seed)?,
         inputs,
+    ))
+}
+
+/// Maps unit points to a model's joint input distribution: by the inverse CDFs, or by the
+/// model's Nataf transformation when its inputs are correlated.
+pub fn map_to_model(unit: &[Vec<f64>], model: &dyn crate::model::Model) -> Vec<Vec<f64>> {
+    match model.copula() {
+        Some(c) => unit.iter().map(|u| c.from_unit(u)).collect(),
+        None => map_to_inputs(unit, model.inputs()),
+    }
+}
+
+/// `n` design points of a model's joint input distribution ([`map_to_model`]).
+pub fn sample_model(
+    model: &dyn crate::model::Model,
+    kind: DesignKind,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<Vec<f64>>, UqError> {
+    Ok(map_to_model(
+        &unit_design(kind, n, model.inputs().len(), seed)?,
+        model,
     ))
 }
 

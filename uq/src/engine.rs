@@ -354,11 +354,19 @@ impl<'m> Engine<'m> {
             ProgressBar::hidden()
         };
         let write_error: Mutex<Option<UqError>> = Mutex::new(None);
+        // Stop early when the first runs of a large batch all fail the same way.
+        let fail_fast = crate::failfast::FailFast::default();
+        let watch = todo.len() > crate::failfast::FIRST_RUNS;
+        let stopped = std::sync::atomic::AtomicUsize::new(0);
         let model = self.model;
         let name = model.qoi_names().join(",");
         self.pool.install(|| {
             todo.par_iter().for_each(|x| {
                 if write_error.lock().map(|e| e.is_some()).unwrap_or(true) {
+                    return;
+                }
+                if watch && fail_fast.reason().is_some() {
+                    stopped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     return;
                 }
                 let t0 = Instant::now();
@@ -416,14 +424,26 @@ impl<'m> Engine<'m> {
                 if record.error.is_some() {
                     s.counts.failed += 1;
                 }
+                let failure = record.error.clone();
                 s.done.insert(record.key.clone(), record);
                 drop(s);
+                if watch {
+                    fail_fast.observe(failure.as_deref().map_or(Ok(()), Err));
+                }
                 bar.inc(1);
             })
         });
         bar.finish_and_clear();
         if let Some(e) = write_error.into_inner().ok().flatten() {
             return Err(e);
+        }
+        if let (true, Some(reason)) = (watch, fail_fast.reason()) {
+            return Err(UqError::SameFailure {
+                batch: label.into(),
+                count: crate::failfast::FIRST_RUNS,
+                skipped: stopped.into_inner(),
+                reason,
+            });
         }
         let s = self.store.lock().expect("engine store poisoned");
         Ok(points

@@ -148,6 +148,33 @@ pub enum UqError {
         /// The drawing backend's message.
         reason: String,
     },
+    /// A method that assumes independent inputs was asked to run on correlated ones.
+    #[error("{method} needs independent inputs (its univariate decomposition about the mean has no cross terms for a correlation to enter); remove `correlation` from the study or the method")]
+    Correlated {
+        /// The method, e.g. `UDR`.
+        method: String,
+    },
+    /// The preflight run at the inputs' medians failed: the model cannot run, so the study
+    /// stops before spending its design.
+    #[error("preflight run at the inputs' medians {x:?} failed, so no run of the study was started: {reason}")]
+    Preflight {
+        /// The input vector of the preflight run, in the inputs' units.
+        x: Vec<f64>,
+        /// The model's own error.
+        reason: String,
+    },
+    /// The first runs of a batch all failed the same way: the batch was stopped.
+    #[error("{batch}: the first {count} runs all failed the same way, so the remaining {skipped} were not started: {reason}")]
+    SameFailure {
+        /// The batch label, e.g. `MC 2048`.
+        batch: String,
+        /// How many runs failed alike.
+        count: usize,
+        /// Runs of the batch not started.
+        skipped: usize,
+        /// The error of the first of them.
+        reason: String,
+    },
     /// A model-level error outside of a recorded run (for example a bad model spec).
     #[error(transparent)]
     Model(#[from] ModelError),

@@ -2,34 +2,105 @@
 //! section 8): y_G(x) = ŷ_UDR(x) + ½ Σᵢ Σ_{j≠i} [∂ⱼy(μ + Δᵢeᵢ) − ∂ⱼy(μ)] Δⱼ, Δ = x − μ,
 //! using gradients at the same univariate nodes as UDR. Exact for any function whose
 //! mixed terms are bilinear; its mean equals UDR's (the correction has zero mean for
-//! independent inputs). Moments and percentile come from the tensor polynomial-chaos
-//! surrogate of y_G on the n^d grid of the univariate data.
+//! independent inputs).
+//!
+//! y_G is a sum of separable terms: the univariate interpolants ŷᵢ(xᵢ) and the products
+//! Gᵢⱼ(xᵢ) Δⱼ, with Gᵢⱼ the Lagrange interpolant of ½[∂ⱼy(μ + Δᵢeᵢ) − ∂ⱼy(μ)] through the
+//! nodes of line i. Its mean and variance are sums of products of one-dimensional Gauss
+//! integrals (Cov(s, t) = Π_v E_v[s t] − Π_v E_v[s] Π_v E_v[t] over the inputs v), exact for
+//! the surrogate since every integrand has degree ≤ 2n − 1 in each ξ_v; no grid is
+//! formed, so any number of inputs works. The percentile comes from sampling y_G.
 
 use crate::engine::Engine;
 use crate::error::UqError;
-use crate::stats::RiskMeasures;
-use crate::udr::{
-    surrogate_p95, tensor_surrogate, udr_grid_value, univariate_runs, UdrResult, UdrSettings,
-    UnivariateData,
-};
+use crate::stats::{percentile, RiskMeasures};
+use crate::udr::{sample_surrogate, univariate_runs, UdrResult, UdrSettings, UnivariateData};
 
-/// GUDR value on the tensor grid node k.
-pub fn gudr_grid_value(data: &UnivariateData, k: &[usize]) -> Vec<f64> {
+/// One separable term: a product of univariate factors, each given by its values at the
+/// Gauss nodes of its input.
+struct Term {
+    factors: Vec<(usize, Vec<f64>)>,
+}
+
+/// The terms of y_G for QoI q: ŷᵢ (values along line i) and Gᵢⱼ(xᵢ) Δⱼ.
+#[allow(clippy::needless_range_loop)] // i and j index lines and gradient components
+fn terms(data: &UnivariateData, q: usize) -> Vec<Term> {
     let d = data.center.len();
-    let mut y = udr_grid_value(data, k);
+    let mut out: Vec<Term> = (0..d)
+        .map(|i| Term {
+            factors: vec![(i, data.y[i].iter().map(|y| y[q]).collect())],
+        })
+        .collect();
+    if let (Some(gc), Some(g)) = (&data.grad_center, &data.grads) {
+        for i in 0..d {
+            for j in (0..d).filter(|&j| j != i) {
+                let gij = g[i].iter().map(|gk| 0.5 * (gk[q][j] - gc[q][j])).collect();
+                let delta = data.nodes[j].iter().map(|x| x - data.center[j]).collect();
+                out.push(Term {
+                    factors: vec![(i, gij), (j, delta)],
+                });
+            }
+        }
+    }
+    out
+}
+
+/// E[product of the factors of `terms`], by one Gauss rule per input.
+fn expectation(data: &UnivariateData, terms: &[&Term]) -> f64 {
+    let mut by_input: Vec<(usize, Vec<f64>)> = Vec::new();
+    for t in terms {
+        for (v, f) in &t.factors {
+            match by_input.iter_mut().find(|(u, _)| u == v) {
+                Some((_, acc)) => acc.iter_mut().zip(f).for_each(|(a, b)| *a *= b),
+                None => by_input.push((*v, f.clone())),
+            }
+        }
+    }
+    by_input
+        .iter()
+        .map(|(v, f)| {
+            data.weights[*v]
+                .iter()
+                .zip(f)
+                .map(|(w, f)| w * f)
+                .sum::<f64>()
+        })
+        .product()
+}
+
+/// Mean and variance of y_G for QoI q.
+fn moments(data: &UnivariateData, q: usize) -> (f64, f64) {
+    let d = data.center.len() as f64;
+    let ts = terms(data, q);
+    let means: Vec<f64> = ts.iter().map(|t| expectation(data, &[t])).collect();
+    let mean = means.iter().sum::<f64>() - (d - 1.0) * data.y_center[q];
+    let mut var = 0.0;
+    for (a, s) in ts.iter().enumerate() {
+        for (b, t) in ts.iter().enumerate() {
+            var += expectation(data, &[s, t]) - means[a] * means[b];
+        }
+    }
+    (mean, var.max(0.0))
+}
+
+/// y_G at x for every QoI.
+fn value(data: &UnivariateData, x: &[f64]) -> Vec<f64> {
+    let w = data.interpolation_weights(x);
+    let mut y = data.additive_value(&w);
     let (Some(gc), Some(g)) = (&data.grad_center, &data.grads) else {
         return y;
     };
-    let delta: Vec<f64> = (0..d)
-        .map(|j| data.nodes[j][k[j]] - data.center[j])
-        .collect();
+    let d = data.center.len();
     for (q, yq) in y.iter_mut().enumerate() {
         let mut corr = 0.0;
         for i in 0..d {
-            for j in 0..d {
-                if j != i {
-                    corr += (g[i][k[i]][q][j] - gc[q][j]) * delta[j];
-                }
+            for j in (0..d).filter(|&j| j != i) {
+                let gij: f64 = w[i]
+                    .iter()
+                    .zip(&g[i])
+                    .map(|(l, gk)| l * (gk[q][j] - gc[q][j]))
+                    .sum();
+                corr += gij * (x[j] - data.center[j]);
             }
         }
         *yq += 0.5 * corr;
@@ -46,17 +117,25 @@ pub fn gudr(engine: &Engine, s: &UdrSettings) -> Result<UdrResult, UqError> {
     }
     let data = univariate_runs(engine, s.nodes, true, "GUDR")?;
     let nq = data.y_center.len();
-    let pce = tensor_surrogate(&data, &|k| gudr_grid_value(&data, k), nq)?;
-    let p95 = surrogate_p95(&pce, s.percentile_samples, s.seed)?;
+    let samples = sample_surrogate(
+        &data.distributions,
+        &|x| value(&data, x),
+        s.percentile_samples,
+        s.seed,
+    )?;
     let risk = (0..nq)
-        .map(|q| RiskMeasures {
-            mean: pce.mean(q),
-            std: pce.variance(q).sqrt(),
-            p95: p95[q],
+        .map(|q| {
+            let (mean, var) = moments(&data, q);
+            RiskMeasures {
+                mean,
+                std: var.sqrt(),
+                p95: percentile(&samples[q], 95.0),
+            }
         })
         .collect();
     Ok(UdrResult {
         risk,
         runs: data.runs,
+        samples,
     })
 }

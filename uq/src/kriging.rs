@@ -13,7 +13,7 @@
 //!   over log₁₀ θ within [10⁻⁶, 20] from several starts (here: bounded Nelder–Mead);
 //! * predictor ŷ(x) = mean_y + std_y (β + r(x)ᵀ γ), γ = R⁻¹(ỹ − β).
 
-use crate::design::{map_to_inputs, sample, unit_design, DesignKind};
+use crate::design::{map_to_model, sample_model, unit_design, DesignKind};
 use crate::engine::Engine;
 use crate::error::UqError;
 use crate::optim::{nelder_mead, NelderMeadSettings};
@@ -311,12 +311,18 @@ pub struct KrigingResult {
     pub failed: usize,
     /// θ found per QoI.
     pub theta: Vec<Vec<f64>>,
+    /// The predictors' values at the percentile sample `[qoi][point]` (not serialised).
+    #[serde(skip)]
+    pub samples: Vec<Vec<f64>>,
+    /// The fitted predictors, one per QoI (not serialised).
+    #[serde(skip)]
+    pub predictors: Vec<Kriging>,
 }
 
 /// One kriging estimate: fit one predictor per QoI, then sample it.
 pub fn kriging(engine: &Engine, s: &KrigingSettings) -> Result<KrigingResult, UqError> {
     let inputs = engine.model().inputs();
-    let pts = sample(inputs, s.design, s.runs, s.seed)?;
+    let pts = sample_model(engine.model(), s.design, s.runs, s.seed)?;
     let (xs, ys, failed) = engine.evaluate_ok(&format!("kriging {}", s.runs), &pts)?;
     if xs.len() < inputs.len() + 2 {
         return Err(UqError::TooFewRuns {
@@ -326,17 +332,19 @@ pub fn kriging(engine: &Engine, s: &KrigingSettings) -> Result<KrigingResult, Uq
             failed,
         });
     }
-    let sample_pts = map_to_inputs(
+    let sample_pts = map_to_model(
         &unit_design(
             DesignKind::Sobol,
             s.percentile_samples,
             inputs.len(),
             s.seed.wrapping_add(1),
         )?,
-        inputs,
+        engine.model(),
     );
     let mut risk = Vec::new();
     let mut thetas = Vec::new();
+    let mut samples = Vec::new();
+    let mut predictors = Vec::new();
     for q in 0..engine.model().qoi_names().len() {
         let y: Vec<f64> = ys.iter().map(|r| r[q]).collect();
         let opts = KrigingOptions {
@@ -345,13 +353,18 @@ pub fn kriging(engine: &Engine, s: &KrigingSettings) -> Result<KrigingResult, Uq
             ..Default::default()
         };
         let k = Kriging::fit(&xs, &y, &opts)?;
-        risk.push(risk_from_samples(&k.predict_many(&sample_pts)));
+        let values = k.predict_many(&sample_pts);
+        risk.push(risk_from_samples(&values));
         thetas.push(k.theta.clone());
+        samples.push(values);
+        predictors.push(k);
     }
     Ok(KrigingResult {
         risk,
         runs: s.runs,
         failed,
         theta: thetas,
+        samples,
+        predictors,
     })
 }

@@ -18,11 +18,14 @@
 pub mod analytic;
 pub mod command;
 pub mod compare;
+pub mod copula;
 pub mod cosim;
 pub mod design;
 pub mod dist;
 pub mod engine;
 pub mod error;
+pub mod exceedance;
+pub mod failfast;
 #[cfg(feature = "cosim")]
 pub mod fmu_model;
 pub mod gudr;
@@ -39,6 +42,7 @@ pub mod poly;
 pub mod quadrature;
 pub mod report;
 pub mod reproduction;
+pub mod sensitivity;
 pub mod sobol;
 pub mod stats;
 pub mod study;

@@ -1,7 +1,7 @@
 //! Monte Carlo: sample statistics of direct model runs, with confidence intervals
 //! (docs/design.md section 8).
 
-use crate::design::{sample, DesignKind};
+use crate::design::{sample_model, DesignKind};
 use crate::dist::standard_normal_inv_cdf;
 use crate::engine::Engine;
 use crate::error::UqError;
@@ -51,6 +51,9 @@ pub struct McResult {
     pub runs: usize,
     /// Failed runs among them (left out of the statistics).
     pub failed: usize,
+    /// The successful runs' values `[qoi][run]` (not serialised).
+    #[serde(skip)]
+    pub samples: Vec<Vec<f64>>,
 }
 
 /// Confidence intervals of mean, std and 95th percentile of a sample at level `conf`.
@@ -108,7 +111,7 @@ pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError>
             "must be in (0, 1)",
         ));
     }
-    let pts = sample(engine.model().inputs(), s.design, s.runs, s.seed)?;
+    let pts = sample_model(engine.model(), s.design, s.runs, s.seed)?;
     let (_, ys, failed) = engine.evaluate_ok(&format!("MC {}", s.runs), &pts)?;
     if ys.len() < 2 {
         return Err(UqError::TooFewRuns {
@@ -121,6 +124,7 @@ pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError>
     let nq = engine.model().qoi_names().len();
     let mut risk = Vec::new();
     let mut ints = Vec::new();
+    let mut samples = Vec::new();
     for q in 0..nq {
         let v: Vec<f64> = ys.iter().map(|y| y[q]).collect();
         risk.push(risk_from_samples(&v));
@@ -130,12 +134,14 @@ pub fn monte_carlo(engine: &Engine, s: &McSettings) -> Result<McResult, UqError>
             s.bootstrap,
             s.seed ^ (q as u64 + 1),
         ));
+        samples.push(v);
     }
     Ok(McResult {
         risk,
         intervals: ints,
         runs: s.runs,
         failed,
+        samples,
     })
 }
 

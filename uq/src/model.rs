@@ -30,6 +30,11 @@ pub trait Model: Send + Sync {
     /// Runs the model at `x` (one value per input). With `want_gradient`, the returned
     /// [`Evaluation::gradients`] must be `Some([qoi][input])`.
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError>;
+    /// The Gaussian copula coupling the inputs, when they are correlated (default: the
+    /// inputs are independent). See [`crate::copula`].
+    fn copula(&self) -> Option<&crate::copula::Nataf> {
+        None
+    }
 }
 
 /// Checks an evaluation's shape and finiteness; used by the engine on every run so a

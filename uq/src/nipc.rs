@@ -1,9 +1,11 @@
 //! Non-intrusive polynomial chaos by regression (point collocation; Hosder, Walters &
 //! Balch 2007; Sudret 2008 section 4.3): least-squares fit of an orthonormal total-order
-//! expansion to model runs, by a Householder QR factorisation (faer).
+//! expansion to model runs, by a Householder QR factorisation (faer). For correlated
+//! inputs the expansion is in the independent standard normals u of the model's Nataf
+//! transformation (Hermite basis; Sudret 2008, section 2.3), x = T(u).
 
-use crate::design::{map_to_inputs, sample, unit_design, DesignKind};
-use crate::dist::Distribution;
+use crate::design::{map_to_inputs, unit_design, DesignKind};
+use crate::dist::{standard_normal_inv_cdf, Distribution};
 use crate::engine::Engine;
 use crate::error::UqError;
 use crate::poly::{binomial, total_order_indices, PolynomialChaos};
@@ -39,6 +41,9 @@ pub struct NipcResult {
     pub failed: usize,
     /// The fitted expansion.
     pub pce: PolynomialChaos,
+    /// The expansion's values at the percentile sample `[qoi][point]` (not serialised).
+    #[serde(skip)]
+    pub samples: Vec<Vec<f64>>,
 }
 
 /// Default number of regression runs for d inputs and order p: 2·C(d + p, p).
@@ -96,12 +101,13 @@ pub fn fit_regression(
 }
 
 /// Risk measures of an expansion: mean c₀ and variance Σ c_α² from the coefficients,
-/// the 95th percentile from `samples` scrambled-Sobol points of the inputs.
+/// the 95th percentile from `samples` scrambled-Sobol points of the inputs; also returns
+/// the expansion's values there (`[qoi][point]`).
 pub fn pce_risk(
     pce: &PolynomialChaos,
     samples: usize,
     seed: u64,
-) -> Result<Vec<RiskMeasures>, UqError> {
+) -> Result<(Vec<RiskMeasures>, Vec<Vec<f64>>), UqError> {
     let inputs: Vec<crate::dist::Input> = pce
         .distributions
         .iter()
@@ -117,16 +123,19 @@ pub fn pce_risk(
         &inputs,
     );
     let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| pce.evaluate(x)).collect();
-    Ok((0..pce.coefficients.len())
-        .map(|q| {
-            let v: Vec<f64> = vals.iter().map(|r| r[q]).collect();
-            RiskMeasures {
-                mean: pce.mean(q),
-                std: pce.variance(q).sqrt(),
-                p95: percentile(&v, 95.0),
-            }
+    let per_qoi: Vec<Vec<f64>> = (0..pce.coefficients.len())
+        .map(|q| vals.iter().map(|r| r[q]).collect())
+        .collect();
+    let risk = per_qoi
+        .iter()
+        .enumerate()
+        .map(|(q, v)| RiskMeasures {
+            mean: pce.mean(q),
+            std: pce.variance(q).sqrt(),
+            p95: percentile(v, 95.0),
         })
-        .collect())
+        .collect();
+    Ok((risk, per_qoi))
 }
 
 /// One NIPC estimate over the engine's model.
@@ -141,9 +150,45 @@ pub fn nipc(engine: &Engine, s: &NipcSettings) -> Result<NipcResult, UqError> {
             "use at least 1000 (1e5 recommended)",
         ));
     }
-    let pts = sample(inputs, s.design, runs, s.seed)?;
-    let (xs, ys, failed) = engine.evaluate_ok(&format!("NIPC p={}", s.order), &pts)?;
-    let dists: Vec<Distribution> = inputs.iter().map(|i| i.distribution.clone()).collect();
+    let unit = unit_design(s.design, runs, d, s.seed)?;
+    // The expansion's variables: the inputs themselves, or the independent standard normals
+    // of the Nataf transformation.
+    let (germ, dists, pts): (Vec<Vec<f64>>, Vec<Distribution>, Vec<Vec<f64>>) =
+        match engine.model().copula() {
+            None => {
+                let pts = map_to_inputs(&unit, inputs);
+                let dists = inputs.iter().map(|i| i.distribution.clone()).collect();
+                (pts.clone(), dists, pts)
+            }
+            Some(c) => {
+                let eps = f64::EPSILON / 2.0;
+                let u: Vec<Vec<f64>> = unit
+                    .iter()
+                    .map(|p| {
+                        p.iter()
+                            .map(|&v| standard_normal_inv_cdf(v.clamp(eps, 1.0 - eps)))
+                            .collect()
+                    })
+                    .collect();
+                let pts = u.iter().map(|u| c.from_standard_normal(u)).collect();
+                let normal = Distribution::Normal {
+                    mean: 0.0,
+                    std: 1.0,
+                };
+                (u, vec![normal; d], pts)
+            }
+        };
+    let out = engine.evaluate(&format!("NIPC p={}", s.order), &pts, false)?;
+    let (mut xs, mut ys, mut failed) = (Vec::new(), Vec::new(), 0);
+    for (g, o) in germ.into_iter().zip(out) {
+        match o {
+            Ok(e) => {
+                xs.push(g);
+                ys.push(e.values);
+            }
+            Err(_) => failed += 1,
+        }
+    }
     let pce = fit_regression(&dists, s.order, &xs, &ys).map_err(|e| match e {
         UqError::TooFewRuns {
             method,
@@ -158,11 +203,12 @@ pub fn nipc(engine: &Engine, s: &NipcSettings) -> Result<NipcResult, UqError> {
         },
         other => other,
     })?;
-    let risk = pce_risk(&pce, s.percentile_samples, s.seed.wrapping_add(1))?;
+    let (risk, samples) = pce_risk(&pce, s.percentile_samples, s.seed.wrapping_add(1))?;
     Ok(NipcResult {
         risk,
         runs,
         failed,
         pce,
+        samples,
     })
 }

@@ -545,6 +545,8 @@ mod tests {
             risk: vec![e],
             relative_error: vec![e],
             error: None,
+            sobol: None,
+            exceedance: vec![],
         }
     }
 

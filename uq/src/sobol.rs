@@ -196,7 +196,11 @@ mod tests {
             for j in [0, 21, dim / 2, dim - 1] {
                 let mut k: Vec<usize> = p.iter().map(|x| (x[j] * 64.0) as usize).collect();
                 k.sort();
-                assert_eq!(k, (0..64).collect::<Vec<_>>(), "dimension {dim}, coordinate {j}");
+                assert_eq!(
+                    k,
+                    (0..64).collect::<Vec<_>>(),
+                    "dimension {dim}, coordinate {j}"
+                );
             }
         }
         assert!(Sobol::new(MAX_DIM + 1).is_err());

@@ -8,12 +8,15 @@ use crate::design::{derive_seed, DesignKind};
 use crate::dist::{Distribution, Input};
 use crate::engine::{Engine, EngineCounts};
 use crate::error::UqError;
+use crate::exceedance::{Exceedance, ImportanceResult, Threshold};
 use crate::gudr::gudr;
 use crate::kriging::{kriging, KrigingSettings};
 use crate::mc::{monte_carlo, McSettings};
 use crate::model::Model;
 use crate::nipc::{default_runs, nipc, NipcSettings};
+use crate::poly::PolynomialChaos;
 use crate::reproduction::{Finding, Measure, Reproduction, ReproductionSpec, Tail, Test};
+use crate::sensitivity::{pce_indices, SaltelliResult, SobolIndices};
 use crate::stats::RiskMeasures;
 pub use crate::truth::{GroundTruth, TruthChoice, TruthResults};
 use crate::udr::{udr, UdrSettings};
@@ -130,6 +133,11 @@ pub struct Study {
     /// Whether the model provides gradients (for `command:` models; GUDR needs them).
     #[serde(default)]
     pub gradients: bool,
+    /// Pearson correlation matrix of the inputs (row and column per input, in order);
+    /// absent = independent inputs. Sampled through a Gaussian copula whose normal-space
+    /// correlation is adjusted to give this one ([`crate::copula`]). UDR and GUDR refuse it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation: Option<Vec<Vec<f64>>>,
     /// Points sampled on surrogates for the percentile.
     #[serde(default = "default_samples")]
     pub percentile_samples: usize,
@@ -151,6 +159,10 @@ pub struct Study {
     /// GUDR.
     #[serde(default)]
     pub gudr: Option<UdrStudy>,
+    /// Monte Carlo Sobol' indices on the Saltelli scheme (absent = only the indices of the
+    /// NIPC expansions, which cost no run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<SensitivityStudy>,
     /// Literature values shown beside ours.
     #[serde(default)]
     pub paper_reference: Vec<PaperReference>,
@@ -160,6 +172,28 @@ pub struct Study {
     /// The published study this one reproduces: tails and findings to check.
     #[serde(default)]
     pub reproduction: Option<ReproductionSpec>,
+    /// Thresholds whose exceedance probabilities every method reports.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub thresholds: Vec<Threshold>,
+}
+
+/// Settings of the Monte Carlo Sobol' indices (`[sensitivity]`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensitivityStudy {
+    /// Base sample size N of the Saltelli scheme: N (d + 2) runs, separate from every
+    /// other design of the study.
+    pub saltelli_runs: usize,
+    /// Bootstrap resamples of the intervals (at the ground truth's confidence).
+    pub bootstrap: usize,
+}
+impl Default for SensitivityStudy {
+    fn default() -> Self {
+        SensitivityStudy {
+            saltelli_runs: 1024,
+            bootstrap: 500,
+        }
+    }
 }
 
 fn default_title() -> String {
@@ -240,11 +274,19 @@ impl Study {
         ]
         .into_iter()
         .collect();
+        let threshold = |qoi: &str, value: f64| Threshold {
+            qoi: qoi.into(),
+            value,
+            importance_runs: 256,
+        };
         Study {
             title: "Gust response of the Lift-Plus-Cruise wing, paper case: five non-intrusive UQ methods".into(),
             ground_truth: GroundTruth { sobol_runs: 32768, replicates: 16, ..GroundTruth::default() },
             cosim: Some(crate::cosim::CosimSpec::paper()),
             reproduction: Some(ReproductionSpec { tolerance: 0.01, tails, findings }),
+            sensitivity: Some(SensitivityStudy { saltelli_runs: 512, ..SensitivityStudy::default() }),
+            // Allowables near the 95th percentiles of the paper case.
+            thresholds: vec![threshold("max_tip_displacement", 0.10), threshold("avg_strain_energy", 150.0)],
             ..Study::baseline()
         }
     }
@@ -263,11 +305,13 @@ impl Study {
             inputs: vec![u("V_inf", 40.0, 60.0, "m/s"), u("l_g", 4.0, 8.0, "m"), u("Vp", 5.0, 15.0, "m/s")],
             qois: vec!["max_tip_displacement".into(), "avg_strain_energy".into()],
             gradients: true,
+            correlation: None,
             percentile_samples: 100_000,
             ground_truth: GroundTruth::default(),
             monte_carlo: Some(McStudy::default()),
             nipc: Some(NipcStudy::default()),
-            kriging: Some(KrigingStudy::default()),
+            // Five starts, as the published study files (examples/lpc_gust/*.toml) say.
+            kriging: Some(KrigingStudy { n_start: 5, ..KrigingStudy::default() }),
             udr: Some(UdrStudy::default()),
             gudr: Some(UdrStudy::default()),
             paper_reference: vec![
@@ -276,6 +320,8 @@ impl Study {
             ],
             cosim: Some(crate::cosim::CosimSpec::lpc_gust()),
             reproduction: None,
+            sensitivity: None,
+            thresholds: vec![],
         }
     }
 }
@@ -299,6 +345,24 @@ pub struct MethodRun {
     pub relative_error: Vec<RiskMeasures>,
     /// Why the method failed at this budget, if it did.
     pub error: Option<String>,
+    /// Sobol' indices per QoI from the expansion's coefficients (NIPC).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sobol: Option<Vec<SobolIndices>>,
+    /// P(QoI > value) per threshold of the study, in its order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub exceedance: Vec<Exceedance>,
+}
+
+/// What a method returned at one budget, for the study's record.
+struct Outcome {
+    risk: Vec<RiskMeasures>,
+    runs: usize,
+    failed: usize,
+    /// Values `[qoi][point]` of the runs (MC) or of the sampled surrogate.
+    samples: Vec<Vec<f64>>,
+    /// Whether `samples` are direct runs (intervals for the exceedance).
+    direct: bool,
+    sobol: Option<Vec<SobolIndices>>,
 }
 
 /// Everything a study produced.
@@ -323,6 +387,21 @@ pub struct StudyResults {
     /// The reproduction checks, when the study file asks for them.
     #[serde(default)]
     pub reproduction: Option<Reproduction>,
+    /// The study's thresholds.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub thresholds: Vec<Threshold>,
+    /// P(QoI > value) per threshold from the ground truth's direct runs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub truth_exceedance: Vec<Exceedance>,
+    /// Importance-sampling estimates of the thresholds that ask for them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub importance: Vec<ImportanceResult>,
+    /// Monte Carlo Sobol' indices (Saltelli scheme), when `[sensitivity]` asks for them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub saltelli: Option<SaltelliResult>,
+    /// The inputs' correlation matrix, when correlated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation: Option<Vec<Vec<f64>>>,
 }
 
 impl Study {
@@ -339,7 +418,8 @@ impl Study {
         toml::to_string_pretty(self).unwrap_or_else(|e| format!("# cannot serialise study: {e}\n"))
     }
 
-    /// Checks settings that can be checked without a model.
+    /// Checks every value of the study file that can be checked without a model, so that
+    /// a bad one is refused before any run is spent.
     pub fn validate(&self) -> Result<(), UqError> {
         for i in &self.inputs {
             i.distribution.validate(&i.name)?;
@@ -352,10 +432,18 @@ impl Study {
                 "use at least 1000",
             ));
         }
+        let each = |key: &str, values: &[usize], min: usize, reason: &str| match values
+            .iter()
+            .find(|&&v| v < min)
+        {
+            Some(&v) => Err(UqError::setting(key, v, reason)),
+            None => Ok(()),
+        };
+        if let Some(m) = &self.monte_carlo {
+            each("monte_carlo.runs", &m.runs, 2, "needs at least 2 runs")?;
+        }
         if let Some(k) = &self.kriging {
-            if let Some(&r) = k.runs.iter().find(|&&r| r < 3) {
-                return Err(UqError::setting("kriging.runs", r, "needs at least 3"));
-            }
+            each("kriging.runs", &k.runs, 3, "needs at least 3")?;
         }
         if let Some(n) = &self.nipc {
             #[allow(clippy::neg_cmp_op_on_partial_ord)] // refuses NaN as well as values below 1
@@ -367,12 +455,73 @@ impl Study {
                 ));
             }
         }
+        for (key, m) in [("udr", &self.udr), ("gudr", &self.gudr)] {
+            if let Some(m) = m {
+                each(
+                    &format!("{key}.nodes"),
+                    &m.nodes,
+                    1,
+                    "needs at least 1 Gauss point per input",
+                )?;
+                if self.correlation.is_some() && !m.nodes.is_empty() {
+                    return Err(UqError::Correlated {
+                        method: key.to_uppercase(),
+                    });
+                }
+            }
+        }
+        if let Some(c) = &self.sensitivity {
+            if c.saltelli_runs < 2 {
+                return Err(UqError::setting(
+                    "sensitivity.saltelli_runs",
+                    c.saltelli_runs,
+                    "needs at least 2",
+                ));
+            }
+            if c.bootstrap < 1 {
+                return Err(UqError::setting(
+                    "sensitivity.bootstrap",
+                    c.bootstrap,
+                    "needs at least 1",
+                ));
+            }
+        }
+        for t in &self.thresholds {
+            if !self.qois.is_empty() && !self.qois.contains(&t.qoi) {
+                return Err(UqError::setting(
+                    "thresholds.qoi",
+                    &t.qoi,
+                    &format!("not a QoI of the study ({})", self.qois.join(", ")),
+                ));
+            }
+            if !t.value.is_finite() {
+                return Err(UqError::setting(
+                    "thresholds.value",
+                    t.value,
+                    "must be finite",
+                ));
+            }
+            if t.importance_runs == 1 {
+                return Err(UqError::setting(
+                    "thresholds.importance_runs",
+                    1,
+                    "use 0 (none) or at least 2",
+                ));
+            }
+        }
+        if let Some(c) = &self.correlation {
+            crate::copula::Nataf::new(&self.inputs, c)?;
+        }
         Ok(())
     }
 
     /// Runs the study over `model`, recording runs to `out_dir/runs.jsonl` (resuming from
     /// it), and returns the results. `exact` are known exact risk measures (analytic
     /// models). The report is written by [`crate::report::write_report`].
+    ///
+    /// Before any design is run, the model runs once at the inputs' medians (with
+    /// gradients when GUDR will ask for them); if that run fails the study stops with the
+    /// model's own error ([`UqError::Preflight`]).
     pub fn run(
         &self,
         model: &dyn Model,
@@ -382,14 +531,50 @@ impl Study {
     ) -> Result<StudyResults, UqError> {
         self.validate()?;
         let t0 = Instant::now();
+        let correlated;
+        let model: &dyn Model = match &self.correlation {
+            Some(c) => {
+                correlated = crate::copula::CorrelatedModel::new(model, c)?;
+                &correlated
+            }
+            None => model,
+        };
+        let qois = model.qoi_names().to_vec();
+        let threshold_qoi: Vec<usize> = self
+            .thresholds
+            .iter()
+            .map(|t| {
+                qois.iter().position(|q| q == &t.qoi).ok_or_else(|| {
+                    UqError::setting(
+                        "thresholds.qoi",
+                        &t.qoi,
+                        &format!("not a QoI of the model ({})", qois.join(", ")),
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
         std::fs::create_dir_all(out_dir)
             .map_err(|e| UqError::io("create output folder", out_dir, e))?;
         let engine = Engine::with_results_file(model, &out_dir.join("runs.jsonl"), threads)?;
         let inputs = model.inputs().to_vec();
-        let qois = model.qoi_names().to_vec();
         let d = inputs.len();
         let ps = self.percentile_samples;
         let log = |msg: String| eprintln!("[gust-uq {:>7.1} s] {msg}", t0.elapsed().as_secs_f64());
+
+        // Preflight: one run at the medians (for uniform and normal inputs the centre run
+        // of UDR and GUDR, so it is reused).
+        let median: Vec<f64> = match model.copula() {
+            Some(c) => c.from_standard_normal(&vec![0.0; d]),
+            None => inputs.iter().map(|i| i.distribution.median()).collect(),
+        };
+        let want_gradient = self.gudr.is_some() && model.provides_gradients();
+        if let Some(Err(reason)) = engine
+            .evaluate("preflight", std::slice::from_ref(&median), want_gradient)?
+            .pop()
+        {
+            return Err(UqError::Preflight { x: median, reason });
+        }
+        log(format!("preflight run at the medians {median:?}: ok"));
 
         // Ground truth: direct scrambled-Sobol runs with intervals.
         let gt = &self.ground_truth;
@@ -398,13 +583,18 @@ impl Study {
             "ground truth: {} Sobol runs in {} scrambling(s) ({} failed)",
             gt.sobol_runs, gt.replicates, truth_results.sobol_failed
         ));
+        // The truth's kriging uses the study's restarts when it sets them.
+        let truth_starts = self
+            .kriging
+            .as_ref()
+            .map_or(crate::kriging::DEFAULT_STARTS, |k| k.n_start);
         let kriging_truth = if gt.kriging_runs > 0 {
             let r = kriging(
                 &engine,
                 &KrigingSettings {
                     runs: gt.kriging_runs,
                     design: DesignKind::LatinHypercube,
-                    n_start: crate::kriging::DEFAULT_STARTS,
+                    n_start: truth_starts,
                     percentile_samples: ps,
                     seed: derive_seed(self.seed, "truth-kriging"),
                 },
@@ -432,30 +622,59 @@ impl Study {
             TruthChoice::Kriging => kriging_truth.clone().unwrap_or_default(),
             TruthChoice::Exact => exact.clone().unwrap_or_default(),
         };
+        let truth_exceedance: Vec<Exceedance> = self
+            .thresholds
+            .iter()
+            .zip(&threshold_qoi)
+            .map(|(t, &q)| {
+                crate::exceedance::from_runs(&truth_results.samples[q], t.value, gt.confidence)
+            })
+            .collect();
 
         let mut methods = Vec::new();
         let mut record = |method: &str,
                           budget: String,
                           t: Instant,
-                          res: Result<(Vec<RiskMeasures>, usize, usize), UqError>,
+                          res: Result<Outcome, UqError>,
                           fallback_runs: usize| {
             let seconds = t.elapsed().as_secs_f64();
             let run = match res {
-                Ok((risk, runs, failed)) => {
-                    let relative_error = risk
+                Ok(o) => {
+                    let relative_error = o
+                        .risk
                         .iter()
                         .zip(&truth)
                         .map(|(r, t)| r.relative_errors(t))
                         .collect();
+                    let exceedance = self
+                        .thresholds
+                        .iter()
+                        .zip(&threshold_qoi)
+                        .map(|(t, &q)| {
+                            if o.direct {
+                                crate::exceedance::from_runs(&o.samples[q], t.value, gt.confidence)
+                            } else {
+                                Exceedance {
+                                    probability: crate::exceedance::fraction_above(
+                                        &o.samples[q],
+                                        t.value,
+                                    ),
+                                    interval: None,
+                                }
+                            }
+                        })
+                        .collect();
                     MethodRun {
                         method: method.into(),
                         budget,
-                        runs,
-                        failed,
+                        runs: o.runs,
+                        failed: o.failed,
                         seconds,
-                        risk,
+                        risk: o.risk,
                         relative_error,
                         error: None,
+                        sobol: o.sobol,
+                        exceedance,
                     }
                 }
                 Err(e) => MethodRun {
@@ -467,6 +686,8 @@ impl Study {
                     risk: vec![],
                     relative_error: vec![],
                     error: Some(e.to_string()),
+                    sobol: None,
+                    exceedance: vec![],
                 },
             };
             log(format!(
@@ -482,6 +703,14 @@ impl Study {
             ));
             methods.push(run);
         };
+        let surrogate = |risk, runs, failed, samples| Outcome {
+            risk,
+            runs,
+            failed,
+            samples,
+            direct: false,
+            sobol: None,
+        };
         if let Some(m) = &self.monte_carlo {
             for &n in &m.runs {
                 let t = Instant::now();
@@ -495,15 +724,14 @@ impl Study {
                         seed: derive_seed(self.seed, "monte_carlo"),
                     },
                 );
-                record(
-                    "monte_carlo",
-                    format!("N={n}"),
-                    t,
-                    r.map(|r| (r.risk, r.runs, r.failed)),
-                    n,
-                );
+                let r = r.map(|r| Outcome {
+                    direct: true,
+                    ..surrogate(r.risk, r.runs, r.failed, r.samples)
+                });
+                record("monte_carlo", format!("N={n}"), t, r, n);
             }
         }
+        let mut last_pce: Option<PolynomialChaos> = None;
         if let Some(m) = &self.nipc {
             for &p in &m.orders {
                 let t = Instant::now();
@@ -519,15 +747,18 @@ impl Study {
                         seed: derive_seed(self.seed, "nipc"),
                     },
                 );
-                record(
-                    "nipc",
-                    format!("p={p}"),
-                    t,
-                    r.map(|r| (r.risk, r.runs, r.failed)),
-                    runs,
-                );
+                let r = r.map(|r| {
+                    let sobol = (0..qois.len()).map(|q| pce_indices(&r.pce, q)).collect();
+                    last_pce = Some(r.pce);
+                    Outcome {
+                        sobol: Some(sobol),
+                        ..surrogate(r.risk, r.runs, r.failed, r.samples)
+                    }
+                });
+                record("nipc", format!("p={p}"), t, r, runs);
             }
         }
+        let mut last_kriging = Vec::new();
         if let Some(m) = &self.kriging {
             for &n in &m.runs {
                 let t = Instant::now();
@@ -541,61 +772,119 @@ impl Study {
                         seed: derive_seed(self.seed, "kriging"),
                     },
                 );
-                record(
-                    "kriging",
-                    format!("N={n}"),
-                    t,
-                    r.map(|r| (r.risk, r.runs, r.failed)),
-                    n,
-                );
+                let r = r.map(|r| {
+                    last_kriging = r.predictors;
+                    surrogate(r.risk, r.runs, r.failed, r.samples)
+                });
+                record("kriging", format!("N={n}"), t, r, n);
             }
         }
-        if let Some(m) = &self.udr {
+        for (name, m) in [("udr", &self.udr), ("gudr", &self.gudr)] {
+            let Some(m) = m else { continue };
             for &n in &m.nodes {
                 let t = Instant::now();
-                let r = udr(
-                    &engine,
-                    &UdrSettings {
-                        nodes: n,
-                        percentile_samples: ps,
-                        seed: derive_seed(self.seed, "udr"),
-                    },
-                );
-                record(
-                    "udr",
-                    format!("n={n}"),
-                    t,
-                    r.map(|r| (r.risk, r.runs, 0)),
-                    d * (n - 1) + 1,
-                );
+                let settings = UdrSettings {
+                    nodes: n,
+                    percentile_samples: ps,
+                    seed: derive_seed(self.seed, "udr"),
+                };
+                let r = if name == "udr" {
+                    udr(&engine, &settings)
+                } else {
+                    gudr(&engine, &settings)
+                };
+                let r = r.map(|r| surrogate(r.risk, r.runs, 0, r.samples));
+                record(name, format!("n={n}"), t, r, d * n.saturating_sub(1) + 1);
             }
         }
-        if let Some(m) = &self.gudr {
-            for &n in &m.nodes {
-                let t = Instant::now();
-                let r = gudr(
+        let saltelli = match &self.sensitivity {
+            Some(c) => {
+                let r = crate::sensitivity::saltelli(
                     &engine,
-                    &UdrSettings {
-                        nodes: n,
-                        percentile_samples: ps,
-                        seed: derive_seed(self.seed, "udr"),
+                    &crate::sensitivity::SaltelliSettings {
+                        base_runs: c.saltelli_runs,
+                        bootstrap: c.bootstrap,
+                        confidence: gt.confidence,
+                        seed: derive_seed(self.seed, "saltelli"),
                     },
-                );
-                record(
-                    "gudr",
-                    format!("n={n}"),
-                    t,
-                    r.map(|r| (r.risk, r.runs, 0)),
-                    d * (n - 1) + 1,
-                );
+                )?;
+                for (q, name) in qois.iter().enumerate() {
+                    let ix = &r.qois[q].indices;
+                    log(format!(
+                        "Sobol' indices of {name} (Saltelli, {} runs): S = {:.4?}, ST = {:.4?}",
+                        r.runs, ix.first, ix.total
+                    ));
+                }
+                Some(r)
             }
+            None => None,
+        };
+        if let Some(pce) = &last_pce {
+            for (q, name) in qois.iter().enumerate() {
+                let ix = pce_indices(pce, q);
+                log(format!(
+                    "Sobol' indices of {name} (NIPC, last order): S = {:.4?}, ST = {:.4?}",
+                    ix.first, ix.total
+                ));
+            }
+        }
+        let mut importance = Vec::new();
+        for (k, (t, &q)) in self.thresholds.iter().zip(&threshold_qoi).enumerate() {
+            log(format!(
+                "P({} > {}) = {:.4e} [{:.4e}, {:.4e}] from the ground truth",
+                t.qoi,
+                t.value,
+                truth_exceedance[k].probability,
+                truth_exceedance[k].interval.map_or(f64::NAN, |i| i.0),
+                truth_exceedance[k].interval.map_or(f64::NAN, |i| i.1)
+            ));
+            if t.importance_runs == 0 {
+                continue;
+            }
+            // The design point is sought on the last NIPC expansion, else on kriging.
+            let on_pce = |u: &[f64]| -> f64 {
+                let pce = last_pce.as_ref().expect("checked");
+                let x = match model.copula() {
+                    Some(_) => u.to_vec(),
+                    None => crate::exceedance::physical_point(model, u),
+                };
+                pce.evaluate(&x)[q]
+            };
+            let on_kriging = |u: &[f64]| -> f64 {
+                last_kriging[q].predict(&crate::exceedance::physical_point(model, u))
+            };
+            let surrogate: &dyn Fn(&[f64]) -> f64 = if last_pce.is_some() {
+                &on_pce
+            } else if last_kriging.len() > q {
+                &on_kriging
+            } else {
+                log(format!(
+                    "importance sampling of {} > {} skipped: no NIPC or kriging surrogate",
+                    t.qoi, t.value
+                ));
+                continue;
+            };
+            let r = crate::exceedance::importance_sampling(
+                &engine,
+                surrogate,
+                q,
+                t.value,
+                t.importance_runs,
+                gt.confidence,
+                derive_seed(self.seed, &format!("importance-{k}")),
+            )?;
+            log(format!(
+                "P({} > {}) = {:.4e} (importance sampling, {} runs, β = {:.3}, c.o.v. {:.3})",
+                t.qoi, t.value, r.exceedance.probability, r.runs, r.beta, r.cov
+            ));
+            importance.push(r);
         }
         let counts = engine.counts();
         log(format!(
             "done: {} runs executed now, {} resumed from file, {} failed",
             counts.executed, counts.resumed, counts.failed
         ));
-        Ok(StudyResults {
+        let mut results = StudyResults {
             title: self.title.clone(),
             inputs,
             qois,
@@ -610,14 +899,17 @@ impl Study {
             counts,
             wall_seconds: t0.elapsed().as_secs_f64(),
             reproduction: None,
-        })
-        .map(|mut r| {
-            r.reproduction = self
-                .reproduction
-                .as_ref()
-                .map(|spec| crate::reproduction::evaluate(&r, spec));
-            r
-        })
+            thresholds: self.thresholds.clone(),
+            truth_exceedance,
+            importance,
+            saltelli,
+            correlation: self.correlation.clone(),
+        };
+        results.reproduction = self
+            .reproduction
+            .as_ref()
+            .map(|spec| crate::reproduction::evaluate(&results, spec));
+        Ok(results)
     }
 }
 

@@ -12,7 +12,7 @@
 //! N runs) is ± t_(R−1) s_R / √R, with s_R the spread of the R estimates and t_(R−1) the
 //! Student quantile at the confidence level.
 
-use crate::design::{derive_seed, sample, DesignKind};
+use crate::design::{derive_seed, sample_model, DesignKind};
 use crate::engine::Engine;
 use crate::error::UqError;
 use crate::mc::{intervals, Interval, RiskIntervals};
@@ -193,7 +193,6 @@ fn replicate_interval(centre: f64, reps: &[f64], confidence: f64) -> Interval {
 /// results (kriging and exact values are added by the study).
 pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<TruthResults, UqError> {
     gt.validate()?;
-    let inputs = engine.model().inputs().to_vec();
     let nq = engine.model().qoi_names().len();
     let r = gt.replicates;
     let n = gt.sobol_runs / r;
@@ -207,7 +206,12 @@ pub fn sobol_truth(engine: &Engine, gt: &GroundTruth, seed: u64) -> Result<Truth
     };
     let mut pts = Vec::with_capacity(gt.sobol_runs);
     for k in 0..r {
-        pts.extend(sample(&inputs, DesignKind::Sobol, n, seed_of(k))?);
+        pts.extend(sample_model(
+            engine.model(),
+            DesignKind::Sobol,
+            n,
+            seed_of(k),
+        )?);
     }
     let outcomes = engine.evaluate("truth", &pts, false)?;
     let failed = outcomes.iter().filter(|o| o.is_err()).count();

@@ -3,21 +3,19 @@
 //! the n-point Gauss rule of its input (cost d(n − 1) + 1 runs for odd n, whose middle
 //! node is the mean). Mean = Σᵢ mᵢ − (d − 1) y(μ), variance = Σᵢ Vᵢ with mᵢ, Vᵢ the
 //! Gauss-rule mean and variance of the i-th univariate function. The percentile comes
-//! from a tensor polynomial-chaos surrogate of ŷ built on the n^d grid of the univariate
-//! data (no new runs), sampled.
+//! from sampling the additive surrogate itself, ŷ(x) = Σᵢ ŷᵢ(xᵢ) − (d − 1) y(μ) with ŷᵢ
+//! the Lagrange interpolant (degree n − 1 in the standard variable ξᵢ) through the n runs
+//! of line i: no grid, so any number of inputs works. UDR assumes independent inputs and
+//! refuses a correlated model.
 
 use crate::design::{map_to_inputs, unit_design, DesignKind};
 use crate::dist::Distribution;
 use crate::engine::Engine;
 use crate::error::UqError;
-use crate::poly::{tensor_indices, PolynomialChaos};
-use crate::quadrature::gauss_rule_for;
+use crate::quadrature::gauss_rule;
 use crate::stats::{percentile, RiskMeasures};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// Largest tensor grid the percentile surrogate accepts.
-pub const MAX_TENSOR_POINTS: usize = 200_000;
 
 /// Settings of a UDR or GUDR estimate.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -37,6 +35,10 @@ pub struct UdrResult {
     pub risk: Vec<RiskMeasures>,
     /// Distinct model runs used.
     pub runs: usize,
+    /// The surrogate's values at the percentile sample `[qoi][point]` (for exceedance
+    /// probabilities; not serialised).
+    #[serde(skip)]
+    pub samples: Vec<Vec<f64>>,
 }
 
 /// Model data along the univariate lines through the mean.
@@ -47,6 +49,8 @@ pub struct UnivariateData {
     pub center: Vec<f64>,
     /// Gauss nodes `[input][k]` in input units.
     pub nodes: Vec<Vec<f64>>,
+    /// The same nodes in each input's standard variable ξ.
+    pub standard_nodes: Vec<Vec<f64>>,
     /// Gauss weights `[input][k]` (sum 1).
     pub weights: Vec<Vec<f64>>,
     /// y(μ) per QoI.
@@ -75,15 +79,22 @@ pub fn univariate_runs(
             "must be ≥ 1",
         ));
     }
+    if engine.model().copula().is_some() {
+        return Err(UqError::Correlated {
+            method: method.into(),
+        });
+    }
     let inputs = engine.model().inputs();
     let d = inputs.len();
     let distributions: Vec<Distribution> = inputs.iter().map(|i| i.distribution.clone()).collect();
     let center: Vec<f64> = distributions.iter().map(|d| d.mean()).collect();
     let mut nodes = Vec::new();
+    let mut standard_nodes = Vec::new();
     let mut weights = Vec::new();
     for dist in &distributions {
-        let (x, w) = gauss_rule_for(dist, n)?;
-        nodes.push(x);
+        let (xi, w) = gauss_rule(dist.family(), n)?;
+        nodes.push(xi.iter().map(|&v| dist.from_standard(v)).collect());
+        standard_nodes.push(xi);
         weights.push(w);
     }
     let mut pts = vec![center.clone()];
@@ -142,6 +153,7 @@ pub fn univariate_runs(
         distributions,
         center,
         nodes,
+        standard_nodes,
         weights,
         y_center,
         y,
@@ -151,76 +163,69 @@ pub fn univariate_runs(
     })
 }
 
-/// Projects grid values onto the tensor orthonormal basis of degree ≤ n − 1 per input by
-/// tensor Gauss quadrature: c_α = Σ_k W_k y_k Ψ_α(x_k) (exact for the UDR and GUDR
-/// functions, whose univariate parts have degree ≤ n − 1 through n nodes).
-pub fn tensor_surrogate(
-    data: &UnivariateData,
-    grid_values: &(dyn Fn(&[usize]) -> Vec<f64> + Sync),
-    nq: usize,
-) -> Result<PolynomialChaos, UqError> {
-    let d = data.center.len();
-    let n = data.nodes[0].len();
-    let total = n
-        .checked_pow(d as u32)
-        .filter(|&t| t <= MAX_TENSOR_POINTS)
-        .ok_or_else(|| {
-            UqError::setting(
-                "nodes",
-                n,
-                &format!("tensor grid n^d with d = {d} exceeds {MAX_TENSOR_POINTS} points"),
-            )
-        })?;
-    let indices = tensor_indices(d, n - 1);
-    let grid: Vec<Vec<usize>> = (0..total)
-        .map(|mut t| {
-            (0..d)
-                .map(|_| {
-                    let k = t % n;
-                    t /= n;
-                    k
-                })
-                .collect::<Vec<usize>>()
-                .into_iter()
-                .rev()
-                .collect()
-        })
-        .collect();
-    let contributions: Vec<Vec<Vec<f64>>> = grid
-        .par_iter()
-        .map(|k| {
-            let x: Vec<f64> = (0..d).map(|i| data.nodes[i][k[i]]).collect();
-            let w: f64 = (0..d).map(|i| data.weights[i][k[i]]).product();
-            let psi = PolynomialChaos::basis(&data.distributions, &indices, &x);
-            let y = grid_values(k);
-            (0..nq)
-                .map(|q| psi.iter().map(|p| w * y[q] * p).collect())
-                .collect()
-        })
-        .collect();
-    let mut coefficients = vec![vec![0.0; indices.len()]; nq];
-    for c in &contributions {
-        for q in 0..nq {
-            for (a, v) in coefficients[q].iter_mut().zip(&c[q]) {
-                *a += v;
-            }
-        }
+/// Barycentric Lagrange basis L_k(ξ) through the nodes `xi` (Berrut & Trefethen 2004,
+/// SIAM Rev. 46, eq. 4.2): exact at the nodes, degree n − 1 between them.
+pub fn lagrange_basis(xi: &[f64], at: f64) -> Vec<f64> {
+    let n = xi.len();
+    if let Some(k) = xi.iter().position(|&v| v == at) {
+        let mut l = vec![0.0; n];
+        l[k] = 1.0;
+        return l;
     }
-    Ok(PolynomialChaos {
-        distributions: data.distributions.clone(),
-        indices,
-        coefficients,
-    })
+    let w: Vec<f64> = (0..n)
+        .map(|k| {
+            1.0 / (0..n)
+                .filter(|&j| j != k)
+                .map(|j| xi[k] - xi[j])
+                .product::<f64>()
+        })
+        .collect();
+    let terms: Vec<f64> = (0..n).map(|k| w[k] / (at - xi[k])).collect();
+    let total: f64 = terms.iter().sum();
+    terms.iter().map(|t| t / total).collect()
 }
 
-/// 95th percentiles of a surrogate from `samples` scrambled-Sobol points.
-pub fn surrogate_p95(
-    pce: &PolynomialChaos,
+impl UnivariateData {
+    /// Lagrange weights of every input's nodes at the point x: `[input][k]`.
+    pub fn interpolation_weights(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        self.distributions
+            .iter()
+            .zip(x)
+            .zip(&self.standard_nodes)
+            .map(|((d, &v), xi)| lagrange_basis(xi, d.to_standard(v)))
+            .collect()
+    }
+
+    /// The UDR surrogate ŷ(x) = Σᵢ ŷᵢ(xᵢ) − (d − 1) y(μ) for every QoI, given the
+    /// interpolation weights of x ([`UnivariateData::interpolation_weights`]).
+    pub fn additive_value(&self, weights: &[Vec<f64>]) -> Vec<f64> {
+        let d = self.center.len();
+        (0..self.y_center.len())
+            .map(|q| {
+                (0..d)
+                    .map(|i| {
+                        weights[i]
+                            .iter()
+                            .zip(&self.y[i])
+                            .map(|(l, y)| l * y[q])
+                            .sum::<f64>()
+                    })
+                    .sum::<f64>()
+                    - (d as f64 - 1.0) * self.y_center[q]
+            })
+            .collect()
+    }
+}
+
+/// Values `[qoi][point]` of a surrogate at `samples` scrambled-Sobol points of the
+/// independent inputs `distributions`.
+pub fn sample_surrogate(
+    distributions: &[Distribution],
+    surrogate: &(dyn Fn(&[f64]) -> Vec<f64> + Sync),
     samples: usize,
     seed: u64,
-) -> Result<Vec<f64>, UqError> {
-    let inputs: Vec<crate::dist::Input> = pce
-        .distributions
+) -> Result<Vec<Vec<f64>>, UqError> {
+    let inputs: Vec<crate::dist::Input> = distributions
         .iter()
         .enumerate()
         .map(|(i, d)| crate::dist::Input {
@@ -233,20 +238,11 @@ pub fn surrogate_p95(
         &unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?,
         &inputs,
     );
-    let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| pce.evaluate(x)).collect();
-    Ok((0..pce.coefficients.len())
-        .map(|q| percentile(&vals.iter().map(|r| r[q]).collect::<Vec<_>>(), 95.0))
+    let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| surrogate(x)).collect();
+    let nq = vals.first().map(|v| v.len()).unwrap_or(0);
+    Ok((0..nq)
+        .map(|q| vals.iter().map(|r| r[q]).collect())
         .collect())
-}
-
-/// UDR value on the tensor grid node k: Σᵢ y_i[kᵢ] − (d − 1) y(μ).
-pub fn udr_grid_value(data: &UnivariateData, k: &[usize]) -> Vec<f64> {
-    let d = data.center.len();
-    (0..data.y_center.len())
-        .map(|q| {
-            (0..d).map(|i| data.y[i][k[i]][q]).sum::<f64>() - (d as f64 - 1.0) * data.y_center[q]
-        })
-        .collect()
 }
 
 /// One UDR estimate.
@@ -254,8 +250,12 @@ pub fn udr(engine: &Engine, s: &UdrSettings) -> Result<UdrResult, UqError> {
     let data = univariate_runs(engine, s.nodes, false, "UDR")?;
     let d = data.center.len();
     let nq = data.y_center.len();
-    let pce = tensor_surrogate(&data, &|k| udr_grid_value(&data, k), nq)?;
-    let p95 = surrogate_p95(&pce, s.percentile_samples, s.seed)?;
+    let samples = sample_surrogate(
+        &data.distributions,
+        &|x| data.additive_value(&data.interpolation_weights(x)),
+        s.percentile_samples,
+        s.seed,
+    )?;
     let risk = (0..nq)
         .map(|q| {
             let mut mean = -(d as f64 - 1.0) * data.y_center[q];
@@ -273,12 +273,13 @@ pub fn udr(engine: &Engine, s: &UdrSettings) -> Result<UdrResult, UqError> {
             RiskMeasures {
                 mean,
                 std: var.sqrt(),
-                p95: p95[q],
+                p95: percentile(&samples[q], 95.0),
             }
         })
         .collect();
     Ok(UdrResult {
         risk,
         runs: data.runs,
+        samples,
     })
 }

@@ -20,8 +20,8 @@ mod normal;
 
 use crate::error::UqError;
 use bounded::{Beta, Triangular};
-pub use normal::{standard_normal_cdf, standard_normal_inv_cdf};
 use normal::Truncated;
+pub use normal::{standard_normal_cdf, standard_normal_inv_cdf};
 use serde::{Deserialize, Serialize};
 
 /// A univariate distribution, in the units of its input.
@@ -136,7 +136,14 @@ impl Family {
     pub fn recurrence(&self, n: usize) -> (f64, f64) {
         let k = n as f64;
         match *self {
-            Family::Legendre => (0.0, if n == 0 { 1.0 } else { k * k / (4.0 * k * k - 1.0) }),
+            Family::Legendre => (
+                0.0,
+                if n == 0 {
+                    1.0
+                } else {
+                    k * k / (4.0 * k * k - 1.0)
+                },
+            ),
             Family::Hermite => (0.0, if n == 0 { 1.0 } else { k }),
             Family::Jacobi { alpha, beta } => {
                 let (a, b) = (beta - 1.0, alpha - 1.0);
@@ -150,8 +157,7 @@ impl Family {
                     0 => 1.0,
                     1 => 4.0 * (1.0 + a) * (1.0 + b) / ((2.0 + a + b).powi(2) * (3.0 + a + b)),
                     _ => {
-                        4.0 * k * (k + a) * (k + b) * (k + a + b)
-                            / (s * s * (s + 1.0) * (s - 1.0))
+                        4.0 * k * (k + a) * (k + b) * (k + a + b) / (s * s * (s + 1.0) * (s - 1.0))
                     }
                 };
                 (an, bn)
@@ -180,7 +186,9 @@ fn ordered(kind: &str, lower: f64, upper: f64) -> Result<(), String> {
     if lower < upper {
         Ok(())
     } else {
-        Err(format!("{kind} needs lower < upper, got [{lower}, {upper}]"))
+        Err(format!(
+            "{kind} needs lower < upper, got [{lower}, {upper}]"
+        ))
     }
 }
 

@@ -65,7 +65,6 @@ pub fn standard_normal_inv_cdf(p: f64) -> f64 {
     x - u / (1.0 + 0.5 * x * u)
 }
 
-
 /// Truncated normal: N(μ, σ²) restricted to [a, b] (a or b may be infinite). With
 /// α = (a − μ)/σ, β = (b − μ)/σ and Z = Φ(β) − Φ(α): density φ(z)/(σ Z), CDF
 /// (Φ(z) − Φ(α))/Z, mean μ + σ (φ(α) − φ(β))/Z, variance
@@ -141,9 +140,7 @@ impl Truncated {
         let z = self.mass();
         let d = (phi(self.alpha) - phi(self.beta)) / z;
         let mean = self.mean + self.std * d;
-        let var = self.std
-            * self.std
-            * (1.0 + (z_phi(self.alpha) - z_phi(self.beta)) / z - d * d);
+        let var = self.std * self.std * (1.0 + (z_phi(self.alpha) - z_phi(self.beta)) / z - d * d);
         (mean, var.max(0.0).sqrt())
     }
 }

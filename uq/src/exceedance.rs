@@ -1,0 +1,213 @@
+//! Exceedance probabilities P(QoI > value) of the thresholds a study sets.
+//!
+//! * From direct runs (Monte Carlo, the ground truth): the fraction above the value, with
+//!   the Wilson score interval (Wilson 1927; Brown, Cai & DasGupta 2001, Stat. Sci. 16,
+//!   eq. 4).
+//! * From a surrogate: the fraction of its sampled values above the value.
+//! * For small probabilities, importance sampling around the design point (Melchers 1989,
+//!   Struct. Saf. 6, 3–10): in the independent standard normals u of the inputs
+//!   (x = F⁻¹(Φ(u)), or the Nataf transformation), the design point u* = argmin ‖u‖
+//!   subject to ŷ(x(u)) = value is found on a surrogate ŷ by the HL-RF iteration (Rackwitz &
+//!   Fiessler 1978) with central-difference gradients; then M model runs at
+//!   u_k ~ N(u*, I) give P ≈ (1/M) Σ 1[y(x(u_k)) > value] φ(u_k)/φ(u_k − u*), with weight
+//!   φ(u)/φ(u − u*) = exp(−u·u* + ‖u*‖²/2) and the interval P ± z s/√M from the sample
+//!   standard deviation s of the M terms.
+
+use crate::dist::{standard_normal_cdf, standard_normal_inv_cdf};
+use crate::engine::Engine;
+use crate::error::UqError;
+use crate::mc::Interval;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// A threshold of a study (`[[thresholds]]`): the probability that `qoi` exceeds `value`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Threshold {
+    /// The QoI's name.
+    pub qoi: String,
+    /// The value, in the QoI's unit.
+    pub value: f64,
+    /// Model runs of the importance-sampling estimate around the design point of the last
+    /// NIPC expansion (0 = none).
+    #[serde(default)]
+    pub importance_runs: usize,
+}
+
+/// An exceedance probability, with its interval when the estimate has one.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Exceedance {
+    /// P(QoI > value).
+    pub probability: f64,
+    /// Interval at the study's confidence (direct runs, importance sampling).
+    pub interval: Option<Interval>,
+}
+
+/// The fraction of `values` above `value`.
+pub fn fraction_above(values: &[f64], value: f64) -> f64 {
+    values.iter().filter(|&&v| v > value).count() as f64 / values.len() as f64
+}
+
+/// Wilson score interval of a binomial proportion k/n at `confidence`.
+pub fn wilson_interval(k: usize, n: usize, confidence: f64) -> Interval {
+    let z = standard_normal_inv_cdf(0.5 + confidence / 2.0);
+    let (nf, p) = (n as f64, k as f64 / n as f64);
+    let centre = (p + z * z / (2.0 * nf)) / (1.0 + z * z / nf);
+    let half = z / (1.0 + z * z / nf) * (p * (1.0 - p) / nf + z * z / (4.0 * nf * nf)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// The exceedance of `value` by direct-run values, with the Wilson interval.
+pub fn from_runs(values: &[f64], value: f64, confidence: f64) -> Exceedance {
+    let k = values.iter().filter(|&&v| v > value).count();
+    Exceedance {
+        probability: k as f64 / values.len() as f64,
+        interval: Some(wilson_interval(k, values.len(), confidence)),
+    }
+}
+
+fn physical(engine: &Engine, u: &[f64]) -> Vec<f64> {
+    physical_point(engine.model(), u)
+}
+
+/// The physical point of the independent standard normals u for a model: x_i = F_i⁻¹(Φ(u_i)),
+/// or its Nataf transformation.
+pub fn physical_point(model: &dyn crate::model::Model, u: &[f64]) -> Vec<f64> {
+    match model.copula() {
+        Some(c) => c.from_standard_normal(u),
+        None => model
+            .inputs()
+            .iter()
+            .zip(u)
+            .map(|(i, &v)| i.distribution.inv_cdf(standard_normal_cdf(v)))
+            .collect(),
+    }
+}
+
+/// The design point u* of {ŷ(u) ≥ value} by HL-RF on g(u) = value − ŷ(u), with the
+/// surrogate ŷ given as a function of the standard normals u of `d` inputs.
+pub fn design_point(d: usize, surrogate: &dyn Fn(&[f64]) -> f64, value: f64) -> Vec<f64> {
+    let g = |u: &[f64]| value - surrogate(u);
+    let mut u = vec![0.0; d];
+    let h = 1e-5;
+    for _ in 0..100 {
+        let gu = g(&u);
+        let grad: Vec<f64> = (0..d)
+            .map(|i| {
+                let (mut p, mut m) = (u.clone(), u.clone());
+                p[i] += h;
+                m[i] -= h;
+                (g(&p) - g(&m)) / (2.0 * h)
+            })
+            .collect();
+        let norm2: f64 = grad.iter().map(|v| v * v).sum();
+        if !(norm2 > 0.0 && norm2.is_finite()) {
+            break;
+        }
+        let dot: f64 = grad.iter().zip(&u).map(|(a, b)| a * b).sum();
+        let next: Vec<f64> = grad.iter().map(|a| (dot - gu) / norm2 * a).collect();
+        let step: f64 = next
+            .iter()
+            .zip(&u)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        u = next;
+        if step < 1e-8 * (1.0 + u.iter().map(|v| v * v).sum::<f64>().sqrt()) {
+            break;
+        }
+    }
+    u
+}
+
+/// The importance-sampling estimate of one threshold.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ImportanceResult {
+    /// The QoI's name.
+    pub qoi: String,
+    /// The threshold value.
+    pub value: f64,
+    /// The design point u* in standard normal space.
+    pub design_point: Vec<f64>,
+    /// Its reliability index β = ‖u*‖ (P ≈ Φ(−β) to first order).
+    pub beta: f64,
+    /// The estimate and its interval.
+    pub exceedance: Exceedance,
+    /// The estimate's coefficient of variation s/(√M P).
+    pub cov: f64,
+    /// Model runs requested.
+    pub runs: usize,
+    /// Failed runs (counted as not exceeding).
+    pub failed: usize,
+}
+
+/// Importance sampling of P(QoI `q` > `value`) with `runs` model runs around the design
+/// point of `surrogate`, a function of the standard normals u (module docs).
+pub fn importance_sampling(
+    engine: &Engine,
+    surrogate: &dyn Fn(&[f64]) -> f64,
+    q: usize,
+    value: f64,
+    runs: usize,
+    confidence: f64,
+    seed: u64,
+) -> Result<ImportanceResult, UqError> {
+    if runs < 2 {
+        return Err(UqError::setting(
+            "thresholds.importance_runs",
+            runs,
+            "needs at least 2",
+        ));
+    }
+    let centre = design_point(engine.model().inputs().len(), surrogate, value);
+    let beta = centre.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let us: Vec<Vec<f64>> = (0..runs)
+        .map(|_| {
+            centre
+                .iter()
+                .map(|c| {
+                    let v: f64 = rng.random();
+                    c + standard_normal_inv_cdf(v.max(f64::MIN_POSITIVE))
+                })
+                .collect::<Vec<f64>>()
+        })
+        .collect();
+    let pts: Vec<Vec<f64>> = us.iter().map(|u| physical(engine, u)).collect();
+    let name = &engine.model().qoi_names()[q];
+    let out = engine.evaluate(&format!("IS {name} > {value}"), &pts, false)?;
+    let half_norm2 = 0.5 * beta * beta;
+    let mut failed = 0;
+    let terms: Vec<f64> = us
+        .iter()
+        .zip(&out)
+        .map(|(u, o)| match o {
+            Ok(e) if e.values[q] > value => {
+                let dot: f64 = u.iter().zip(&centre).map(|(a, b)| a * b).sum();
+                (-dot + half_norm2).exp()
+            }
+            Ok(_) => 0.0,
+            Err(_) => {
+                failed += 1;
+                0.0
+            }
+        })
+        .collect();
+    let p = crate::stats::mean(&terms);
+    let se = crate::stats::std_dev(&terms) / (runs as f64).sqrt();
+    let z = standard_normal_inv_cdf(0.5 + confidence / 2.0);
+    Ok(ImportanceResult {
+        qoi: name.clone(),
+        value,
+        design_point: centre,
+        beta,
+        exceedance: Exceedance {
+            probability: p,
+            interval: Some(((p - z * se).max(0.0), p + z * se)),
+        },
+        cov: se / p,
+        runs,
+        failed,
+    })
+}
