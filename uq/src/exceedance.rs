@@ -8,7 +8,7 @@
 //!   Struct. Saf. 6, 3–10): in the independent standard normals u of the inputs
 //!   (x = F⁻¹(Φ(u)), or the Nataf transformation), the design point u* = argmin ‖u‖
 //!   subject to ŷ(x(u)) = value is found on a surrogate ŷ by the HL-RF iteration (Rackwitz &
-//!   Fiessler 1978) with central-difference gradients; then M model runs at
+//!   Fiessler 1978) with a merit-function step ([`design_point`]); then M model runs at
 //!   u_k ~ N(u*, I) give P ≈ (1/M) Σ 1[y(x(u_k)) > value] φ(u_k)/φ(u_k − u*), with weight
 //!   φ(u)/φ(u − u*) = exp(−u·u* + ‖u*‖²/2) and the interval P ± z s/√M from the sample
 //!   standard deviation s of the M terms.
@@ -85,13 +85,17 @@ pub fn physical_point(model: &dyn crate::model::Model, u: &[f64]) -> Vec<f64> {
     }
 }
 
-/// The design point u* of {ŷ(u) ≥ value} by HL-RF on g(u) = value − ŷ(u), with the
-/// surrogate ŷ given as a function of the standard normals u of `d` inputs.
+/// The design point u* of {ŷ(u) ≥ value} by the improved HL-RF iteration (Zhang &
+/// Der Kiureghian 1995, Proc. IFIP WG 7.5: the HL-RF direction with a step halved until
+/// the merit ½‖u‖² + c |g(u)|, c = 2 ‖u‖/‖∇g‖ + 10, decreases) on g(u) = value − ŷ(u), with
+/// the surrogate ŷ given as a function of the standard normals u of `d` inputs and
+/// central-difference gradients.
 pub fn design_point(d: usize, surrogate: &dyn Fn(&[f64]) -> f64, value: f64) -> Vec<f64> {
     let g = |u: &[f64]| value - surrogate(u);
+    let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
     let mut u = vec![0.0; d];
     let h = 1e-5;
-    for _ in 0..100 {
+    for _ in 0..200 {
         let gu = g(&u);
         let grad: Vec<f64> = (0..d)
             .map(|i| {
@@ -101,20 +105,31 @@ pub fn design_point(d: usize, surrogate: &dyn Fn(&[f64]) -> f64, value: f64) -> 
                 (g(&p) - g(&m)) / (2.0 * h)
             })
             .collect();
-        let norm2: f64 = grad.iter().map(|v| v * v).sum();
-        if !(norm2 > 0.0 && norm2.is_finite()) {
+        let gnorm = norm(&grad);
+        if !(gnorm > 0.0 && gnorm.is_finite()) {
             break;
         }
         let dot: f64 = grad.iter().zip(&u).map(|(a, b)| a * b).sum();
-        let next: Vec<f64> = grad.iter().map(|a| (dot - gu) / norm2 * a).collect();
-        let step: f64 = next
+        let target: Vec<f64> = grad
             .iter()
-            .zip(&u)
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
+            .map(|a| (dot - gu) / (gnorm * gnorm) * a)
+            .collect();
+        let dir: Vec<f64> = target.iter().zip(&u).map(|(t, v)| t - v).collect();
+        let c = 2.0 * norm(&u) / gnorm + 10.0;
+        let merit = |v: &[f64]| 0.5 * norm(v).powi(2) + c * g(v).abs();
+        let m0 = merit(&u);
+        let mut lambda = 1.0;
+        let mut next: Vec<f64> = target.clone();
+        for _ in 0..30 {
+            next = u.iter().zip(&dir).map(|(v, s)| v + lambda * s).collect();
+            if merit(&next) < m0 {
+                break;
+            }
+            lambda *= 0.5;
+        }
+        let step = lambda * norm(&dir);
         u = next;
-        if step < 1e-8 * (1.0 + u.iter().map(|v| v * v).sum::<f64>().sqrt()) {
+        if step < 1e-9 * (1.0 + norm(&u)) {
             break;
         }
     }

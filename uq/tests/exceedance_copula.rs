@@ -1,0 +1,229 @@
+//! Exceedance probabilities and correlated inputs.
+//!
+//! * P(U₁ + U₂ + U₃ > t) = (3 − t)³/6 for t ≥ 2 (the upper tail of the Irwin–Hall
+//!   density): the importance-sampling estimate around the design point of a fitted
+//!   expansion against it at 1e-2, 1e-3 and 1e-4; the study's threshold table against it.
+//! * Nataf: sampled Pearson correlations of non-normal marginals against the target.
+
+use uq::analytic::AnalyticModel;
+use uq::copula::{CorrelatedModel, Nataf};
+use uq::design::{sample_model, DesignKind};
+use uq::dist::{Distribution, Input};
+use uq::engine::Engine;
+use uq::exceedance::{importance_sampling, physical_point};
+use uq::nipc::{nipc, NipcSettings};
+use uq::study::Study;
+
+/// Exact P(sum of three U(0, 1) > t), t ≥ 2.
+fn tail(t: f64) -> f64 {
+    (3.0 - t).powi(3) / 6.0
+}
+
+#[test]
+fn importance_sampling_recovers_small_exact_probabilities() {
+    let model = AnalyticModel::from_spec("sum").unwrap();
+    let engine = Engine::in_memory(&model, 2).unwrap();
+    let fit = nipc(
+        &engine,
+        &NipcSettings {
+            order: 2,
+            runs: None,
+            design: DesignKind::Sobol,
+            percentile_samples: 1000,
+            seed: 1,
+        },
+    )
+    .unwrap();
+    let surrogate = |u: &[f64]| fit.pce.evaluate(&physical_point(&model, u))[0];
+    for p in [1e-2f64, 1e-3, 1e-4] {
+        let t = 3.0 - (6.0 * p).cbrt();
+        let r = importance_sampling(&engine, &surrogate, 0, t, 4000, 0.99, 7).unwrap();
+        let (lo, hi) = r.exceedance.interval.unwrap();
+        assert!((tail(t) - p).abs() < 1e-15);
+        assert!(lo <= p && p <= hi, "P = {p}: estimate {:?}", r.exceedance);
+        eprintln!(
+            "P = {p}: {:?}, c.o.v. {:.3}, β = {:.3}",
+            r.exceedance, r.cov, r.beta
+        );
+        // Plain Monte Carlo with the same runs has c.o.v. √((1 − P)/(M P)) (1.6 at 1e-4);
+        // around the design point it is at least four times smaller (ten at 1e-4).
+        let mc_cov = ((1.0 - p) / (4000.0 * p)).sqrt();
+        assert!(
+            r.cov < 0.25 * mc_cov,
+            "P = {p}: c.o.v. {} vs Monte Carlo {mc_cov}",
+            r.cov
+        );
+    }
+}
+
+#[test]
+fn study_reports_exceedance_of_every_method() {
+    let text = r#"
+seed = 3
+inputs = []
+qois = []
+percentile_samples = 100000
+[ground_truth]
+sobol_runs = 8192
+replicates = 8
+kriging_runs = 0
+reference = "exact"
+[monte_carlo]
+runs = [4096]
+[nipc]
+orders = [1]
+[kriging]
+runs = [30]
+[udr]
+nodes = [3]
+[gudr]
+nodes = [3]
+[[thresholds]]
+qoi = "sum"
+value = 2.5
+importance_runs = 2000
+"#;
+    let study = Study::from_toml(text).unwrap();
+    let model = AnalyticModel::from_spec("sum").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let r = study
+        .run(&model, dir.path(), 2, model.exact().map(|e| vec![e]))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let p = tail(2.5);
+    for m in &r.methods {
+        let e = m.exceedance[0];
+        match e.interval {
+            Some((lo, hi)) => assert!(lo <= p && p <= hi, "{}: {e:?} vs {p}", m.method),
+            // Surrogates exact for a sum, sampled at 1e5 Sobol' points.
+            None => assert!(
+                (e.probability - p).abs() < 1e-3,
+                "{}: {e:?} vs {p}",
+                m.method
+            ),
+        }
+    }
+    let (lo, hi) = r.truth_exceedance[0].interval.unwrap();
+    assert!(lo <= p && p <= hi, "{:?}", r.truth_exceedance);
+    let is = &r.importance[0].exceedance;
+    assert!(
+        is.interval.unwrap().0 <= p && p <= is.interval.unwrap().1,
+        "{is:?}"
+    );
+    uq::report::write_report(&r, dir.path()).unwrap();
+    let json = std::fs::read_to_string(dir.path().join("results.json")).unwrap();
+    assert!(json.contains("\"truth_exceedance\"") && json.contains("\"importance\""));
+}
+
+fn input(name: &str, distribution: Distribution) -> Input {
+    Input {
+        name: name.into(),
+        distribution,
+        unit: None,
+    }
+}
+
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+#[test]
+fn nataf_samples_have_the_target_physical_correlation() {
+    let inputs = vec![
+        input(
+            "a",
+            Distribution::Lognormal {
+                mu: 0.0,
+                sigma: 0.8,
+            },
+        ),
+        input(
+            "b",
+            Distribution::Beta {
+                alpha: 2.0,
+                beta: 5.0,
+                lower: 0.0,
+                upper: 1.0,
+            },
+        ),
+        input(
+            "c",
+            Distribution::Triangular {
+                lower: 0.0,
+                mode: 0.2,
+                upper: 1.0,
+            },
+        ),
+    ];
+    let target = vec![
+        vec![1.0, 0.6, -0.3],
+        vec![0.6, 1.0, 0.2],
+        vec![-0.3, 0.2, 1.0],
+    ];
+    let nataf = Nataf::new(&inputs, &target).unwrap();
+    // Non-normal marginals need a different normal-space correlation.
+    assert!(
+        (nataf.normal[0][1] - 0.6).abs() > 0.02,
+        "{:?}",
+        nataf.normal
+    );
+    let model = AnalyticModel::from_spec("sum").unwrap();
+    struct Relabel<'a>(&'a AnalyticModel, Vec<Input>);
+    impl uq::model::Model for Relabel<'_> {
+        fn inputs(&self) -> &[Input] {
+            &self.1
+        }
+        fn qoi_names(&self) -> &[String] {
+            self.0.qoi_names()
+        }
+        fn provides_gradients(&self) -> bool {
+            false
+        }
+        fn evaluate(
+            &self,
+            x: &[f64],
+            g: bool,
+        ) -> Result<uq::model::Evaluation, uq::error::ModelError> {
+            self.0.evaluate(x, g)
+        }
+    }
+    let inner = Relabel(&model, inputs);
+    let correlated = CorrelatedModel::new(&inner, &target).unwrap();
+    let pts = sample_model(&correlated, DesignKind::Sobol, 1 << 16, 5).unwrap();
+    let col = |j: usize| pts.iter().map(|p| p[j]).collect::<Vec<f64>>();
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        let r = pearson(&col(i), &col(j));
+        assert!(
+            (r - target[i][j]).abs() < 0.01,
+            "({i}, {j}): {r} vs {}",
+            target[i][j]
+        );
+    }
+    // Marginals are kept: the beta input's sample mean is α/(α + β).
+    let m = col(1).iter().sum::<f64>() / pts.len() as f64;
+    assert!((m - 2.0 / 7.0).abs() < 1e-3, "{m}");
+}
+
+#[test]
+fn udr_and_gudr_refuse_correlated_inputs() {
+    let text = r#"
+seed = 1
+qois = ["s"]
+correlation = [[1.0, 0.5], [0.5, 1.0]]
+[[inputs]]
+name = "a"
+distribution = { kind = "uniform", lower = 0.0, upper = 1.0 }
+[[inputs]]
+name = "b"
+distribution = { kind = "uniform", lower = 0.0, upper = 1.0 }
+[udr]
+nodes = [3]
+"#;
+    let e = Study::from_toml(text).unwrap_err().to_string();
+    assert!(e.contains("UDR needs independent inputs"), "{e}");
+    assert!(Study::from_toml(&text.replace("[udr]\nnodes = [3]\n", "")).is_ok());
+}
