@@ -29,6 +29,7 @@ pub mod failfast;
 #[cfg(feature = "cosim")]
 pub mod fmu_model;
 pub mod gudr;
+pub mod interop;
 pub mod isolate;
 pub mod kriging;
 pub mod mc;
@@ -41,6 +42,7 @@ pub mod plots;
 pub mod poly;
 pub mod quadrature;
 pub mod report;
+pub mod report_tables;
 pub mod reproduction;
 pub mod sensitivity;
 pub mod sobol;

@@ -138,8 +138,11 @@ enum Cmd {
     /// {"kind": "normal", "mean": m, "std": s}, ...], "order": p, "x": [[..], ..],
     /// "y": [[..], ..] ([run][qoi]) or [..], "predict": [[..], ..] (optional)}.
     /// Output JSON: {"indices", "coefficients" ([qoi][term]), "mean", "variance",
-    /// "predictions" ([point][qoi]), "fit_seconds"}. Basis: orthonormal Legendre/Hermite,
-    /// terms in chaospy's graded order.
+    /// "predictions" ([point][qoi]), "sobol" ([qoi] {"first", "total"}), "fit_seconds",
+    /// "sobol_seconds"}. Distributions: any `kind` of a study file (uniform, normal,
+    /// lognormal, truncated_normal, beta, triangular). Basis: orthonormal (Legendre,
+    /// Hermite, Jacobi), terms graded by total degree; within a degree the order differs
+    /// from chaospy's, so match terms by their "indices".
     #[command(verbatim_doc_comment)]
     FitPce {
         /// Input JSON file ("-" = stdin).
@@ -148,6 +151,42 @@ enum Cmd {
         /// Output JSON file ("-" = stdout).
         #[arg(long, default_value = "-")]
         output: String,
+    },
+    /// Print a distribution's density and CDF at points, its quantiles and moments.
+    ///
+    /// Input JSON: {"distribution": {"kind": "beta", "alpha": 2, "beta": 5, "lower": 0,
+    /// "upper": 1} (any input distribution of a study file), "x": [..], "p": [..]}.
+    /// Output JSON: {"pdf", "cdf" (at x), "quantile" (at p), "mean", "std", "median"}.
+    #[command(verbatim_doc_comment)]
+    Distribution {
+        /// Input JSON file ("-" = stdin).
+        #[arg(long, default_value = "-")]
+        input: String,
+    },
+    /// Run the Saltelli scheme of Sobol' indices (matrices A, B and A_B^(i), N (d + 2)
+    /// runs) on a model and print, as JSON, the matrices, the model values, the
+    /// first-order and total indices (Jansen estimators) and their bootstrap intervals:
+    ///   gust-uq saltelli --model analytic:ishigami --n 1024
+    #[command(verbatim_doc_comment)]
+    Saltelli {
+        /// The model (any --model of `study`; command:, fmu: and cosim need --study).
+        #[arg(long)]
+        model: String,
+        /// Study file giving the inputs and QoIs of command:, fmu: and cosim models.
+        #[arg(long)]
+        study: Option<PathBuf>,
+        /// Base sample size N.
+        #[arg(long)]
+        n: usize,
+        /// Bootstrap resamples of the intervals.
+        #[arg(long, default_value_t = 500)]
+        bootstrap: usize,
+        /// Confidence level of the intervals.
+        #[arg(long, default_value_t = 0.95)]
+        confidence: f64,
+        /// Seed of the design and the bootstrap.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
     },
     /// Fit a kriging predictor (SMT KRG conventions) to samples.
     ///
@@ -274,6 +313,11 @@ fn fit_pce(input: &str, output: &str) -> Result<(), UqError> {
     let secs = t.elapsed().as_secs_f64();
     let nq = pce.coefficients.len();
     let preds: Vec<Vec<f64>> = inp.predict.iter().map(|x| pce.evaluate(x)).collect();
+    let t = Instant::now();
+    let sobol: Vec<_> = (0..nq)
+        .map(|q| uq::sensitivity::pce_indices(&pce, q))
+        .collect();
+    let sobol_secs = t.elapsed().as_secs_f64();
     write_output(
         output,
         &json!({
@@ -281,6 +325,7 @@ fn fit_pce(input: &str, output: &str) -> Result<(), UqError> {
             "mean": (0..nq).map(|q| pce.mean(q)).collect::<Vec<_>>(),
             "variance": (0..nq).map(|q| pce.variance(q)).collect::<Vec<_>>(),
             "predictions": preds, "fit_seconds": secs,
+            "sobol": sobol, "sobol_seconds": sobol_secs,
         }),
     )
 }
@@ -440,6 +485,11 @@ fn run_study(
         );
     }
     uq::report::write_report(&results, out)?;
+    eprint!(
+        "{}{}",
+        uq::report_tables::sensitivity_section(&results),
+        uq::report_tables::exceedance_section(&results)
+    );
     eprintln!("report written to {}", out.join("report.md").display());
     Ok(())
 }
@@ -492,6 +542,27 @@ fn main() -> ExitCode {
         Cmd::FitPce { input, output } => fit_pce(&input, &output),
         Cmd::Design { kind, n, dim, seed } => design(&kind, n, dim, seed),
         Cmd::FitKriging { input, output } => fit_kriging(&input, &output),
+        Cmd::Distribution { input } => read_input(&input).and_then(|t| {
+            let req = serde_json::from_str(&t).map_err(|e| json_err("distribution input", e))?;
+            write_output("-", &uq::interop::distribution(&req)?)
+        }),
+        Cmd::Saltelli {
+            model,
+            study,
+            n,
+            bootstrap,
+            confidence,
+            seed,
+        } => load_study(&study).and_then(|s| {
+            let (m, _) = model_from_spec(&model, &s)?;
+            let settings = uq::sensitivity::SaltelliSettings {
+                base_runs: n,
+                bootstrap,
+                confidence,
+                seed,
+            };
+            write_output("-", &uq::interop::saltelli_json(m.as_ref(), &settings)?)
+        }),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,7 +2,8 @@
 //! (Gaussian kernel density estimate of the direct runs, Silverman's rule bandwidth;
 //! Silverman 1986, eq. 3.31) and, per QoI, the convergence figure: relative error of
 //! mean, std and 95th percentile against the number of model runs, log-log, one line
-//! per method.
+//! per method; and per QoI the bar chart of its Sobol' indices (first-order and total,
+//! from the NIPC expansion and the Saltelli scheme).
 
 use crate::error::UqError;
 use crate::stats::{percentile, std_dev};
@@ -205,8 +206,95 @@ fn draw_densities<DB: DrawingBackend>(
     root.present().map_err(|e| e.to_string())
 }
 
-/// Writes `densities.{png,svg}` and `convergence_<qoi>.{png,svg}` into `dir`; returns
-/// the files written.
+/// The index series of QoI `q`: (label, colour, one value per input).
+fn index_series(r: &StudyResults, q: usize) -> Vec<(String, RGBColor, Vec<f64>)> {
+    let mut out = Vec::new();
+    if let Some((m, ix)) = crate::report_tables::last_pce_indices(r) {
+        out.push((
+            format!("S, NIPC {}", m.budget),
+            RGBColor(158, 202, 225),
+            ix[q].first.clone(),
+        ));
+        out.push((
+            format!("ST, NIPC {}", m.budget),
+            RGBColor(31, 119, 180),
+            ix[q].total.clone(),
+        ));
+    }
+    if let Some(sal) = r.saltelli.as_ref().and_then(|s| s.qois.get(q)) {
+        out.push((
+            "S, Saltelli".into(),
+            RGBColor(253, 174, 107),
+            sal.indices.first.clone(),
+        ));
+        out.push((
+            "ST, Saltelli".into(),
+            RGBColor(230, 85, 13),
+            sal.indices.total.clone(),
+        ));
+    }
+    out
+}
+
+fn draw_indices<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &StudyResults,
+    q: usize,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let series = index_series(r, q);
+    let (d, k) = (r.inputs.len() as i32, series.len() as i32 + 1);
+    let names: Vec<String> = r.inputs.iter().map(|i| i.name.clone()).collect();
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!("Sobol' indices of {}", r.qois[q]),
+            ("sans-serif", 18),
+        )
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d((0..d * k).into_segmented(), 0.0..1.05)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels((d * k) as usize)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(c) if c % k == (k - 1) / 2 => {
+                names.get((c / k) as usize).cloned().unwrap_or_default()
+            }
+            _ => String::new(),
+        })
+        .y_desc("index")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (j, (label, color, values)) in series.into_iter().enumerate() {
+        let data: Vec<(i32, f64)> = (0..d)
+            .map(|i| (i * k + j as i32, values[i as usize].clamp(0.0, 1.05)))
+            .collect();
+        chart
+            .draw_series(
+                Histogram::vertical(&chart)
+                    .style(color.filled())
+                    .margin(1)
+                    .data(data),
+            )
+            .map_err(|e| e.to_string())?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Writes `densities.{png,svg}`, `convergence_<qoi>.{png,svg}` and, when the study has
+/// Sobol' indices, `sobol_<qoi>.{png,svg}` into `dir`; returns the files written.
 pub fn write_figures(r: &StudyResults, dir: &Path) -> Result<Vec<PathBuf>, UqError> {
     std::fs::create_dir_all(dir).map_err(|e| UqError::io("create figure folder", dir, e))?;
     let mut files = Vec::new();
@@ -230,6 +318,19 @@ pub fn write_figures(r: &StudyResults, dir: &Path) -> Result<Vec<PathBuf>, UqErr
                     .map_err(|e| plot_err(&path, e))?;
             } else {
                 draw_convergence(&SVGBackend::new(&path, size).into_drawing_area(), r, q)
+                    .map_err(|e| plot_err(&path, e))?;
+            }
+            files.push(path);
+            if index_series(r, q).is_empty() {
+                continue;
+            }
+            let path = dir.join(format!("sobol_{}.{ext}", r.qois[q]));
+            let size = (640, 420);
+            if ext == "png" {
+                draw_indices(&BitMapBackend::new(&path, size).into_drawing_area(), r, q)
+                    .map_err(|e| plot_err(&path, e))?;
+            } else {
+                draw_indices(&SVGBackend::new(&path, size).into_drawing_area(), r, q)
                     .map_err(|e| plot_err(&path, e))?;
             }
             files.push(path);

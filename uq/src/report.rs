@@ -1,7 +1,7 @@
 //! The study report: `report.md` (ground truth beside the literature values, every
 //! method's risk measures and relative errors at every budget, run counts and times, the
-//! study's wall time, and the reproduction of a published study when the study file asks
-//! for it), the figures, and `results.json` (everything, machine-readable).
+//! study's wall time, the reproduction of a published study when the study file asks
+//! for it, Sobol' indices and exceedance probabilities), the figures, and `results.json` (everything, machine-readable).
 //!
 //! A relative error below the truth's own relative half-width cannot be told from zero
 //! with that truth and is written "< truth".
@@ -184,6 +184,8 @@ pub fn render_markdown(r: &StudyResults, figures: &[PathBuf]) -> String {
             }
         }
     }
+    s.push_str(&crate::report_tables::sensitivity_section(r));
+    s.push_str(&crate::report_tables::exceedance_section(r));
     let _ = writeln!(s, "\n## Figures\n");
     for f in figures
         .iter()

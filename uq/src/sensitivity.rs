@@ -6,7 +6,7 @@
 //! * By Monte Carlo on the Saltelli scheme (Saltelli et al. 2010, Comput. Phys. Commun.
 //!   181, 259–270): two independent N × d matrices A and B and, for each input, A_B^(i) (A
 //!   with column i from B), N (d + 2) runs; S_i = (1/N) Σ f(B) [f(A_B^(i)) − f(A)] / V
-//!   (their table 2, b), ST_i = (1/2N) Σ [f(A) − f(A_B^(i))]² / V (Jansen 1999; their
+//!   (their table 2, b; values centred by their mean over all N (d + 2) runs), ST_i = (1/2N) Σ [f(A) − f(A_B^(i))]² / V (Jansen 1999; their
 //!   table 2, f), V the variance (ddof 0) of the 2N values f(A), f(B) — the estimators of
 //!   SALib's `sobol.analyze`. Intervals by the percentile bootstrap over the N rows
 //!   (Efron & Tibshirani 1993, ch. 13).
@@ -54,9 +54,14 @@ pub fn pce_indices(pce: &PolynomialChaos, q: usize) -> SobolIndices {
 }
 
 /// The Saltelli estimators on given model values: `fa`, `fb` (N each) and `fab[i]` (N
-/// values of A_B^(i) per input).
+/// values of A_B^(i) per input). The values are first centred by their mean over all
+/// N (d + 2) of them, as SALib's `sobol.analyze` does (the first-order estimator is not
+/// shift-invariant; centring removes the variance a large mean adds).
 pub fn saltelli_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> SobolIndices {
     let n = fa.len() as f64;
+    let count = fa.len() + fb.len() + fab.iter().map(Vec::len).sum::<usize>();
+    let centre =
+        (fa.iter().chain(fb).sum::<f64>() + fab.iter().flatten().sum::<f64>()) / count as f64;
     let all: Vec<f64> = fa.iter().chain(fb).copied().collect();
     let m = all.iter().sum::<f64>() / all.len() as f64;
     let var = all.iter().map(|v| (v - m).powi(2)).sum::<f64>() / all.len() as f64;
@@ -66,7 +71,7 @@ pub fn saltelli_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> SobolIndice
             f.iter()
                 .zip(fa)
                 .zip(fb)
-                .map(|((ab, a), b)| b * (ab - a))
+                .map(|((ab, a), b)| (b - centre) * (ab - a))
                 .sum::<f64>()
                 / n
                 / var

@@ -112,6 +112,18 @@ importance_runs = 2000
     uq::report::write_report(&r, dir.path()).unwrap();
     let json = std::fs::read_to_string(dir.path().join("results.json")).unwrap();
     assert!(json.contains("\"truth_exceedance\"") && json.contains("\"importance\""));
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(
+        md.contains("## Exceedance probabilities") && md.contains("P(sum > 2.5)"),
+        "{md}"
+    );
+    // A sum has no interaction: the expansion's first-order and total indices are 1/3.
+    assert!(
+        md.contains("## Sensitivity")
+            && md.contains("| sum | NIPC p=1 | ST | 0.3333 | 0.3333 | 0.3333 |"),
+        "{md}"
+    );
+    assert!(dir.path().join("figures/sobol_sum.png").exists());
 }
 
 fn input(name: &str, distribution: Distribution) -> Input {
