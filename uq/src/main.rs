@@ -210,7 +210,10 @@ const EXAMPLE_HEADER: &str = "\
 # (examples/lpc_gust/paper/study.toml); `gust-uq example-study --baseline` the same study on
 # the baseline case (examples/lpc_gust/study.toml).
 #   seed                 every design derives its seed from it (reproducible runs)
-#   inputs, qois         used by command: models (analytic models bring their own)
+#   inputs, qois         used by command: models (analytic models bring their own);
+#                        distribution kind = uniform | normal | lognormal (mu, sigma of ln x) |
+#                        truncated_normal | beta (alpha, beta, lower, upper) | triangular
+#   correlation          optional Pearson matrix of the inputs (Nataf copula; not with UDR/GUDR)
 #   gradients            whether the command model answers want_gradient (GUDR needs it)
 #   percentile_samples   points sampled on surrogates for the 95th percentile
 #   [ground_truth]       sobol_runs direct runs in `replicates` independent scramblings
@@ -218,6 +221,10 @@ const EXAMPLE_HEADER: &str = "\
 #                        `confidence`; kriging_runs (0 = skip); reference = sobol | kriging | exact
 #   [monte_carlo] runs   [nipc] orders (runs = oversampling * C(d+p, p))
 #   [kriging] runs       [udr] / [gudr] nodes (Gauss points per input; cost d(n-1)+1)
+#   [sensitivity]        Monte Carlo Sobol' indices: saltelli_runs N (N (d + 2) extra runs),
+#                        bootstrap resamples (NIPC's indices come free without it)
+#   [[thresholds]]       qoi, value: P(qoi > value) from every method; importance_runs M
+#                        (0 = none): importance sampling around a surrogate's design point
 #   [[paper_reference]]  published risk measures shown beside ours
 #   [reproduction]       tolerance of the runs-to-tolerance measure, the published tails
 #                        (left | right) and findings (kind = worst | fewer_runs | same_mean |

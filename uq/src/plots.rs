@@ -299,41 +299,34 @@ pub fn write_figures(r: &StudyResults, dir: &Path) -> Result<Vec<PathBuf>, UqErr
     std::fs::create_dir_all(dir).map_err(|e| UqError::io("create figure folder", dir, e))?;
     let mut files = Vec::new();
     let nq = r.qois.len();
+    // Draws one figure with `$draw(area, args..)` on the backend of `$ext`, into `$path`.
+    macro_rules! figure {
+        ($ext:expr, $path:expr, $size:expr, $draw:ident($($arg:expr),*)) => {{
+            let path = $path;
+            let drawn = if $ext == "png" {
+                $draw(&BitMapBackend::new(&path, $size).into_drawing_area(), $($arg),*)
+            } else {
+                $draw(&SVGBackend::new(&path, $size).into_drawing_area(), $($arg),*)
+            };
+            drawn.map_err(|e| plot_err(&path, e))?;
+            files.push(path);
+        }};
+    }
     for ext in ["png", "svg"] {
-        let path = dir.join(format!("densities.{ext}"));
         let size = (520 * nq.max(1) as u32, 420);
-        if ext == "png" {
-            draw_densities(&BitMapBackend::new(&path, size).into_drawing_area(), r)
-                .map_err(|e| plot_err(&path, e))?;
-        } else {
-            draw_densities(&SVGBackend::new(&path, size).into_drawing_area(), r)
-                .map_err(|e| plot_err(&path, e))?;
-        }
-        files.push(path);
+        figure!(
+            ext,
+            dir.join(format!("densities.{ext}")),
+            size,
+            draw_densities(r)
+        );
         for q in 0..nq {
             let path = dir.join(format!("convergence_{}.{ext}", r.qois[q]));
-            let size = (1500, 480);
-            if ext == "png" {
-                draw_convergence(&BitMapBackend::new(&path, size).into_drawing_area(), r, q)
-                    .map_err(|e| plot_err(&path, e))?;
-            } else {
-                draw_convergence(&SVGBackend::new(&path, size).into_drawing_area(), r, q)
-                    .map_err(|e| plot_err(&path, e))?;
+            figure!(ext, path, (1500, 480), draw_convergence(r, q));
+            if !index_series(r, q).is_empty() {
+                let path = dir.join(format!("sobol_{}.{ext}", r.qois[q]));
+                figure!(ext, path, (640, 420), draw_indices(r, q));
             }
-            files.push(path);
-            if index_series(r, q).is_empty() {
-                continue;
-            }
-            let path = dir.join(format!("sobol_{}.{ext}", r.qois[q]));
-            let size = (640, 420);
-            if ext == "png" {
-                draw_indices(&BitMapBackend::new(&path, size).into_drawing_area(), r, q)
-                    .map_err(|e| plot_err(&path, e))?;
-            } else {
-                draw_indices(&SVGBackend::new(&path, size).into_drawing_area(), r, q)
-                    .map_err(|e| plot_err(&path, e))?;
-            }
-            files.push(path);
         }
     }
     Ok(files)

@@ -122,12 +122,18 @@ pub fn exceedance_section(r: &StudyResults) -> String {
     if !r.importance.is_empty() {
         let _ = writeln!(s, "| importance sampling | | {} |", cells.join(" | "));
     }
-    let mut seen: Vec<&str> = Vec::new();
-    for m in r.methods.iter().rev() {
-        if m.error.is_some() || m.exceedance.is_empty() || seen.contains(&m.method.as_str()) {
+    // Each method once, at its largest successful budget, in the study's order.
+    let mut last: Vec<&MethodRun> = Vec::new();
+    for m in &r.methods {
+        if m.error.is_some() || m.exceedance.is_empty() {
             continue;
         }
-        seen.push(&m.method);
+        match last.iter_mut().find(|l| l.method == m.method) {
+            Some(l) => *l = m,
+            None => last.push(m),
+        }
+    }
+    for m in last {
         let cells: Vec<String> = m
             .exceedance
             .iter()

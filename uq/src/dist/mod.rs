@@ -275,6 +275,32 @@ impl Distribution {
         }
     }
 
+    fn beta_shape(&self) -> Option<Beta> {
+        match *self {
+            Distribution::Beta {
+                alpha,
+                beta,
+                lower,
+                upper,
+            } => Some(Beta {
+                alpha,
+                beta,
+                lower,
+                upper,
+            }),
+            _ => None,
+        }
+    }
+
+    fn triangular(&self) -> Option<Triangular> {
+        match *self {
+            Distribution::Triangular { lower, mode, upper } => {
+                Some(Triangular { lower, mode, upper })
+            }
+            _ => None,
+        }
+    }
+
     /// Mean and standard deviation.
     fn moments(&self) -> (f64, f64) {
         match *self {
@@ -290,20 +316,9 @@ impl Distribution {
             Distribution::TruncatedNormal { .. } => {
                 self.truncated().map(|t| t.moments()).unwrap_or_default()
             }
-            Distribution::Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            } => Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            }
-            .moments(),
-            Distribution::Triangular { lower, mode, upper } => {
-                Triangular { lower, mode, upper }.moments()
+            Distribution::Beta { .. } => self.beta_shape().map(|b| b.moments()).unwrap_or_default(),
+            Distribution::Triangular { .. } => {
+                self.triangular().map(|t| t.moments()).unwrap_or_default()
             }
         }
     }
@@ -347,20 +362,9 @@ impl Distribution {
             Distribution::TruncatedNormal { .. } => {
                 self.truncated().map(|t| t.pdf(x)).unwrap_or_default()
             }
-            Distribution::Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            } => Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            }
-            .pdf(x),
-            Distribution::Triangular { lower, mode, upper } => {
-                Triangular { lower, mode, upper }.pdf(x)
+            Distribution::Beta { .. } => self.beta_shape().map(|b| b.pdf(x)).unwrap_or_default(),
+            Distribution::Triangular { .. } => {
+                self.triangular().map(|t| t.pdf(x)).unwrap_or_default()
             }
         }
     }
@@ -382,20 +386,9 @@ impl Distribution {
             Distribution::TruncatedNormal { .. } => {
                 self.truncated().map(|t| t.cdf(x)).unwrap_or_default()
             }
-            Distribution::Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            } => Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            }
-            .cdf(x),
-            Distribution::Triangular { lower, mode, upper } => {
-                Triangular { lower, mode, upper }.cdf(x)
+            Distribution::Beta { .. } => self.beta_shape().map(|b| b.cdf(x)).unwrap_or_default(),
+            Distribution::Triangular { .. } => {
+                self.triangular().map(|t| t.cdf(x)).unwrap_or_default()
             }
         }
     }
@@ -421,20 +414,11 @@ impl Distribution {
                     t.inv_cdf(u.clamp(eps, 1.0 - eps))
                 }
             }
-            Distribution::Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
-            } => Beta {
-                alpha,
-                beta,
-                lower,
-                upper,
+            Distribution::Beta { .. } => {
+                self.beta_shape().map(|b| b.inv_cdf(u)).unwrap_or_default()
             }
-            .inv_cdf(u),
-            Distribution::Triangular { lower, mode, upper } => {
-                Triangular { lower, mode, upper }.inv_cdf(u)
+            Distribution::Triangular { .. } => {
+                self.triangular().map(|t| t.inv_cdf(u)).unwrap_or_default()
             }
         }
     }
