@@ -11,6 +11,8 @@ use std::time::Duration;
 use uq::isolate::{IsolatedModel, WorkerCommand};
 use uq::Model;
 
+/// Inputs on [0, 0.98): the study's preflight run at the median, 0.49, lies outside the
+/// misbehaving ranges (a model failing there stops the study before its designs).
 const STUDY: &str = r#"
 title = "crasher through isolated workers"
 seed = 11
@@ -19,7 +21,7 @@ gradients = false
 percentile_samples = 2000
 [[inputs]]
 name = "x"
-distribution = { kind = "uniform", lower = 0.0, upper = 1.0 }
+distribution = { kind = "uniform", lower = 0.0, upper = 0.98 }
 [ground_truth]
 sobol_runs = 32
 kriging_runs = 0
@@ -108,8 +110,8 @@ fn check_isolated_crasher_study(model: &str, study: &str) -> (usize, usize, usiz
             ok += 1;
         }
     }
-    // 32 scrambled-Sobol points put one point in each 1/32 of [0, 1): every 0.05-wide
-    // misbehaving range holds at least one.
+    // 32 scrambled-Sobol points put one point in each 1/32 of [0, 0.98), cells 0.031 wide:
+    // every 0.05-wide misbehaving range holds at least one.
     assert!(
         segv >= 1 && abort >= 1 && hang >= 1,
         "segv {segv} abort {abort} hang {hang}"
