@@ -14,9 +14,7 @@ at N = 100 and 1000 in d = 3 and 10. Ratio = peer time / our time (> 1: we are f
     cargo build --release -p gust-uq && .venv/bin/python tests/interop/bench_peers.py
 """
 
-import json
 import os
-import subprocess
 import sys
 import time
 
@@ -24,15 +22,8 @@ import chaospy
 import numpy as np
 from smt.surrogate_models import KRG
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BIN = os.path.join(ROOT, "target", "release", "gust-uq")
-
-
-def ours(args, payload):
-    out = subprocess.run([BIN, *args], input=json.dumps(payload), capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit(f"gust-uq {args[0]} failed: {out.stderr}")
-    return json.loads(out.stdout)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_uq import BIN, run as ours  # noqa: E402  (the release binary and its JSON call)
 
 
 def timed(f):
