@@ -432,7 +432,7 @@ impl<'m> Engine<'m> {
             let keys: Vec<String> = todo.iter().map(|x| run_key(x, want_gradient)).collect();
             self.execute_on(executor, label, &keys, &bar)?;
         } else {
-            self.run_here(&todo, want_gradient, &bar)?;
+            self.run_here(label, &todo, want_gradient, &bar)?;
         }
         bar.finish_and_clear();
         let s = self.store.lock().expect("engine store poisoned");
@@ -515,14 +515,20 @@ impl<'m> Engine<'m> {
         b
     }
 
-    /// Runs `todo` on the engine's threads, recording each run as it finishes.
+    /// Runs `todo` (of the batch `label`) on the engine's threads, recording each run as it
+    /// finishes; stops a large batch whose first runs all fail the same way.
     fn run_here(
         &self,
+        label: &str,
         todo: &[Vec<f64>],
         want_gradient: bool,
         bar: &ProgressBar,
     ) -> Result<(), UqError> {
         let write_error: Mutex<Option<UqError>> = Mutex::new(None);
+        // Stop early when the first runs of a large batch all fail the same way.
+        let fail_fast = crate::failfast::FailFast::default();
+        let watch = todo.len() > crate::failfast::FIRST_RUNS;
+        let stopped = std::sync::atomic::AtomicUsize::new(0);
         let model = self.model;
         let n_in = model.inputs().len();
         let n_q = model.qoi_names().len();
@@ -530,6 +536,10 @@ impl<'m> Engine<'m> {
         self.pool.install(|| {
             todo.par_iter().for_each(|x| {
                 if write_error.lock().map(|e| e.is_some()).unwrap_or(true) {
+                    return;
+                }
+                if watch && fail_fast.reason().is_some() {
+                    stopped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     return;
                 }
                 let t0 = Instant::now();
@@ -567,8 +577,14 @@ impl<'m> Engine<'m> {
                     seconds,
                     transient: false,
                 };
+                let failure = record.error.clone();
                 match self.record_run(record) {
-                    Ok(()) => bar.inc(1),
+                    Ok(()) => {
+                        if watch {
+                            fail_fast.observe(failure.as_deref().map_or(Ok(()), Err));
+                        }
+                        bar.inc(1)
+                    }
                     Err(err) => {
                         if let Ok(mut w) = write_error.lock() {
                             *w = Some(err);
@@ -577,10 +593,18 @@ impl<'m> Engine<'m> {
                 }
             })
         });
-        match write_error.into_inner().ok().flatten() {
-            Some(e) => Err(e),
-            None => Ok(()),
+        if let Some(e) = write_error.into_inner().ok().flatten() {
+            return Err(e);
         }
+        if let (true, Some(reason)) = (watch, fail_fast.reason()) {
+            return Err(UqError::SameFailure {
+                batch: label.into(),
+                count: crate::failfast::FIRST_RUNS,
+                skipped: stopped.into_inner(),
+                reason,
+            });
+        }
+        Ok(())
     }
 
     /// Appends one finished run to the results file (flushed and fsync'd) and to the

@@ -547,6 +547,8 @@ mod tests {
             risk: vec![e],
             relative_error: vec![e],
             error: None,
+            sobol: None,
+            exceedance: vec![],
         }
     }
 

@@ -198,6 +198,8 @@ pub fn run_study(
 ) -> Result<StudyResults, UqError> {
     study.validate()?;
     std::fs::create_dir_all(out).map_err(|e| UqError::io("create output folder", out, e))?;
+    let correlated = study.correlated(model)?;
+    let model: &dyn Model = correlated.as_ref().map_or(model, |c| c as &dyn Model);
     let mut engine = Engine::with_results_file(model, &out.join("runs.jsonl"), 1)?;
     engine.set_executor(executor);
     let (_, plan) = engine.dry_run(|e| study.run_on(e, exact.clone()));
