@@ -830,9 +830,9 @@ impl Study {
                     seed: derive_seed(self.seed, "udr"),
                 };
                 let r = if name == "udr" {
-                    udr(&engine, &settings)
+                    udr(engine, &settings)
                 } else {
-                    gudr(&engine, &settings)
+                    gudr(engine, &settings)
                 };
                 let r = r.map(|r| surrogate(r.risk, r.runs, 0, r.samples));
                 record(name, format!("n={n}"), t, r, d * n.saturating_sub(1) + 1);
@@ -841,7 +841,7 @@ impl Study {
         let saltelli = match &self.sensitivity {
             Some(c) => {
                 let r = crate::sensitivity::saltelli(
-                    &engine,
+                    engine,
                     &crate::sensitivity::SaltelliSettings {
                         base_runs: c.saltelli_runs,
                         bootstrap: c.bootstrap,
@@ -906,7 +906,7 @@ impl Study {
                 continue;
             };
             let r = crate::exceedance::importance_sampling(
-                &engine,
+                engine,
                 surrogate,
                 q,
                 t.value,
