@@ -49,6 +49,7 @@ pub use variable::{
     forbidden_reason, initial_rule, Causality, EnumerationAttributes, Initial, InitialRule,
     IntegerAttributes, RealAttributes, ScalarVariable, ValueKind, Variability, VariableKind,
 };
+pub use xml::writer as xml_writer;
 
 impl ModelDescription {
     /// Reads a `modelDescription.xml` (UTF-8 text; a leading byte-order mark is ignored).

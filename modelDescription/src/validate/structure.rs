@@ -6,7 +6,7 @@ use super::{Report, Rule};
 use crate::model::ModelDescription;
 use crate::structure::{derivative_of, index_into, required_initial_unknowns, Unknown};
 use crate::variable::{Causality, ScalarVariable};
-use crate::xml::write::causality_str;
+use crate::xml::writer::causality_str;
 
 pub(super) fn check(md: &ModelDescription, r: &mut Report) {
     let vars = &md.model_variables;

@@ -11,7 +11,7 @@ use crate::model::{
 };
 use crate::structure::index_into;
 use crate::variable::*;
-use crate::xml::write::{causality_str, initial_str, variability_str};
+use crate::xml::writer::{causality_str, initial_str, variability_str};
 
 /// Definitions looked up while checking variables.
 struct Context<'a> {

@@ -3,3 +3,4 @@
 pub(crate) mod read;
 pub(crate) mod text;
 pub(crate) mod write;
+pub mod writer;

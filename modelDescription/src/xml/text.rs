@@ -28,7 +28,7 @@ pub(crate) fn parse_double(s: &str) -> Option<f64> {
 
 /// Writes an `xs:double` that reads back to the same bits (shortest round-trip decimal
 /// form, as Rust's `{:?}`), with `INF`, `-INF` and `NaN` for the non-finite values.
-pub(crate) fn format_double(x: f64) -> String {
+pub fn format_double(x: f64) -> String {
     if x.is_nan() {
         "NaN".to_string()
     } else if x.is_infinite() {

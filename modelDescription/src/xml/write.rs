@@ -6,16 +6,14 @@
 use crate::model::*;
 use crate::structure::{DependencyKind, Unknown};
 use crate::variable::*;
-use crate::xml::text::{escape_attribute_into, format_double};
+use crate::xml::writer::{
+    causality_str, initial_str, variability_str, write_unit_definition as unit_definition, Tag,
+    Writer,
+};
 
 /// Writes a complete model description.
 pub(crate) fn write(md: &ModelDescription) -> String {
-    let mut w = Writer {
-        out: String::with_capacity(256 + 320 * md.model_variables.len()),
-        depth: 0,
-    };
-    w.out
-        .push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut w = Writer::new(256 + 320 * md.model_variables.len());
     let mut root = w.open("fmiModelDescription");
     root.str("fmiVersion", &md.fmi_version)
         .str("modelName", &md.model_name)
@@ -152,7 +150,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         w.close("ModelStructure");
     }
     w.close("fmiModelDescription");
-    w.out
+    w.finish()
 }
 
 fn source_files(mut tag: Tag<'_>, name: &'static str, files: &[String]) {
@@ -161,59 +159,13 @@ fn source_files(mut tag: Tag<'_>, name: &'static str, files: &[String]) {
         return;
     }
     tag.start();
-    let w = tag.w;
+    let w = tag.writer();
     w.open("SourceFiles").start();
     for f in files {
         w.open("File").str("name", f).empty();
     }
     w.close("SourceFiles");
     w.close(name);
-}
-
-fn unit_definition(w: &mut Writer, unit: &UnitDefinition) {
-    let mut t = w.open("Unit");
-    t.str("name", &unit.name);
-    if unit.base_unit.is_none() && unit.display_units.is_empty() {
-        t.empty();
-        return;
-    }
-    t.start();
-    if let Some(b) = &unit.base_unit {
-        let mut t = w.open("BaseUnit");
-        for (k, v) in [
-            ("kg", b.kg),
-            ("m", b.m),
-            ("s", b.s),
-            ("A", b.a),
-            ("K", b.k),
-            ("mol", b.mol),
-            ("cd", b.cd),
-            ("rad", b.rad),
-        ] {
-            if v != 0 {
-                t.i32(k, v);
-            }
-        }
-        if b.factor != 1.0 {
-            t.f64("factor", b.factor);
-        }
-        if b.offset != 0.0 {
-            t.f64("offset", b.offset);
-        }
-        t.empty();
-    }
-    for d in &unit.display_units {
-        let mut t = w.open("DisplayUnit");
-        t.str("name", &d.name);
-        if d.factor != 1.0 {
-            t.f64("factor", d.factor);
-        }
-        if d.offset != 0.0 {
-            t.f64("offset", d.offset);
-        }
-        t.empty();
-    }
-    w.close("Unit");
 }
 
 fn simple_type(w: &mut Writer, t: &SimpleType) {
@@ -354,38 +306,6 @@ fn unknown(w: &mut Writer, u: &Unknown) {
     t.empty();
 }
 
-/// The FMI spelling of a causality.
-pub(crate) fn causality_str(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-/// The FMI spelling of a variability.
-pub(crate) fn variability_str(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-/// The FMI spelling of an initial.
-pub(crate) fn initial_str(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
 fn naming_convention_str(c: NamingConvention) -> &'static str {
     match c {
         NamingConvention::Flat => "flat",
@@ -400,123 +320,5 @@ fn dependency_kind_str(k: DependencyKind) -> &'static str {
         DependencyKind::Fixed => "fixed",
         DependencyKind::Tunable => "tunable",
         DependencyKind::Discrete => "discrete",
-    }
-}
-
-/// An indenting XML writer into a `String` (infallible).
-struct Writer {
-    out: String,
-    depth: usize,
-}
-
-impl Writer {
-    fn indent(&mut self) {
-        for _ in 0..self.depth {
-            self.out.push_str("  ");
-        }
-    }
-
-    /// Begins a start tag; finish it with [`Tag::empty`] or [`Tag::start`].
-    fn open(&mut self, name: &'static str) -> Tag<'_> {
-        self.indent();
-        self.out.push('<');
-        self.out.push_str(name);
-        Tag { w: self }
-    }
-
-    fn close(&mut self, name: &str) {
-        self.depth = self.depth.saturating_sub(1);
-        self.indent();
-        self.out.push_str("</");
-        self.out.push_str(name);
-        self.out.push_str(">\n");
-    }
-
-    /// A comment; `text` must not contain "--" (only used with generated text).
-    fn comment(&mut self, text: &str) {
-        self.indent();
-        self.out.push_str("<!-- ");
-        self.out.push_str(text);
-        self.out.push_str(" -->\n");
-    }
-}
-
-/// A start tag being written.
-struct Tag<'w> {
-    w: &'w mut Writer,
-}
-
-impl Tag<'_> {
-    fn str(&mut self, key: &str, value: &str) -> &mut Self {
-        let out = &mut self.w.out;
-        out.push(' ');
-        out.push_str(key);
-        out.push_str("=\"");
-        escape_attribute_into(out, value);
-        out.push('"');
-        self
-    }
-
-    fn opt_str(&mut self, key: &str, value: &Option<String>) -> &mut Self {
-        if let Some(v) = value {
-            self.str(key, v);
-        }
-        self
-    }
-
-    fn f64(&mut self, key: &str, value: f64) -> &mut Self {
-        self.str(key, &format_double(value))
-    }
-
-    fn opt_f64(&mut self, key: &str, value: Option<f64>) -> &mut Self {
-        if let Some(v) = value {
-            self.f64(key, v);
-        }
-        self
-    }
-
-    fn i32(&mut self, key: &str, value: i32) -> &mut Self {
-        self.str(key, &value.to_string())
-    }
-
-    fn opt_i32(&mut self, key: &str, value: Option<i32>) -> &mut Self {
-        if let Some(v) = value {
-            self.i32(key, v);
-        }
-        self
-    }
-
-    fn u32(&mut self, key: &str, value: u32) -> &mut Self {
-        self.str(key, &value.to_string())
-    }
-
-    fn opt_u32(&mut self, key: &str, value: Option<u32>) -> &mut Self {
-        if let Some(v) = value {
-            self.u32(key, v);
-        }
-        self
-    }
-
-    fn bool(&mut self, key: &str, value: bool) -> &mut Self {
-        self.str(key, if value { "true" } else { "false" })
-    }
-
-    /// A boolean attribute whose default is false: written only when true.
-    fn flag(&mut self, key: &str, value: bool) -> &mut Self {
-        if value {
-            self.bool(key, true);
-        }
-        self
-    }
-
-    /// Ends the tag as an empty element `<name .../>`.
-    fn empty(&mut self) {
-        self.w.out.push_str("/>\n");
-    }
-
-    /// Ends the start tag `<name ...>`; children follow, then [`Writer::close`].
-    fn start(&mut self) {
-        self.w.out.push_str(">\n");
-        self.w.depth += 1;
     }
 }
