@@ -16,121 +16,14 @@
 //! callable, since any call may log through them.
 
 use crate::abi::*;
-use crate::instance::{self, CallError, CallResult, Instance, State};
+pub(crate) use crate::guard::with_instance;
+use crate::guard::{log_guarded, null_arg, opt_str, slice, slice_mut};
+use crate::instance::{self, CallError, CallResult, Instance};
 use crate::logging::Logger;
-use crate::{Context, Description, Unit, UnitError};
+use crate::{Context, Description, Unit};
 use model_description::{ScalarVariable, VariableKind};
-use std::ffi::{c_char, c_int, CStr, CString};
+use std::ffi::{c_char, c_int, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// Text of a caught panic payload.
-fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_string()
-    }
-}
-
-/// Runs `f` on the live instance behind `c`, turning errors and panics into a logged status.
-pub(crate) fn with_instance<U: Unit>(
-    c: Fmi2Component,
-    func: &str,
-    f: impl FnOnce(&mut Instance<U>) -> CallResult,
-) -> c_int {
-    if c.is_null() || !instance::is_live(c as usize) {
-        // No instance, so no logger to report through.
-        return Fmi2Status::Error as c_int;
-    }
-    // SAFETY: `c` is in the registry of live instances created by `instantiate::<U>` (each
-    // library exports exactly one unit type), and FMI forbids concurrent calls on one instance.
-    let inst = unsafe { &mut *(c as *mut Instance<U>) };
-    if inst.state == State::Fatal && func != "fmi2FreeInstance" {
-        return Fmi2Status::Error as c_int;
-    }
-    let outcome = catch_unwind(AssertUnwindSafe(|| f(inst)));
-    let status = match outcome {
-        Ok(Ok(s)) => s,
-        Ok(Err(e)) => {
-            log_guarded(
-                &inst.ctx.logger,
-                e.status,
-                &format!("{func}: {}", e.message),
-            );
-            e.status
-        }
-        Err(p) => {
-            let msg = panic_text(p.as_ref());
-            log_guarded(
-                &inst.ctx.logger,
-                Fmi2Status::Error,
-                &format!("{func}: internal error (panic caught): {msg}"),
-            );
-            inst.state = State::Error;
-            Fmi2Status::Error
-        }
-    };
-    status as c_int
-}
-
-fn log_guarded(logger: &Logger, status: Fmi2Status, msg: &str) {
-    let _ = catch_unwind(AssertUnwindSafe(|| logger.log(status, msg)));
-}
-
-/// Borrows `n` elements behind `p`; `None` if `p` is null while `n > 0`.
-///
-/// # Safety
-/// A non-null `p` must point to `n` initialised, properly aligned elements that stay valid
-/// and unmodified for `'a` (the FMI array arguments during one call).
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: `p` is non-null here and, by this function's contract, points to `n`
-        // valid elements for `'a`.
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// Borrows `n` elements behind `p` mutably; `None` if `p` is null while `n > 0`.
-///
-/// # Safety
-/// A non-null `p` must point to `n` properly aligned elements, writable and not accessed
-/// through any other pointer for `'a` (the FMI output arrays during one call).
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: `p` is non-null here and, by this function's contract, points to `n`
-        // writable elements that nothing else accesses for `'a`.
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-fn null_arg(what: &str, n: usize) -> CallError {
-    CallError::error(format!("`{what}` is a null pointer but nvr = {n}"))
-}
-
-/// The UTF-8 text behind a C string; `None` if `p` is null or the text is not UTF-8.
-///
-/// # Safety
-/// A non-null `p` must point to a NUL-terminated string that stays valid and unmodified
-/// for `'a` (an `fmi2String` argument during one call).
-unsafe fn opt_str<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        // SAFETY: `p` is non-null here and, by this function's contract, NUL-terminated and
-        // valid for `'a`.
-        unsafe { CStr::from_ptr(p) }.to_str().ok()
-    }
-}
 
 /// `fmi2GetTypesPlatform`.
 pub fn get_types_platform() -> *const c_char {
@@ -237,10 +130,7 @@ pub unsafe fn instantiate<U: Unit>(
             tolerance: None,
             logger,
         };
-        let boxed = Box::new(Instance::<U>::new(desc, ctx));
-        let ptr = Box::into_raw(boxed) as Fmi2Component;
-        instance::register(ptr as usize);
-        ptr
+        Instance::<U>::new(desc, ctx).into_handle()
     }));
     r.unwrap_or(std::ptr::null_mut())
 }
@@ -276,9 +166,25 @@ pub unsafe fn set_debug_logging<U: Unit>(
     n: usize,
     categories: *const Fmi2String,
 ) -> c_int {
-    with_instance::<U>(c, "fmi2SetDebugLogging", |inst| {
-        // SAFETY: FMI 2.0.2 section 2.1.5: `categories` holds `nCategories` strings, valid
-        // during the call.
+    // SAFETY: the caller passes on this function's contract, which is `debug_logging`'s.
+    unsafe { debug_logging::<U>(c, "fmi2SetDebugLogging", on != 0, n, categories) }
+}
+
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` (`func`): switches debug logging and
+/// its categories.
+///
+/// # Safety
+/// As [`set_debug_logging`].
+pub(crate) unsafe fn debug_logging<U: Unit>(
+    c: Fmi2Component,
+    func: &str,
+    on: bool,
+    n: usize,
+    categories: *const Fmi2String,
+) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        // SAFETY: FMI 2.0.2 section 2.1.5 and FMI 3.0 section 2.3.2: `categories` holds
+        // `nCategories` strings, valid during the call.
         let cats = unsafe { slice(categories, n) }
             .ok_or_else(|| CallError::error(format!("categories is null but nCategories = {n}")))?;
         let mut names = Vec::with_capacity(n);
@@ -291,7 +197,7 @@ pub unsafe fn set_debug_logging<U: Unit>(
             }
             names.push(name.to_string());
         }
-        inst.ctx.logger.logging_on = on != 0;
+        inst.ctx.logger.logging_on = on;
         inst.ctx.logger.enabled = names;
         Ok(Fmi2Status::Ok)
     })
@@ -310,16 +216,12 @@ pub unsafe fn setup_experiment<U: Unit>(
     stop: f64,
 ) -> c_int {
     with_instance::<U>(c, "fmi2SetupExperiment", |inst| {
-        inst.require("fmi2SetupExperiment", &[State::Instantiated])?;
-        if !start.is_finite() || (stop_defined != 0 && !(stop.is_finite() && stop >= start)) {
-            return Err(CallError::error(format!(
-                "start time {start} / stop time {stop} are not a valid interval"
-            )));
-        }
-        inst.ctx.start_time = start;
-        inst.ctx.stop_time = (stop_defined != 0).then_some(stop);
-        inst.ctx.tolerance = (tol_defined != 0).then_some(tol);
-        inst.time = start;
+        inst.setup(
+            "fmi2SetupExperiment",
+            (tol_defined != 0).then_some(tol),
+            start,
+            (stop_defined != 0).then_some(stop),
+        )?;
         Ok(Fmi2Status::Ok)
     })
 }
@@ -330,9 +232,7 @@ pub unsafe fn setup_experiment<U: Unit>(
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn enter_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2EnterInitializationMode", |inst| {
-        inst.require("fmi2EnterInitializationMode", &[State::Instantiated])?;
-        inst.state = State::InitializationMode;
-        inst.dirty = true;
+        inst.enter_initialization("fmi2EnterInitializationMode")?;
         Ok(Fmi2Status::Ok)
     })
 }
@@ -343,12 +243,7 @@ pub unsafe fn enter_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2ExitInitializationMode", |inst| {
-        inst.require("fmi2ExitInitializationMode", &[State::InitializationMode])?;
-        if let Err(e) = inst.ensure_initialized() {
-            inst.state = State::Error;
-            return Err(e);
-        }
-        inst.state = State::StepComplete;
+        inst.exit_initialization("fmi2ExitInitializationMode")?;
         Ok(Fmi2Status::Ok)
     })
 }
@@ -359,11 +254,7 @@ pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
 pub unsafe fn terminate<U: Unit>(c: Fmi2Component) -> c_int {
     with_instance::<U>(c, "fmi2Terminate", |inst| {
-        inst.require("fmi2Terminate", &[State::StepComplete, State::StepFailed])?;
-        if let Some(unit) = inst.unit.as_mut() {
-            unit.terminate(&inst.desc.vars, &mut inst.values, &inst.ctx)?;
-        }
-        inst.state = State::Terminated;
+        inst.terminate_unit("fmi2Terminate")?;
         Ok(Fmi2Status::Ok)
     })
 }
@@ -378,14 +269,6 @@ pub unsafe fn reset<U: Unit>(c: Fmi2Component) -> c_int {
         Ok(Fmi2Status::Ok)
     })
 }
-
-const READABLE: [State; 5] = [
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::Terminated,
-];
 
 /// The variable of base type `slot` with value reference `vr`, or an error naming it.
 fn variable<U: Unit>(
@@ -411,8 +294,7 @@ fn get<U: Unit, T>(
     out: &mut [T],
     read: impl Fn(&Instance<U>, usize) -> T,
 ) -> CallResult {
-    inst.require(func, &READABLE)?;
-    inst.ensure_initialized()?;
+    inst.prepare_read(func)?;
     for (k, &vr) in vrs.iter().enumerate() {
         variable(inst, s, vr).map_err(|e| CallError::error(format!("{func}: {}", e.message)))?;
         out[k] = read(inst, vr as usize);
@@ -422,7 +304,7 @@ fn get<U: Unit, T>(
 
 /// Shared body of the four `fmi2Set*` functions: checks every reference and its
 /// settability first, so a refused call changes nothing.
-fn set<U: Unit, T: Copy>(
+pub(crate) fn set<U: Unit, T: Copy>(
     inst: &mut Instance<U>,
     func: &str,
     s: usize,
@@ -442,6 +324,29 @@ fn set<U: Unit, T: Copy>(
     }
     inst.touched();
     Ok(Fmi2Status::Ok)
+}
+
+/// The value check of a Real set: no NaN, within the variable's `min`/`max`.
+pub(crate) fn check_real(var: &ScalarVariable, v: f64) -> Result<(), String> {
+    if v.is_nan() {
+        return Err("NaN is not a value".into());
+    }
+    if let VariableKind::Real(a) = &var.kind {
+        if a.min.is_some_and(|m| v < m) || a.max.is_some_and(|m| v > m) {
+            return Err(format!("{v} is outside [{:?}, {:?}]", a.min, a.max));
+        }
+    }
+    Ok(())
+}
+
+/// The value check of an Integer set: within the variable's `min`/`max`.
+pub(crate) fn check_integer(var: &ScalarVariable, v: i32) -> Result<(), String> {
+    if let VariableKind::Integer(a) = &var.kind {
+        if a.min.is_some_and(|m| v < m) || a.max.is_some_and(|m| v > m) {
+            return Err(format!("{v} is outside [{:?}, {:?}]", a.min, a.max));
+        }
+    }
+    Ok(())
 }
 
 macro_rules! getter_setter {
@@ -495,17 +400,7 @@ getter_setter!(
     "fmi2SetReal",
     |i, k| i.values.real[k],
     |i, k, v| i.values.real[k] = v,
-    |var: &ScalarVariable, v: f64| {
-        if v.is_nan() {
-            return Err("NaN is not a value".into());
-        }
-        if let VariableKind::Real(a) = &var.kind {
-            if a.min.is_some_and(|m| v < m) || a.max.is_some_and(|m| v > m) {
-                return Err(format!("{v} is outside [{:?}, {:?}]", a.min, a.max));
-            }
-        }
-        Ok(())
-    }
+    check_real
 );
 getter_setter!(
     get_integer,
@@ -516,14 +411,7 @@ getter_setter!(
     "fmi2SetInteger",
     |i, k| i.values.integer[k],
     |i, k, v| i.values.integer[k] = v,
-    |var: &ScalarVariable, v: i32| {
-        if let VariableKind::Integer(a) = &var.kind {
-            if a.min.is_some_and(|m| v < m) || a.max.is_some_and(|m| v > m) {
-                return Err(format!("{v} is outside [{:?}, {:?}]", a.min, a.max));
-            }
-        }
-        Ok(())
-    }
+    check_integer
 );
 getter_setter!(
     get_boolean,
@@ -562,15 +450,43 @@ pub unsafe fn get_string<U: Unit>(
         get(inst, "fmi2GetString", 3, vrs, &mut texts, |i, k| {
             i.values.string[k].clone()
         })?;
-        inst.string_out = texts
-            .into_iter()
-            .map(|t| CString::new(t.replace('\0', "?")).unwrap_or_default())
-            .collect();
-        for (o, s) in out.iter_mut().zip(&inst.string_out) {
-            *o = s.as_ptr();
-        }
+        hand_out_strings(inst, texts, out);
         Ok(Fmi2Status::Ok)
     })
+}
+
+/// Keeps `texts` alive in the instance (until its next string get) and points `out` at them.
+pub(crate) fn hand_out_strings<U: Unit>(
+    inst: &mut Instance<U>,
+    texts: Vec<String>,
+    out: &mut [Fmi2String],
+) {
+    inst.string_out = texts
+        .into_iter()
+        .map(|t| CString::new(t.replace('\0', "?")).unwrap_or_default())
+        .collect();
+    for (o, s) in out.iter_mut().zip(&inst.string_out) {
+        *o = s.as_ptr();
+    }
+}
+
+/// Copies the strings behind `ptrs`; refuses a null or non-UTF-8 one.
+///
+/// # Safety
+/// Each pointer must be null or a NUL-terminated string valid during the call.
+pub(crate) unsafe fn copy_strings(
+    func: &str,
+    ptrs: &[Fmi2String],
+) -> Result<Vec<String>, CallError> {
+    ptrs.iter()
+        .map(|&p| {
+            // SAFETY: by this function's contract, `p` is null or a NUL-terminated string
+            // valid during the call; it is copied before the call returns.
+            unsafe { opt_str(p) }
+                .map(str::to_string)
+                .ok_or_else(|| CallError::error(format!("{func}: a value is null or not UTF-8")))
+        })
+        .collect()
 }
 
 /// `fmi2SetString`: copies each string.
@@ -593,16 +509,8 @@ pub unsafe fn set_string<U: Unit>(
         let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
         // SAFETY: `value` holds `nvr` string pointers, valid during the call.
         let ptrs = unsafe { slice(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
-        let mut texts = Vec::with_capacity(nvr);
-        for &p in ptrs {
-            // SAFETY: each value is null or a NUL-terminated string valid during the call;
-            // it is copied before the call returns.
-            texts.push(
-                unsafe { opt_str(p) }
-                    .ok_or_else(|| CallError::error("fmi2SetString: a value is null or not UTF-8"))?
-                    .to_string(),
-            );
-        }
+        // SAFETY: each value is null or a NUL-terminated string valid during the call.
+        let texts = unsafe { copy_strings("fmi2SetString", ptrs) }?;
         let idx: Vec<usize> = (0..nvr).collect();
         set(
             inst,
@@ -629,25 +537,7 @@ pub unsafe fn do_step<U: Unit>(
     _no_set_prior: Fmi2Boolean,
 ) -> c_int {
     with_instance::<U>(c, "fmi2DoStep", |inst| {
-        inst.require("fmi2DoStep", &[State::StepComplete])?;
-        if !(h > 0.0 && h.is_finite() && t.is_finite()) {
-            return Err(CallError::error(format!(
-                "communication step size {h} at t = {t} must be finite and > 0"
-            )));
-        }
-        let Some(unit) = inst.unit.as_mut() else {
-            return Err(CallError::error(
-                "the model was not built (initialisation failed?)",
-            ));
-        };
-        // A panic inside the unit leaves it in an unknown state: the guard marks the instance failed.
-        inst.state = State::StepFailed;
-        if let Err(e) = unit.do_step(&inst.desc.vars, &mut inst.values, t, h, &inst.ctx) {
-            inst.terminated |= matches!(e, UnitError::Terminate { .. });
-            return Err(e.into());
-        }
-        inst.state = State::StepComplete;
-        inst.time = t + h;
+        inst.advance("fmi2DoStep", t, h)??;
         Ok(Fmi2Status::Ok)
     })
 }

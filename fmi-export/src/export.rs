@@ -1,8 +1,12 @@
-//! The [`export_fmu!`](crate::export_fmu) macro: the 34 `fmi2` symbols of a Co-Simulation FMU.
+//! The [`export_fmu!`](crate::export_fmu) macro: the 34 `fmi2` symbols of a Co-Simulation FMU
+//! and the 75 `fmi3` ones ([`crate::fmi3`]).
 
 /// Exports the FMI 2.0 Co-Simulation C API for a [`Unit`](crate::Unit) type, plus the symbol
 /// [`MODEL_DESCRIPTION_SYMBOL`](crate::abi::MODEL_DESCRIPTION_SYMBOL) that returns the
-/// unit's `modelDescription.xml`. Invoke it once, at the root of the unit's `cdylib` crate.
+/// unit's `modelDescription.xml`, and the FMI 3.0 Co-Simulation C API with its description
+/// symbol ([`fmi3::abi::MODEL_DESCRIPTION_SYMBOL`](crate::fmi3::abi::MODEL_DESCRIPTION_SYMBOL)),
+/// so that one library serves both archives. Invoke it once, at the root of the unit's
+/// `cdylib` crate.
 #[macro_export]
 macro_rules! export_fmu {
     ($unit:ty) => {
@@ -12,6 +16,8 @@ macro_rules! export_fmu {
             use std::ffi::{c_char, c_int};
             use $crate::abi::*;
             use $crate::entry;
+            use $crate::fmi3;
+            use $crate::fmi3::abi::*;
             type U = $unit;
 
             static DESCRIPTION: std::sync::OnceLock<
@@ -176,18 +182,18 @@ macro_rules! export_fmu {
                 c: Fmi2Component,
                 s: *mut Fmi2FmuState,
             ) -> c_int {
-                $crate::fmu_state::get_fmu_state::<U>(c, s)
+                $crate::fmu_state::get_fmu_state::<U>(c, s, "fmi2GetFMUstate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> c_int {
-                $crate::fmu_state::set_fmu_state::<U>(c, s)
+                $crate::fmu_state::set_fmu_state::<U>(c, s, "fmi2SetFMUstate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: Fmi2Component,
                 s: *mut Fmi2FmuState,
             ) -> c_int {
-                $crate::fmu_state::free_fmu_state::<U>(c, s)
+                $crate::fmu_state::free_fmu_state::<U>(c, s, "fmi2FreeFMUstate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -195,7 +201,12 @@ macro_rules! export_fmu {
                 s: Fmi2FmuState,
                 n: *mut usize,
             ) -> c_int {
-                $crate::fmu_state::serialized_fmu_state_size::<U>(c, s, n)
+                $crate::fmu_state::serialized_fmu_state_size::<U>(
+                    c,
+                    s,
+                    n,
+                    "fmi2SerializedFMUstateSize",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -204,7 +215,7 @@ macro_rules! export_fmu {
                 b: *mut Fmi2Byte,
                 n: usize,
             ) -> c_int {
-                $crate::fmu_state::serialize_fmu_state::<U>(c, s, b, n)
+                $crate::fmu_state::serialize_fmu_state::<U>(c, s, b, n, "fmi2SerializeFMUstate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -213,7 +224,7 @@ macro_rules! export_fmu {
                 n: usize,
                 s: *mut Fmi2FmuState,
             ) -> c_int {
-                $crate::fmu_state::deserialize_fmu_state::<U>(c, b, n, s)
+                $crate::fmu_state::deserialize_fmu_state::<U>(c, b, n, s, "fmi2DeSerializeFMUstate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -312,6 +323,8 @@ macro_rules! export_fmu {
             ) -> c_int {
                 entry::get_status_discard::<U>(c, "fmi2GetStringStatus")
             }
+
+            $crate::__export_fmi3!();
         }
     };
 }

@@ -1,6 +1,8 @@
 //! The six FMU-state functions of FMI 2.0.2 section 2.1.8 over [`crate::state`]:
 //! `fmi2GetFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`, `fmi2SerializedFMUstateSize`,
-//! `fmi2SerializeFMUstate` and `fmi2DeSerializeFMUstate`.
+//! `fmi2SerializeFMUstate` and `fmi2DeSerializeFMUstate`, which are also the FMI 3.0 ones
+//! (`fmi3GetFMUState` ... `fmi3DeserializeFMUState`, FMI 3.0 section 2.3.6: the same
+//! arguments). Each takes the name of the C function it serves as `func`, for the messages.
 //!
 //! A unit without [`UnitInfo::can_save_state`](crate::UnitInfo::can_save_state) refuses all
 //! six with `fmi2Error` and a logged reason. State pointers are checked against the registry
@@ -106,9 +108,13 @@ impl<U: Unit> Instance<U> {
 /// `c` must meet the [handle contract](crate::entry#handles); `state` must be null or point
 /// to an `fmi2FMUstate` variable the caller owns for the call (its value null or a state
 /// pointer from this FMU).
-pub unsafe fn get_fmu_state<U: Unit>(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
-    with_instance::<U>(c, "fmi2GetFMUstate", |inst| {
-        capable(inst, "fmi2GetFMUstate")?;
+pub unsafe fn get_fmu_state<U: Unit>(
+    c: Fmi2Component,
+    state: *mut Fmi2FmuState,
+    func: &str,
+) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
         if state.is_null() {
             return Err(CallError::error("`FMUstate` is a null pointer"));
         }
@@ -119,7 +125,7 @@ pub unsafe fn get_fmu_state<U: Unit>(c: Fmi2Component, state: *mut Fmi2FmuState)
         if slot.is_null() {
             *slot = state::register(snapshot) as Fmi2FmuState;
         } else {
-            *live_snapshot(*slot, "fmi2GetFMUstate")? = snapshot;
+            *live_snapshot(*slot, func)? = snapshot;
         }
         Ok(Fmi2Status::Ok)
     })
@@ -130,10 +136,10 @@ pub unsafe fn get_fmu_state<U: Unit>(c: Fmi2Component, state: *mut Fmi2FmuState)
 /// # Safety
 /// `c` must meet the [handle contract](crate::entry#handles); `state` is checked against the
 /// live states of this FMU before use (any value is safe).
-pub unsafe fn set_fmu_state<U: Unit>(c: Fmi2Component, state: Fmi2FmuState) -> c_int {
-    with_instance::<U>(c, "fmi2SetFMUstate", |inst| {
-        capable(inst, "fmi2SetFMUstate")?;
-        let snapshot = live_snapshot(state, "fmi2SetFMUstate")?.clone();
+pub unsafe fn set_fmu_state<U: Unit>(c: Fmi2Component, state: Fmi2FmuState, func: &str) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
+        let snapshot = live_snapshot(state, func)?.clone();
         restore(inst, &snapshot)
     })
 }
@@ -153,9 +159,13 @@ fn restore<U: Unit>(inst: &mut Instance<U>, s: &Snapshot) -> CallResult {
 /// # Safety
 /// `c` must meet the [handle contract](crate::entry#handles); `state` must be null or point
 /// to an `fmi2FMUstate` variable the caller owns for the call.
-pub unsafe fn free_fmu_state<U: Unit>(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
-    with_instance::<U>(c, "fmi2FreeFMUstate", |inst| {
-        capable(inst, "fmi2FreeFMUstate")?;
+pub unsafe fn free_fmu_state<U: Unit>(
+    c: Fmi2Component,
+    state: *mut Fmi2FmuState,
+    func: &str,
+) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
         if state.is_null() {
             return Ok(Fmi2Status::Ok);
         }
@@ -165,9 +175,9 @@ pub unsafe fn free_fmu_state<U: Unit>(c: Fmi2Component, state: *mut Fmi2FmuState
             return Ok(Fmi2Status::Ok);
         }
         if !state::release(*slot as *mut Snapshot) {
-            return Err(CallError::error(
-                "fmi2FreeFMUstate: the pointer is not a live state of this FMU",
-            ));
+            return Err(CallError::error(format!(
+                "{func}: the pointer is not a live state of this FMU"
+            )));
         }
         *slot = std::ptr::null_mut();
         Ok(Fmi2Status::Ok)
@@ -183,11 +193,11 @@ pub unsafe fn serialized_fmu_state_size<U: Unit>(
     c: Fmi2Component,
     state: Fmi2FmuState,
     size: *mut usize,
+    func: &str,
 ) -> c_int {
-    with_instance::<U>(c, "fmi2SerializedFMUstateSize", |inst| {
-        capable(inst, "fmi2SerializedFMUstateSize")?;
-        let bytes =
-            live_snapshot(state, "fmi2SerializedFMUstateSize")?.serialize(inst.desc.guid())?;
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
+        let bytes = live_snapshot(state, func)?.serialize(inst.desc.guid())?;
         if size.is_null() {
             return Err(CallError::error("`size` is a null pointer"));
         }
@@ -208,14 +218,15 @@ pub unsafe fn serialize_fmu_state<U: Unit>(
     state: Fmi2FmuState,
     buffer: *mut Fmi2Byte,
     size: usize,
+    func: &str,
 ) -> c_int {
-    with_instance::<U>(c, "fmi2SerializeFMUstate", |inst| {
-        capable(inst, "fmi2SerializeFMUstate")?;
-        let bytes = live_snapshot(state, "fmi2SerializeFMUstate")?.serialize(inst.desc.guid())?;
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
+        let bytes = live_snapshot(state, func)?.serialize(inst.desc.guid())?;
         if bytes.len() > size {
             return Err(CallError::error(format!(
                 "the buffer holds {size} bytes but the state needs {} \
-                 (fmi2SerializedFMUstateSize)",
+                 (ask for the serialized size first)",
                 bytes.len()
             )));
         }
@@ -243,9 +254,10 @@ pub unsafe fn deserialize_fmu_state<U: Unit>(
     buffer: *const Fmi2Byte,
     size: usize,
     state: *mut Fmi2FmuState,
+    func: &str,
 ) -> c_int {
-    with_instance::<U>(c, "fmi2DeSerializeFMUstate", |inst| {
-        capable(inst, "fmi2DeSerializeFMUstate")?;
+    with_instance::<U>(c, func, |inst| {
+        capable(inst, func)?;
         if state.is_null() || (buffer.is_null() && size > 0) {
             return Err(CallError::error(
                 "`serializedState` or `FMUstate` is a null pointer",
@@ -264,7 +276,7 @@ pub unsafe fn deserialize_fmu_state<U: Unit>(
         if slot.is_null() {
             *slot = state::register(snapshot) as Fmi2FmuState;
         } else {
-            *live_snapshot(*slot, "fmi2DeSerializeFMUstate")? = snapshot;
+            *live_snapshot(*slot, func)? = snapshot;
         }
         Ok(Fmi2Status::Ok)
     })

@@ -1,5 +1,6 @@
-//! One FMU instance: value store, FMI 2.0 Co-Simulation state machine (FMI 2.0.2 section
-//! 4.2.4) and the handle registry that lets every entry point check the pointer it is given.
+//! One FMU instance: value store, the Co-Simulation state machine (FMI 2.0.2 section 4.2.4;
+//! FMI 3.0 section 4.2, whose Step Mode is our `StepComplete`) and the handle registry that
+//! lets every entry point of both layers check the pointer it is given.
 
 use crate::abi::Fmi2Status;
 use crate::logging::Logger;
@@ -88,9 +89,21 @@ pub(crate) struct Instance<U: Unit> {
     pub terminated: bool,
     /// Current communication point [s].
     pub time: f64,
+    /// The importer lets `fmi3DoStep` return before the end of the step
+    /// (`earlyReturnAllowed`; false for FMI 2.0).
+    pub early_return_allowed: bool,
     /// Owners of the strings handed out by `fmi2GetString` (valid until the next call).
     pub string_out: Vec<CString>,
 }
+
+/// States in which variables may be read (FMI 2.0.2 section 4.2.4; FMI 3.0 section 4.2).
+pub(crate) const READABLE: [State; 5] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+];
 
 /// Live instance handles of this library. Every FMI call checks its handle here (a read
 /// lock, so calls on different instances from many threads do not serialise).
@@ -126,8 +139,107 @@ impl<U: Unit> Instance<U> {
             built_from: None,
             terminated: false,
             time: 0.0,
+            early_return_allowed: false,
             string_out: Vec::new(),
         }
+    }
+
+    /// Boxes the instance and records its handle as live; the handle is what
+    /// `fmi2Instantiate` and `fmi3InstantiateCoSimulation` return.
+    pub fn into_handle(self) -> *mut std::ffi::c_void {
+        let ptr = Box::into_raw(Box::new(self)).cast::<std::ffi::c_void>();
+        register(ptr as usize);
+        ptr
+    }
+
+    /// Sets the experiment: start time, stop time and tolerance when defined
+    /// (`fmi2SetupExperiment`, the arguments of `fmi3EnterInitializationMode`).
+    pub fn setup(
+        &mut self,
+        func: &str,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), CallError> {
+        self.require(func, &[State::Instantiated])?;
+        if !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= start)) {
+            return Err(CallError::error(format!(
+                "start time {start} / stop time {stop:?} are not a valid interval"
+            )));
+        }
+        self.ctx.start_time = start;
+        self.ctx.stop_time = stop;
+        self.ctx.tolerance = tolerance;
+        self.time = start;
+        Ok(())
+    }
+
+    /// Enters initialisation mode.
+    pub fn enter_initialization(&mut self, func: &str) -> Result<(), CallError> {
+        self.require(func, &[State::Instantiated])?;
+        self.state = State::InitializationMode;
+        self.dirty = true;
+        Ok(())
+    }
+
+    /// Leaves initialisation mode: builds the model if needed; the outputs hold their
+    /// start-time values after it.
+    pub fn exit_initialization(&mut self, func: &str) -> Result<(), CallError> {
+        self.require(func, &[State::InitializationMode])?;
+        if let Err(e) = self.ensure_initialized() {
+            self.state = State::Error;
+            return Err(e);
+        }
+        self.state = State::StepComplete;
+        Ok(())
+    }
+
+    /// Ends the simulation ([`Unit::terminate`]).
+    pub fn terminate_unit(&mut self, func: &str) -> Result<(), CallError> {
+        self.require(func, &[State::StepComplete, State::StepFailed])?;
+        if let Some(unit) = self.unit.as_mut() {
+            unit.terminate(&self.desc.vars, &mut self.values, &self.ctx)?;
+        }
+        self.state = State::Terminated;
+        Ok(())
+    }
+
+    /// Checks that values may be read now and builds the model first if initialisation
+    /// mode changed an input or parameter.
+    pub fn prepare_read(&mut self, func: &str) -> Result<(), CallError> {
+        self.require(func, &READABLE)?;
+        self.ensure_initialized()
+    }
+
+    /// Advances the unit from `t` by `h` \[s\]. The outer error is a refused call (wrong
+    /// state, bad step); the inner one is the unit's own outcome, after which the instance
+    /// stays at `t` in the failed-step state ([`UnitError::Terminate`] also marks it
+    /// terminated). A panic inside the unit leaves it in the failed-step state too.
+    pub fn advance(
+        &mut self,
+        func: &str,
+        t: f64,
+        h: f64,
+    ) -> Result<Result<(), UnitError>, CallError> {
+        self.require(func, &[State::StepComplete])?;
+        if !(h > 0.0 && h.is_finite() && t.is_finite()) {
+            return Err(CallError::error(format!(
+                "communication step size {h} at t = {t} must be finite and > 0"
+            )));
+        }
+        let Some(unit) = self.unit.as_mut() else {
+            return Err(CallError::error(
+                "the model was not built (initialisation failed?)",
+            ));
+        };
+        self.state = State::StepFailed;
+        if let Err(e) = unit.do_step(&self.desc.vars, &mut self.values, t, h, &self.ctx) {
+            self.terminated |= matches!(e, UnitError::Terminate { .. });
+            return Ok(Err(e));
+        }
+        self.state = State::StepComplete;
+        self.time = t + h;
+        Ok(Ok(()))
     }
 
     /// Fails unless the instance is in one of `allowed`.

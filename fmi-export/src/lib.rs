@@ -15,7 +15,9 @@
 pub mod abi;
 pub mod entry;
 mod export;
+pub mod fmi3;
 pub mod fmu_state;
+mod guard;
 mod instance;
 pub mod logging;
 pub mod resource;
@@ -26,8 +28,8 @@ pub use instance::Context;
 pub use logging::Logger;
 pub use model_description;
 pub use table::{
-    guid_of, BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitInfo, Values,
-    VariableTable,
+    guid_of, ArrayGroup, BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitInfo,
+    Values, VariableTable,
 };
 
 use std::ffi::CString;
@@ -155,6 +157,7 @@ pub struct Description<V> {
     pub vars: V,
     model_description: model_description::ModelDescription,
     xml: CString,
+    fmi3: fmi3::Fmi3Description,
 }
 
 impl<V> Description<V> {
@@ -162,7 +165,9 @@ impl<V> Description<V> {
     pub fn new(info: UnitInfo, table: VariableTable, vars: V) -> Self {
         let model_description = table.model_description(&info);
         let xml = CString::new(model_description.to_xml()).expect("XML has no NUL byte");
+        let fmi3 = fmi3::Fmi3Description::new(&info, &table);
         Description {
+            fmi3,
             info,
             table,
             vars,
@@ -185,5 +190,10 @@ impl<V> Description<V> {
     /// `modelDescription.xml` as a C string.
     pub fn xml(&self) -> &std::ffi::CStr {
         &self.xml
+    }
+
+    /// The FMI 3.0 variables, description and instantiation token, from the same table.
+    pub fn fmi3(&self) -> &fmi3::Fmi3Description {
+        &self.fmi3
     }
 }

@@ -1,7 +1,9 @@
-//! Messages to the importer through the `fmi2CallbackLogger` (FMI 2.0.2 section 2.1.5).
+//! Messages to the importer through the `fmi2CallbackLogger` (FMI 2.0.2 section 2.1.5) or
+//! the `fmi3LogMessageCallback` (FMI 3.0 section 2.3.1).
 
 use crate::abi::{Fmi2CallbackFunctions, Fmi2Status};
-use std::ffi::CString;
+use crate::fmi3::abi::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback};
+use std::ffi::{c_int, CString};
 
 /// Log categories every unit declares, with their descriptions.
 pub const CATEGORIES: [(&str, &str); 5] = [
@@ -31,12 +33,20 @@ pub const CATEGORIES: [(&str, &str); 5] = [
 /// name, plus the categories switched on by `fmi2SetDebugLogging`.
 #[derive(Clone)]
 pub struct Logger {
-    callbacks: Option<Fmi2CallbackFunctions>,
+    sink: Sink,
     instance_name: CString,
     /// Debug logging on (all categories, or those in `enabled`).
     pub logging_on: bool,
     /// Categories enabled by name; empty means all.
     pub enabled: Vec<String>,
+}
+
+/// Where messages go: the FMI 2.0 callback table or the FMI 3.0 callback and environment.
+#[derive(Clone, Copy)]
+enum Sink {
+    None,
+    Fmi2(Fmi2CallbackFunctions),
+    Fmi3(Fmi3LogMessageCallback, Fmi3InstanceEnvironment),
 }
 
 // SAFETY: the callback table is plain function pointers and an opaque environment pointer that
@@ -55,9 +65,30 @@ impl Logger {
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
+        Self::with_sink(
+            callbacks.map_or(Sink::None, Sink::Fmi2),
+            instance_name,
+            logging_on,
+        )
+    }
+
+    /// A logger for `instance_name` reporting through the FMI 3.0 `logMessage` callback
+    /// with the importer's `instanceEnvironment` (FMI 3.0 section 2.3.1); `callback` may be
+    /// absent (nothing is reported then).
+    pub fn fmi3(
+        callback: Option<Fmi3LogMessageCallback>,
+        environment: Fmi3InstanceEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let sink = callback.map_or(Sink::None, |cb| Sink::Fmi3(cb, environment));
+        Self::with_sink(sink, instance_name, logging_on)
+    }
+
+    fn with_sink(sink: Sink, instance_name: &str, logging_on: bool) -> Self {
         let instance_name = CString::new(instance_name.replace('\0', "?")).unwrap_or_default();
         Logger {
-            callbacks,
+            sink,
             instance_name,
             logging_on,
             enabled: Vec::new(),
@@ -88,21 +119,32 @@ impl Logger {
         if status == Fmi2Status::Ok && !self.category_on(category) {
             return;
         }
-        let Some(cb) = self.callbacks else { return };
-        let Some(logger) = cb.logger else { return };
         let cat = CString::new(category).unwrap_or_default();
         let msg = CString::new(message.replace('\0', "?")).unwrap_or_default();
-        // SAFETY: `logger` is the importer's printf-style callback; we pass "%s" as the format
-        // and our text as its only argument, so no '%' in the text is interpreted.
-        unsafe {
-            logger(
-                cb.component_environment,
-                self.instance_name.as_ptr(),
-                status as i32,
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            );
+        match self.sink {
+            Sink::None => {}
+            Sink::Fmi2(cb) => {
+                let Some(logger) = cb.logger else { return };
+                // SAFETY: `logger` is the importer's printf-style callback; we pass "%s" as
+                // the format and our text as its only argument, so no '%' in the text is
+                // interpreted.
+                unsafe {
+                    logger(
+                        cb.component_environment,
+                        self.instance_name.as_ptr(),
+                        status as c_int,
+                        cat.as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3(logger, environment) => {
+                // SAFETY: `logger` is the importer's `fmi3LogMessageCallback`, callable until
+                // the instance is freed (FMI 3.0 section 2.3.1); the message is a plain
+                // NUL-terminated string (no format), `fmi3Status` codes equal ours.
+                unsafe { logger(environment, status as c_int, cat.as_ptr(), msg.as_ptr()) };
+            }
         }
     }
 

@@ -48,6 +48,35 @@ pub struct TableBuilder {
     vars: Vec<ScalarVariable>,
     counts: [u32; 4],
     units: Vec<String>,
+    arrays: Vec<ArrayGroup>,
+}
+
+/// Real variables declared one after another that form one array: a scalar each in the
+/// FMI 2.0 description (`Fz[1,1]`, `Fz[1,2]`, ...), one `Float64` with `<Dimension>`s in the
+/// FMI 3.0 one (docs/design.md section 2).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ArrayGroup {
+    /// The array's name, e.g. `Fz` or `tangent[1].Fx`.
+    pub name: String,
+    /// What the array holds, as the 3.0 variable's `description`.
+    pub description: String,
+    /// Its dimensions, outermost first; the elements are stored row-major (last index
+    /// fastest).
+    pub dims: Vec<usize>,
+    /// Value reference (store index) of the first element; the others follow in order.
+    pub first: u32,
+}
+
+impl ArrayGroup {
+    /// Number of elements (the product of the dimensions).
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Whether the array has no elements.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// Attributes common to every `add_*` call.
@@ -208,6 +237,36 @@ impl TableBuilder {
         ))
     }
 
+    /// Declares the Real variables `elements` (declared just before, in row-major order of
+    /// `dims`) as one array `name`. Panics unless they are consecutive Real variables whose
+    /// number is the product of `dims`: that is a mistake in the unit's declaration.
+    pub fn array(&mut self, name: &str, description: &str, dims: &[usize], elements: &[RealRef]) {
+        let len: usize = dims.iter().product();
+        let first = elements.first().map_or(0, |r| r.0);
+        assert!(
+            len > 0
+                && elements.len() == len
+                && elements
+                    .iter()
+                    .enumerate()
+                    .all(|(k, r)| r.0 == first + k as u32),
+            "array `{name}`: {} elements are not {len} consecutive Real variables",
+            elements.len()
+        );
+        assert!(
+            self.arrays
+                .iter()
+                .all(|a| first >= a.first + a.len() as u32 || first + len as u32 <= a.first),
+            "array `{name}` overlaps another array"
+        );
+        self.arrays.push(ArrayGroup {
+            name: name.to_string(),
+            description: description.to_string(),
+            dims: dims.to_vec(),
+            first,
+        });
+    }
+
     /// Freezes the table.
     pub fn finish(self) -> VariableTable {
         let mut index: [Vec<usize>; 4] = Default::default();
@@ -219,6 +278,7 @@ impl TableBuilder {
             counts: self.counts,
             units: self.units,
             index,
+            arrays: self.arrays,
         }
     }
 }
@@ -231,6 +291,7 @@ pub struct VariableTable {
     units: Vec<String>,
     /// Per base type: value reference -> position in `vars`.
     index: [Vec<usize>; 4],
+    arrays: Vec<ArrayGroup>,
 }
 
 /// Value store of one instance, indexed by value reference per base type.
@@ -296,6 +357,22 @@ impl VariableTable {
     /// The variables in declaration order.
     pub fn variables(&self) -> &[ScalarVariable] {
         &self.vars
+    }
+
+    /// The Real arrays, in declaration order ([`TableBuilder::array`]).
+    pub fn arrays(&self) -> &[ArrayGroup] {
+        &self.arrays
+    }
+
+    /// The units used by the Real variables, in order of first use.
+    pub fn units(&self) -> &[String] {
+        &self.units
+    }
+
+    /// Position in [`VariableTable::variables`] of the variable of base type `slot` with
+    /// value reference `vr`.
+    pub fn position(&self, slot: usize, vr: u32) -> Option<usize> {
+        self.index.get(slot)?.get(vr as usize).copied()
     }
 
     /// Number of variables of base type `slot` (0 Real, 1 Integer, 2 Boolean, 3 String).
@@ -380,7 +457,7 @@ impl VariableTable {
 }
 
 /// SI base-unit exponents of the units this project uses (FMI 2.0.2 section 2.2.2).
-fn unit_definition(name: &str) -> md::UnitDefinition {
+pub(crate) fn unit_definition(name: &str) -> md::UnitDefinition {
     let b = |kg, m, s, rad| {
         Some(md::BaseUnit {
             kg,

@@ -83,8 +83,9 @@ pub struct PanelVars {
 }
 
 impl PanelVars {
-    /// Declares `{prefix}{names[c]}[i,j]` for the three components c over an `nc` x `ns` grid.
-    /// Inputs get start 0.
+    /// Declares `{prefix}{names[c]}[i,j]` for the three components c over an `nc` x `ns` grid,
+    /// each component also as the array `{prefix}{names[c]}` of dimensions `nc` x `ns` (the
+    /// FMI 3.0 variable). Inputs get start 0.
     // Eight arguments, each a distinct attribute of the variable family. A parameter struct
     // would read better but changes the interface the structural unit (fmu-struct) calls;
     // kept until that crate moves with it.
@@ -117,6 +118,10 @@ impl PanelVars {
                     refs.push(t.real(&name, kind, start, unit, &desc));
                 }
             }
+            let desc = format!(
+                "{what}, {axis} component, per panel: [i, j] with i = 1..{nc} chordwise, j = 1..{ns} spanwise"
+            );
+            t.array(&format!("{prefix}{}", names[c]), &desc, &[nc, ns], &refs);
             refs
         };
         PanelVars {
