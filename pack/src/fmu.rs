@@ -1,10 +1,13 @@
-//! One unit library as a standard `.fmu` (FMI 2.0.2 section 2.3): `modelDescription.xml`,
-//! `binaries/linux64/<modelIdentifier>.so`, `resources/`, `documentation/index.html`. Zip
-//! entries deflated, forward slashes, no zip64.
+//! One unit library as a standard `.fmu`: `modelDescription.xml`, the binary, `resources/`,
+//! `documentation/index.html`. Zip entries deflated, forward slashes, no zip64. The same
+//! library goes into two archives: `<modelIdentifier>.fmu` (FMI 2.0.2 section 2.3, binary in
+//! `binaries/linux64/`) and `<modelIdentifier>.fmi3.fmu` (FMI 3.0 section 2.5, binary in
+//! `binaries/x86_64-linux/`).
 //!
-//! The XML is read from the built library itself (the symbol
-//! [`fmi_export::abi::MODEL_DESCRIPTION_SYMBOL`]), so the archive always describes exactly the
-//! binary it carries.
+//! The XML is read from the built library itself (the symbols
+//! [`fmi_export::abi::MODEL_DESCRIPTION_SYMBOL`] and
+//! [`fmi_export::fmi3::abi::MODEL_DESCRIPTION_SYMBOL`]), so the archive always describes
+//! exactly the binary it carries.
 
 use crate::{io, PackageError};
 use model_description::ModelDescription;
@@ -15,14 +18,23 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
 
-/// Reads the model description a unit library carries.
+/// Reads the FMI 2.0 model description a unit library carries.
 pub fn embedded_description(library: &Path) -> Result<String, PackageError> {
+    embedded_text(library, fmi_export::abi::MODEL_DESCRIPTION_SYMBOL)
+}
+
+/// Reads the FMI 3.0 model description a unit library carries.
+pub fn embedded_description_fmi3(library: &Path) -> Result<String, PackageError> {
+    embedded_text(library, fmi_export::fmi3::abi::MODEL_DESCRIPTION_SYMBOL)
+}
+
+/// The text the library's description function `symbol` returns.
+fn embedded_text(library: &Path, symbol: &'static str) -> Result<String, PackageError> {
     // SAFETY: loading runs the library's initialisers; these are this workspace's own units.
     let lib = unsafe { libloading::Library::new(library) }.map_err(|e| PackageError::Load {
         path: library.to_path_buf(),
         why: e.to_string(),
     })?;
-    let symbol = fmi_export::abi::MODEL_DESCRIPTION_SYMBOL;
     // SAFETY: the symbol has the signature `extern "C" fn() -> *const c_char` (export_fmu!).
     let f: libloading::Symbol<unsafe extern "C" fn() -> *const c_char> =
         unsafe { lib.get(symbol.as_bytes()) }.map_err(|_| PackageError::NoDescription {
@@ -45,11 +57,51 @@ pub fn embedded_description(library: &Path) -> Result<String, PackageError> {
     Ok(xml)
 }
 
-/// Writes `<out_dir>/<modelIdentifier>.fmu` for one built library and returns its path.
+/// The FMI version of an archive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0: `<id>.fmu`, `binaries/linux64/`.
+    Fmi2,
+    /// FMI 3.0: `<id>.fmi3.fmu`, `binaries/x86_64-linux/`.
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// The archive's file name for model identifier `id`.
+    pub fn file_name(self, id: &str) -> String {
+        match self {
+            FmiVersion::Fmi2 => format!("{id}.fmu"),
+            FmiVersion::Fmi3 => format!("{id}.fmi3.fmu"),
+        }
+    }
+
+    /// The folder below `binaries/` of this platform (Linux x86-64).
+    fn platform(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "linux64",
+            FmiVersion::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
+/// Writes `<out_dir>/<modelIdentifier>.fmu` (FMI 2.0) for one built library and returns its
+/// path.
 pub fn package_library(
     library: &Path,
     resources: Option<&Path>,
     out_dir: &Path,
+) -> Result<PathBuf, PackageError> {
+    package_library_as(library, resources, out_dir, FmiVersion::Fmi2)
+}
+
+/// Writes the archive of `version` for one built library and returns its path. The 2.0
+/// description is parsed and validated in both cases (it names the model identifier and
+/// feeds the documentation page); the 3.0 one is the library's own text.
+pub fn package_library_as(
+    library: &Path,
+    resources: Option<&Path>,
+    out_dir: &Path,
+    version: FmiVersion,
 ) -> Result<PathBuf, PackageError> {
     let xml = embedded_description(library)?;
     let md = ModelDescription::from_xml(&xml).map_err(|e| PackageError::Description {
@@ -75,8 +127,24 @@ pub fn package_library(
             path: library.to_path_buf(),
             why: "no CoSimulation element".into(),
         })?;
+    let (xml, doc) = match version {
+        FmiVersion::Fmi2 => (xml, documentation_html(&md)),
+        FmiVersion::Fmi3 => {
+            let xml3 = embedded_description_fmi3(library)?;
+            let token = xml3
+                .split("instantiationToken=\"")
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .unwrap_or("")
+                .to_string();
+            (
+                xml3,
+                documentation_page(&md, "3.0", "instantiation token", &token),
+            )
+        }
+    };
     fs::create_dir_all(out_dir).map_err(io(out_dir))?;
-    let fmu = out_dir.join(format!("{id}.fmu"));
+    let fmu = out_dir.join(version.file_name(&id));
     let file = fs::File::create(&fmu).map_err(io(&fmu))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = SimpleFileOptions::default()
@@ -95,7 +163,11 @@ pub fn package_library(
     };
     put(&mut zip, "modelDescription.xml", xml.as_bytes())?;
     let so = fs::read(library).map_err(io(library))?;
-    put(&mut zip, &format!("binaries/linux64/{id}.so"), &so)?;
+    put(
+        &mut zip,
+        &format!("binaries/{}/{id}.so", version.platform()),
+        &so,
+    )?;
     zip.add_directory("resources/", deflate)
         .map_err(|source| PackageError::Zip {
             path: fmu.clone(),
@@ -107,11 +179,7 @@ pub fn package_library(
             put(&mut zip, &format!("resources/{rel}"), &bytes)?;
         }
     }
-    put(
-        &mut zip,
-        "documentation/index.html",
-        documentation_html(&md).as_bytes(),
-    )?;
+    put(&mut zip, "documentation/index.html", doc.as_bytes())?;
     zip.finish().map_err(|source| PackageError::Zip {
         path: fmu.clone(),
         source,
@@ -155,6 +223,18 @@ fn escape(s: &str) -> String {
 
 /// `documentation/index.html`: the unit's description and its variable table.
 pub fn documentation_html(md: &ModelDescription) -> String {
+    documentation_page(md, &md.fmi_version, "GUID", &md.guid)
+}
+
+/// The documentation page of the archive of FMI version `fmi_version`, whose identity
+/// (`id_label`: GUID or instantiation token) is `id`; the variables are listed as scalars
+/// (the FMI 3.0 description groups the load grids into arrays).
+fn documentation_page(
+    md: &ModelDescription,
+    fmi_version: &str,
+    id_label: &str,
+    id: &str,
+) -> String {
     let mut h = String::new();
     let title = escape(&md.model_name);
     h.push_str(&format!(
@@ -166,9 +246,9 @@ pub fn documentation_html(md: &ModelDescription) -> String {
         escape(md.description.as_deref().unwrap_or(""))
     ));
     h.push_str(&format!(
-        "<p>FMI {} Co-Simulation, GUID <code>{}</code>",
-        escape(&md.fmi_version),
-        escape(&md.guid)
+        "<p>FMI {} Co-Simulation, {id_label} <code>{}</code>",
+        escape(fmi_version),
+        escape(id)
     ));
     if let Some(de) = &md.default_experiment {
         h.push_str(&format!(

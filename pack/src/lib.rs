@@ -10,7 +10,10 @@ pub mod discover;
 pub mod fmu;
 
 pub use discover::{discover_units, UnitCrate, UnitKind};
-pub use fmu::{documentation_html, embedded_description, package_library};
+pub use fmu::{
+    documentation_html, embedded_description, embedded_description_fmi3, package_library,
+    package_library_as, FmiVersion,
+};
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -142,7 +145,11 @@ pub fn select(
     Ok(units)
 }
 
-/// Builds `units` (when `build`) and writes each `.fmu` into `out_dir`; returns the paths.
+/// Both archive versions, in the order they are written.
+const VERSIONS: [FmiVersion; 2] = [FmiVersion::Fmi2, FmiVersion::Fmi3];
+
+/// Builds `units` (when `build`) and writes each as `<id>.fmu` (FMI 2.0) and `<id>.fmi3.fmu`
+/// (FMI 3.0) into `out_dir`; returns the paths.
 pub fn package(
     workspace: &Path,
     units: &[UnitCrate],
@@ -152,19 +159,21 @@ pub fn package(
     if build {
         build_units(workspace, units)?;
     }
-    units
-        .iter()
-        .map(|u| {
-            package_library(
+    let mut written = Vec::new();
+    for u in units {
+        for version in VERSIONS {
+            written.push(package_library_as(
                 &library(workspace, u),
                 Some(&u.dir.join("resources")),
                 out_dir,
-            )
-        })
-        .collect()
+                version,
+            )?);
+        }
+    }
+    Ok(written)
 }
 
-/// Makes sure the product units are packaged and current in `out_dir`. When every `.fmu`
+/// Makes sure the product units are packaged (both versions) and current in `out_dir`. When every `.fmu`
 /// exists and is newer than every source file of the units and of the workspace crates they
 /// are built from ([`discover::source_files`]), nothing runs (not even cargo). Otherwise the
 /// units are built and an `.fmu` rewritten when it is missing or older than its library.
@@ -174,7 +183,8 @@ pub fn ensure_units(workspace: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pa
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
     let oldest_fmu = units
         .iter()
-        .map(|u| modified(&out_dir.join(format!("{}.fmu", u.lib_name))))
+        .flat_map(|u| VERSIONS.map(|v| out_dir.join(v.file_name(&u.lib_name))))
+        .map(|p| modified(&p))
         .min()
         .flatten();
     if let Some(oldest) = oldest_fmu {
@@ -190,14 +200,17 @@ pub fn ensure_units(workspace: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pa
     let mut written = Vec::new();
     for u in &units {
         let lib = library(workspace, u);
-        let fmu = out_dir.join(format!("{}.fmu", u.lib_name));
-        let current = matches!((modified(&fmu), modified(&lib)), (Some(a), Some(b)) if a >= b);
-        if !current {
-            written.push(package_library(
-                &lib,
-                Some(&u.dir.join("resources")),
-                out_dir,
-            )?);
+        for version in VERSIONS {
+            let fmu = out_dir.join(version.file_name(&u.lib_name));
+            let current = matches!((modified(&fmu), modified(&lib)), (Some(a), Some(b)) if a >= b);
+            if !current {
+                written.push(package_library_as(
+                    &lib,
+                    Some(&u.dir.join("resources")),
+                    out_dir,
+                    version,
+                )?);
+            }
         }
     }
     Ok(written)

@@ -1,14 +1,15 @@
 //! `gust-uq-pack` (`cargo xtask package`): builds the workspace's units in release mode and
-//! writes each as a standard `.fmu`.
+//! writes each as a standard `.fmu`, for FMI 2.0 and FMI 3.0.
 
 use clap::{Parser, Subcommand};
 use pack::UnitKind;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Builds the units of the gust-uq workspace and packages each as an FMI 2.0 `.fmu`
-/// (modelDescription.xml read back from the built library, binaries/linux64, resources,
-/// documentation).
+/// Builds the units of the gust-uq workspace and packages each twice from the same library:
+/// as an FMI 2.0 `<id>.fmu` (binaries/linux64) and an FMI 3.0 `<id>.fmi3.fmu`
+/// (binaries/x86_64-linux, load grids as arrays); each with the modelDescription.xml read
+/// back from the built library, resources and documentation.
 ///
 /// Examples:
 ///   cargo xtask package                          the study's units into target/fmu
