@@ -15,13 +15,16 @@ use std::sync::RwLock;
 pub struct Context {
     /// The name the importer gave the instance.
     pub instance_name: String,
-    /// The FMU's `resources/` folder, decoded from `fmuResourceLocation`, if given.
+    /// The FMU's `resources/` folder, decoded from `fmuResourceLocation` (FMI 2.0) or given
+    /// as `resourcePath` (FMI 3.0), if given.
     pub resources: Option<PathBuf>,
-    /// Start time from `fmi2SetupExperiment` \[s\] (0 when not called).
+    /// Start time from `fmi2SetupExperiment` or `fmi3EnterInitializationMode` \[s\] (0 when
+    /// not called).
     pub start_time: f64,
-    /// Stop time from `fmi2SetupExperiment` \[s\], when defined.
+    /// Stop time from `fmi2SetupExperiment` or `fmi3EnterInitializationMode` \[s\], when
+    /// defined.
     pub stop_time: Option<f64>,
-    /// Tolerance from `fmi2SetupExperiment`, when defined.
+    /// Tolerance from `fmi2SetupExperiment` or `fmi3EnterInitializationMode`, when defined.
     pub tolerance: Option<f64>,
     /// The importer's logger for this instance.
     pub logger: Logger,

@@ -1,16 +1,18 @@
-//! Generic FMI 2.0 Co-Simulation export layer (docs/design.md section 2).
+//! Generic FMI 2.0 and FMI 3.0 Co-Simulation export layer (docs/design.md section 2).
 //!
 //! A unit implements the small [`Unit`] trait over plain Rust types: it declares its
 //! variables once in a [`TableBuilder`], builds its model from the parameter and input values
 //! in [`Unit::initialize`], and advances in [`Unit::do_step`]. The [`export_fmu!`] macro,
 //! invoked once in the unit's `cdylib`, exports all 34 `fmi2` functions of a Co-Simulation FMU
-//! over that trait. The layer owns the value store, the FMI state machine, the checks on
+//! and all 75 `fmi3` functions ([`fmi3`]) over that trait, so one library serves an FMI 2.0
+//! and an FMI 3.0 archive. The layer owns the value store, the FMI state machine, the checks on
 //! every pointer, length, value reference and instance handle, and the logging; every entry
 //! point catches panics, so none unwinds into the importer.
 //!
 //! The variable table is the single source of truth: the binary's value references, the
 //! `modelDescription.xml` the packager writes (read back from the binary through
-//! [`abi::MODEL_DESCRIPTION_SYMBOL`]) and the GUID (a hash of that XML) all come from it.
+//! [`abi::MODEL_DESCRIPTION_SYMBOL`]) and the GUID (a hash of that XML) all come from it, and
+//! so do the FMI 3.0 description and its instantiation token.
 
 pub mod abi;
 pub mod entry;
@@ -35,7 +37,8 @@ pub use table::{
 use std::ffi::CString;
 
 /// Why a unit refused a call. The layer logs it through the importer's logger, with the
-/// instance name and the FMI function, and returns `fmi2Error`.
+/// instance name and the FMI function, and returns `fmi2Error` / `fmi3Error` (except for
+/// [`UnitError::Terminate`] and [`UnitError::Discard`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UnitError {
     /// A parameter value that the model cannot use.
@@ -70,7 +73,9 @@ pub enum UnitError {
     },
     /// The model asks to end the simulation: the step from `time` [s] is not taken,
     /// `fmi2DoStep` returns `fmi2Discard` and `fmi2GetBooleanStatus(fmi2Terminated)` answers
-    /// true (FMI 2.0.2 section 4.2.3), so the importer ends the run at `time`.
+    /// true (FMI 2.0.2 section 4.2.3), so the importer ends the run at `time`; `fmi3DoStep`
+    /// returns `fmi3OK` with `terminateSimulation` = true and `lastSuccessfulTime` = `time`
+    /// (FMI 3.0 section 4.2.1).
     #[error("the model ends the simulation at t = {time} s: {reason}")]
     Terminate {
         /// The last communication point the model completed [s].
@@ -79,7 +84,8 @@ pub enum UnitError {
         reason: String,
     },
     /// The step from `time` [s] could not be completed but the model is intact and still at
-    /// `time`: `fmi2DoStep` returns `fmi2Discard` and `fmi2Terminated` answers false.
+    /// `time`: `fmi2DoStep` returns `fmi2Discard` and `fmi2Terminated` answers false;
+    /// `fmi3DoStep` returns `fmi3Discard` with `lastSuccessfulTime` = `time`.
     #[error("step from t = {time} s discarded: {reason}")]
     Discard {
         /// Start of the discarded communication step [s].

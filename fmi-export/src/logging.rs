@@ -49,13 +49,15 @@ enum Sink {
     Fmi3(Fmi3LogMessageCallback, Fmi3InstanceEnvironment),
 }
 
-// SAFETY: the callback table is plain function pointers and an opaque environment pointer that
-// the importer hands over for use from whichever thread calls the instance (FMI 2.0.2 section
-// 2.1.5); we never dereference the environment ourselves.
+// SAFETY: the callback table (or the FMI 3.0 callback) is plain function pointers and an
+// opaque environment pointer that the importer hands over for use from whichever thread calls
+// the instance (FMI 2.0.2 section 2.1.5, FMI 3.0 section 2.3.1); we never dereference the
+// environment ourselves.
 unsafe impl Send for Logger {}
 // SAFETY: shared use only reads the logger: `log` copies the function pointers and passes the
-// environment pointer on to the importer's callback, which FMI 2.0.2 section 2.1.5 lets any
-// thread that calls the instance invoke; no interior mutability is involved.
+// environment pointer on to the importer's callback, which FMI 2.0.2 section 2.1.5 and FMI 3.0
+// section 2.3.1 let any thread that calls the instance invoke; no interior mutability is
+// involved.
 unsafe impl Sync for Logger {}
 
 impl Logger {
