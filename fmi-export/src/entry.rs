@@ -17,7 +17,7 @@
 
 use crate::abi::*;
 pub(crate) use crate::guard::with_instance;
-use crate::guard::{log_guarded, null_arg, opt_str, slice, slice_mut};
+use crate::guard::{get_args, log_guarded, opt_str, set_args, slice};
 use crate::instance::{self, CallError, CallResult, Instance};
 use crate::logging::Logger;
 use crate::{Context, Description, Unit};
@@ -237,34 +237,36 @@ pub unsafe fn enter_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
     })
 }
 
-/// `fmi2ExitInitializationMode`: builds the model if needed; the outputs hold their start-time values after it.
+/// `fmi2ExitInitializationMode` and `fmi3ExitInitializationMode` (`func`): builds the model
+/// if needed; the outputs hold their start-time values after it, and the instance steps
+/// (FMI 3.0: Step Mode).
 ///
 /// # Safety
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component) -> c_int {
-    with_instance::<U>(c, "fmi2ExitInitializationMode", |inst| {
-        inst.exit_initialization("fmi2ExitInitializationMode")?;
+pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi2Component, func: &str) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        inst.exit_initialization(func)?;
         Ok(Fmi2Status::Ok)
     })
 }
 
-/// `fmi2Terminate`.
+/// `fmi2Terminate` and `fmi3Terminate` (`func`).
 ///
 /// # Safety
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn terminate<U: Unit>(c: Fmi2Component) -> c_int {
-    with_instance::<U>(c, "fmi2Terminate", |inst| {
-        inst.terminate_unit("fmi2Terminate")?;
+pub unsafe fn terminate<U: Unit>(c: Fmi2Component, func: &str) -> c_int {
+    with_instance::<U>(c, func, |inst| {
+        inst.terminate_unit(func)?;
         Ok(Fmi2Status::Ok)
     })
 }
 
-/// `fmi2Reset`.
+/// `fmi2Reset` and `fmi3Reset` (`func`).
 ///
 /// # Safety
 /// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn reset<U: Unit>(c: Fmi2Component) -> c_int {
-    with_instance::<U>(c, "fmi2Reset", |inst| {
+pub unsafe fn reset<U: Unit>(c: Fmi2Component, func: &str) -> c_int {
+    with_instance::<U>(c, func, |inst| {
         inst.reset();
         Ok(Fmi2Status::Ok)
     })
@@ -361,12 +363,10 @@ macro_rules! getter_setter {
         )]
         pub unsafe fn $get<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut $ty) -> c_int {
             with_instance::<U>(c, $gname, |inst| {
-                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
-                // during the call.
-                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
-                // SAFETY: `value` is the caller's output array of `nvr` elements, which
-                // nothing else accesses during the call.
-                let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
+                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references and
+                // `value` is the caller's output array of `nvr` elements, both valid during
+                // the call (this function's contract).
+                let (vrs, out) = unsafe { get_args(vr, nvr, value, nvr) }?;
                 get(inst, $gname, $slot, vrs, out, |$i, $k| $read)
             })
         }
@@ -380,11 +380,9 @@ macro_rules! getter_setter {
         )]
         pub unsafe fn $set<U: Unit>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const $ty) -> c_int {
             with_instance::<U>(c, $sname, |inst| {
-                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid
-                // during the call.
-                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
-                // SAFETY: `value` holds the `nvr` values to set, valid during the call.
-                let vals = unsafe { slice(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
+                // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references and
+                // `value` the `nvr` values to set, both valid during the call.
+                let (vrs, vals) = unsafe { set_args(vr, nvr, value, nvr) }?;
                 set(inst, $sname, $slot, vrs, vals, $check, |$wi, $wk, $wv| $write)
             })
         }
@@ -440,12 +438,9 @@ pub unsafe fn get_string<U: Unit>(
     value: *mut Fmi2String,
 ) -> c_int {
     with_instance::<U>(c, "fmi2GetString", |inst| {
-        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
-        // the call.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
-        // SAFETY: `value` is the caller's output array of `nvr` string pointers, which
-        // nothing else accesses during the call.
-        let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
+        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references and `value` is
+        // the caller's output array of `nvr` string pointers, both valid during the call.
+        let (vrs, out) = unsafe { get_args(vr, nvr, value, nvr) }?;
         let mut texts = vec![String::new(); nvr];
         get(inst, "fmi2GetString", 3, vrs, &mut texts, |i, k| {
             i.values.string[k].clone()
@@ -474,10 +469,7 @@ pub(crate) fn hand_out_strings<U: Unit>(
 ///
 /// # Safety
 /// Each pointer must be null or a NUL-terminated string valid during the call.
-pub(crate) unsafe fn copy_strings(
-    func: &str,
-    ptrs: &[Fmi2String],
-) -> Result<Vec<String>, CallError> {
+unsafe fn copy_strings(func: &str, ptrs: &[Fmi2String]) -> Result<Vec<String>, CallError> {
     ptrs.iter()
         .map(|&p| {
             // SAFETY: by this function's contract, `p` is null or a NUL-terminated string
@@ -504,24 +496,37 @@ pub unsafe fn set_string<U: Unit>(
     value: *const Fmi2String,
 ) -> c_int {
     with_instance::<U>(c, "fmi2SetString", |inst| {
-        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references, valid during
-        // the call.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("vr", nvr))?;
-        // SAFETY: `value` holds `nvr` string pointers, valid during the call.
-        let ptrs = unsafe { slice(value, nvr) }.ok_or_else(|| null_arg("value", nvr))?;
+        // SAFETY: FMI 2.0.2 section 2.1.7: `vr` holds `nvr` value references and `value`
+        // `nvr` string pointers, both valid during the call.
+        let (vrs, ptrs) = unsafe { set_args(vr, nvr, value, nvr) }?;
         // SAFETY: each value is null or a NUL-terminated string valid during the call.
-        let texts = unsafe { copy_strings("fmi2SetString", ptrs) }?;
-        let idx: Vec<usize> = (0..nvr).collect();
-        set(
-            inst,
-            "fmi2SetString",
-            3,
-            vrs,
-            &idx,
-            |_, _| Ok(()),
-            |i, k, j| i.values.string[k] = texts[j].clone(),
-        )
+        unsafe { set_strings(inst, "fmi2SetString", vrs, ptrs) }
     })
+}
+
+/// Sets the String store entries `store` to copies of the texts behind `ptrs` (one each),
+/// with the checks of [`set`]; a null or non-UTF-8 text is refused.
+///
+/// # Safety
+/// Each pointer must be null or a NUL-terminated string valid during the call.
+pub(crate) unsafe fn set_strings<U: Unit>(
+    inst: &mut Instance<U>,
+    func: &str,
+    store: &[u32],
+    ptrs: &[Fmi2String],
+) -> CallResult {
+    // SAFETY: by this function's contract, each pointer is null or a valid C string.
+    let texts = unsafe { copy_strings(func, ptrs) }?;
+    let idx: Vec<usize> = (0..texts.len()).collect();
+    set(
+        inst,
+        func,
+        3,
+        store,
+        &idx,
+        |_, _| Ok(()),
+        |i, k, j| i.values.string[k] = texts[j].clone(),
+    )
 }
 
 /// `fmi2DoStep`: `fmi2Discard` when the unit ends the simulation ([`UnitError::Terminate`],

@@ -95,15 +95,15 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> c_int {
-                entry::exit_initialization_mode::<U>(c)
+                entry::exit_initialization_mode::<U>(c, "fmi2ExitInitializationMode")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> c_int {
-                entry::terminate::<U>(c)
+                entry::terminate::<U>(c, "fmi2Terminate")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> c_int {
-                entry::reset::<U>(c)
+                entry::reset::<U>(c, "fmi2Reset")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(

@@ -100,7 +100,47 @@ pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]
 }
 
 pub(crate) fn null_arg(what: &str, n: usize) -> CallError {
-    CallError::error(format!("`{what}` is a null pointer but holds {n} elements"))
+    CallError::error(format!(
+        "`{what}` is a null pointer, but {n} element(s) are expected"
+    ))
+}
+
+/// Borrows the arguments of a get call: `nvr` value references behind `vr` and `n_values`
+/// output elements behind `values` (FMI 2.0: `n_values` = `nvr`); a null pointer with a
+/// non-zero length is refused.
+///
+/// # Safety
+/// Non-null pointers must point to that many valid elements for `'a`, the output ones
+/// writable and accessed through nothing else (the FMI arrays during one call).
+pub(crate) unsafe fn get_args<'a, T>(
+    vr: *const u32,
+    nvr: usize,
+    values: *mut T,
+    n_values: usize,
+) -> Result<(&'a [u32], &'a mut [T]), CallError> {
+    // SAFETY: by this function's contract, `vr` holds `nvr` value references for `'a`.
+    let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
+    // SAFETY: by this function's contract, `values` holds `n_values` writable elements that
+    // nothing else accesses for `'a`.
+    let out = unsafe { slice_mut(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+    Ok((vrs, out))
+}
+
+/// Borrows the arguments of a set call: `nvr` value references and `n_values` values.
+///
+/// # Safety
+/// Non-null pointers must point to that many valid elements for `'a`.
+pub(crate) unsafe fn set_args<'a, T>(
+    vr: *const u32,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+) -> Result<(&'a [u32], &'a [T]), CallError> {
+    // SAFETY: by this function's contract, `vr` holds `nvr` value references for `'a`.
+    let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
+    // SAFETY: by this function's contract, `values` holds `n_values` values for `'a`.
+    let vals = unsafe { slice(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+    Ok((vrs, vals))
 }
 
 /// The UTF-8 text behind a C string; `None` if `p` is null or the text is not UTF-8.

@@ -5,6 +5,9 @@ import pathlib
 import subprocess
 
 import pytest
+from ctypes import byref
+from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, printLogMessage
+from fmpy.logging import addLoggerProxy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("GUST_UQ_FMU_DIR", ROOT / "target" / "fmu"))
@@ -17,6 +20,24 @@ def fmu_path(identifier: str) -> pathlib.Path:
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo xtask package --fixtures` first")
     return path
+
+
+# FMPy formats the variadic FMI 1.0/2.0 log messages in a native proxy that keeps one
+# process-wide pointer to the Python logger of the FMU instantiated last with a custom logger
+# (`logger=` of simulate_fmu), and its default callbacks go through that proxy too. Once such
+# a logger is freed, the next FMU that logs through the default callbacks calls freed memory
+# and the interpreter dies with a segmentation fault. After each test the pointer is set back
+# to FMPy's own printer, kept alive here for the whole session.
+_PRINT_LOG_MESSAGE = fmi2CallbackLoggerTYPE(printLogMessage)
+
+
+@pytest.fixture(autouse=True)
+def fmpy_default_logger():
+    """Points FMPy's logger proxy back at its default printer after the test."""
+    yield
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _PRINT_LOG_MESSAGE
+    addLoggerProxy(byref(callbacks))
 
 
 class LogRecorder:

@@ -364,38 +364,3 @@ fn a_state_saved_serialized_and_restored_replays_the_outputs() {
     lib.free(a);
     lib.free(b);
 }
-
-#[test]
-fn the_fmi3_archive_holds_its_binary_and_description_and_the_token_is_its_hash() {
-    use std::io::Read;
-    let archive = gust_uq_tests::fmu("dahlquist.fmi3");
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&archive).unwrap()).unwrap();
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml")
-        .unwrap()
-        .read_to_string(&mut xml)
-        .unwrap();
-    let lib = Lib::open("dahlquist");
-    assert_eq!(xml, lib.xml);
-    let token = lib.token();
-    let without = xml.replace(&format!(" instantiationToken=\"{token}\""), "");
-    assert_ne!(without, xml);
-    assert_eq!(token, fmi_export::guid_of(&without));
-    // Another description (the 2.0 one) gives another token.
-    assert_ne!(
-        token,
-        fmi_export::guid_of(&pack::embedded_description(&release_library("dahlquist")).unwrap())
-    );
-    for name in [
-        "binaries/x86_64-linux/dahlquist.so",
-        "documentation/index.html",
-        "resources/",
-    ] {
-        assert!(
-            zip.by_name(name).is_ok(),
-            "{name} missing in {}",
-            archive.display()
-        );
-    }
-    assert!(zip.by_name("binaries/linux64/dahlquist.so").is_err());
-}

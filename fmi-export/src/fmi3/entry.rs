@@ -9,8 +9,8 @@
 use super::abi::*;
 use super::layout::Element;
 use crate::abi::{Fmi2Status, FMI2_FALSE};
-use crate::entry::{check_integer, check_real, copy_strings, hand_out_strings, set};
-use crate::guard::{log_guarded, null_arg, opt_str, slice, slice_mut, with_instance};
+use crate::entry::{check_integer, check_real, hand_out_strings, set, set_strings};
+use crate::guard::{get_args, log_guarded, opt_str, set_args, with_instance};
 use crate::instance::{CallError, CallResult, Instance};
 use crate::logging::Logger;
 use crate::{Context, Description, Unit, UnitError};
@@ -161,39 +161,6 @@ pub unsafe fn enter_initialization_mode<U: Unit>(
     })
 }
 
-/// `fmi3ExitInitializationMode`: builds the model if needed and enters Step Mode.
-///
-/// # Safety
-/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn exit_initialization_mode<U: Unit>(c: Fmi3Instance) -> c_int {
-    with_instance::<U>(c, "fmi3ExitInitializationMode", |inst| {
-        inst.exit_initialization("fmi3ExitInitializationMode")?;
-        Ok(Fmi2Status::Ok)
-    })
-}
-
-/// `fmi3Terminate`.
-///
-/// # Safety
-/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn terminate<U: Unit>(c: Fmi3Instance) -> c_int {
-    with_instance::<U>(c, "fmi3Terminate", |inst| {
-        inst.terminate_unit("fmi3Terminate")?;
-        Ok(Fmi2Status::Ok)
-    })
-}
-
-/// `fmi3Reset`.
-///
-/// # Safety
-/// `c`, the only pointer, must meet the [handle contract](crate::entry#handles).
-pub unsafe fn reset<U: Unit>(c: Fmi3Instance) -> c_int {
-    with_instance::<U>(c, "fmi3Reset", |inst| {
-        inst.reset();
-        Ok(Fmi2Status::Ok)
-    })
-}
-
 /// `fmi3SetDebugLogging`.
 ///
 /// # Safety
@@ -226,8 +193,33 @@ fn read_values<U: Unit, T>(
     Ok(elements.into_iter().map(|e| read(inst, e)).collect())
 }
 
+/// The store entries a set of `n_values` values of type `slot` on `vrs` writes (`time`
+/// cannot be set).
+fn settable_entries<U: Unit>(
+    inst: &Instance<U>,
+    func: &str,
+    slot: usize,
+    vrs: &[u32],
+    n_values: usize,
+) -> Result<Vec<u32>, CallError> {
+    let elements = inst
+        .desc
+        .fmi3()
+        .layout()
+        .elements(func, slot, vrs, n_values)?;
+    elements
+        .into_iter()
+        .map(|e| match e {
+            Element::Store(k) => Ok(k as u32),
+            Element::Time => Err(CallError::error(format!(
+                "{func}: `time` is the independent variable and cannot be set"
+            ))),
+        })
+        .collect()
+}
+
 /// Shared body of the `fmi3Set*` functions: the 2.0 layer's checks and writes on the store
-/// entries behind `vrs` (`time` cannot be set).
+/// entries behind `vrs`.
 fn write_values<U: Unit, T: Copy>(
     inst: &mut Instance<U>,
     func: &str,
@@ -237,20 +229,7 @@ fn write_values<U: Unit, T: Copy>(
     check: impl Fn(&ScalarVariable, T) -> Result<(), String>,
     write: impl Fn(&mut Instance<U>, usize, T),
 ) -> CallResult {
-    let elements = inst
-        .desc
-        .fmi3()
-        .layout()
-        .elements(func, slot, vrs, vals.len())?;
-    let store: Vec<u32> = elements
-        .into_iter()
-        .map(|e| match e {
-            Element::Store(k) => Ok(k as u32),
-            Element::Time => Err(CallError::error(format!(
-                "{func}: `time` is the independent variable and cannot be set"
-            ))),
-        })
-        .collect::<Result<_, _>>()?;
+    let store = settable_entries(inst, func, slot, vrs, vals.len())?;
     set(inst, func, slot, &store, vals, check, write)
 }
 
@@ -273,12 +252,10 @@ macro_rules! getter_setter3 {
         )]
         pub unsafe fn $get<U: Unit>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut $ty, n_values: usize) -> c_int {
             with_instance::<U>(c, $gname, |inst| {
-                // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references, valid
-                // during the call.
-                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
-                // SAFETY: `values` is the caller's output array of `nValues` elements, which
-                // nothing else accesses during the call.
-                let out = unsafe { slice_mut(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+                // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references and
+                // `values` is the caller's output array of `nValues` elements, both valid
+                // during the call (this function's contract).
+                let (vrs, out) = unsafe { get_args(vr, nvr, values, n_values) }?;
                 let got = read_values(inst, $gname, $slot, vrs, n_values, |$i, $e| $read)?;
                 out.copy_from_slice(&got);
                 Ok(Fmi2Status::Ok)
@@ -294,11 +271,9 @@ macro_rules! getter_setter3 {
         )]
         pub unsafe fn $set<U: Unit>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const $ty, n_values: usize) -> c_int {
             with_instance::<U>(c, $sname, |inst| {
-                // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references, valid
-                // during the call.
-                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
-                // SAFETY: `values` holds the `nValues` values to set, valid during the call.
-                let vals = unsafe { slice(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+                // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references and
+                // `values` the `nValues` values to set, both valid during the call.
+                let (vrs, vals) = unsafe { set_args(vr, nvr, values, n_values) }?;
                 write_values(inst, $sname, $slot, vrs, vals, $check, |$wi, $wk, $wv| $write)
             })
         }
@@ -355,12 +330,9 @@ pub unsafe fn get_string<U: Unit>(
     n_values: usize,
 ) -> c_int {
     with_instance::<U>(c, "fmi3GetString", |inst| {
-        // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references for the call.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
-        // SAFETY: `values` is the caller's output array of `nValues` string pointers, which
-        // nothing else accesses during the call.
-        let out =
-            unsafe { slice_mut(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+        // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references and `values` is
+        // the caller's output array of `nValues` string pointers, both valid during the call.
+        let (vrs, out) = unsafe { get_args(vr, nvr, values, n_values) }?;
         let texts = read_values(inst, "fmi3GetString", 3, vrs, n_values, |i, e| {
             i.values.string[store(e)].clone()
         })?;
@@ -382,23 +354,12 @@ pub unsafe fn set_string<U: Unit>(
     n_values: usize,
 ) -> c_int {
     with_instance::<U>(c, "fmi3SetString", |inst| {
-        // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references for the call.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_arg("valueReferences", nvr))?;
-        // SAFETY: `values` holds `nValues` string pointers, valid during the call.
-        let ptrs =
-            unsafe { slice(values, n_values) }.ok_or_else(|| null_arg("values", n_values))?;
+        // SAFETY: FMI 3.0 section 2.3.4: `vr` holds `nvr` value references and `values`
+        // `nValues` string pointers, both valid during the call.
+        let (vrs, ptrs) = unsafe { set_args(vr, nvr, values, n_values) }?;
+        let store = settable_entries(inst, "fmi3SetString", 3, vrs, n_values)?;
         // SAFETY: each value is null or a NUL-terminated string valid during the call.
-        let texts = unsafe { copy_strings("fmi3SetString", ptrs) }?;
-        let idx: Vec<usize> = (0..n_values).collect();
-        write_values(
-            inst,
-            "fmi3SetString",
-            3,
-            vrs,
-            &idx,
-            |_, _| Ok(()),
-            |i, k, j| i.values.string[k] = texts[j].clone(),
-        )
+        unsafe { set_strings(inst, "fmi3SetString", &store, ptrs) }
     })
 }
 

@@ -106,15 +106,15 @@ macro_rules! __export_fmi3 {
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> c_int {
-            fmi3::entry::exit_initialization_mode::<U>(c)
+            entry::exit_initialization_mode::<U>(c, "fmi3ExitInitializationMode")
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> c_int {
-            fmi3::entry::terminate::<U>(c)
+            entry::terminate::<U>(c, "fmi3Terminate")
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3Reset(c: Fmi3Instance) -> c_int {
-            fmi3::entry::reset::<U>(c)
+            entry::reset::<U>(c, "fmi3Reset")
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3DoStep(
