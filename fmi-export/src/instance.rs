@@ -166,8 +166,9 @@ impl<U: Unit> Instance<U> {
     ) -> Result<(), CallError> {
         self.require(func, &[State::Instantiated])?;
         if !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= start)) {
+            let stop = stop.map_or_else(|| "undefined".to_string(), |s| s.to_string());
             return Err(CallError::error(format!(
-                "start time {start} / stop time {stop:?} are not a valid interval"
+                "start time {start} / stop time {stop} are not a valid interval"
             )));
         }
         self.ctx.start_time = start;

@@ -135,7 +135,11 @@ pub fn package_library_as(
                 .split("instantiationToken=\"")
                 .nth(1)
                 .and_then(|r| r.split('"').next())
-                .unwrap_or("")
+                .filter(|t| !t.is_empty())
+                .ok_or_else(|| PackageError::Description {
+                    path: library.to_path_buf(),
+                    why: "its FMI 3.0 description has no instantiationToken".into(),
+                })?
                 .to_string();
             (
                 xml3,
