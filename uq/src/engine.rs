@@ -461,8 +461,17 @@ impl<'m> Engine<'m> {
         {
             let s = self.store.lock().expect("engine store poisoned");
             let mut seen = std::collections::HashSet::new();
+            // A run with gradients listed earlier also answers a later value-only request
+            // at its point, as in [`Engine::evaluate`] when the gradient run came first.
+            let mut with_gradient = std::collections::HashSet::new();
             for b in plan {
                 for x in &b.points {
+                    let g = run_key(x, true);
+                    if b.gradient {
+                        with_gradient.insert(g);
+                    } else if with_gradient.contains(&g) {
+                        continue;
+                    }
                     if Self::lookup(&s, x, b.gradient).is_none() {
                         let k = run_key(x, b.gradient);
                         if seen.insert(k.clone()) {

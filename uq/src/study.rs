@@ -602,9 +602,11 @@ impl Study {
             None => inputs.iter().map(|i| i.distribution.median()).collect(),
         };
         let want_gradient = self.gudr.is_some() && model.provides_gradients();
+        // Under a dry run the preflight run is only listed, like every other run.
         if let Some(Err(reason)) = engine
             .evaluate("preflight", std::slice::from_ref(&median), want_gradient)?
             .pop()
+            .filter(|_| !dry)
         {
             return Err(UqError::Preflight { x: median, reason });
         }
@@ -848,15 +850,22 @@ impl Study {
                         confidence: gt.confidence,
                         seed: derive_seed(self.seed, "saltelli"),
                     },
-                )?;
-                for (q, name) in qois.iter().enumerate() {
-                    let ix = &r.qois[q].indices;
-                    log(format!(
-                        "Sobol' indices of {name} (Saltelli, {} runs): S = {:.4?}, ST = {:.4?}",
-                        r.runs, ix.first, ix.total
-                    ));
+                );
+                // A dry run lists the Saltelli runs; their analysis needs their values.
+                let r = match r {
+                    Err(_) if dry => None,
+                    r => Some(r?),
+                };
+                if let Some(r) = &r {
+                    for (q, name) in qois.iter().enumerate() {
+                        let ix = &r.qois[q].indices;
+                        log(format!(
+                            "Sobol' indices of {name} (Saltelli, {} runs): S = {:.4?}, ST = {:.4?}",
+                            r.runs, ix.first, ix.total
+                        ));
+                    }
                 }
-                Some(r)
+                r
             }
             None => None,
         };
