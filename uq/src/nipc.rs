@@ -108,24 +108,12 @@ pub fn pce_risk(
     samples: usize,
     seed: u64,
 ) -> Result<(Vec<RiskMeasures>, Vec<Vec<f64>>), UqError> {
-    let inputs: Vec<crate::dist::Input> = pce
-        .distributions
-        .iter()
-        .enumerate()
-        .map(|(i, d)| crate::dist::Input {
-            name: format!("x{i}"),
-            distribution: d.clone(),
-            unit: None,
-        })
-        .collect();
-    let pts = map_to_inputs(
-        &unit_design(DesignKind::Sobol, samples, inputs.len(), seed)?,
-        &inputs,
-    );
-    let vals: Vec<Vec<f64>> = pts.par_iter().map(|x| pce.evaluate(x)).collect();
-    let per_qoi: Vec<Vec<f64>> = (0..pce.coefficients.len())
-        .map(|q| vals.iter().map(|r| r[q]).collect())
-        .collect();
+    let per_qoi = crate::udr::sample_surrogate(
+        &pce.distributions,
+        &|x: &[f64]| pce.evaluate(x),
+        samples,
+        seed,
+    )?;
     let risk = per_qoi
         .iter()
         .enumerate()
