@@ -31,6 +31,7 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod fmi3;
 mod model;
 mod structure;
 pub mod validate;
