@@ -73,6 +73,10 @@ pub enum ParseErrorKind {
         /// The text (shortened).
         text: String,
     },
+    /// The element's attributes break a rule of the schema that no single attribute does,
+    /// e.g. a `<Dimension>` with both `start` and `valueReference` (the message says which).
+    #[error("{0}")]
+    Constraint(String),
     /// The input ended before the element was closed.
     #[error("the document ends before the element is closed")]
     UnexpectedEof,
@@ -85,6 +89,14 @@ fn context(element: &Option<String>, attribute: &Option<String>) -> String {
         (None, Some(a)) => format!(", attribute `{a}`"),
         (None, None) => String::new(),
     }
+}
+
+/// `bytes` as UTF-8 text, or an encoding error at the first invalid byte.
+pub(crate) fn utf8(bytes: &[u8]) -> Result<&str, ParseError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+        ParseError::at(valid, valid.len(), ParseErrorKind::Encoding(e.to_string()))
+    })
 }
 
 impl ParseError {

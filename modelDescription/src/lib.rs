@@ -39,6 +39,10 @@ mod variable;
 mod xml;
 
 pub use error::{ParseError, ParseErrorKind};
+pub use fmi3::{
+    Causality3, CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3,
+    Type3, TypeDefinition3, Unknown3, Variable3,
+};
 pub use model::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumItem, Lookup,
     ModelDescription, ModelExchange, NamingConvention, SimpleType, SimpleTypeKind, UnitDefinition,
@@ -52,6 +56,20 @@ pub use variable::{
 };
 pub use xml::writer as xml_writer;
 
+/// The `fmiVersion` of a model description (e.g. "2.0" or "3.0"), read from the root
+/// element's start tag without parsing the rest, so that an importer can choose
+/// [`ModelDescription::from_xml`] or [`ModelDescription3::from_xml`].
+///
+/// ```
+/// let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+/// <fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="t">
+///   <this is="not read"/>"#;
+/// assert_eq!(model_description::sniff_fmi_version(xml).unwrap(), "3.0");
+/// ```
+pub fn sniff_fmi_version(xml: &str) -> Result<String, ParseError> {
+    xml::pull::root_version(xml)
+}
+
 impl ModelDescription {
     /// Reads a `modelDescription.xml` (UTF-8 text; a leading byte-order mark is ignored).
     ///
@@ -63,17 +81,7 @@ impl ModelDescription {
 
     /// Reads a `modelDescription.xml` from bytes, which must be UTF-8 as FMI 2.0 requires.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ParseError> {
-        match std::str::from_utf8(bytes) {
-            Ok(text) => Self::from_xml(text),
-            Err(e) => {
-                let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
-                Err(ParseError::at(
-                    valid,
-                    valid.len(),
-                    ParseErrorKind::Encoding(e.to_string()),
-                ))
-            }
-        }
+        Self::from_xml(error::utf8(bytes)?)
     }
 
     /// Writes the description as a standard-conforming, indented, UTF-8 `modelDescription.xml`.

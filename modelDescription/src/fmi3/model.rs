@@ -431,7 +431,9 @@ impl ModelDescription3 {
 
     /// The variable with value reference `vr` (linear search).
     pub fn variable_by_ref(&self, vr: u32) -> Option<&Variable3> {
-        self.model_variables.iter().find(|v| v.value_reference == vr)
+        self.model_variables
+            .iter()
+            .find(|v| v.value_reference == vr)
     }
 
     /// The size of every dimension of `var`, resolving `valueReference` dimensions to the

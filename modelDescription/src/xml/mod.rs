@@ -1,5 +1,6 @@
 //! XML reading and writing of the model description.
 
+pub(crate) mod pull;
 pub(crate) mod read;
 pub(crate) mod text;
 pub(crate) mod write;

@@ -62,6 +62,31 @@ pub(crate) fn parse_u32_list(s: &str) -> Option<Vec<u32>> {
     s.split_ascii_whitespace().map(parse_u32).collect()
 }
 
+/// Parses an `xs:hexBinary`: an even number of hexadecimal digits, two per byte.
+pub(crate) fn parse_hex(s: &str) -> Option<Vec<u8>> {
+    let s = trim_xml(s).as_bytes();
+    if !s.len().is_multiple_of(2) {
+        return None;
+    }
+    s.chunks(2)
+        .map(|pair| {
+            let digit = |b: u8| (b as char).to_digit(16);
+            Some((digit(pair[0])? * 16 + digit(pair[1])?) as u8)
+        })
+        .collect()
+}
+
+/// Parses an XML Schema integer (`xs:byte` to `xs:unsignedLong`) into `i128`, which holds
+/// every value of all of them; the caller checks the range.
+pub(crate) fn parse_integer(s: &str) -> Option<i128> {
+    let s = trim_xml(s);
+    let digits = s.strip_prefix(['+', '-']).unwrap_or(s);
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    s.parse().ok()
+}
+
 /// Whether `c` may appear in an XML 1.0 document (XML 1.0 section 2.2, production `Char`).
 fn is_xml_char(c: char) -> bool {
     matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..='\u{10FFFF}')
@@ -154,6 +179,25 @@ mod tests {
         assert_eq!(parse_u32_list(" 1  2\n3 "), Some(vec![1, 2, 3]));
         assert_eq!(parse_u32_list(""), Some(vec![]));
         assert_eq!(parse_u32_list("1 -2"), None);
+    }
+
+    #[test]
+    fn hex_and_integers() {
+        assert_eq!(parse_hex("00fFa1"), Some(vec![0, 255, 161]));
+        assert_eq!(parse_hex(""), Some(vec![]));
+        assert_eq!(parse_hex("abc"), None);
+        assert_eq!(parse_hex("0g"), None);
+        assert_eq!(
+            parse_integer("+18446744073709551615"),
+            Some(u64::MAX as i128)
+        );
+        assert_eq!(
+            parse_integer("-9223372036854775808"),
+            Some(i64::MIN as i128)
+        );
+        for bad in ["", "+", "1.0", "1e3", "0x1", " - 1"] {
+            assert_eq!(parse_integer(bad), None, "{bad:?}");
+        }
     }
 
     #[test]
