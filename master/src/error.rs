@@ -37,10 +37,12 @@ pub enum ImportError {
         why: String,
     },
     /// `modelDescription.xml` breaks rules of the standard.
-    #[error("{fmu}: modelDescription.xml breaks {} rule(s) of FMI 2.0: {}", .violations.len(), .violations.join("; "))]
+    #[error("{fmu}: modelDescription.xml breaks {} rule(s) of FMI {version}: {}", .violations.len(), .violations.join("; "))]
     Rules {
         /// The `.fmu` archive being imported.
         fmu: PathBuf,
+        /// The FMI version whose rules were checked ("2.0" or "3.0").
+        version: &'static str,
         /// One text per broken rule, naming the element or variable.
         violations: Vec<String>,
     },
@@ -49,6 +51,15 @@ pub enum ImportError {
     NotCoSimulation {
         /// The `.fmu` archive being imported.
         fmu: PathBuf,
+    },
+    /// The FMU needs a feature of FMI 3.0 this master does not implement (clocks, event
+    /// mode, scheduled execution).
+    #[error("{fmu}: {why}")]
+    Unsupported {
+        /// The `.fmu` archive being imported.
+        fmu: PathBuf,
+        /// The feature, named, and where the FMU uses it.
+        why: String,
     },
     /// The shared object could not be loaded.
     #[error("{fmu}: cannot load `{binary}`: {why}")]
@@ -61,10 +72,12 @@ pub enum ImportError {
         why: String,
     },
     /// The shared object lacks required FMI functions.
-    #[error("{fmu}: `{binary}` does not export {} required FMI 2.0 function(s): {}", .symbols.len(), .symbols.join(", "))]
+    #[error("{fmu}: `{binary}` does not export {} required FMI {version} function(s): {}", .symbols.len(), .symbols.join(", "))]
     MissingSymbols {
         /// The `.fmu` archive being imported.
         fmu: PathBuf,
+        /// The FMI version of the FMU ("2.0" or "3.0").
+        version: &'static str,
         /// The shared object's path inside the archive (`binaries/<platform>/<id>.so`).
         binary: String,
         /// The required `fmi2*` functions it does not export.
@@ -77,7 +90,7 @@ pub enum ImportError {
 pub enum FmiError {
     /// A function returned `fmi2Discard`, `fmi2Error`, `fmi2Fatal` (or `fmi2Pending`, which a
     /// synchronous master cannot use).
-    #[error("component `{instance}` ({fmu}): {function} returned {} at t = {time} s{}", .status.name(), quote(.messages))]
+    #[error("component `{instance}` ({fmu}): {function} returned {} at t = {time} s{}", status_name(.function, *.status), quote(.messages))]
     Call {
         /// The component's instance name.
         instance: String,
@@ -117,13 +130,16 @@ pub enum FmiError {
         time: f64,
     },
     /// `fmi2Instantiate` returned null.
-    #[error("component `{instance}` ({fmu}): fmi2Instantiate failed (GUID {guid}){}", quote(.messages))]
+    #[error("component `{instance}` ({fmu}): {function} failed ({} {guid}){}", if .function.starts_with("fmi3") { "instantiationToken" } else { "GUID" }, quote(.messages))]
     Instantiate {
+        /// The function that returned null (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`).
+        function: &'static str,
         /// The instance name asked for.
         instance: String,
         /// The `.fmu` archive the component is imported from.
         fmu: PathBuf,
-        /// The GUID passed, from the FMU's model description.
+        /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) passed, from the FMU's model
+        /// description.
         guid: String,
         /// The last messages the FMU logged during the call, oldest first.
         messages: Vec<String>,
@@ -140,6 +156,17 @@ pub enum FmiError {
         /// Why the call was refused.
         why: String,
     },
+}
+
+/// The standard's name of `status` in the FMI version of `function` (`fmi3Error` for an
+/// `fmi3*` function; the codes are the same numbers in both versions).
+fn status_name(function: &str, status: fmi_export::abi::Fmi2Status) -> String {
+    let name = status.name();
+    if function.starts_with("fmi3") {
+        name.replacen("fmi2", "fmi3", 1)
+    } else {
+        name.to_string()
+    }
 }
 
 fn quote(messages: &[String]) -> String {

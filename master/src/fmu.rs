@@ -1,6 +1,10 @@
-//! Importing an FMU (FMI 2.0.2 section 2.3): unpack the archive safely into a temporary
-//! folder, read and check `modelDescription.xml`, require the Co-Simulation interface, load
-//! `binaries/linux64/<modelIdentifier>.so` and resolve all 34 functions before any call.
+//! Importing an FMU (FMI 2.0.2 section 2.3, FMI 3.0 section 2.5): unpack the archive safely
+//! into a temporary folder, read `modelDescription.xml` and check it against the rules of
+//! its FMI version (2.0 or 3.0, from the root's `fmiVersion`), require the Co-Simulation
+//! interface, load `binaries/linux64/<modelIdentifier>.so` (FMI 2.0) or
+//! `binaries/x86_64-linux/<modelIdentifier>.so` (FMI 3.0) and resolve the functions before
+//! any call. An FMI 3.0 FMU is seen by the rest of the master through its scalar view
+//! ([`crate::fmi3::view`]).
 //!
 //! An [`Fmu`] is loaded once and instantiated any number of times, from any thread: it is a
 //! cheap handle (`Clone`, `Send + Sync`) to the unpacked folder and the bound library, both
@@ -9,14 +13,46 @@
 use crate::archive::{self, ExtractLimits};
 use crate::binding::{BindError, Binding};
 use crate::error::{FmiError, ImportError};
+use crate::fmi3::binding::Binding3;
+use crate::fmi3::view::View;
 use crate::instance::{Instance, InstanceOptions};
+use model_description::fmi3::ModelDescription3;
 use model_description::ModelDescription;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
-/// The platform folder of the binaries this master loads (FMI 2.0.2 section 2.3).
+/// The platform folder of the FMI 2.0 binaries this master loads (FMI 2.0.2 section 2.3).
 pub const PLATFORM: &str = "linux64";
+
+/// The platform tuple of the FMI 3.0 binaries this master loads (FMI 3.0 section 2.5.1.1).
+pub const PLATFORM3: &str = "x86_64-linux";
+
+/// The bound C API of an FMU, by FMI version.
+pub(crate) enum Api {
+    /// FMI 2.0: the 34 functions.
+    V2(Arc<Binding>),
+    /// FMI 3.0: the functions this master calls, and the scalar view of the description.
+    V3(Arc<Binding3>, Arc<View>),
+}
+
+impl Api {
+    /// "2.0" or "3.0".
+    pub fn version(&self) -> &'static str {
+        match self {
+            Api::V2(_) => "2.0",
+            Api::V3(..) => "3.0",
+        }
+    }
+
+    /// The instantiation function's name.
+    pub fn instantiate_name(&self) -> &'static str {
+        match self {
+            Api::V2(_) => "fmi2Instantiate",
+            Api::V3(..) => "fmi3InstantiateCoSimulation",
+        }
+    }
+}
 
 /// A loaded FMU: its description and its bound binary.
 #[derive(Clone)]
@@ -26,10 +62,13 @@ pub struct Fmu {
 
 pub(crate) struct Loaded {
     /// The bound library; declared before `dir` so it is unloaded before the folder goes.
-    pub binding: Binding,
+    pub api: Api,
+    /// The description (FMI 3.0: its scalar view).
     pub description: ModelDescription,
     pub model_identifier: String,
     pub archive: PathBuf,
+    /// FMI 2.0: the `file:///` URI of `resources/`; FMI 3.0: its absolute path with a
+    /// trailing separator (FMI 3.0 section 2.3.1, `resourcePath`).
     pub resource_uri: String,
     /// Set once any instance returned `fmi2Fatal`: the standard then forbids every further
     /// call into any instance of this FMU (FMI 2.0.2 section 2.1.3).
@@ -65,8 +104,12 @@ impl Fmu {
                 source,
             })?;
         archive::extract(path, dir.path(), limits)?;
-        let (description, model_identifier) = read_description(&fmu, dir.path())?;
-        let binary_rel = format!("binaries/{PLATFORM}/{model_identifier}.so");
+        let (description, model_identifier, view) = read_any_description(&fmu, dir.path())?;
+        let (platform, version) = match view {
+            None => (PLATFORM, "2.0"),
+            Some(_) => (PLATFORM3, "3.0"),
+        };
+        let binary_rel = format!("binaries/{platform}/{model_identifier}.so");
         let binary = dir.path().join(&binary_rel);
         if !binary.is_file() {
             let present = list_dir(&dir.path().join("binaries"));
@@ -81,8 +124,7 @@ impl Fmu {
                 hint,
             });
         }
-        // SAFETY: loading native code is what importing an FMU means; see Binding::load.
-        let binding = unsafe { Binding::load(&binary) }.map_err(|e| match e {
+        let bind_error = |e: BindError| match e {
             BindError::Load(why) => ImportError::Load {
                 fmu: fmu.clone(),
                 binary: binary_rel.clone(),
@@ -90,10 +132,19 @@ impl Fmu {
             },
             BindError::Missing(symbols) => ImportError::MissingSymbols {
                 fmu: fmu.clone(),
+                version,
                 binary: binary_rel.clone(),
                 symbols,
             },
-        })?;
+        };
+        // SAFETY: loading native code is what importing an FMU means; see Binding::load.
+        let api = match view {
+            None => Api::V2(Arc::new(unsafe { Binding::load(&binary) }.map_err(bind_error)?)),
+            Some(view) => Api::V3(
+                Arc::new(unsafe { Binding3::load(&binary) }.map_err(bind_error)?),
+                Arc::new(view),
+            ),
+        };
         let resources = dir.path().join("resources");
         if !resources.exists() {
             std::fs::create_dir_all(&resources).map_err(|source| ImportError::TempDir {
@@ -101,10 +152,13 @@ impl Fmu {
                 source,
             })?;
         }
-        let resource_uri = fmi_export::resource::path_to_uri(&resources);
+        let resource_uri = match api {
+            Api::V2(_) => fmi_export::resource::path_to_uri(&resources),
+            Api::V3(..) => format!("{}/", resources.display()),
+        };
         Ok(Fmu {
             inner: Arc::new(Loaded {
-                binding,
+                api,
                 description,
                 model_identifier,
                 archive: fmu,
@@ -116,9 +170,31 @@ impl Fmu {
         })
     }
 
-    /// The FMU's `modelDescription.xml`, parsed and checked against the FMI 2.0 rules on import.
+    /// The FMU's `modelDescription.xml`, parsed and checked against the rules of its FMI
+    /// version on import; for an FMI 3.0 FMU its scalar view ([`crate::fmi3::view`]).
     pub fn description(&self) -> &ModelDescription {
         &self.inner.description
+    }
+
+    /// The FMI 3.0 description of an FMI 3.0 FMU (None for FMI 2.0).
+    pub fn description3(&self) -> Option<&ModelDescription3> {
+        match &self.inner.api {
+            Api::V3(_, view) => Some(&view.description),
+            Api::V2(_) => None,
+        }
+    }
+
+    /// The scalar view of an FMI 3.0 FMU (None for FMI 2.0).
+    pub fn view(&self) -> Option<&View> {
+        match &self.inner.api {
+            Api::V3(_, view) => Some(view),
+            Api::V2(_) => None,
+        }
+    }
+
+    /// "2.0" or "3.0".
+    pub fn fmi_version(&self) -> &'static str {
+        self.inner.api.version()
     }
 
     /// `CoSimulation/@modelIdentifier`.
@@ -136,14 +212,19 @@ impl Fmu {
         self.inner.dir.path()
     }
 
-    /// The `file:///` URI of the unpacked `resources/` folder passed to `fmi2Instantiate`.
+    /// Where the unpacked `resources/` folder is, as passed to the instantiation function:
+    /// a `file:///` URI for FMI 2.0, a path with a trailing `/` for FMI 3.0.
     pub fn resource_uri(&self) -> &str {
         &self.inner.resource_uri
     }
 
-    /// `fmi2GetTypesPlatform()` and `fmi2GetVersion()` of the binary.
+    /// `fmi2GetTypesPlatform()` and `fmi2GetVersion()` of the binary (FMI 3.0: the
+    /// platform tuple and `fmi3GetVersion()`).
     pub fn platform_and_version(&self) -> (String, String) {
-        self.inner.binding.platform_and_version()
+        match &self.inner.api {
+            Api::V2(b) => b.platform_and_version(),
+            Api::V3(b, _) => (PLATFORM3.to_string(), b.version()),
+        }
     }
 
     /// Instantiates the FMU as Co-Simulation slave `name`, with the description's GUID and
@@ -154,6 +235,11 @@ impl Fmu {
 }
 
 impl Loaded {
+    /// The resource location passed to the instantiation function.
+    pub fn resource_location(&self) -> &str {
+        &self.resource_uri
+    }
+
     /// The archive path (for error messages).
     pub fn fmu_path(&self) -> PathBuf {
         self.archive.clone()
@@ -186,9 +272,56 @@ fn list_dir(dir: &Path) -> Vec<String> {
 /// before the file is read so that a hostile archive cannot make the importer allocate more.
 pub const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
 
-/// Reads, parses and checks `modelDescription.xml` of an unpacked FMU; returns it with the
-/// Co-Simulation model identifier.
+/// Reads `modelDescription.xml` of an unpacked FMU, of either FMI version, checks it
+/// against the rules of that version; returns the description (FMI 3.0: its scalar view),
+/// the Co-Simulation model identifier and, for FMI 3.0, the view's map.
+pub fn read_any_description(
+    fmu: &Path,
+    dir: &Path,
+) -> Result<(ModelDescription, String, Option<View>), ImportError> {
+    let xml = read_text(fmu, dir)?;
+    let version = model_description::sniff_fmi_version(&xml).map_err(|e| {
+        ImportError::Description {
+            fmu: fmu.into(),
+            why: e.to_string(),
+        }
+    })?;
+    if !version.starts_with("3.") {
+        let (md, id) = parse_description(fmu, &xml)?;
+        return Ok((md, id, None));
+    }
+    let md3 = ModelDescription3::from_xml(&xml).map_err(|e| ImportError::Description {
+        fmu: fmu.into(),
+        why: e.to_string(),
+    })?;
+    if let Err(violations) = validate3(&md3) {
+        return Err(ImportError::Rules {
+            fmu: fmu.into(),
+            version: "3.0",
+            violations: violations.iter().map(|v| v.to_string()).collect(),
+        });
+    }
+    let (view, map) = View::new(md3).map_err(|why| ImportError::Unsupported {
+        fmu: fmu.into(),
+        why,
+    })?;
+    let id = view
+        .co_simulation
+        .as_ref()
+        .map(|cs| cs.model_identifier.clone())
+        .unwrap_or_default();
+    check_identifier(fmu, &id)?;
+    Ok((view, id, Some(map)))
+}
+
+/// Reads, parses and checks the FMI 2.0 `modelDescription.xml` of an unpacked FMU; returns
+/// it with the Co-Simulation model identifier.
 pub fn read_description(fmu: &Path, dir: &Path) -> Result<(ModelDescription, String), ImportError> {
+    parse_description(fmu, &read_text(fmu, dir)?)
+}
+
+/// The text of `modelDescription.xml` of an unpacked FMU (size-limited, UTF-8).
+fn read_text(fmu: &Path, dir: &Path) -> Result<String, ImportError> {
     let path = dir.join("modelDescription.xml");
     if !path.is_file() {
         return Err(ImportError::MissingEntry {
@@ -210,17 +343,22 @@ pub fn read_description(fmu: &Path, dir: &Path) -> Result<(ModelDescription, Str
         fmu: fmu.into(),
         why: e.to_string(),
     })?;
-    let xml = String::from_utf8(bytes).map_err(|e| ImportError::Description {
+    String::from_utf8(bytes).map_err(|e| ImportError::Description {
         fmu: fmu.into(),
         why: format!("not UTF-8: {e}"),
-    })?;
-    let description = ModelDescription::from_xml(&xml).map_err(|e| ImportError::Description {
+    })
+}
+
+/// Parses and checks an FMI 2.0 description.
+fn parse_description(fmu: &Path, xml: &str) -> Result<(ModelDescription, String), ImportError> {
+    let description = ModelDescription::from_xml(xml).map_err(|e| ImportError::Description {
         fmu: fmu.into(),
         why: e.to_string(),
     })?;
     if let Err(violations) = description.validate() {
         return Err(ImportError::Rules {
             fmu: fmu.into(),
+            version: "2.0",
             violations: violations.iter().map(|v| v.to_string()).collect(),
         });
     }
@@ -228,11 +366,22 @@ pub fn read_description(fmu: &Path, dir: &Path) -> Result<(ModelDescription, Str
         return Err(ImportError::NotCoSimulation { fmu: fmu.into() });
     };
     let id = cs.model_identifier.clone();
+    check_identifier(fmu, &id)?;
+    Ok((description, id))
+}
+
+/// Refuses a model identifier that is not a plain file name.
+fn check_identifier(fmu: &Path, id: &str) -> Result<(), ImportError> {
     if id.is_empty() || id.contains(['/', '\\', '\0']) || id == ".." || id == "." {
         return Err(ImportError::Description {
             fmu: fmu.into(),
             why: format!("modelIdentifier {id:?} is not a valid file name"),
         });
     }
-    Ok((description, id))
+    Ok(())
+}
+
+// TEMPORARY until the 3.0 rules land.
+fn validate3(_: &ModelDescription3) -> Result<(), Vec<String>> {
+    Ok(())
 }

@@ -33,6 +33,7 @@ pub mod binding;
 pub mod checkpoint;
 pub mod cosim;
 pub mod error;
+pub mod fmi3;
 pub mod fmu;
 pub mod graph;
 pub mod inspect;

@@ -58,15 +58,23 @@ pub struct LogBook {
     sink: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
     /// Print warnings and worse to standard error as they arrive.
     print: bool,
+    /// The instance name, for messages whose callback does not pass it (FMI 3.0).
+    instance: String,
     messages: Mutex<VecDeque<LogMessage>>,
 }
 
 impl LogBook {
     /// An empty book; `print` echoes warnings and errors to standard error.
     pub fn new(print: bool) -> Box<LogBook> {
+        Self::named(print, "")
+    }
+
+    /// An empty book of the instance `instance`.
+    pub fn named(print: bool, instance: &str) -> Box<LogBook> {
         Box::new(LogBook {
             sink,
             print,
+            instance: instance.to_string(),
             messages: Mutex::new(VecDeque::with_capacity(8)),
         })
     }
@@ -140,6 +148,40 @@ unsafe extern "C" fn sink(
         let msg = unsafe {
             LogMessage {
                 instance: text(instance),
+                status: Fmi2Status::from_raw(status),
+                category: text(category),
+                text: text(message),
+            }
+        };
+        book.push(msg);
+    });
+}
+
+/// The FMI 3.0 `logMessage` callback (FMI 3.0 section 2.3.1): `env` is the instance's
+/// [`LogBook`] (the `instanceEnvironment` given to `fmi3InstantiateCoSimulation`); the
+/// message is plain text. Never unwinds into C.
+///
+/// # Safety
+/// `env` is null or the address of a live [`LogBook`]; the strings are NUL-terminated or
+/// null and valid during the call.
+pub unsafe extern "C" fn log_message3(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        if env.is_null() {
+            return;
+        }
+        // SAFETY: the master passes the address of the instance's boxed LogBook, which lives
+        // until after fmi3FreeInstance returns.
+        let book = unsafe { &*(env as *const LogBook) };
+        // SAFETY: each string is null or NUL-terminated and valid during this call (this
+        // function's contract, FMI 3.0 section 2.3.1).
+        let msg = unsafe {
+            LogMessage {
+                instance: book.instance.clone(),
                 status: Fmi2Status::from_raw(status),
                 category: text(category),
                 text: text(message),

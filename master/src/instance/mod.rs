@@ -1,29 +1,57 @@
-//! One Co-Simulation slave: typed, safe wrappers over the instance lifecycle of FMI 2.0.2
-//! section 4.2.4 (instantiate, setup, initialisation mode, get/set of the four base types by
-//! value reference, `fmi2DoStep`, terminate, reset, free).
+//! One Co-Simulation slave, FMI 2.0 or 3.0: typed, safe wrappers over the instance
+//! lifecycle (FMI 2.0.2 section 4.2.4, FMI 3.0 section 4.2: instantiate, setup,
+//! initialisation mode, get/set of the four value kinds by value reference, do-step,
+//! terminate, reset, free). The raw calls are in [`fmi2`] and [`fmi3`] behind one trait
+//! (`api::Slave`); this module adds the checks and the error context.
 //!
-//! Every status is checked: `fmi2OK` and `fmi2Warning` go on (a warning is logged);
-//! `fmi2Discard`, `fmi2Error`, `fmi2Fatal` and `fmi2Pending` become an [`FmiError::Call`]
-//! naming the component, the function, the time and the last messages the FMU logged.
-//! After `fmi2Fatal` no function of any instance of that FMU is called again, not even
-//! `fmi2FreeInstance` (FMI 2.0.2 section 2.1.3).
+//! Every status is checked: OK and Warning go on (a warning is logged); Discard, Error,
+//! Fatal and Pending become an [`FmiError::Call`] naming the component, the function, the
+//! time and the last messages the FMU logged. After Fatal no function of any instance of
+//! that FMU is called again, not even the free-instance function (FMI 2.0.2 section 2.1.3,
+//! FMI 3.0 section 2.2.3).
 //!
 //! The get/set functions take caller-owned buffers, so a stepping loop does not allocate
 //! (strings excepted: their values are copied into the caller's `String`s).
 
 use crate::error::FmiError;
-use crate::fmu::Loaded;
-use crate::log::{gust_master_logger, LogBook, LogMessage};
-use fmi_export::abi::{
-    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2StatusKind, Fmi2String,
-    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
-};
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::sync::atomic::Ordering;
+use crate::fmu::{Api, Loaded};
+use crate::log::{LogBook, LogMessage};
+use api::{Failure, Slave, Stepped};
+use fmi_export::abi::Fmi2Status;
+use std::ffi::CString;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
+mod api;
+mod fmi2;
+mod fmi3;
 mod state;
 pub use state::SavedState;
+
+/// The C names of the calls in FMI 2.0 and 3.0 (a Real is a Float64 in most FMI 3.0 FMUs,
+/// which the names of errors say; Float32 variables are read by the same call).
+const NAMES: [(&str, &str, &str); 17] = [
+    ("SetDebugLogging", "fmi2SetDebugLogging", "fmi3SetDebugLogging"),
+    ("SetupExperiment", "fmi2SetupExperiment", "fmi3EnterInitializationMode"),
+    ("EnterInitializationMode", "fmi2EnterInitializationMode", "fmi3EnterInitializationMode"),
+    ("ExitInitializationMode", "fmi2ExitInitializationMode", "fmi3ExitInitializationMode"),
+    ("DoStep", "fmi2DoStep", "fmi3DoStep"),
+    ("GetBooleanStatus", "fmi2GetBooleanStatus", "fmi3DoStep"),
+    ("Terminate", "fmi2Terminate", "fmi3Terminate"),
+    ("Reset", "fmi2Reset", "fmi3Reset"),
+    ("GetReal", "fmi2GetReal", "fmi3GetFloat64"),
+    ("SetReal", "fmi2SetReal", "fmi3SetFloat64"),
+    ("GetInteger", "fmi2GetInteger", "fmi3GetInt32"),
+    ("SetInteger", "fmi2SetInteger", "fmi3SetInt32"),
+    ("GetBoolean", "fmi2GetBoolean", "fmi3GetBoolean"),
+    ("SetBoolean", "fmi2SetBoolean", "fmi3SetBoolean"),
+    ("GetString", "fmi2GetString", "fmi3GetString"),
+    ("SetString", "fmi2SetString", "fmi3SetString"),
+    ("Instantiate", "fmi2Instantiate", "fmi3InstantiateCoSimulation"),
+];
+
+/// The id of the next instance.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// How many of the latest log messages an error quotes.
 const QUOTED_MESSAGES: usize = 5;
@@ -46,27 +74,6 @@ impl Default for InstanceOptions {
     }
 }
 
-/// The `allocateMemory` callback (FMI 2.0.2 section 2.1.5): the C library's `calloc`, zeroed
-/// memory for `n` objects of `size` bytes, or null.
-unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
-    extern "C" {
-        fn calloc(n: usize, size: usize) -> *mut c_void;
-    }
-    // SAFETY: `calloc` is declared with its C signature and accepts any sizes (it returns
-    // null when it cannot allocate, including on overflow of `n * size`).
-    unsafe { calloc(n, size) }
-}
-
-/// The `freeMemory` callback (FMI 2.0.2 section 2.1.5): the C library's `free`.
-unsafe extern "C" fn release(p: *mut c_void) {
-    extern "C" {
-        fn free(p: *mut c_void);
-    }
-    // SAFETY: `free` is declared with its C signature; the FMU passes null or a pointer it
-    // obtained from `allocate` (calloc) and has not freed yet, as the standard requires.
-    unsafe { free(p) }
-}
-
 /// How [`Instance::do_step`] ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepOutcome {
@@ -78,15 +85,15 @@ pub enum StepOutcome {
 
 /// A live FMU instance. Freed (`fmi2FreeInstance`) on drop.
 pub struct Instance {
+    /// The raw calls; declared first, so it is dropped before the log book and the FMU.
+    slave: Box<dyn Slave>,
     fmu: Arc<Loaded>,
-    component: Fmi2Component,
     name: String,
+    /// Unique in the process: tells which instance saved a state.
+    id: u64,
     /// Last communication point reached [s] (start time after setup).
     time: f64,
-    booleans: Vec<Fmi2Boolean>,
-    strings: Vec<Fmi2String>,
-    // The FMU may keep pointers to these until fmi2FreeInstance: boxed, dropped after it.
-    _callbacks: Box<Fmi2CallbackFunctions>,
+    // The FMU may keep a pointer to this until the instance is freed: boxed, dropped after.
     log: Box<LogBook>,
     /// FMU states handed out by [`Instance::save_state`] and not freed yet.
     saved: Vec<usize>,
@@ -102,10 +109,6 @@ impl std::fmt::Debug for Instance {
     }
 }
 
-// SAFETY: an FMI instance may be used from any thread as long as calls on it are not
-// concurrent (FMI 2.0.2 section 2.1.5); `&mut self` on every call guarantees that.
-unsafe impl Send for Instance {}
-
 impl Instance {
     pub(crate) fn new(
         fmu: Arc<Loaded>,
@@ -115,7 +118,7 @@ impl Instance {
         let refused = |why: String| FmiError::Refused {
             instance: name.to_string(),
             fmu: fmu.fmu_path(),
-            function: "fmi2Instantiate",
+            function: fmu.api.instantiate_name(),
             why,
         };
         if fmu.fatal.load(Ordering::SeqCst) {
@@ -138,51 +141,56 @@ impl Instance {
             .map_err(|_| refused("the instance name contains a NUL byte".into()))?;
         let guid = CString::new(fmu.description.guid.as_str())
             .map_err(|_| refused("the GUID contains a NUL byte".into()))?;
-        let uri = CString::new(fmu.resource_uri.as_str())
-            .map_err(|_| refused("the resource URI contains a NUL byte".into()))?;
-        let log = LogBook::new(options.print_warnings);
-        let callbacks = Box::new(Fmi2CallbackFunctions {
-            logger: Some(gust_master_logger),
-            allocate_memory: Some(allocate),
-            free_memory: Some(release),
-            step_finished: None,
-            component_environment: &*log as *const LogBook as *mut c_void,
-        });
-        let logging = if options.logging_on {
-            FMI2_TRUE
-        } else {
-            FMI2_FALSE
-        };
-        // SAFETY: all strings are NUL-terminated and outlive the call; `callbacks` and the log
-        // book it points to live until after fmi2FreeInstance (fields of the instance).
-        let component = unsafe {
-            (fmu.binding.instantiate)(
-                c_name.as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                uri.as_ptr(),
-                &*callbacks,
-                FMI2_FALSE,
-                logging,
-            )
-        };
-        if component.is_null() {
-            return Err(FmiError::Instantiate {
+        let resources = CString::new(fmu.resource_location())
+            .map_err(|_| refused("the resource location contains a NUL byte".into()))?;
+        let log = LogBook::named(options.print_warnings, name);
+        let failed = |function: &'static str, why: Option<String>| match why {
+            Some(why) => FmiError::Refused {
+                instance: name.to_string(),
+                fmu: fmu.fmu_path(),
+                function,
+                why,
+            },
+            None => FmiError::Instantiate {
+                function,
                 instance: name.to_string(),
                 fmu: fmu.fmu_path(),
                 guid: fmu.description.guid.clone(),
                 messages: log.last_texts(QUOTED_MESSAGES),
-            });
-        }
+            },
+        };
+        let slave: Box<dyn Slave> = match &fmu.api {
+            Api::V2(binding) => Box::new(
+                fmi2::Fmi2Slave::instantiate(
+                    binding.clone(),
+                    &c_name,
+                    &guid,
+                    &resources,
+                    options.logging_on,
+                    &log,
+                )
+                .ok_or_else(|| failed("fmi2Instantiate", None))?,
+            ),
+            Api::V3(binding, view) => Box::new(
+                fmi3::Fmi3Slave::instantiate(
+                    binding.clone(),
+                    view.clone(),
+                    &c_name,
+                    &guid,
+                    &resources,
+                    options.logging_on,
+                    &log,
+                )
+                .map_err(|why| failed("fmi3InstantiateCoSimulation", why))?,
+            ),
+        };
         fmu.live.fetch_add(1, Ordering::SeqCst);
         Ok(Instance {
+            slave,
             fmu,
-            component,
             name: name.to_string(),
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             time: 0.0,
-            booleans: Vec::new(),
-            strings: Vec::new(),
-            _callbacks: callbacks,
             log,
             saved: Vec::new(),
         })
@@ -204,23 +212,36 @@ impl Instance {
         self.log.messages()
     }
 
-    fn check(&self, function: &'static str, raw: c_int) -> Result<(), FmiError> {
-        let status = Fmi2Status::from_raw(raw);
-        match status {
-            Fmi2Status::Ok | Fmi2Status::Warning => Ok(()),
-            _ => {
+    /// The error of a failed slave call, with this instance's context; marks the FMU fatal
+    /// after a Fatal status.
+    fn fail(&self, f: Failure) -> FmiError {
+        match f {
+            Failure::Status { function, status } => {
                 if status == Fmi2Status::Fatal {
                     self.fmu.set_fatal();
                 }
-                Err(FmiError::Call {
+                FmiError::Call {
                     instance: self.name.clone(),
                     fmu: self.fmu.fmu_path(),
                     function,
                     status,
                     time: self.time,
                     messages: self.log.last_texts(QUOTED_MESSAGES),
-                })
+                }
             }
+            Failure::Refused { function, why } => self.refused(function, why),
+            Failure::Discarded { terminated } => FmiError::Discarded {
+                instance: self.name.clone(),
+                fmu: self.fmu.fmu_path(),
+                time: self.time,
+                terminated,
+                messages: self.log.last_texts(QUOTED_MESSAGES),
+            },
+            Failure::Pending => FmiError::Pending {
+                instance: self.name.clone(),
+                fmu: self.fmu.fmu_path(),
+                time: self.time,
+            },
         }
     }
 
@@ -244,6 +265,7 @@ impl Instance {
     }
 
     fn lengths(&self, function: &'static str, vrs: usize, values: usize) -> Result<(), FmiError> {
+        let function = self.fname(function);
         self.guard(function)?;
         if vrs != values {
             return Err(self.refused(
@@ -254,289 +276,146 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2SetDebugLogging`.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), FmiError> {
-        self.guard("fmi2SetDebugLogging")?;
-        let owned: Vec<CString> = categories
+    /// The C name of the function `base` (e.g. "GetReal") in this FMU's FMI version.
+    fn fname(&self, base: &'static str) -> &'static str {
+        let v3 = matches!(self.fmu.api, Api::V3(..));
+        NAMES
             .iter()
-            .map(|c| CString::new(*c).unwrap_or_default())
-            .collect();
-        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-        let on = if on { FMI2_TRUE } else { FMI2_FALSE };
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `ptrs` holds `ptrs.len()` NUL-terminated strings that outlive the call.
-        let raw = unsafe {
-            (self.fmu.binding.set_debug_logging)(self.component, on, ptrs.len(), ptrs.as_ptr())
-        };
-        self.check("fmi2SetDebugLogging", raw)
+            .find(|(b, _, _)| *b == base)
+            .map(|&(_, two, three)| if v3 { three } else { two })
+            .unwrap_or(base)
     }
 
-    /// `fmi2SetupExperiment(tolerance, start, stop)` (times in seconds).
+    /// Runs one slave call after the fatal guard, with the error context on failure.
+    fn call<T>(
+        &mut self,
+        function: &'static str,
+        f: impl FnOnce(&mut dyn Slave) -> Result<T, Failure>,
+    ) -> Result<T, FmiError> {
+        self.guard(self.fname(function))?;
+        f(self.slave.as_mut()).map_err(|e| self.fail(e))
+    }
+
+    /// The FMI version of the FMU: "2.0" or "3.0".
+    pub fn fmi_version(&self) -> &'static str {
+        self.fmu.api.version()
+    }
+
+    /// `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), FmiError> {
+        self.call("SetDebugLogging", |s| s.set_debug_logging(on, categories))
+    }
+
+    /// `fmi2SetupExperiment(tolerance, start, stop)` (times in seconds); for FMI 3.0 the
+    /// values go to `fmi3EnterInitializationMode`.
     pub fn setup_experiment(
         &mut self,
         tolerance: Option<f64>,
         start: f64,
         stop: Option<f64>,
     ) -> Result<(), FmiError> {
-        self.guard("fmi2SetupExperiment")?;
         self.time = start;
-        let b = |x: bool| if x { FMI2_TRUE } else { FMI2_FALSE };
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the other arguments are plain values.
-        let raw = unsafe {
-            (self.fmu.binding.setup_experiment)(
-                self.component,
-                b(tolerance.is_some()),
-                tolerance.unwrap_or(0.0),
-                start,
-                b(stop.is_some()),
-                stop.unwrap_or(0.0),
-            )
-        };
-        self.check("fmi2SetupExperiment", raw)
+        self.call("SetupExperiment", |s| s.setup_experiment(tolerance, start, stop))
     }
 
-    /// `fmi2EnterInitializationMode`.
+    /// `fmi2EnterInitializationMode` / `fmi3EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Result<(), FmiError> {
-        self.guard("fmi2EnterInitializationMode")?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the call takes no other argument.
-        let raw = unsafe { (self.fmu.binding.enter_initialization_mode)(self.component) };
-        self.check("fmi2EnterInitializationMode", raw)
+        self.call("EnterInitializationMode", |s| s.enter_initialization_mode())
     }
 
-    /// `fmi2ExitInitializationMode`.
+    /// `fmi2ExitInitializationMode` / `fmi3ExitInitializationMode`.
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
-        self.guard("fmi2ExitInitializationMode")?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the call takes no other argument.
-        let raw = unsafe { (self.fmu.binding.exit_initialization_mode)(self.component) };
-        self.check("fmi2ExitInitializationMode", raw)
+        self.call("ExitInitializationMode", |s| s.exit_initialization_mode())
     }
 
-    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`: advances from `t` to
-    /// `t + h` \[s\], or reports that the FMU ends the simulation at `t`: `fmi2Discard` with
-    /// `fmi2GetBooleanStatus(fmi2Terminated)` true (FMI 2.0.2 section 4.2.3). Any other
-    /// `fmi2Discard` is an error ([`FmiError::Discarded`]: this master does not retry
-    /// steps), and so is `fmi2Pending` ([`FmiError::Pending`]).
+    /// One communication step from `t` to `t + h` \[s\], or the FMU's request to end the
+    /// simulation at `t`. FMI 2.0: `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint =
+    /// true)`, where `fmi2Discard` with `fmi2GetBooleanStatus(fmi2Terminated)` true ends the
+    /// simulation (FMI 2.0.2 section 4.2.3); any other `fmi2Discard` is an error
+    /// ([`FmiError::Discarded`]: this master does not retry steps), and so is `fmi2Pending`
+    /// ([`FmiError::Pending`]). FMI 3.0: `fmi3DoStep`, where `terminateSimulation` ends the
+    /// simulation and `eventHandlingNeeded` or `earlyReturn` are refused (FMI 3.0 section
+    /// 4.2.1).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, FmiError> {
-        self.guard("fmi2DoStep")?;
         self.time = t;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the other arguments are plain values.
-        let raw = unsafe { (self.fmu.binding.do_step)(self.component, t, h, FMI2_TRUE) };
-        match Fmi2Status::from_raw(raw) {
-            Fmi2Status::Discard => {
-                let asks = self.terminated_status();
-                if matches!(asks, Ok(true)) {
-                    return Ok(StepOutcome::Terminated);
-                }
-                Err(FmiError::Discarded {
-                    instance: self.name.clone(),
-                    fmu: self.fmu.fmu_path(),
-                    time: t,
-                    terminated: match asks {
-                        Ok(_) => "false".into(),
-                        Err(e) => format!("not available ({e})"),
-                    },
-                    messages: self.log.last_texts(QUOTED_MESSAGES),
-                })
-            }
-            Fmi2Status::Pending => Err(FmiError::Pending {
-                instance: self.name.clone(),
-                fmu: self.fmu.fmu_path(),
-                time: t,
-            }),
-            _ => {
-                self.check("fmi2DoStep", raw)?;
+        match self.call("DoStep", |s| s.do_step(t, h))? {
+            Stepped::Completed => {
                 self.time = t + h;
                 Ok(StepOutcome::Completed)
             }
+            Stepped::Terminated => Ok(StepOutcome::Terminated),
         }
     }
 
-    /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the FMU asks to end the simulation.
+    /// Whether the FMU asks to end the simulation (`fmi2GetBooleanStatus(fmi2Terminated)`;
+    /// always false for FMI 3.0, which says so from `fmi3DoStep`).
     pub fn terminated_status(&mut self) -> Result<bool, FmiError> {
-        self.guard("fmi2GetBooleanStatus")?;
-        let mut value = FMI2_FALSE;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `value` is a local the FMU writes one fmi2Boolean to during the call.
-        let raw = unsafe {
-            (self.fmu.binding.get_boolean_status)(
-                self.component,
-                Fmi2StatusKind::Terminated as c_int,
-                &mut value,
-            )
-        };
-        self.check("fmi2GetBooleanStatus", raw)?;
-        Ok(value != FMI2_FALSE)
+        self.call("GetBooleanStatus", |s| s.terminated_status())
     }
 
-    /// `fmi2Terminate`.
+    /// `fmi2Terminate` / `fmi3Terminate`.
     pub fn terminate(&mut self) -> Result<(), FmiError> {
-        self.guard("fmi2Terminate")?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the call takes no other argument.
-        let raw = unsafe { (self.fmu.binding.terminate)(self.component) };
-        self.check("fmi2Terminate", raw)
+        self.call("Terminate", |s| s.terminate())
     }
 
-    /// `fmi2Reset`: back to the state right after instantiation.
+    /// `fmi2Reset` / `fmi3Reset`: back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<(), FmiError> {
-        self.guard("fmi2Reset")?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // the call takes no other argument.
-        let raw = unsafe { (self.fmu.binding.reset)(self.component) };
+        let r = self.call("Reset", |s| s.reset());
         self.time = 0.0;
-        self.check("fmi2Reset", raw)
+        r
     }
 
-    /// `fmi2GetReal`: `out[k]` receives the value of `vrs[k]`.
+    /// Reads Real values (`fmi2GetReal`; FMI 3.0 `fmi3GetFloat64`/`fmi3GetFloat32`):
+    /// `out[k]` receives the value of `vrs[k]`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
-        self.lengths("fmi2GetReal", vrs.len(), out.len())?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe {
-            (self.fmu.binding.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-        };
-        self.check("fmi2GetReal", raw)
+        self.lengths("GetReal", vrs.len(), out.len())?;
+        self.call("GetReal", |s| s.get_real(vrs, out))
     }
 
-    /// `fmi2SetReal`.
+    /// Writes Real values (`fmi2SetReal`; FMI 3.0 `fmi3SetFloat64`/`fmi3SetFloat32`).
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
-        self.lengths("fmi2SetReal", vrs.len(), values.len())?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe {
-            (self.fmu.binding.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check("fmi2SetReal", raw)
+        self.lengths("SetReal", vrs.len(), values.len())?;
+        self.call("SetReal", |s| s.set_real(vrs, values))
     }
 
-    /// `fmi2GetInteger`.
+    /// Reads Integer values (`fmi2GetInteger`; FMI 3.0 the integer types up to 32 bits and
+    /// Enumeration).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
-        self.lengths("fmi2GetInteger", vrs.len(), out.len())?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `out` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe {
-            (self.fmu.binding.get_integer)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetInteger", raw)
+        self.lengths("GetInteger", vrs.len(), out.len())?;
+        self.call("GetInteger", |s| s.get_integer(vrs, out))
     }
 
-    /// `fmi2SetInteger`.
+    /// Writes Integer values (range-checked for the narrower FMI 3.0 types).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
-        self.lengths("fmi2SetInteger", vrs.len(), values.len())?;
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `values` both hold vrs.len() elements (checked by `lengths`).
-        let raw = unsafe {
-            (self.fmu.binding.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check("fmi2SetInteger", raw)
+        self.lengths("SetInteger", vrs.len(), values.len())?;
+        self.call("SetInteger", |s| s.set_integer(vrs, values))
     }
 
-    /// `fmi2GetBoolean` (any non-zero `fmi2Boolean` is true).
+    /// Reads Boolean values (any non-zero value is true).
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
-        self.lengths("fmi2GetBoolean", vrs.len(), out.len())?;
-        self.booleans.clear();
-        self.booleans.resize(vrs.len(), FMI2_FALSE);
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `self.booleans` (resized above) both hold vrs.len() elements.
-        let raw = unsafe {
-            (self.fmu.binding.get_boolean)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                self.booleans.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetBoolean", raw)?;
-        for (o, &b) in out.iter_mut().zip(&self.booleans) {
-            *o = b != FMI2_FALSE;
-        }
-        Ok(())
+        self.lengths("GetBoolean", vrs.len(), out.len())?;
+        self.call("GetBoolean", |s| s.get_boolean(vrs, out))
     }
 
-    /// `fmi2SetBoolean`.
+    /// Writes Boolean values.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmiError> {
-        self.lengths("fmi2SetBoolean", vrs.len(), values.len())?;
-        self.booleans.clear();
-        self.booleans.extend(
-            values
-                .iter()
-                .map(|&b| if b { FMI2_TRUE } else { FMI2_FALSE }),
-        );
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `self.booleans` was filled from `values`, so it holds vrs.len() elements like `vrs`.
-        let raw = unsafe {
-            (self.fmu.binding.set_boolean)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                self.booleans.as_ptr(),
-            )
-        };
-        self.check("fmi2SetBoolean", raw)
+        self.lengths("SetBoolean", vrs.len(), values.len())?;
+        self.call("SetBoolean", |s| s.set_boolean(vrs, values))
     }
 
-    /// `fmi2GetString`: each text is copied into `out[k]` (reusing its capacity) before the
-    /// FMU may invalidate it.
+    /// Reads String values: each text is copied into `out[k]` (reusing its capacity) before
+    /// the FMU may invalidate it. FMI 3.0 UInt32, Int64, UInt64 come as decimal text and
+    /// Binary as hexadecimal text.
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), FmiError> {
-        self.lengths("fmi2GetString", vrs.len(), out.len())?;
-        self.strings.clear();
-        self.strings.resize(vrs.len(), std::ptr::null());
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `vrs` and `self.strings` (resized above) both hold vrs.len() elements.
-        let raw = unsafe {
-            (self.fmu.binding.get_string)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                self.strings.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetString", raw)?;
-        for (k, (o, &p)) in out.iter_mut().zip(&self.strings).enumerate() {
-            if p.is_null() {
-                return Err(self.refused(
-                    "fmi2GetString",
-                    format!(
-                        "the FMU returned a null string for value reference {}",
-                        vrs[k]
-                    ),
-                ));
-            }
-            o.clear();
-            // SAFETY: a NUL-terminated string the FMU keeps valid until its next call.
-            o.push_str(&unsafe { CStr::from_ptr(p) }.to_string_lossy());
-        }
-        Ok(())
+        self.lengths("GetString", vrs.len(), out.len())?;
+        self.call("GetString", |s| s.get_string(vrs, out))
     }
 
-    /// `fmi2SetString`.
+    /// Writes String values (FMI 3.0 wide integers and Binary parsed from their text).
     pub fn set_string<S: AsRef<str>>(&mut self, vrs: &[u32], values: &[S]) -> Result<(), FmiError> {
-        self.lengths("fmi2SetString", vrs.len(), values.len())?;
-        let mut owned = Vec::with_capacity(values.len());
-        for v in values {
-            owned.push(CString::new(v.as_ref()).map_err(|_| {
-                self.refused(
-                    "fmi2SetString",
-                    format!("value {:?} contains a NUL byte", v.as_ref()),
-                )
-            })?);
-        }
-        let ptrs: Vec<Fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
-        // SAFETY: `self.component` is the live handle from fmi2Instantiate (freed only on drop);
-        // `ptrs` holds vrs.len() NUL-terminated strings owned by `owned`, alive for the call.
-        let raw = unsafe {
-            (self.fmu.binding.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
-        };
-        self.check("fmi2SetString", raw)
+        self.lengths("SetString", vrs.len(), values.len())?;
+        let texts: Vec<&str> = values.iter().map(AsRef::as_ref).collect();
+        self.call("SetString", |s| s.set_string(vrs, &texts))
     }
 }
 
@@ -544,12 +423,11 @@ impl Drop for Instance {
     fn drop(&mut self) {
         self.fmu.live.fetch_sub(1, Ordering::SeqCst);
         if self.fmu.fatal.load(Ordering::SeqCst) {
-            // FMI 2.0.2 section 2.1.3: after fmi2Fatal no function may be called (the
-            // instance's memory is leaked deliberately).
+            // FMI 2.0.2 section 2.1.3, FMI 3.0 section 2.2.3: after Fatal no function may be
+            // called (the instance's memory is leaked deliberately).
             return;
         }
         self.free_saved_states();
-        // SAFETY: `component` came from fmi2Instantiate and is freed exactly once.
-        unsafe { (self.fmu.binding.free_instance)(self.component) };
+        self.slave.free();
     }
 }
