@@ -139,7 +139,9 @@ impl Fmu {
         };
         // SAFETY: loading native code is what importing an FMU means; see Binding::load.
         let api = match view {
-            None => Api::V2(Arc::new(unsafe { Binding::load(&binary) }.map_err(bind_error)?)),
+            None => Api::V2(Arc::new(
+                unsafe { Binding::load(&binary) }.map_err(bind_error)?,
+            )),
             Some(view) => Api::V3(
                 Arc::new(unsafe { Binding3::load(&binary) }.map_err(bind_error)?),
                 Arc::new(view),
@@ -280,12 +282,11 @@ pub fn read_any_description(
     dir: &Path,
 ) -> Result<(ModelDescription, String, Option<View>), ImportError> {
     let xml = read_text(fmu, dir)?;
-    let version = model_description::sniff_fmi_version(&xml).map_err(|e| {
-        ImportError::Description {
+    let version =
+        model_description::sniff_fmi_version(&xml).map_err(|e| ImportError::Description {
             fmu: fmu.into(),
             why: e.to_string(),
-        }
-    })?;
+        })?;
     if !version.starts_with("3.") {
         let (md, id) = parse_description(fmu, &xml)?;
         return Ok((md, id, None));

@@ -29,6 +29,7 @@
 #![allow(clippy::result_large_err)]
 
 pub mod archive;
+pub mod arrays;
 pub mod binding;
 pub mod checkpoint;
 pub mod cosim;

@@ -14,7 +14,7 @@ use crate::graph::{self, Schedule};
 use crate::ssp::{
     self, Connection, ConnectorKind, ConnectorType, Experiment, SspError, SystemStructure, Value,
 };
-use crate::units;
+use crate::{arrays, units};
 use model_description::{Causality, ModelDescription, ScalarVariable, ValueKind};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -188,6 +188,25 @@ pub enum SystemError {
         end: String,
         /// How the units differ (see [`crate::units::same_unit`]).
         why: String,
+    },
+    /// The two ends of a connection are arrays (or an array and a scalar) of different
+    /// shapes.
+    #[error("{file}:{line}: connection {connection}: `{start}` is {start_shape} but `{end}` is {end_shape}; an array connects only to an array of the same shape (docs/design.md section 7.4)")]
+    ShapeMismatch {
+        /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
+        file: PathBuf,
+        /// 1-based line of the element's start tag in that file.
+        line: usize,
+        /// The connection, `a.y -> b.u`.
+        connection: String,
+        /// The start, `component.variable`.
+        start: String,
+        /// Its shape, e.g. `6 x 24` or `scalar`.
+        start_shape: String,
+        /// The end, `component.variable`.
+        end: String,
+        /// Its shape.
+        end_shape: String,
     },
     /// An input fed by two connections.
     #[error(
@@ -425,62 +444,95 @@ impl System {
         ))
     }
 
+    /// The variable `name` of component `k`, or the elements of the array `name`
+    /// ([`crate::arrays`]) with its shape (empty for a scalar); an UnknownVariable error when
+    /// it is neither.
+    fn elements(
+        &self,
+        k: usize,
+        name: &str,
+        line: usize,
+        context: &str,
+    ) -> Result<(Vec<(ScalarVariable, VarRef)>, Vec<u64>), SystemError> {
+        let md = self.md(k);
+        if md.variable(name).is_none() {
+            if let Some((idx, shape)) = arrays::array_elements(md, name) {
+                let els = idx
+                    .into_iter()
+                    .map(|i| {
+                        let v = &md.model_variables[i];
+                        let r = VarRef {
+                            component: k,
+                            kind: v.value_kind(),
+                            vr: v.value_reference,
+                        };
+                        (v.clone(), r)
+                    })
+                    .collect();
+                return Ok((els, shape));
+            }
+        }
+        let (v, r) = self.variable(k, name, line, context)?;
+        Ok((vec![(v.clone(), r)], Vec::new()))
+    }
+
     fn check_connectors(&self, s: &SystemStructure) -> Result<(), SystemError> {
         for (k, c) in s.system.components.iter().enumerate() {
             for con in &c.connectors {
                 let context = format!("connector `{}.{}`", c.name, con.name);
-                let (v, _) = self.variable(k, &con.name, con.line, &context)?;
-                let expected = match con.kind {
-                    ConnectorKind::Input => {
-                        Some((Causality::Input, "the SSD declares an input connector"))
-                    }
-                    ConnectorKind::Output => {
-                        Some((Causality::Output, "the SSD declares an output connector"))
-                    }
-                    ConnectorKind::Parameter => Some((
-                        Causality::Parameter,
-                        "the SSD declares a parameter connector",
-                    )),
-                    ConnectorKind::CalculatedParameter => Some((
-                        Causality::CalculatedParameter,
-                        "the SSD declares a calculatedParameter connector",
-                    )),
-                    ConnectorKind::Inout | ConnectorKind::Unspecified => None,
-                };
-                if let Some((_, why)) = expected.filter(|(want, _)| *want != v.causality) {
-                    return Err(SystemError::Causality {
-                        file: self.file.clone(),
-                        line: con.line,
-                        connection: context,
-                        variable: format!("{}.{}", c.name, v.name),
-                        causality: v.causality,
-                        expected: why,
-                    });
-                }
-                if let Some(ty) = &con.ty {
-                    if !connector_kind_matches(ty, v.value_kind()) {
-                        return Err(SystemError::TypeMismatch {
+                let (els, _) = self.elements(k, &con.name, con.line, &context)?;
+                for (v, _) in &els {
+                    let expected = match con.kind {
+                        ConnectorKind::Input => {
+                            Some((Causality::Input, "the SSD declares an input connector"))
+                        }
+                        ConnectorKind::Output => {
+                            Some((Causality::Output, "the SSD declares an output connector"))
+                        }
+                        ConnectorKind::Parameter => Some((
+                            Causality::Parameter,
+                            "the SSD declares a parameter connector",
+                        )),
+                        ConnectorKind::CalculatedParameter => Some((
+                            Causality::CalculatedParameter,
+                            "the SSD declares a calculatedParameter connector",
+                        )),
+                        ConnectorKind::Inout | ConnectorKind::Unspecified => None,
+                    };
+                    if let Some((_, why)) = expected.filter(|(want, _)| *want != v.causality) {
+                        return Err(SystemError::Causality {
                             file: self.file.clone(),
                             line: con.line,
-                            context,
-                            start: format!("{}.{} (SSD connector)", c.name, con.name),
-                            start_type: ty.name(),
-                            end: format!("{}.{} (FMU variable)", c.name, v.name),
-                            end_type: kind_name(v.value_kind()),
+                            connection: context,
+                            variable: format!("{}.{}", c.name, v.name),
+                            causality: v.causality,
+                            expected: why,
                         });
                     }
-                    if let ConnectorType::Real { unit } = ty {
-                        let md = self.md(k);
-                        units::same_unit(md, unit.as_deref(), md, md.effective_unit(v)).map_err(
-                            |why| SystemError::UnitMismatch {
+                    if let Some(ty) = &con.ty {
+                        if !connector_kind_matches(ty, v.value_kind()) {
+                            return Err(SystemError::TypeMismatch {
                                 file: self.file.clone(),
                                 line: con.line,
-                                context: context.clone(),
+                                context,
                                 start: format!("{}.{} (SSD connector)", c.name, con.name),
+                                start_type: ty.name(),
                                 end: format!("{}.{} (FMU variable)", c.name, v.name),
-                                why,
-                            },
-                        )?;
+                                end_type: kind_name(v.value_kind()),
+                            });
+                        }
+                        if let ConnectorType::Real { unit } = ty {
+                            let md = self.md(k);
+                            units::same_unit(md, unit.as_deref(), md, md.effective_unit(v))
+                                .map_err(|why| SystemError::UnitMismatch {
+                                    file: self.file.clone(),
+                                    line: con.line,
+                                    context: context.clone(),
+                                    start: format!("{}.{} (SSD connector)", c.name, con.name),
+                                    end: format!("{}.{} (FMU variable)", c.name, v.name),
+                                    why,
+                                })?;
+                        }
                     }
                 }
             }
@@ -518,50 +570,75 @@ impl System {
                 continue;
             };
             let ke = self.element(end_el, line, &text)?;
-            let (ve, to) = self.variable(ke, &c.end_connector, line, &text)?;
-            let ve = ve.clone();
-            if ve.causality != Causality::Input {
-                return Err(SystemError::Causality {
-                    file: self.file.clone(),
-                    line,
-                    connection: c.describe(),
-                    variable: format!("{end_el}.{}", ve.name),
-                    causality: ve.causality,
-                    expected: "the end of a connection must be an input",
-                });
-            }
-            if let Some(first) = fed.insert(to, c.describe()) {
-                return Err(SystemError::DoubleInput {
-                    file: self.file.clone(),
-                    line,
-                    connection: c.describe(),
-                    variable: format!("{end_el}.{}", ve.name),
-                    first,
-                });
-            }
-            match &c.start_element {
+            let (ends, end_shape) = self.elements(ke, &c.end_connector, line, &text)?;
+            let starts = match &c.start_element {
                 Some(se) => {
                     let ks = self.element(se, line, &text)?;
-                    let (vs, from) = self.variable(ks, &c.start_connector, line, &text)?;
-                    if vs.causality != Causality::Output {
-                        return Err(SystemError::Causality {
+                    let (starts, start_shape) =
+                        self.elements(ks, &c.start_connector, line, &text)?;
+                    if start_shape != end_shape || starts.len() != ends.len() {
+                        return Err(SystemError::ShapeMismatch {
                             file: self.file.clone(),
                             line,
                             connection: c.describe(),
-                            variable: format!("{se}.{}", vs.name),
-                            causality: vs.causality,
-                            expected:
-                                "the start of a connection must be an output (or a system input)",
+                            start: format!("{se}.{}", c.start_connector),
+                            start_shape: arrays::shape_text(&start_shape),
+                            end: format!("{end_el}.{}", c.end_connector),
+                            end_shape: arrays::shape_text(&end_shape),
                         });
                     }
-                    self.check_pair(c, ks, vs, ke, &ve)?;
-                    self.links.push(Link {
-                        from,
-                        to,
-                        text: c.describe(),
+                    Some((ks, se, starts))
+                }
+                None => None,
+            };
+            for (n, (ve, to)) in ends.iter().enumerate() {
+                let describe = if end_shape.is_empty() {
+                    c.describe()
+                } else {
+                    format!("{} (element {end_el}.{})", c.describe(), ve.name)
+                };
+                if ve.causality != Causality::Input {
+                    return Err(SystemError::Causality {
+                        file: self.file.clone(),
+                        line,
+                        connection: describe,
+                        variable: format!("{end_el}.{}", ve.name),
+                        causality: ve.causality,
+                        expected: "the end of a connection must be an input",
                     });
                 }
-                None => self.system_input(s, c, &system_values, ke, &ve, to)?,
+                if let Some(first) = fed.insert(*to, describe.clone()) {
+                    return Err(SystemError::DoubleInput {
+                        file: self.file.clone(),
+                        line,
+                        connection: describe,
+                        variable: format!("{end_el}.{}", ve.name),
+                        first,
+                    });
+                }
+                match &starts {
+                    Some((ks, se, starts)) => {
+                        let (vs, from) = &starts[n];
+                        if vs.causality != Causality::Output {
+                            return Err(SystemError::Causality {
+                                file: self.file.clone(),
+                                line,
+                                connection: describe,
+                                variable: format!("{se}.{}", vs.name),
+                                causality: vs.causality,
+                                expected: "the start of a connection must be an output (or a \
+                                           system input)",
+                            });
+                        }
+                        self.check_pair(c, *ks, vs, ke, ve)?;
+                        self.links.push(Link {
+                            from: *from,
+                            to: *to,
+                            text: describe,
+                        });
+                    }
+                    None => self.system_input(s, c, &system_values, ke, ve, *to)?,
+                }
             }
         }
         Ok(())

@@ -25,6 +25,9 @@ pub enum Variant {
     Loads,
     /// The loads and the tangent channels `tangent[k].F*[i,j]`, tangents on in both units.
     Gradients,
+    /// The loads between the FMI 3.0 units: three array connections `Fx`, `Fy`, `Fz` (6 x 24
+    /// each, docs/design.md section 7.4) instead of 432 scalar ones.
+    Fmi3,
 }
 
 impl Variant {
@@ -33,6 +36,15 @@ impl Variant {
         match self {
             Variant::Loads => "system.ssd",
             Variant::Gradients => "system_gradients.ssd",
+            Variant::Fmi3 => "system_fmi3.ssd",
+        }
+    }
+
+    /// The archive suffix of the units the file names (`.fmu` FMI 2.0, `.fmi3.fmu`).
+    fn archive(self) -> &'static str {
+        match self {
+            Variant::Fmi3 => "fmi3.fmu",
+            _ => "fmu",
         }
     }
 }
@@ -92,6 +104,9 @@ impl Case {
 }
 
 fn load_names(variant: Variant) -> Vec<String> {
+    if variant == Variant::Fmi3 {
+        return ["Fx", "Fy", "Fz"].map(String::from).to_vec();
+    }
     let (nc, ns) = LOAD_GRID;
     let mut prefixes = vec![String::new()];
     if variant == Variant::Gradients {
@@ -120,6 +135,10 @@ fn struct_outputs(variant: Variant) -> Vec<(String, &'static str)> {
     ];
     let mut out: Vec<(String, &str)> = scalars.iter().map(|(n, u)| (n.to_string(), *u)).collect();
     out.push(("mass".into(), "kg"));
+    if variant == Variant::Fmi3 {
+        out.extend(["ux", "uy", "uz"].map(|c| (c.to_string(), "m")));
+        return out;
+    }
     let (nc, ns) = LOAD_GRID;
     for c in ["ux", "uy", "uz"] {
         for i in 0..nc {
@@ -176,7 +195,10 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
         s.push_str(&format!(
             "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\"\n"
         ));
-        s.push_str(&format!("          source=\"{fmu_dir}/{fmu}.fmu\">\n"));
+        s.push_str(&format!(
+            "          source=\"{fmu_dir}/{fmu}.{}\">\n",
+            variant.archive()
+        ));
         s.push_str("        <ssd:Connectors>\n");
         for n in &names {
             s.push_str(&format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real unit=\"N\"/></ssd:Connector>\n", escape(n)));
@@ -370,6 +392,10 @@ pub fn case_files(case: &Case) -> Vec<(String, String)> {
         (
             path("system_beam_gradients.ssd"),
             ssd(case, Variant::Gradients, beam),
+        ),
+        (
+            path(Variant::Fmi3.file_name()),
+            ssd(case, Variant::Fmi3, shell),
         ),
         (path("wing.ssv"), wing_ssv(case)),
         (path("flight.ssv"), flight_ssv(case)),

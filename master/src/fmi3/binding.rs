@@ -49,8 +49,8 @@ pub fn co_simulation_functions() -> impl Iterator<Item = &'static str> {
 /// As [`Binding3::load`]: loading the library runs its initialisers.
 pub unsafe fn missing_functions(library: &Path) -> Result<Vec<String>, BindError> {
     // SAFETY: the caller trusts the binary's load-time initialisers (this function's contract).
-    let lib = unsafe { libloading::Library::new(library) }
-        .map_err(|e| BindError::Load(e.to_string()))?;
+    let lib =
+        unsafe { libloading::Library::new(library) }.map_err(|e| BindError::Load(e.to_string()))?;
     Ok(co_simulation_functions()
         // SAFETY: only the symbol's presence is tested; the address is never used.
         .filter(|name| unsafe { lib.get::<*const ()>(name.as_bytes()) }.is_err())

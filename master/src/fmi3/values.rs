@@ -280,10 +280,9 @@ mod tests {
     fn start_values_repeat_a_single_value_and_refuse_a_wrong_count() {
         let h = Held::from_start(Type3::Float64, Some(&Start3::Float(vec![2.5])), 3).unwrap();
         assert_eq!(h, Held::F64(vec![2.5; 3]));
-        assert!(Held::from_start(Type3::Float64, Some(&Start3::Float(vec![1.0, 2.0])), 3)
-            .is_err());
-        let b = Held::from_start(Type3::Binary, Some(&Start3::Binary(vec![vec![1, 2]])), 1)
-            .unwrap();
+        assert!(Held::from_start(Type3::Float64, Some(&Start3::Float(vec![1.0, 2.0])), 3).is_err());
+        let b =
+            Held::from_start(Type3::Binary, Some(&Start3::Binary(vec![vec![1, 2]])), 1).unwrap();
         let mut s = String::new();
         b.text(0, &mut s).unwrap();
         assert_eq!(s, "0102");

@@ -21,8 +21,8 @@
 
 use model_description::fmi3::{Causality3, ModelDescription3, Start3, Type3, Variable3};
 use model_description::{
-    Causality, CoSimulation, IntegerAttributes, ModelDescription, RealAttributes,
-    ScalarVariable, ValueKind, VariableKind,
+    Causality, CoSimulation, IntegerAttributes, ModelDescription, RealAttributes, ScalarVariable,
+    ValueKind, VariableKind,
 };
 
 /// Where one view variable lives in the FMI 3.0 FMU.
@@ -134,9 +134,9 @@ fn start_kind(ty: Type3, start: Option<&Start3>, k: usize) -> VariableKind {
         }),
         ValueKind::Integer => VariableKind::Integer(IntegerAttributes {
             start: match start {
-                Some(Start3::Integer(v)) if !v.is_empty() => v
-                    .get(pick(v.len()))
-                    .and_then(|&x| i32::try_from(x).ok()),
+                Some(Start3::Integer(v)) if !v.is_empty() => {
+                    v.get(pick(v.len())).and_then(|&x| i32::try_from(x).ok())
+                }
                 _ => None,
             },
             ..Default::default()
@@ -267,7 +267,10 @@ impl View {
         let mut total = 0u64;
         for (i, v) in md.model_variables.iter().enumerate() {
             let shape = md.shape(v).ok_or_else(|| {
-                format!("variable `{}`: an array dimension cannot be resolved", v.name)
+                format!(
+                    "variable `{}`: an array dimension cannot be resolved",
+                    v.name
+                )
             })?;
             let len: u64 = shape.iter().product();
             total = total.saturating_add(len);

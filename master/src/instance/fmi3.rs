@@ -14,7 +14,9 @@ use crate::fmi3::binding::Binding3;
 use crate::fmi3::values::Held;
 use crate::fmi3::view::{Element, View};
 use crate::log::{log_message3, LogBook};
-use fmi_export::fmi3::abi::{Fmi3Binary, Fmi3FmuState, Fmi3Instance, Fmi3String, FMI3_FALSE, FMI3_TRUE};
+use fmi_export::fmi3::abi::{
+    Fmi3Binary, Fmi3FmuState, Fmi3Instance, Fmi3String, FMI3_FALSE, FMI3_TRUE,
+};
 use model_description::fmi3::{Causality3, Type3};
 use model_description::ValueKind;
 use std::ffi::{c_char, c_void, CStr};
@@ -107,9 +109,7 @@ impl Fmi3Slave {
         let mut held = Vec::with_capacity(view.variables.len());
         for v in &view.variables {
             let settable = matches!(
-                view.description
-                    .variable_by_ref(v.vr)
-                    .map(|x| x.causality),
+                view.description.variable_by_ref(v.vr).map(|x| x.causality),
                 Some(Causality3::Input | Causality3::Parameter)
             );
             held.push(if settable {
@@ -160,10 +160,13 @@ impl Fmi3Slave {
     ) -> Result<Vec<Element>, Failure> {
         vrs.iter()
             .map(|&vr| {
-                self.view.element(kind, vr).copied().ok_or_else(|| Failure::Refused {
-                    function,
-                    why: format!("no variable has value reference {vr} in the scalar view"),
-                })
+                self.view
+                    .element(kind, vr)
+                    .copied()
+                    .ok_or_else(|| Failure::Refused {
+                        function,
+                        why: format!("no variable has value reference {vr} in the scalar view"),
+                    })
             })
             .collect()
     }
@@ -206,18 +209,19 @@ impl Fmi3Slave {
                 function: set_name(e.ty),
                 why: format!("variable `{name}`: {why}"),
             };
-            let held = self.held[e.variable].as_mut().ok_or_else(|| {
-                fail("only inputs and parameters are set by this master".into())
-            })?;
+            let held = self.held[e.variable]
+                .as_mut()
+                .ok_or_else(|| fail("only inputs and parameters are set by this master".into()))?;
             take(k, held, e.index).map_err(fail)?;
         }
         for c in plan(&elements) {
             let mut values = Held::zeros(c.ty, 0);
             for &(v, _) in &c.offsets {
                 let held = self.held[v].as_ref().expect("checked above");
-                values
-                    .extend_from(held)
-                    .map_err(|why| Failure::Refused { function: set_name(c.ty), why })?;
+                values.extend_from(held).map_err(|why| Failure::Refused {
+                    function: set_name(c.ty),
+                    why,
+                })?;
             }
             self.set(&c, &values)?;
         }
@@ -273,7 +277,13 @@ macro_rules! get_numeric {
         // `vrs.len()` value references of variables of this type whose sizes add up to
         // `total`, the length of `v`.
         let raw = unsafe {
-            ($self.binding.$f)($self.instance, $c.vrs.as_ptr(), $c.vrs.len(), v.as_mut_ptr(), v.len())
+            ($self.binding.$f)(
+                $self.instance,
+                $c.vrs.as_ptr(),
+                $c.vrs.len(),
+                v.as_mut_ptr(),
+                v.len(),
+            )
         };
         status(get_name($c.ty), raw)?;
         Held::$variant(v)
@@ -286,7 +296,13 @@ macro_rules! set_numeric {
         // SAFETY: `self.instance` is the live handle; `vrs` holds `vrs.len()` value
         // references whose sizes add up to `v.len()` values, read during the call.
         let raw = unsafe {
-            ($self.binding.$f)($self.instance, $c.vrs.as_ptr(), $c.vrs.len(), $v.as_ptr(), $v.len())
+            ($self.binding.$f)(
+                $self.instance,
+                $c.vrs.as_ptr(),
+                $c.vrs.len(),
+                $v.as_ptr(),
+                $v.len(),
+            )
         };
         status(set_name($c.ty), raw)
     }};
@@ -532,7 +548,9 @@ impl Slave for Fmi3Slave {
     }
 
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Failure> {
-        self.write(ValueKind::Integer, vrs, |k, h, at| h.set_integer(at, values[k]))
+        self.write(ValueKind::Integer, vrs, |k, h, at| {
+            h.set_integer(at, values[k])
+        })
     }
 
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Failure> {
@@ -543,7 +561,9 @@ impl Slave for Fmi3Slave {
     }
 
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Failure> {
-        self.write(ValueKind::Boolean, vrs, |k, h, at| h.set_boolean(at, values[k]))
+        self.write(ValueKind::Boolean, vrs, |k, h, at| {
+            h.set_boolean(at, values[k])
+        })
     }
 
     fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Failure> {

@@ -31,10 +31,26 @@ pub use state::SavedState;
 /// The C names of the calls in FMI 2.0 and 3.0 (a Real is a Float64 in most FMI 3.0 FMUs,
 /// which the names of errors say; Float32 variables are read by the same call).
 const NAMES: [(&str, &str, &str); 17] = [
-    ("SetDebugLogging", "fmi2SetDebugLogging", "fmi3SetDebugLogging"),
-    ("SetupExperiment", "fmi2SetupExperiment", "fmi3EnterInitializationMode"),
-    ("EnterInitializationMode", "fmi2EnterInitializationMode", "fmi3EnterInitializationMode"),
-    ("ExitInitializationMode", "fmi2ExitInitializationMode", "fmi3ExitInitializationMode"),
+    (
+        "SetDebugLogging",
+        "fmi2SetDebugLogging",
+        "fmi3SetDebugLogging",
+    ),
+    (
+        "SetupExperiment",
+        "fmi2SetupExperiment",
+        "fmi3EnterInitializationMode",
+    ),
+    (
+        "EnterInitializationMode",
+        "fmi2EnterInitializationMode",
+        "fmi3EnterInitializationMode",
+    ),
+    (
+        "ExitInitializationMode",
+        "fmi2ExitInitializationMode",
+        "fmi3ExitInitializationMode",
+    ),
     ("DoStep", "fmi2DoStep", "fmi3DoStep"),
     ("GetBooleanStatus", "fmi2GetBooleanStatus", "fmi3DoStep"),
     ("Terminate", "fmi2Terminate", "fmi3Terminate"),
@@ -47,7 +63,11 @@ const NAMES: [(&str, &str, &str); 17] = [
     ("SetBoolean", "fmi2SetBoolean", "fmi3SetBoolean"),
     ("GetString", "fmi2GetString", "fmi3GetString"),
     ("SetString", "fmi2SetString", "fmi3SetString"),
-    ("Instantiate", "fmi2Instantiate", "fmi3InstantiateCoSimulation"),
+    (
+        "Instantiate",
+        "fmi2Instantiate",
+        "fmi3InstantiateCoSimulation",
+    ),
 ];
 
 /// The id of the next instance.
@@ -315,7 +335,9 @@ impl Instance {
         stop: Option<f64>,
     ) -> Result<(), FmiError> {
         self.time = start;
-        self.call("SetupExperiment", |s| s.setup_experiment(tolerance, start, stop))
+        self.call("SetupExperiment", |s| {
+            s.setup_experiment(tolerance, start, stop)
+        })
     }
 
     /// `fmi2EnterInitializationMode` / `fmi3EnterInitializationMode`.

@@ -79,8 +79,7 @@ impl Instance {
     }
 
     fn own(&self, function: &'static str, s: &SavedState) -> Result<(), FmiError> {
-        if s.owner == self.id && self.saved.contains(&(s.ptr as usize))
-        {
+        if s.owner == self.id && self.saved.contains(&(s.ptr as usize)) {
             Ok(())
         } else {
             Err(self.refused(
