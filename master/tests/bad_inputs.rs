@@ -157,6 +157,7 @@ fn a_guid_mismatch_is_reported_with_the_fmus_own_reason() {
             fmu,
             guid: g,
             messages,
+            ..
         } => {
             assert_eq!(instance, "g");
             assert!(fmu.ends_with("guid.fmu"));
