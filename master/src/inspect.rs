@@ -1,8 +1,12 @@
 //! What `master inspect` and `master validate` report about an FMU.
 
+use crate::arrays;
 use crate::error::ImportError;
+use crate::fmi3::binding::{co_simulation_functions, missing_functions};
+use crate::fmi3::view::hex;
 use crate::fmu::Fmu;
 use crate::instance::InstanceOptions;
+use model_description::fmi3::{ModelDescription3, Start3};
 use model_description::VariableKind;
 use std::fmt::Write;
 use std::path::Path;
@@ -10,6 +14,9 @@ use std::path::Path;
 /// A human-readable summary of an FMU, in the spirit of `fmpy dump`: model information,
 /// Co-Simulation capabilities, default experiment and the variable table.
 pub fn describe(fmu: &Fmu) -> String {
+    if let Some(md3) = fmu.description3() {
+        return describe3(fmu, md3);
+    }
     let md = fmu.description();
     let mut s = String::new();
     let (platform, version) = fmu.platform_and_version();
@@ -119,6 +126,117 @@ pub fn describe(fmu: &Fmu) -> String {
     s
 }
 
+/// The FMI 3.0 summary: model information, Co-Simulation capabilities, default experiment
+/// and the variable table with each variable's type, shape and start values.
+fn describe3(fmu: &Fmu, md: &ModelDescription3) -> String {
+    let mut s = String::new();
+    let (platform, version) = fmu.platform_and_version();
+    let _ = writeln!(s, "Model Info\n");
+    let _ = writeln!(s, "  FMU                 {}", fmu.archive().display());
+    let _ = writeln!(
+        s,
+        "  FMI Version         {} (binary reports {version:?}, platform {platform:?})",
+        md.fmi_version
+    );
+    let _ = writeln!(s, "  Model Name          {}", md.model_name);
+    let _ = writeln!(
+        s,
+        "  Description         {}",
+        md.description.as_deref().unwrap_or("")
+    );
+    let _ = writeln!(s, "  instantiationToken  {}", md.instantiation_token);
+    let _ = writeln!(
+        s,
+        "  Generation Tool     {}",
+        md.generation_tool.as_deref().unwrap_or("")
+    );
+    if let Some(cs) = &md.co_simulation {
+        let _ = writeln!(s, "\nCo-Simulation ({})\n", cs.common.model_identifier);
+        let flags = [
+            ("needsExecutionTool", cs.common.needs_execution_tool),
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                cs.common.can_be_instantiated_only_once_per_process,
+            ),
+            ("canGetAndSetFMUState", cs.common.can_get_and_set_fmu_state),
+            ("canSerializeFMUState", cs.common.can_serialize_fmu_state),
+            (
+                "canHandleVariableCommunicationStepSize",
+                cs.can_handle_variable_communication_step_size,
+            ),
+            ("providesIntermediateUpdate", cs.provides_intermediate_update),
+            ("mightReturnEarlyFromDoStep", cs.might_return_early_from_do_step),
+            ("hasEventMode", cs.has_event_mode),
+        ];
+        for (name, on) in flags {
+            let _ = writeln!(s, "  {name:<40} {on}");
+        }
+        if let Some(h) = cs.fixed_internal_step_size {
+            let _ = writeln!(s, "  {:<40} {h} s", "fixedInternalStepSize");
+        }
+    }
+    if let Some(de) = &md.default_experiment {
+        let f = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
+        let _ = writeln!(
+            s,
+            "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}",
+            f(de.start_time),
+            f(de.stop_time),
+            f(de.step_size),
+            f(de.tolerance)
+        );
+    }
+    let arrays = md.model_variables.iter().filter(|v| v.is_array()).count();
+    let _ = writeln!(
+        s,
+        "\nVariables ({} total, {arrays} arrays; the master sees {} scalars)\n",
+        md.model_variables.len(),
+        fmu.description().model_variables.len()
+    );
+    let _ = writeln!(
+        s,
+        "  {:<28} {:>5} {:<20} {:<11} {:<11} {:<9} {:>12} {:<8} Description",
+        "Name", "VR", "Causality", "Variability", "Type", "Shape", "Start", "Unit"
+    );
+    for v in &md.model_variables {
+        let shape = md
+            .shape(v)
+            .map(|d| arrays::shape_text(&d))
+            .unwrap_or_else(|| "?".into());
+        let start = v.start.as_ref().map(start_text).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "  {:<28} {:>5} {:<20} {:<11} {:<11} {:<9} {:>12} {:<8} {}",
+            v.name,
+            v.value_reference,
+            format!("{:?}", v.causality),
+            format!("{:?}", v.effective_variability()),
+            v.ty.element_name(),
+            shape,
+            start,
+            md.effective_unit(v).unwrap_or(""),
+            v.description.as_deref().unwrap_or("")
+        );
+    }
+    s
+}
+
+/// Start values as text: the first three and how many in all.
+fn start_text(s: &Start3) -> String {
+    let items: Vec<String> = match s {
+        Start3::Float(v) => v.iter().map(f64::to_string).collect(),
+        Start3::Integer(v) => v.iter().map(i128::to_string).collect(),
+        Start3::Boolean(v) => v.iter().map(bool::to_string).collect(),
+        Start3::String(v) => v.iter().map(|x| format!("{x:?}")).collect(),
+        Start3::Binary(v) => v.iter().map(|b| format!("0x{}", hex(b))).collect(),
+    };
+    if items.len() > 3 {
+        format!("{} ... ({})", items[..3].join(" "), items.len())
+    } else {
+        items.join(" ")
+    }
+}
+
 /// Result of `master validate`: the problems found, empty when the FMU passed.
 #[derive(Debug, Default)]
 pub struct Validation {
@@ -129,8 +247,10 @@ pub struct Validation {
 }
 
 /// Validates an FMU: the archive (safe entries, sizes), the description (schema and the
-/// standard's rules, Co-Simulation present), the binary (loads, exports all 34 functions,
-/// reports version "2.0" and platform "default") and one instantiation with the GUID.
+/// standard's rules of its FMI version, Co-Simulation present), the binary (FMI 2.0: loads,
+/// exports all 34 functions, reports version "2.0" and platform "default"; FMI 3.0: loads,
+/// exports every common and Co-Simulation function, reports a 3.x version) and one
+/// instantiation with the GUID or instantiation token.
 pub fn validate(path: &Path) -> Validation {
     let mut v = Validation::default();
     let fmu = match Fmu::load(path) {
@@ -143,6 +263,10 @@ pub fn validate(path: &Path) -> Validation {
     v.passed.push(
         "archive: every entry is a relative path inside the FMU, within the size limits".into(),
     );
+    if fmu.fmi_version() == "3.0" {
+        validate3(&fmu, &mut v);
+        return v;
+    }
     v.passed.push(
         "modelDescription.xml: well-formed, follows the FMI 2.0 rules, has <CoSimulation>".into(),
     );
@@ -178,6 +302,55 @@ pub fn validate(path: &Path) -> Validation {
         Err(e) => v.problems.push(e.to_string()),
     }
     v
+}
+
+/// The FMI 3.0 checks of [`validate`] after a successful import.
+fn validate3(fmu: &Fmu, v: &mut Validation) {
+    let path = fmu.archive();
+    v.passed.push(
+        "modelDescription.xml: well-formed, follows the FMI 3.0 rules (dimensions, array start \
+         values, causality/variability/initial), has <CoSimulation>, no clocks"
+            .into(),
+    );
+    let binary = format!(
+        "binaries/{}/{}.so",
+        crate::fmu::PLATFORM3,
+        fmu.model_identifier()
+    );
+    // SAFETY: the same library is already loaded by the import (its initialisers have run).
+    match unsafe { missing_functions(&fmu.unpacked().join(&binary)) } {
+        Ok(missing) if missing.is_empty() => v.passed.push(format!(
+            "{binary}: loads and exports all {} FMI 3.0 common and Co-Simulation functions",
+            co_simulation_functions().count()
+        )),
+        Ok(missing) => v.problems.push(format!(
+            "{}: {binary} does not export {} FMI 3.0 function(s) every Co-Simulation FMU must: {}",
+            path.display(),
+            missing.len(),
+            missing.join(", ")
+        )),
+        Err(e) => v.problems.push(format!("{}: {binary}: {e:?}", path.display())),
+    }
+    let (_, version) = fmu.platform_and_version();
+    if !version.starts_with("3.") {
+        v.problems.push(format!(
+            "{}: fmi3GetVersion() returns {version:?}, expected \"3.0\"",
+            path.display()
+        ));
+    }
+    match fmu.instantiate(
+        "validate",
+        &InstanceOptions {
+            logging_on: false,
+            print_warnings: false,
+        },
+    ) {
+        Ok(_) => v.passed.push(format!(
+            "fmi3InstantiateCoSimulation accepts the instantiationToken {} and the resource path",
+            fmu.description().guid
+        )),
+        Err(e) => v.problems.push(e.to_string()),
+    }
 }
 
 /// Loads an FMU for inspection.
