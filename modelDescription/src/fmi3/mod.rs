@@ -6,6 +6,7 @@
 
 pub mod model;
 mod read;
+pub mod validate;
 
 pub use model::{
     Causality3, CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3,

@@ -353,13 +353,29 @@ impl Variable3 {
         }
     }
 
-    /// The variability in force: as written, else continuous for floats and discrete for
-    /// the other types (section 2.4.7.4).
+    /// The variability in force: as written; else fixed for the three parameter
+    /// causalities (the only default the causality table of section 2.4.7.4 allows them,
+    /// and the one FMPy and FMI Library apply), continuous for floats and discrete for the
+    /// other types (section 2.4.7.4).
     pub fn effective_variability(&self) -> Variability {
-        self.variability.unwrap_or(if self.ty.is_float() {
-            Variability::Continuous
-        } else {
-            Variability::Discrete
+        self.variability.unwrap_or(match self.causality {
+            Causality3::Parameter
+            | Causality3::CalculatedParameter
+            | Causality3::StructuralParameter => Variability::Fixed,
+            _ if self.ty.is_float() => Variability::Continuous,
+            _ => Variability::Discrete,
+        })
+    }
+
+    /// The `initial` in force: as written, else the default of the table of section
+    /// 2.4.7.5 for the variable's causality and variability (None for the independent
+    /// variable, Clocks and forbidden combinations).
+    pub fn effective_initial(&self) -> Option<Initial> {
+        if self.ty == Type3::Clock {
+            return None;
+        }
+        self.initial.or_else(|| {
+            super::validate::initial_rule3(self.causality, self.effective_variability())?.default
         })
     }
 

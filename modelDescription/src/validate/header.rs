@@ -4,7 +4,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::{Report, Rule};
-use crate::model::{ModelDescription, SimpleTypeKind};
+use crate::model::{DefaultExperiment, ModelDescription, SimpleTypeKind};
 
 pub(super) fn check(md: &ModelDescription, r: &mut Report) {
     if md.fmi_version != "2.0" {
@@ -53,7 +53,8 @@ pub(super) fn check(md: &ModelDescription, r: &mut Report) {
     definitions(md, r);
 }
 
-fn is_c_identifier(s: &str) -> bool {
+/// Whether `s` is a C identifier: letters, digits and `_`, not starting with a digit.
+pub(crate) fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     chars
         .next()
@@ -62,9 +63,18 @@ fn is_c_identifier(s: &str) -> bool {
 }
 
 fn default_experiment(md: &ModelDescription, r: &mut Report) {
-    let Some(d) = &md.default_experiment else {
-        return;
-    };
+    if let Some(d) = &md.default_experiment {
+        for problem in default_experiment_problems(d) {
+            r.general(Rule::DefaultExperiment, problem);
+        }
+    }
+}
+
+/// What is wrong with a `DefaultExperiment` (the same rules in FMI 2.0 section 2.2.5 and
+/// FMI 3.0 section 2.4.5): non-finite values, startTime not below stopTime, a tolerance or
+/// stepSize that is not positive.
+pub(crate) fn default_experiment_problems(d: &DefaultExperiment) -> Vec<String> {
+    let mut problems = Vec::new();
     for (name, value) in [
         ("startTime", d.start_time),
         ("stopTime", d.stop_time),
@@ -72,32 +82,27 @@ fn default_experiment(md: &ModelDescription, r: &mut Report) {
         ("stepSize", d.step_size),
     ] {
         if value.is_some_and(|v| !v.is_finite()) {
-            r.general(
-                Rule::DefaultExperiment,
-                format!("DefaultExperiment {name} is not finite"),
-            );
+            problems.push(format!("DefaultExperiment {name} is not finite"));
         }
     }
     if let (Some(start), Some(stop)) = (d.start_time, d.stop_time) {
         if start >= stop {
-            r.general(
-                Rule::DefaultExperiment,
-                format!("DefaultExperiment startTime {start:?} is not below stopTime {stop:?}"),
-            );
+            problems.push(format!(
+                "DefaultExperiment startTime {start:?} is not below stopTime {stop:?}"
+            ));
         }
     }
     if let Some(tol) = d.tolerance.filter(|t| *t <= 0.0) {
-        r.general(
-            Rule::DefaultExperiment,
-            format!("DefaultExperiment tolerance {tol:?} is not positive"),
-        );
+        problems.push(format!(
+            "DefaultExperiment tolerance {tol:?} is not positive"
+        ));
     }
     if let Some(step) = d.step_size.filter(|s| *s <= 0.0) {
-        r.general(
-            Rule::DefaultExperiment,
-            format!("DefaultExperiment stepSize {step:?} is not positive"),
-        );
+        problems.push(format!(
+            "DefaultExperiment stepSize {step:?} is not positive"
+        ));
     }
+    problems
 }
 
 fn definitions(md: &ModelDescription, r: &mut Report) {

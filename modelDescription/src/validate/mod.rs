@@ -3,7 +3,7 @@
 //! the variable (when there is one) and the rule. All checks are linear in the number of
 //! variables (hash maps for names, value references, units and types).
 
-mod header;
+pub(crate) mod header;
 pub mod names;
 mod structure;
 mod variables;

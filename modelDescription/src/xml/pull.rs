@@ -412,7 +412,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// `UnitDefinitions` (the same in FMI 2.0 section 2.2.2 and FMI 3.0 section 2.4.4).
+    /// `UnitDefinitions` (the same in FMI 2.0 section 2.2.2 and FMI 3.0 section 2.4.2).
     pub(crate) fn unit_definitions(
         &mut self,
         e: &Element<'a>,
@@ -465,7 +465,7 @@ impl<'a> Parser<'a> {
         Ok(units)
     }
 
-    /// `LogCategories` (FMI 2.0 section 2.2.4, FMI 3.0 section 2.4.5).
+    /// `LogCategories` (FMI 2.0 section 2.2.4, FMI 3.0 section 2.4.4).
     pub(crate) fn log_categories(
         &mut self,
         e: &Element<'a>,
@@ -485,7 +485,7 @@ impl<'a> Parser<'a> {
         Ok(categories)
     }
 
-    /// `DefaultExperiment` (FMI 2.0 section 2.2.5, FMI 3.0 section 2.4.6).
+    /// `DefaultExperiment` (FMI 2.0 section 2.2.5, FMI 3.0 section 2.4.5).
     pub(crate) fn default_experiment(
         &mut self,
         c: &Element<'a>,
