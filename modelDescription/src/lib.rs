@@ -40,8 +40,9 @@ mod xml;
 
 pub use error::{ParseError, ParseErrorKind};
 pub use fmi3::{
-    Causality3, CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3,
-    Type3, TypeDefinition3, Unknown3, Variable3,
+    forbidden_reason3, initial_rule3, Causality3, CoSimulation3, Dimension, Interface3,
+    ModelDescription3, ModelStructure3, Rule3, Start3, Type3, TypeDefinition3, Unknown3, Variable3,
+    Violation3,
 };
 pub use model::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumItem, Lookup,

@@ -12,6 +12,7 @@ pub use model::{
     Causality3, CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3,
     Type3, TypeDefinition3, Unknown3, Variable3,
 };
+pub use validate::{forbidden_reason3, initial_rule3, Rule3, Violation3};
 
 use crate::error::{utf8, ParseError};
 
