@@ -1,6 +1,8 @@
 //! Shared builders for the integration tests.
 #![allow(dead_code)]
 
+pub mod fmi3;
+
 use model_description::*;
 
 /// Path of a test data file.
