@@ -295,7 +295,7 @@ pub fn read_any_description(
         fmu: fmu.into(),
         why: e.to_string(),
     })?;
-    if let Err(violations) = validate3(&md3) {
+    if let Err(violations) = md3.validate() {
         return Err(ImportError::Rules {
             fmu: fmu.into(),
             version: "3.0",
@@ -382,7 +382,3 @@ fn check_identifier(fmu: &Path, id: &str) -> Result<(), ImportError> {
     Ok(())
 }
 
-// TEMPORARY until the 3.0 rules land.
-fn validate3(_: &ModelDescription3) -> Result<(), Vec<String>> {
-    Ok(())
-}
