@@ -102,3 +102,11 @@ def gust_uq(args, payload):
     out = subprocess.run([str(GUST_UQ), *args], input=json.dumps(payload), capture_output=True, text=True, check=False)
     assert out.returncode == 0, f"gust-uq {' '.join(args)} failed: {out.stderr}"
     return json.loads(out.stdout)
+
+
+@pytest.fixture(scope="session")
+def fmi3c_fmus(tmp_path_factory):
+    """The FMI 3.0 FMUs written in C (tests/fmi3c), built once per session: {name: .fmu path}."""
+    from fmi3c import build_all
+
+    return build_all(tmp_path_factory.mktemp("fmi3c"))
