@@ -386,7 +386,8 @@ def assert_master_equals_fmpy(fmu, tmp_path, stop, sets, res, texts):
         f"master run {fmu.name} failed with status {ran.returncode} (FMI 3.0 import of the master):\n{ran.stderr}")
     header, rows = ran
     expected = fmpy_columns(fmu.stem, res, texts)
-    assert header == ["time"] + [c for c in header[1:]] and set(header) == set(expected), (
+    assert header[0] == "time" and len(header) == len(set(header)), header
+    assert set(header) == set(expected), (
         f"columns of the master {sorted(set(header) ^ set(expected))} differ from FMPy's outputs")
     assert len(rows) == len(res), f"master wrote {len(rows)} rows, FMPy {len(res)}"
     for k, column in enumerate(header):

@@ -178,7 +178,7 @@ static bool rebuild(Instance *inst, Feedthrough *m) {
     if (!fmi3c_claim(inst, c, tag, count, name, &k)) {                                          \
         return fmi3Error;                                                                       \
     }
-/* Get of a scalar: writes EXPR of C type CT. */
+/* Get of a scalar: writes EXPR of C type CT (#vr + 3: the name without its VR_ prefix). */
 #define GET(vr, tag, CT, EXPR)                                                                  \
     case vr: {                                                                                  \
         CLAIM(tag, 1, #vr + 3)                                                                  \
