@@ -1,4 +1,4 @@
-//! Array connectors (docs/design.md section 7.4, an extension where SSP 1.0 is silent): a
+//! Array connectors (docs/design.md section 7.1, an extension where SSP 1.0 is silent): a
 //! connector name that is not a variable of the component but the base name of a complete
 //! array of structured scalar names — `Fz` for `Fz[1,1]` ... `Fz[6,24]` — stands for the
 //! whole array, element by element in row-major order. The same rule covers an FMI 3.0

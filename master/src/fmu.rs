@@ -137,15 +137,18 @@ impl Fmu {
                 symbols,
             },
         };
-        // SAFETY: loading native code is what importing an FMU means; see Binding::load.
         let api = match view {
-            None => Api::V2(Arc::new(
-                unsafe { Binding::load(&binary) }.map_err(bind_error)?,
-            )),
-            Some(view) => Api::V3(
-                Arc::new(unsafe { Binding3::load(&binary) }.map_err(bind_error)?),
-                Arc::new(view),
-            ),
+            None => {
+                // SAFETY: loading native code is what importing an FMU means; see
+                // Binding::load.
+                let binding = unsafe { Binding::load(&binary) }.map_err(bind_error)?;
+                Api::V2(Arc::new(binding))
+            }
+            Some(view) => {
+                // SAFETY: as above; see Binding3::load.
+                let binding = unsafe { Binding3::load(&binary) }.map_err(bind_error)?;
+                Api::V3(Arc::new(binding), Arc::new(view))
+            }
         };
         let resources = dir.path().join("resources");
         if !resources.exists() {
@@ -381,4 +384,3 @@ fn check_identifier(fmu: &Path, id: &str) -> Result<(), ImportError> {
     }
     Ok(())
 }
-

@@ -164,8 +164,14 @@ fn describe3(fmu: &Fmu, md: &ModelDescription3) -> String {
                 "canHandleVariableCommunicationStepSize",
                 cs.can_handle_variable_communication_step_size,
             ),
-            ("providesIntermediateUpdate", cs.provides_intermediate_update),
-            ("mightReturnEarlyFromDoStep", cs.might_return_early_from_do_step),
+            (
+                "providesIntermediateUpdate",
+                cs.provides_intermediate_update,
+            ),
+            (
+                "mightReturnEarlyFromDoStep",
+                cs.might_return_early_from_do_step,
+            ),
             ("hasEventMode", cs.has_event_mode),
         ];
         for (name, on) in flags {
@@ -329,7 +335,9 @@ fn validate3(fmu: &Fmu, v: &mut Validation) {
             missing.len(),
             missing.join(", ")
         )),
-        Err(e) => v.problems.push(format!("{}: {binary}: {e:?}", path.display())),
+        Err(e) => v
+            .problems
+            .push(format!("{}: {binary}: {e:?}", path.display())),
     }
     let (_, version) = fmu.platform_and_version();
     if !version.starts_with("3.") {

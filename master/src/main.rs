@@ -6,14 +6,14 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const ABOUT: &str = "FMI 2.0 co-simulation master of gust-uq: imports any FMI 2.0 Co-Simulation FMU, runs SSP 1.0 systems with a fixed-step Gauss-Seidel master, records CSV.";
+const ABOUT: &str = "Co-simulation master of gust-uq: imports any FMI 2.0 or FMI 3.0 Co-Simulation FMU (3.0 arrays as element scalars), runs SSP 1.0 systems that may mix both with a fixed-step Gauss-Seidel master, records CSV.";
 
 const EXAMPLES: &str = "\
 Examples:
   master inspect target/fmu/gain.fmu
       capabilities and variable table of one FMU (like `fmpy dump`)
   master validate target/fmu/gain.fmu
-      archive, description rules, the 34 symbols, one instantiation; exit 1 on problems
+      archive, description rules (FMI 2.0 or 3.0), the required symbols, one instantiation; exit 1 on problems
   master run chain.ssd --stop 1 --step 0.01 --out chain.csv
       run a system file (.ssd, .ssp, or a single .fmu); all outputs are recorded
   master run chain.ssp --set gain.k=2.5 --record sink.integral --record gain.y
@@ -43,8 +43,10 @@ enum Command {
         /// The .fmu file.
         fmu: PathBuf,
     },
-    /// Check an FMU: safe archive, modelDescription.xml rules, binary with all 34
-    /// functions, GUID accepted by fmi2Instantiate. Exit status 1 when a check fails.
+    /// Check an FMU (FMI 2.0 or 3.0): safe archive, modelDescription.xml rules of its
+    /// version, binary with every required function (2.0: all 34; 3.0: the 62 common and
+    /// Co-Simulation ones), GUID or instantiationToken accepted by the instantiation
+    /// function. Exit status 1 when a check fails.
     #[command(after_help = "Example:\n  master validate target/fmu/gain.fmu && echo ok")]
     Validate {
         /// The .fmu file.

@@ -30,6 +30,9 @@ pub struct VarRef {
     pub vr: u32,
 }
 
+/// The scalars a connector stands for: one variable, or the elements of an array.
+type Elements = Vec<(ScalarVariable, VarRef)>;
+
 /// A value to set before initialisation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Setting {
@@ -191,7 +194,7 @@ pub enum SystemError {
     },
     /// The two ends of a connection are arrays (or an array and a scalar) of different
     /// shapes.
-    #[error("{file}:{line}: connection {connection}: `{start}` is {start_shape} but `{end}` is {end_shape}; an array connects only to an array of the same shape (docs/design.md section 7.4)")]
+    #[error("{file}:{line}: connection {connection}: `{start}` is {start_shape} but `{end}` is {end_shape}; an array connects only to an array of the same shape (docs/design.md section 7.1)")]
     ShapeMismatch {
         /// The system file (the `.ssd`, or `<archive>.ssp!/SystemStructure.ssd`).
         file: PathBuf,
@@ -453,7 +456,7 @@ impl System {
         name: &str,
         line: usize,
         context: &str,
-    ) -> Result<(Vec<(ScalarVariable, VarRef)>, Vec<u64>), SystemError> {
+    ) -> Result<(Elements, Vec<u64>), SystemError> {
         let md = self.md(k);
         if md.variable(name).is_none() {
             if let Some((idx, shape)) = arrays::array_elements(md, name) {
@@ -804,6 +807,18 @@ impl System {
                     c.fmu.archive().display()
                 ),
             })?;
+        if c.fmu
+            .view()
+            .is_some_and(|w| w.is_structural(c.fmu.description(), variable))
+        {
+            return Err(SystemError::Parameter {
+                origin: origin.into(),
+                name,
+                why: "it is a structural parameter of an FMI 3.0 FMU (it sizes arrays); this \
+                      master keeps structural parameters at their start values"
+                    .into(),
+            });
+        }
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             return Err(SystemError::Parameter {
                 origin: origin.into(),

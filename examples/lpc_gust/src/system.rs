@@ -26,7 +26,7 @@ pub enum Variant {
     /// The loads and the tangent channels `tangent[k].F*[i,j]`, tangents on in both units.
     Gradients,
     /// The loads between the FMI 3.0 units: three array connections `Fx`, `Fy`, `Fz` (6 x 24
-    /// each, docs/design.md section 7.4) instead of 432 scalar ones.
+    /// each, docs/design.md section 7.1) instead of 432 scalar ones.
     Fmi3,
 }
 

@@ -1,5 +1,5 @@
 //! The scalar view of an FMI 3.0 model description: what the rest of the master (systems,
-//! connections, stepping, recording) sees of an FMI 3.0 FMU (docs/design.md section 7.4).
+//! connections, stepping, recording) sees of an FMI 3.0 FMU (docs/design.md section 7.1).
 //!
 //! Every scalar variable becomes one FMI 2.0-style [`ScalarVariable`]; every element of an
 //! array variable becomes one too, named `name[i]`, `name[i,j]`, ... (1-based indices, the
@@ -110,7 +110,7 @@ pub fn hex(bytes: &[u8]) -> String {
 pub fn unhex(text: &str) -> Result<Vec<u8>, String> {
     let t = text.trim();
     let t = t.strip_prefix("0x").unwrap_or(t);
-    if t.len() % 2 != 0 || !t.bytes().all(|b| b.is_ascii_hexdigit()) {
+    if !t.len().is_multiple_of(2) || !t.bytes().all(|b| b.is_ascii_hexdigit()) {
         return Err(format!(
             "{text:?} is not hexadecimal text with two digits per byte"
         ));
