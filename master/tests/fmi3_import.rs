@@ -274,3 +274,45 @@ fn an_fmi3_archive_without_its_platform_binary_is_refused_listing_what_it_holds(
     assert!(e.contains("binaries/x86_64-linux/gain.so"), "{e}");
     assert!(e.contains("binaries/linux64/gain.so"), "{e}");
 }
+
+#[test]
+fn a_structural_parameter_of_an_fmu_written_in_c_cannot_be_set() {
+    // The C fixtures of tests/fmi3c are built by their builder (gcc and Python's zipfile).
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new("python3")
+        .arg(workspace().join("tests/interop/fmi3c.py"))
+        .arg(dir.path())
+        .output()
+        .expect("python3 runs the fixture builder");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let system = System::load(&dir.path().join("feedthrough3.fmu")).unwrap();
+    let e = system
+        .parse_setting("feedthrough3.n=4")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("structural parameter"), "{e}");
+    // The arrays it sizes (n = 3 at its start value) are seen element by element.
+    let md = system.components[0].fmu.description();
+    assert!(md.variable("u_vec[3]").is_some() && md.variable("y_vec[3]").is_some());
+    assert!(md.variable("u_vec[4]").is_none());
+    let set = system.parse_setting("feedthrough3.u_vec[2]=7.25").unwrap();
+    let t = system
+        .run(&master::RunOptions {
+            stop: Some(0.0),
+            step: Some(0.1),
+            settings: vec![set],
+            record: Some(vec![
+                "feedthrough3.y_vec[2]".into(),
+                "feedthrough3.y_vec[3]".into(),
+            ]),
+            ..Default::default()
+        })
+        .unwrap();
+    // y_vec[i] = i u_vec[i] + t at t = 0: one element set, the others at their start values.
+    assert_eq!(t.real("feedthrough3.y_vec[2]").unwrap(), [2.0 * 7.25]);
+    assert_eq!(t.real("feedthrough3.y_vec[3]").unwrap(), [3.0 * 3.5]);
+}
