@@ -3,11 +3,15 @@
 //! accepts; and over all 120 cells of the causality table, FMPy's verdict agrees with ours
 //! except where FMPy is knowingly more lenient.
 //!
+//! The FMI 3.0 checks are in the submodule [`fmi3`].
+//!
 //! Needs Python with `fmpy` and `lxml`, so it is ignored by default. Run with
 //! `cargo test --release -p model-description --test fmpy_interop -- --ignored`; the
 //! interpreter is `$FMPY_PYTHON`, else the workspace's `.venv/bin/python`, else `python3`.
 
 mod common;
+#[path = "fmpy_interop/fmi3.rs"]
+mod fmi3;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -26,7 +30,7 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], '*.xml'))):
         problems = validate_model_description(md, validate_variable_names=True, validate_model_structure=True)
     except Exception as e:
         problems = [str(e).replace('\n', ' ')]
-    print(name, 'OK' if not problems else 'REJECTED ' + ' | '.join(problems))
+    print(name, 'OK' if not problems else 'REJECTED ' + ' | '.join(problems).replace('\n', ' '))
 "#;
 
 fn python() -> PathBuf {

@@ -224,6 +224,21 @@ pub enum Causality3 {
     Independent,
 }
 
+impl Causality3 {
+    /// The FMI spelling, e.g. "structuralParameter".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality3::Parameter => "parameter",
+            Causality3::CalculatedParameter => "calculatedParameter",
+            Causality3::StructuralParameter => "structuralParameter",
+            Causality3::Input => "input",
+            Causality3::Output => "output",
+            Causality3::Local => "local",
+            Causality3::Independent => "independent",
+        }
+    }
+}
+
 /// One `<Dimension>` of an array variable (section 2.4.7.3): a fixed size, or the value
 /// reference of a structural parameter or constant (of type UInt64) holding it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -67,9 +67,21 @@ pub struct Case {
     pub xml: String,
     /// What our reader and rules say.
     pub verdict: Verdict,
-    /// Whether FMPy 0.3.32 (`read_model_description(validate=True)` plus
-    /// `validate_model_description`) checks this rule, so that it must refuse the file too.
-    pub fmpy_checks: bool,
+    /// What FMPy 0.3.32 (`read_model_description(validate=True)` plus
+    /// `validate_model_description`) says about it.
+    pub fmpy: Fmpy,
+}
+
+/// FMPy's verdict on a broken description.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fmpy {
+    /// FMPy checks the rule and refuses the file.
+    Refuses,
+    /// FMPy does not check the rule and accepts the file.
+    Accepts,
+    /// FMPy does not check the rule but refuses the file for another reason (named in the
+    /// case's comment).
+    RefusesOtherwise,
 }
 
 /// [`BASE`] with `from` replaced by `to`; `from` must occur exactly once, so that every
@@ -85,13 +97,14 @@ pub fn edit(from: &str, to: &str) -> String {
 
 /// Every case, in the order of [`Rule3`]; several rules have more than one.
 pub fn cases() -> Vec<Case> {
+    use Fmpy::{Accepts, Refuses, RefusesOtherwise};
     use Rule3::*;
     use Verdict::{ParseError, Violates};
-    let case = |name, (from, to): (&str, &str), verdict, fmpy_checks| Case {
+    let case = |name, (from, to): (&str, &str), verdict, fmpy| Case {
         name,
         xml: edit(from, to),
         verdict,
-        fmpy_checks,
+        fmpy,
     };
     let flag =
         r#"<Boolean name="flag" valueReference="11" causality="output" variability="discrete""#;
@@ -101,14 +114,14 @@ pub fn cases() -> Vec<Case> {
             "version",
             (r#"fmiVersion="3.0""#, r#"fmiVersion="4.0""#),
             Violates(FmiVersion),
-            true,
+            Refuses,
         ),
         // FMPy does not check that modelName and instantiationToken are not empty.
         case(
             "empty_name",
             (r#"modelName="Base""#, r#"modelName="""#),
             Violates(Header),
-            false,
+            Accepts,
         ),
         case(
             "empty_token",
@@ -117,8 +130,9 @@ pub fn cases() -> Vec<Case> {
                 r#"instantiationToken="""#,
             ),
             Violates(Header),
-            false,
+            Accepts,
         ),
+        // FMPy checks for a model identifier in FMI 2.0 only.
         case(
             "no_interface",
             (
@@ -126,21 +140,21 @@ pub fn cases() -> Vec<Case> {
                 "",
             ),
             Violates(MissingInterface),
-            true,
+            Accepts,
         ),
         // FMPy does not check that modelIdentifier is a C identifier.
         case(
             "identifier",
             (r#"modelIdentifier="base""#, r#"modelIdentifier="1base""#),
             Violates(ModelIdentifier),
-            false,
+            Accepts,
         ),
         // FMPy does not check the default experiment.
         case(
             "experiment",
             (r#"stopTime="2""#, r#"stopTime="-1""#),
             Violates(DefaultExperiment),
-            false,
+            Accepts,
         ),
         // FMPy does not check that unit names are unique.
         case(
@@ -150,19 +164,19 @@ pub fn cases() -> Vec<Case> {
                 r#"<Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit><Unit name="m/s">"#,
             ),
             Violates(DuplicateDefinition),
-            false,
+            Accepts,
         ),
         case(
             "duplicate_name",
             (r#"name="flag""#, r#"name="gain""#),
             Violates(DuplicateName),
-            true,
+            Refuses,
         ),
         case(
             "bad_name",
             (r#"name="flag""#, r#"name="2flag""#),
             Violates(VariableName),
-            true,
+            Refuses,
         ),
         case(
             "duplicate_vr",
@@ -171,7 +185,7 @@ pub fn cases() -> Vec<Case> {
                 r#"name="blob" valueReference="9""#,
             ),
             Violates(DuplicateValueReference),
-            true,
+            Refuses,
         ),
         case(
             "no_independent",
@@ -180,7 +194,7 @@ pub fn cases() -> Vec<Case> {
                 r#"valueReference="0""#,
             ),
             Violates(IndependentVariable),
-            true,
+            Refuses,
         ),
         case(
             "independent_start",
@@ -189,7 +203,7 @@ pub fn cases() -> Vec<Case> {
                 r#"causality="independent" variability="continuous" start="0""#,
             ),
             Violates(IndependentVariable),
-            true,
+            Refuses,
         ),
         case(
             "fixed_input",
@@ -198,31 +212,31 @@ pub fn cases() -> Vec<Case> {
                 r#"causality="input" variability="fixed" unit="m/s""#,
             ),
             Violates(CausalityVariability),
-            true,
+            Refuses,
         ),
         case(
             "continuous_boolean",
             (flag, &flag.replace("discrete", "continuous")),
             Violates(CausalityVariability),
-            true,
+            Refuses,
         ),
         case(
             "approx_parameter",
             (gain, &gain.replace("start=", r#"initial="approx" start="#)),
             Violates(InitialNotAllowed),
-            true,
+            Refuses,
         ),
         case(
             "input_without_start",
             (r#"unit="m/s" start="0""#, r#"unit="m/s""#),
             Violates(StartRequired),
-            true,
+            Refuses,
         ),
         case(
             "calculated_with_start",
             (flag, &format!(r#"{flag} start="true""#)),
             Violates(StartForbidden),
-            true,
+            Refuses,
         ),
         // FMPy does not check that a structural parameter has no dimensions.
         case(
@@ -233,7 +247,7 @@ pub fn cases() -> Vec<Case> {
     <Float64 name="gain""#,
             ),
             Violates(StructuralParameter),
-            false,
+            Accepts,
         ),
         // FMPy looks the referenced variable up and fails when it is missing.
         case(
@@ -243,7 +257,7 @@ pub fn cases() -> Vec<Case> {
                 r#"<Dimension valueReference="99"/>"#,
             ),
             Violates(ArrayDimension),
-            true,
+            Refuses,
         ),
         // FMPy does not check the type, causality or start of the size variable.
         case(
@@ -253,7 +267,7 @@ pub fn cases() -> Vec<Case> {
                 r#"<UInt32 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="3"/>"#,
             ),
             Violates(ArrayDimension),
-            false,
+            Accepts,
         ),
         case(
             "dimension_parameter",
@@ -262,7 +276,7 @@ pub fn cases() -> Vec<Case> {
                 r#"name="n" valueReference="1" causality="parameter""#,
             ),
             Violates(ArrayDimension),
-            false,
+            Accepts,
         ),
         case(
             "dimension_zero",
@@ -271,26 +285,26 @@ pub fn cases() -> Vec<Case> {
                 r#"variability="fixed" start="0"/>"#,
             ),
             Violates(ArrayDimension),
-            false,
+            Accepts,
         ),
         case(
             "negative_dimension",
             (r#"<Dimension start="2"/>"#, r#"<Dimension start="-1"/>"#),
             ParseError,
-            true,
+            Refuses,
         ),
         // FMPy does not count start values against the shape.
         case(
             "array_start_count",
             (r#"start="-3 4""#, r#"start="-3 4 5""#),
             Violates(StartCount),
-            false,
+            Accepts,
         ),
         case(
             "scalar_start_count",
             (r#"start="1.5""#, r#"start="1.5 2""#),
             Violates(StartCount),
-            false,
+            Accepts,
         ),
         case(
             "undefined_type",
@@ -299,7 +313,7 @@ pub fn cases() -> Vec<Case> {
                 r#"declaredType="Nope" causality"#,
             ),
             Violates(DeclaredType),
-            true,
+            Refuses,
         ),
         // FMPy does not compare the declared type's base type with the variable's.
         case(
@@ -309,7 +323,7 @@ pub fn cases() -> Vec<Case> {
                 &gain.replace("start=", r#"declaredType="Mode" start="#),
             ),
             Violates(DeclaredType),
-            false,
+            Accepts,
         ),
         case(
             "undefined_unit",
@@ -318,26 +332,28 @@ pub fn cases() -> Vec<Case> {
                 r#"causality="input" unit="km/h""#,
             ),
             Violates(Unit),
-            true,
+            Refuses,
         ),
         case(
             "derivative_missing",
             (r#"derivative="4""#, r#"derivative="99""#),
             Violates(Derivative),
-            true,
+            Refuses,
         ),
-        // FMPy does not resolve `previous`, nor check the type behind `clocks`.
+        // FMPy does not resolve `previous`, nor check the type behind `clocks`; with
+        // `clocks` the output is no longer an initial unknown for FMPy, so it refuses the
+        // ModelStructure instead.
         case(
             "previous_missing",
             (flag, &format!(r#"{flag} previous="99""#)),
             Violates(Previous),
-            false,
+            Accepts,
         ),
         case(
             "clocks_not_clock",
             (flag, &format!(r#"{flag} clocks="3""#)),
             Violates(Clocks),
-            false,
+            RefusesOtherwise,
         ),
         // FMPy does not compare start with min and max.
         case(
@@ -347,20 +363,20 @@ pub fn cases() -> Vec<Case> {
                 r#"start="11" min="0" max="10""#,
             ),
             Violates(Bounds),
-            false,
+            Accepts,
         ),
         // FMPy does not compare Binary starts with maxSize.
         case(
             "binary_too_long",
             (r#"<Start value="0aff"/>"#, r#"<Start value="0aff0102ff"/>"#),
             Violates(BinaryStart),
-            false,
+            Accepts,
         ),
         case(
             "output_not_listed",
             (r#"<Output valueReference="11"/>"#, ""),
             Violates(ModelStructure),
-            true,
+            Refuses,
         ),
         case(
             "input_listed_as_output",
@@ -369,13 +385,13 @@ pub fn cases() -> Vec<Case> {
                 r#"<Output valueReference="11"/><Output valueReference="3"/>"#,
             ),
             Violates(ModelStructure),
-            true,
+            Refuses,
         ),
         case(
             "dependency_missing",
             (r#"dependencies="2 3""#, r#"dependencies="2 99""#),
             Violates(Dependencies),
-            true,
+            Refuses,
         ),
         case(
             "dependencies_kind_count",
@@ -384,7 +400,7 @@ pub fn cases() -> Vec<Case> {
                 r#"dependenciesKind="dependent""#,
             ),
             Violates(Dependencies),
-            true,
+            Refuses,
         ),
     ]
 }

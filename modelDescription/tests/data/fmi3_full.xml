@@ -60,11 +60,11 @@
 
   <LogCategories>
     <Category name="logEvents" description="Events"/>
-    <Category name="logStatusError"><Annotations/></Category>
+    <Category name="logStatusError"><Annotations><Annotation type="org.example.empty"/></Annotations></Category>
   </LogCategories>
 
   <DefaultExperiment startTime="0.5" stopTime="10" tolerance="1e-6" stepSize="0.25">
-    <Annotations/>
+    <Annotations><Annotation type="org.example.empty"/></Annotations>
   </DefaultExperiment>
 
   <ModelVariables>
@@ -132,7 +132,7 @@
     <ContinuousStateDerivative valueReference="3" dependencies="2"/>
     <ClockedState valueReference="19" dependencies=""/>
     <InitialUnknown valueReference="3" dependencies="2 4" dependenciesKind="dependent dependent">
-      <Annotations/>
+      <Annotations><Annotation type="org.example.empty"/></Annotations>
     </InitialUnknown>
     <EventIndicator valueReference="21" dependencies="2"/>
   </ModelStructure>

@@ -1,7 +1,6 @@
 //! Rules on array variables (FMI 3.0 sections 2.4.7.3 and 2.4.7.4): what a
 //! `<Dimension valueReference>` may reference, and how many start values an array has.
 
-use super::variables::causality_str;
 use super::{Report, Rule3};
 use crate::fmi3::model::{Causality3, Dimension, ModelDescription3, Start3, Type3};
 use crate::variable::Variability;
@@ -61,7 +60,7 @@ fn size_variable_problem(r: &Report<'_>, vr: u32) -> Option<String> {
     if !structural && variability != Variability::Constant {
         return named(format!(
             "with causality=\"{}\"; a dimension's size is a structural parameter or a constant",
-            causality_str(t.causality)
+            t.causality.as_str()
         ));
     }
     if t.is_array() {

@@ -90,7 +90,7 @@ pub(super) fn check(md: &ModelDescription3, r: &mut Report<'_>) {
 /// rules (section 2.4.7.5).
 fn table(v: &Variable3, r: &mut Report<'_>) {
     let variability = v.effective_variability();
-    let c = causality_str(v.causality);
+    let c = v.causality.as_str();
     if variability == Variability::Continuous && !v.ty.is_float() {
         r.variable(
             v,
@@ -398,17 +398,4 @@ pub(super) fn bounds_problem(
         }
     }
     None
-}
-
-/// The FMI spelling of a causality.
-pub(super) fn causality_str(c: Causality3) -> &'static str {
-    match c {
-        Causality3::Parameter => "parameter",
-        Causality3::CalculatedParameter => "calculatedParameter",
-        Causality3::StructuralParameter => "structuralParameter",
-        Causality3::Input => "input",
-        Causality3::Output => "output",
-        Causality3::Local => "local",
-        Causality3::Independent => "independent",
-    }
 }
