@@ -1,8 +1,11 @@
 //! Typed FMI 2.0 model description (`modelDescription.xml`): read, write, and check against
-//! the rules of the standard (FMI 2.0.4, Modelica Association, 2022; chapter 2).
+//! the rules of the standard (FMI 2.0.4, Modelica Association, 2022; chapter 2); and the
+//! FMI 3.0 description ([`fmi3`]: read with [`ModelDescription3::from_xml`], checked with
+//! [`ModelDescription3::validate`]; FMI 3.0.2, 2024, section 2.4). [`sniff_fmi_version`]
+//! tells which of the two readers a file needs.
 //!
 //! This is the contract between the gust-uq units, which write their description from one
-//! Rust variable table, and the co-simulation master, which imports any FMI 2.0 FMU.
+//! Rust variable table, and the co-simulation master, which imports any FMI 2.0 or 3.0 FMU.
 //!
 //! ```
 //! use model_description::*;

@@ -292,32 +292,32 @@ pub struct InitialRule {
     pub allowed: &'static [Initial],
 }
 
-const CASE_A: InitialRule = InitialRule {
+pub(crate) const CASE_A: InitialRule = InitialRule {
     case: 'A',
     default: Some(Initial::Exact),
     allowed: &[Initial::Exact],
 };
-const CASE_B: InitialRule = InitialRule {
+pub(crate) const CASE_B: InitialRule = InitialRule {
     case: 'B',
     default: Some(Initial::Exact),
     allowed: &[Initial::Exact],
 };
-const CASE_C: InitialRule = InitialRule {
+pub(crate) const CASE_C: InitialRule = InitialRule {
     case: 'C',
     default: Some(Initial::Calculated),
     allowed: &[Initial::Approx, Initial::Calculated],
 };
-const CASE_D: InitialRule = InitialRule {
+pub(crate) const CASE_D: InitialRule = InitialRule {
     case: 'D',
     default: None,
     allowed: &[],
 };
-const CASE_E: InitialRule = InitialRule {
+pub(crate) const CASE_E: InitialRule = InitialRule {
     case: 'E',
     default: Some(Initial::Calculated),
     allowed: &[Initial::Exact, Initial::Approx, Initial::Calculated],
 };
-const CASE_F: InitialRule = InitialRule {
+pub(crate) const CASE_F: InitialRule = InitialRule {
     case: 'F',
     default: None,
     allowed: &[],

@@ -7,7 +7,7 @@ mod common;
 
 use std::collections::BTreeSet;
 
-use common::fmi3::{cases, edit, Verdict, BASE};
+use common::fmi3::{cases, edit, Verdict, BASE, CAUSALITIES, VARIABILITIES};
 use model_description::*;
 
 fn read(xml: &str) -> ModelDescription3 {
@@ -187,25 +187,9 @@ fn the_initial_table_matches_the_standard_cell_by_cell() {
         ),
         (C::Independent, V::Continuous, &[]),
     ];
-    let causalities = [
-        C::Parameter,
-        C::CalculatedParameter,
-        C::StructuralParameter,
-        C::Input,
-        C::Output,
-        C::Local,
-        C::Independent,
-    ];
-    let variabilities = [
-        V::Constant,
-        V::Fixed,
-        V::Tunable,
-        V::Discrete,
-        V::Continuous,
-    ];
     let mut cells = 0;
-    for c in causalities {
-        for v in variabilities {
+    for c in CAUSALITIES {
+        for v in VARIABILITIES {
             let expected = legal.iter().find(|(lc, lv, _)| *lc == c && *lv == v);
             let rule = initial_rule3(c, v);
             assert_eq!(

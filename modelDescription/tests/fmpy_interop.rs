@@ -91,16 +91,27 @@ fn fmpy_accepts_what_we_write() {
             ModelDescription::from_xml(&data(&format!("{name}.xml"))).unwrap(),
         ));
     }
-    for (name, md) in &samples {
-        assert_eq!(md.validate(), Ok(()), "{name}");
-        std::fs::write(dir.join(format!("{name}.xml")), md.to_xml()).unwrap();
+    let files: Vec<(String, String)> = samples
+        .iter()
+        .map(|(name, md)| {
+            assert_eq!(md.validate(), Ok(()), "{name}");
+            (name.clone(), md.to_xml())
+        })
+        .collect();
+    assert_fmpy_accepts(&dir, &files);
+}
+
+/// Writes each (name, XML) into `dir` and asserts that FMPy accepts every one.
+fn assert_fmpy_accepts(dir: &Path, files: &[(String, String)]) {
+    for (name, xml) in files {
+        std::fs::write(dir.join(format!("{name}.xml")), xml).unwrap();
     }
-    let verdicts = fmpy_verdicts(&dir);
-    assert_eq!(verdicts.len(), samples.len(), "{verdicts:?}");
+    let verdicts = fmpy_verdicts(dir);
+    assert_eq!(verdicts.len(), files.len(), "{verdicts:?}");
     for (name, verdict) in verdicts {
         assert_eq!(verdict, "OK", "FMPy on our {name}.xml");
     }
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]

@@ -176,11 +176,6 @@ fn definition_type(name: &str) -> Option<Type3> {
 
 impl<'a> Parser<'a> {
     fn root3(&mut self, e: Element<'a>, empty: bool) -> Result<ModelDescription3, ParseError> {
-        if e.name != "fmiModelDescription" {
-            return Err(e.error(ParseErrorKind::WrongRoot {
-                found: e.name.clone(),
-            }));
-        }
         let mut md = ModelDescription3 {
             fmi_version: e.req_string("fmiVersion")?,
             model_name: e.req_string("modelName")?,
@@ -196,15 +191,7 @@ impl<'a> Parser<'a> {
                 .opt_enum("variableNamingConvention", "\"flat\" or \"structured\"")?,
             ..ModelDescription3::default()
         };
-        let mut seen: Vec<String> = Vec::new();
-        let (mut has_variables, mut has_structure) = (false, false);
-        self.children(&e, empty, |p, c, empty| {
-            if seen.contains(&c.name) {
-                return Err(c.error(ParseErrorKind::DuplicateElement {
-                    child: c.name.clone(),
-                }));
-            }
-            seen.push(c.name.clone());
+        self.root_children(&e, empty, |p, c, empty| {
             match c.name.as_str() {
                 "ModelExchange" => {
                     md.model_exchange = Some(c.interface()?);
@@ -224,30 +211,14 @@ impl<'a> Parser<'a> {
                 "DefaultExperiment" => {
                     md.default_experiment = Some(p.default_experiment(&c, empty)?)
                 }
-                "ModelVariables" => {
-                    md.model_variables = p.model_variables3(&c, empty)?;
-                    has_variables = true;
-                }
-                "ModelStructure" => {
-                    md.model_structure = p.model_structure3(&c, empty)?;
-                    has_structure = true;
-                }
+                "ModelVariables" => md.model_variables = p.model_variables3(&c, empty)?,
+                "ModelStructure" => md.model_structure = p.model_structure3(&c, empty)?,
                 // Terminals and icons live in their own files (section 2.4.9); an element
                 // of a later minor version is skipped as well.
                 _ => p.skip(&c, empty)?,
             }
             Ok(())
         })?;
-        if !has_variables {
-            return Err(e.error(ParseErrorKind::MissingElement {
-                child: "ModelVariables",
-            }));
-        }
-        if !has_structure {
-            return Err(e.error(ParseErrorKind::MissingElement {
-                child: "ModelStructure",
-            }));
-        }
         Ok(md)
     }
 

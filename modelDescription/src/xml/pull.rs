@@ -78,6 +78,11 @@ pub(crate) fn document<'a, T>(
                     ParseErrorKind::UnexpectedElement { found: e.name },
                 ));
             }
+            Node::Start(e) | Node::Empty(e) if e.name != "fmiModelDescription" => {
+                return Err(e.error(ParseErrorKind::WrongRoot {
+                    found: e.name.clone(),
+                }));
+            }
             Node::Start(e) => model = Some((root.take().expect("one root"))(&mut p, e, false)?),
             Node::Empty(e) => model = Some((root.take().expect("one root"))(&mut p, e, true)?),
             Node::End(offset) => {
@@ -410,6 +415,32 @@ impl<'a> Parser<'a> {
                 _ => {}
             }
         }
+    }
+
+    /// Calls `child` for every child element of the root `e`, refusing a second element of
+    /// one name and requiring `ModelVariables` and `ModelStructure`.
+    pub(crate) fn root_children(
+        &mut self,
+        e: &Element<'a>,
+        empty: bool,
+        mut child: impl FnMut(&mut Self, Element<'a>, bool) -> Result<(), ParseError>,
+    ) -> Result<(), ParseError> {
+        let mut seen: Vec<String> = Vec::new();
+        self.children(e, empty, |p, c, empty| {
+            if seen.contains(&c.name) {
+                return Err(c.error(ParseErrorKind::DuplicateElement {
+                    child: c.name.clone(),
+                }));
+            }
+            seen.push(c.name.clone());
+            child(p, c, empty)
+        })?;
+        for required in ["ModelVariables", "ModelStructure"] {
+            if !seen.iter().any(|s| s == required) {
+                return Err(e.error(ParseErrorKind::MissingElement { child: required }));
+            }
+        }
+        Ok(())
     }
 
     /// `UnitDefinitions` (the same in FMI 2.0 section 2.2.2 and FMI 3.0 section 2.4.2).

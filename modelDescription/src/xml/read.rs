@@ -21,11 +21,6 @@ pub(crate) fn read(source: &str) -> Result<ModelDescription, ParseError> {
 
 impl<'a> Parser<'a> {
     fn root(&mut self, e: Element<'a>, empty: bool) -> Result<ModelDescription, ParseError> {
-        if e.name != "fmiModelDescription" {
-            return Err(e.error(ParseErrorKind::WrongRoot {
-                found: e.name.clone(),
-            }));
-        }
         let mut md = ModelDescription {
             fmi_version: e.req_string("fmiVersion")?,
             model_name: e.req_string("modelName")?,
@@ -42,15 +37,7 @@ impl<'a> Parser<'a> {
             number_of_event_indicators: e.opt_u32("numberOfEventIndicators")?,
             ..ModelDescription::default()
         };
-        let mut seen: Vec<String> = Vec::new();
-        let (mut has_variables, mut has_structure) = (false, false);
-        self.children(&e, empty, |p, c, empty| {
-            if seen.contains(&c.name) {
-                return Err(c.error(ParseErrorKind::DuplicateElement {
-                    child: c.name.clone(),
-                }));
-            }
-            seen.push(c.name.clone());
+        self.root_children(&e, empty, |p, c, empty| {
             match c.name.as_str() {
                 "ModelExchange" => md.model_exchange = Some(p.model_exchange(&c, empty)?),
                 "CoSimulation" => md.co_simulation = Some(p.co_simulation(&c, empty)?),
@@ -61,28 +48,12 @@ impl<'a> Parser<'a> {
                     md.default_experiment = Some(p.default_experiment(&c, empty)?)
                 }
                 "VendorAnnotations" => p.skip(&c, empty)?,
-                "ModelVariables" => {
-                    md.model_variables = p.model_variables(&c, empty)?;
-                    has_variables = true;
-                }
-                "ModelStructure" => {
-                    md.model_structure = p.model_structure(&c, empty)?;
-                    has_structure = true;
-                }
+                "ModelVariables" => md.model_variables = p.model_variables(&c, empty)?,
+                "ModelStructure" => md.model_structure = p.model_structure(&c, empty)?,
                 _ => return Err(unexpected(c)),
             }
             Ok(())
         })?;
-        if !has_variables {
-            return Err(e.error(ParseErrorKind::MissingElement {
-                child: "ModelVariables",
-            }));
-        }
-        if !has_structure {
-            return Err(e.error(ParseErrorKind::MissingElement {
-                child: "ModelStructure",
-            }));
-        }
         Ok(md)
     }
 

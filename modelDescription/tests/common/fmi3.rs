@@ -1,7 +1,7 @@
 //! FMI 3.0 test descriptions shared by the rule tests and the FMPy interop test: one valid
 //! description and, per rule, a copy that breaks it exactly once.
 
-use model_description::Rule3;
+use model_description::{Causality3, Rule3, Variability};
 
 /// A valid FMI 3.0 description with a structural parameter sizing an array, a fixed-size
 /// array, a state and its derivative, units, a declared type and an enumeration, and
@@ -49,6 +49,26 @@ pub const BASE: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
   </ModelStructure>
 </fmiModelDescription>
 "#;
+
+/// Every causality of FMI 3.0, in the order of the standard's table.
+pub const CAUSALITIES: [Causality3; 7] = [
+    Causality3::Parameter,
+    Causality3::CalculatedParameter,
+    Causality3::StructuralParameter,
+    Causality3::Input,
+    Causality3::Output,
+    Causality3::Local,
+    Causality3::Independent,
+];
+
+/// Every variability, in the order of the standard's table.
+pub const VARIABILITIES: [Variability; 5] = [
+    Variability::Constant,
+    Variability::Fixed,
+    Variability::Tunable,
+    Variability::Discrete,
+    Variability::Continuous,
+];
 
 /// How a case is expected to end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,8 +5,8 @@
 //! naming the gap), and FMPy's verdict on them is asserted too, so that a change of FMPy
 //! shows.
 
-use super::{common, fmpy_verdicts, scratch};
-use common::fmi3::{cases, Fmpy, BASE};
+use super::{assert_fmpy_accepts, common, fmpy_verdicts, scratch};
+use common::fmi3::{cases, Fmpy, BASE, CAUSALITIES, VARIABILITIES};
 use model_description::*;
 
 #[test]
@@ -35,18 +35,15 @@ fn fmpy_accepts_our_valid_fmi3_descriptions() {
         assert_eq!(full.matches(from).count(), 1, "{from}");
         full = full.replace(from, to);
     }
-    let samples = [("base", BASE.to_string()), ("full", full)];
+    let samples = [
+        ("base".to_string(), BASE.to_string()),
+        ("full".to_string(), full),
+    ];
     for (name, xml) in &samples {
         let md = ModelDescription3::from_xml(xml).unwrap();
         assert_eq!(md.validate(), Ok(()), "{name}");
-        std::fs::write(dir.join(format!("{name}.xml")), xml).unwrap();
     }
-    let verdicts = fmpy_verdicts(&dir);
-    assert_eq!(verdicts.len(), samples.len(), "{verdicts:?}");
-    for (name, verdict) in verdicts {
-        assert_eq!(verdict, "OK", "FMPy on our {name}.xml");
-    }
-    let _ = std::fs::remove_dir_all(&dir);
+    assert_fmpy_accepts(&dir, &samples);
 }
 
 #[test]
@@ -145,34 +142,16 @@ fn cell(causality: Causality3, variability: Variability, initial: Option<Initial
 #[test]
 #[ignore = "needs Python with fmpy and lxml; run with --ignored"]
 fn fmpy_agrees_on_the_fmi3_causality_table() {
-    use Causality3 as C;
-    use Variability as V;
     let dir = scratch("fmi3-table");
     let mut ours = std::collections::BTreeMap::new();
-    let causalities = [
-        C::Parameter,
-        C::CalculatedParameter,
-        C::StructuralParameter,
-        C::Input,
-        C::Output,
-        C::Local,
-        C::Independent,
-    ];
-    let variabilities = [
-        V::Constant,
-        V::Fixed,
-        V::Tunable,
-        V::Discrete,
-        V::Continuous,
-    ];
     let initials = [
         None,
         Some(Initial::Exact),
         Some(Initial::Approx),
         Some(Initial::Calculated),
     ];
-    for (ci, c) in causalities.into_iter().enumerate() {
-        for (vi, v) in variabilities.into_iter().enumerate() {
+    for (ci, c) in CAUSALITIES.into_iter().enumerate() {
+        for (vi, v) in VARIABILITIES.into_iter().enumerate() {
             for (ii, i) in initials.into_iter().enumerate() {
                 let name = format!("c{ci}_v{vi}_i{ii}");
                 let xml = cell(c, v, i);

@@ -1,35 +1,15 @@
 //! The causality x variability table of FMI 3.0 section 2.4.7.4 and the `initial` table of
-//! section 2.4.7.5: FMI 2.0's tables with a row for `structuralParameter` (as `parameter`)
-//! and inputs that may state `initial="exact"`.
+//! section 2.4.7.5: FMI 2.0's tables (and its cases (A) to (F)) with a row for
+//! `structuralParameter` (as `parameter`) and inputs that may state `initial="exact"`.
 
 use crate::fmi3::model::Causality3;
-use crate::variable::{Initial, InitialRule, Variability};
+use crate::variable::{Initial, InitialRule, Variability, CASE_A, CASE_B, CASE_C, CASE_E, CASE_F};
 
-const EXACT_ONLY: &[Initial] = &[Initial::Exact];
-
-/// (A) constants, (B) parameters and structural parameters, (D) inputs: exact, the default.
-const EXACT: InitialRule = InitialRule {
-    case: 'A',
+/// (D) inputs: exact, the default (FMI 2.0 allowed no `initial` on inputs).
+const CASE_D: InitialRule = InitialRule {
+    case: 'D',
     default: Some(Initial::Exact),
-    allowed: EXACT_ONLY,
-};
-/// (C) calculated parameters and fixed or tunable locals: calculated (default) or approx.
-const CASE_C: InitialRule = InitialRule {
-    case: 'C',
-    default: Some(Initial::Calculated),
-    allowed: &[Initial::Approx, Initial::Calculated],
-};
-/// (E) discrete or continuous outputs and locals: any, calculated by default.
-const CASE_E: InitialRule = InitialRule {
-    case: 'E',
-    default: Some(Initial::Calculated),
-    allowed: &[Initial::Exact, Initial::Approx, Initial::Calculated],
-};
-/// (F) the independent variable: no `initial`.
-const CASE_F: InitialRule = InitialRule {
-    case: 'F',
-    default: None,
-    allowed: &[],
+    allowed: &[Initial::Exact],
 };
 
 /// The `initial` rule of a legal causality/variability combination of FMI 3.0 (the cases
@@ -39,12 +19,10 @@ pub fn initial_rule3(causality: Causality3, variability: Variability) -> Option<
     use Causality3 as C;
     use Variability as V;
     match (variability, causality) {
-        (V::Constant, C::Output | C::Local) => Some(EXACT),
-        (V::Fixed | V::Tunable, C::Parameter | C::StructuralParameter) => {
-            Some(InitialRule { case: 'B', ..EXACT })
-        }
+        (V::Constant, C::Output | C::Local) => Some(CASE_A),
+        (V::Fixed | V::Tunable, C::Parameter | C::StructuralParameter) => Some(CASE_B),
         (V::Fixed | V::Tunable, C::CalculatedParameter | C::Local) => Some(CASE_C),
-        (V::Discrete | V::Continuous, C::Input) => Some(InitialRule { case: 'D', ..EXACT }),
+        (V::Discrete | V::Continuous, C::Input) => Some(CASE_D),
         (V::Discrete | V::Continuous, C::Output | C::Local) => Some(CASE_E),
         (V::Continuous, C::Independent) => Some(CASE_F),
         _ => None,
