@@ -7,7 +7,7 @@ use crate::fmi3::view::hex;
 use crate::fmu::Fmu;
 use crate::instance::InstanceOptions;
 use model_description::fmi3::{ModelDescription3, Start3};
-use model_description::VariableKind;
+use model_description::{DefaultExperiment, VariableKind};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -19,30 +19,20 @@ pub fn describe(fmu: &Fmu) -> String {
     }
     let md = fmu.description();
     let mut s = String::new();
-    let (platform, version) = fmu.platform_and_version();
-    let _ = writeln!(s, "Model Info\n");
-    let _ = writeln!(s, "  FMU             {}", fmu.archive().display());
-    let _ = writeln!(
-        s,
-        "  FMI Version     {} (binary reports {version:?}, platform {platform:?})",
-        md.fmi_version
-    );
-    let _ = writeln!(s, "  Model Name      {}", md.model_name);
-    let _ = writeln!(
-        s,
-        "  Description     {}",
-        md.description.as_deref().unwrap_or("")
-    );
-    let _ = writeln!(s, "  GUID            {}", md.guid);
-    let _ = writeln!(
-        s,
-        "  Generation Tool {}",
-        md.generation_tool.as_deref().unwrap_or("")
-    );
-    let _ = writeln!(
-        s,
-        "  Author          {}",
-        md.author.as_deref().unwrap_or("")
+    info(
+        &mut s,
+        fmu,
+        &md.fmi_version,
+        &[
+            ("Model Name", md.model_name.clone()),
+            ("Description", md.description.clone().unwrap_or_default()),
+            ("GUID", md.guid.clone()),
+            (
+                "Generation Tool",
+                md.generation_tool.clone().unwrap_or_default(),
+            ),
+            ("Author", md.author.clone().unwrap_or_default()),
+        ],
     );
     if let Some(cs) = &md.co_simulation {
         let _ = writeln!(s, "\nCo-Simulation ({})\n", cs.model_identifier);
@@ -79,15 +69,7 @@ pub fn describe(fmu: &Fmu) -> String {
         );
     }
     if let Some(de) = &md.default_experiment {
-        let f = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
-        let _ = writeln!(
-            s,
-            "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}",
-            f(de.start_time),
-            f(de.stop_time),
-            f(de.step_size),
-            f(de.tolerance)
-        );
+        experiment(&mut s, de);
     }
     let _ = writeln!(
         s,
@@ -126,29 +108,53 @@ pub fn describe(fmu: &Fmu) -> String {
     s
 }
 
+/// The "Model Info" block: the archive, the FMI version (with what the binary reports) and
+/// `rows`, keys aligned.
+fn info(s: &mut String, fmu: &Fmu, fmi_version: &str, rows: &[(&str, String)]) {
+    let (platform, version) = fmu.platform_and_version();
+    let w = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0).max(11) + 1;
+    let _ = writeln!(s, "Model Info\n");
+    let _ = writeln!(s, "  {:<w$}{}", "FMU", fmu.archive().display());
+    let _ = writeln!(
+        s,
+        "  {:<w$}{fmi_version} (binary reports {version:?}, platform {platform:?})",
+        "FMI Version"
+    );
+    for (k, v) in rows {
+        let _ = writeln!(s, "  {k:<w$}{v}");
+    }
+}
+
+/// The "Default Experiment" block.
+fn experiment(s: &mut String, de: &DefaultExperiment) {
+    let f = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
+    let _ = writeln!(
+        s,
+        "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}",
+        f(de.start_time),
+        f(de.stop_time),
+        f(de.step_size),
+        f(de.tolerance)
+    );
+}
+
 /// The FMI 3.0 summary: model information, Co-Simulation capabilities, default experiment
 /// and the variable table with each variable's type, shape and start values.
 fn describe3(fmu: &Fmu, md: &ModelDescription3) -> String {
     let mut s = String::new();
-    let (platform, version) = fmu.platform_and_version();
-    let _ = writeln!(s, "Model Info\n");
-    let _ = writeln!(s, "  FMU                 {}", fmu.archive().display());
-    let _ = writeln!(
-        s,
-        "  FMI Version         {} (binary reports {version:?}, platform {platform:?})",
-        md.fmi_version
-    );
-    let _ = writeln!(s, "  Model Name          {}", md.model_name);
-    let _ = writeln!(
-        s,
-        "  Description         {}",
-        md.description.as_deref().unwrap_or("")
-    );
-    let _ = writeln!(s, "  instantiationToken  {}", md.instantiation_token);
-    let _ = writeln!(
-        s,
-        "  Generation Tool     {}",
-        md.generation_tool.as_deref().unwrap_or("")
+    info(
+        &mut s,
+        fmu,
+        &md.fmi_version,
+        &[
+            ("Model Name", md.model_name.clone()),
+            ("Description", md.description.clone().unwrap_or_default()),
+            ("instantiationToken", md.instantiation_token.clone()),
+            (
+                "Generation Tool",
+                md.generation_tool.clone().unwrap_or_default(),
+            ),
+        ],
     );
     if let Some(cs) = &md.co_simulation {
         let _ = writeln!(s, "\nCo-Simulation ({})\n", cs.common.model_identifier);
@@ -182,15 +188,7 @@ fn describe3(fmu: &Fmu, md: &ModelDescription3) -> String {
         }
     }
     if let Some(de) = &md.default_experiment {
-        let f = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
-        let _ = writeln!(
-            s,
-            "\nDefault Experiment\n\n  start {} s, stop {} s, step {} s, tolerance {}",
-            f(de.start_time),
-            f(de.stop_time),
-            f(de.step_size),
-            f(de.tolerance)
-        );
+        experiment(&mut s, de);
     }
     let arrays = md.model_variables.iter().filter(|v| v.is_array()).count();
     let _ = writeln!(
