@@ -301,7 +301,7 @@ fn a_structural_parameter_of_an_fmu_written_in_c_cannot_be_set() {
     assert!(md.variable("u_vec[4]").is_none());
     let set = system.parse_setting("feedthrough3.u_vec[2]=7.25").unwrap();
     let t = system
-        .run(&master::RunOptions {
+        .run(&RunOptions {
             stop: Some(0.0),
             step: Some(0.1),
             settings: vec![set],
