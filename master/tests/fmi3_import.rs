@@ -316,3 +316,46 @@ fn a_structural_parameter_of_an_fmu_written_in_c_cannot_be_set() {
     assert_eq!(t.real("feedthrough3.y_vec[2]").unwrap(), [2.0 * 7.25]);
     assert_eq!(t.real("feedthrough3.y_vec[3]").unwrap(), [3.0 * 3.5]);
 }
+
+#[test]
+fn a_checkpointed_fmi3_run_resumes_to_the_same_csv() {
+    let ssd = workspace().join("examples/lpc_gust/system_fmi3.ssd");
+    let dir = tempfile::tempdir().unwrap();
+    let master = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
+            .args([
+                "run",
+                ssd.to_str().unwrap(),
+                "--quiet",
+                "--no-figures",
+                "--stop",
+                "0.3",
+            ])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let p = |f: &str| dir.path().join(f).to_str().unwrap().to_string();
+    master(&["--out", &p("plain.csv")]);
+    master(&[
+        "--checkpoint",
+        &p("run.ckpt"),
+        "--checkpoint-every",
+        "0.15",
+        "--out",
+        &p("a.csv"),
+    ]);
+    master(&["--resume", &p("run.ckpt"), "--out", &p("b.csv")]);
+    let plain = std::fs::read(p("plain.csv")).unwrap();
+    assert!(plain.len() > 100_000, "the whole 2190-column record");
+    assert_eq!(
+        plain,
+        std::fs::read(p("b.csv")).unwrap(),
+        "resumed CSV differs"
+    );
+}
