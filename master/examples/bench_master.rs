@@ -8,6 +8,9 @@
 //! the difference is the master's cost: FMI calls through the C ABI (with the export
 //! layer's checks), value exchange and recording.
 //!
+//! The same chain of the unit's FMI 3.0 archive (`gain.fmi3.fmu`, same library) shows what
+//! the FMI 3.0 import's scalar view costs on top (rows `3.0`).
+//!
 //! Also: the per-run cost (instantiate, initialise, terminate, free) of a short run, which
 //! a UQ study pays once per sample.
 //!
@@ -20,8 +23,9 @@ use master::{Plan, RunOptions, System};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-fn gain_fmu() -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/gain.fmu");
+/// `gain.fmu` (FMI 2.0) or `gain.fmi3.fmu` (FMI 3.0): the same unit, the same library.
+fn gain_fmu(archive: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../target/fmu/{archive}"));
     if !p.is_file() {
         eprintln!(
             "{} is missing: run `cargo xtask package --fixtures` first",
@@ -32,11 +36,11 @@ fn gain_fmu() -> PathBuf {
     p
 }
 
-/// An SSD with a chain of `m` gains.
-fn chain_ssd(dir: &Path, m: usize) -> PathBuf {
+/// An SSD with a chain of `m` gains from `archive`.
+fn chain_ssd(dir: &Path, m: usize, archive: &str) -> PathBuf {
     let mut el = String::new();
     let mut con = String::new();
-    let src = gain_fmu().canonicalize().unwrap();
+    let src = gain_fmu(archive).canonicalize().unwrap();
     for j in 1..=m {
         el.push_str(&format!(
             "<ssd:Component name=\"g{j}\" source=\"{}\"/>\n",
@@ -49,7 +53,7 @@ fn chain_ssd(dir: &Path, m: usize) -> PathBuf {
     let text = format!(
         "<?xml version=\"1.0\"?>\n<ssd:SystemStructureDescription xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" name=\"chain{m}\">\n<ssd:System name=\"chain\"><ssd:Elements>\n{el}</ssd:Elements><ssd:Connections>\n{con}</ssd:Connections></ssd:System></ssd:SystemStructureDescription>\n"
     );
-    let p = dir.join(format!("chain{m}.ssd"));
+    let p = dir.join(format!("chain{m}-{archive}.ssd"));
     std::fs::write(&p, text).unwrap();
     p
 }
@@ -134,7 +138,8 @@ fn main() {
     let steps = 100_000;
     println!("master vs direct in-process loop, chain of M gain units, {steps} steps of h = {h} s (release, one thread)\n");
     println!(
-        "{:>4} {:>9} {:>14} {:>14} {:>8} {:>16} {:>18}",
+        "{:>4} {:>4} {:>9} {:>14} {:>14} {:>8} {:>16} {:>18}",
+        "FMI",
         "M",
         "scalars",
         "master ns/step",
@@ -143,8 +148,20 @@ fn main() {
         "overhead ns/step",
         "ns/exchanged scalar"
     );
-    for m in [2usize, 8, 32] {
-        let system = System::load(&chain_ssd(dir.path(), m)).unwrap();
+    for (version, m) in [
+        ("2.0", 2usize),
+        ("2.0", 8),
+        ("2.0", 32),
+        ("3.0", 2),
+        ("3.0", 8),
+        ("3.0", 32),
+    ] {
+        let archive = if version == "2.0" {
+            "gain.fmu"
+        } else {
+            "gain.fmi3.fmu"
+        };
+        let system = System::load(&chain_ssd(dir.path(), m, archive)).unwrap();
         // Warm up, then take the best of three of each.
         let _ = through_master(&system, m, 1000, h);
         let _ = direct(m, 1000, h);
@@ -165,14 +182,14 @@ fn main() {
         let scalars = m - 1;
         let overhead = per_step - per_step_direct;
         println!(
-            "{m:>4} {scalars:>9} {per_step:>14.1} {per_step_direct:>14.1} {:>8.1} {overhead:>16.1} {:>18.1}",
+            "{version:>4} {m:>4} {scalars:>9} {per_step:>14.1} {per_step_direct:>14.1} {:>8.1} {overhead:>16.1} {:>18.1}",
             per_step / per_step_direct,
             per_step / scalars as f64
         );
     }
     // Per-run cost for a UQ sample: a short run (100 steps, as the 1 s gust case at 0.01 s).
     let m = 2;
-    let system = System::load(&chain_ssd(dir.path(), m)).unwrap();
+    let system = System::load(&chain_ssd(dir.path(), m, "gain.fmu")).unwrap();
     let runs = 2000;
     let _ = through_master(&system, m, 100, h);
     let t0 = Instant::now();
@@ -187,5 +204,41 @@ fn main() {
         total / runs as f64 * 1e6,
         stepping / runs as f64 * 1e6
     );
+    coupled();
     println!("reference (docs/design.md section 10): the master's own cost must stay under 2 % of a coupled run (30 ms modal => 600 us per run).");
+}
+
+/// The coupled baseline case as the FMI 2.0 system (432 scalar connections) and as the FMI
+/// 3.0 system (three array connections), side by side: stepping time of a 0.3 s run, best of
+/// three, and the check that both give the same tip displacement.
+fn coupled() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/lpc_gust");
+    let mut best = [f64::INFINITY; 2];
+    let mut tips = [0.0; 2];
+    for (k, file) in ["system.ssd", "system_fmi3.ssd"].iter().enumerate() {
+        let system = System::load(&dir.join(file)).unwrap_or_else(|e| {
+            eprintln!("{e}\nhint: `cargo xtask package` writes the units into target/fmu");
+            std::process::exit(2)
+        });
+        let plan = Plan::new(
+            &system,
+            &RunOptions {
+                stop: Some(0.3),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for _ in 0..3 {
+            let (t, stats) = plan.run_with(&[], &mut |_, _| {}).unwrap();
+            best[k] = best[k].min(stats.stepping.as_secs_f64());
+            tips[k] = *t.real("struct.tip_dz").unwrap().last().unwrap();
+        }
+    }
+    assert_eq!(tips[0], tips[1], "the FMI 2.0 and 3.0 systems agree");
+    println!(
+        "\ncoupled baseline case, 30 steps, 2190 recorded columns: stepping FMI 2.0 system {:.1} ms, FMI 3.0 system {:.1} ms, ratio 3.0/2.0 = {:.3}",
+        best[0] * 1e3,
+        best[1] * 1e3,
+        best[1] / best[0]
+    );
 }

@@ -40,6 +40,23 @@ pub(crate) struct Fmi3Slave {
     experiment: (Option<f64>, f64, Option<f64>),
     /// The values of each settable variable (by index in `view.variables`).
     held: Vec<Option<Held>>,
+    /// The requests planned so far (a stepping loop asks for the same value references at
+    /// every step, so each is planned once).
+    requests: Vec<Arc<Request>>,
+}
+
+/// Most planned requests kept per instance (the oldest is dropped beyond).
+const KEPT_REQUESTS: usize = 32;
+
+/// A planned get or set of view value references: the calls to make and, for each
+/// requested element, which call's values hold it and where.
+struct Request {
+    kind: ValueKind,
+    vrs: Vec<u32>,
+    elements: Vec<Element>,
+    calls: Vec<Call>,
+    /// (call index, position in that call's values), per requested element.
+    at: Vec<(usize, usize)>,
 }
 
 // SAFETY: an FMI 3.0 instance may be used from any thread as long as calls on it are not
@@ -56,20 +73,14 @@ struct Call {
     total: usize,
 }
 
-impl Call {
-    fn offset(&self, variable: usize) -> usize {
-        self.offsets
-            .iter()
-            .find(|(v, _)| *v == variable)
-            .map(|&(_, o)| o)
-            .expect("every element's variable is in its call")
-    }
-}
-
-/// Groups the elements of a request into one call per type, each variable once.
-fn plan(elements: &[Element]) -> Vec<Call> {
+/// Groups the elements of a request into one call per type, each variable once, and says
+/// where each element's value is.
+fn plan(kind: ValueKind, vrs: &[u32], elements: Vec<Element>) -> Request {
     let mut calls: Vec<Call> = Vec::new();
-    for e in elements {
+    // (call, offset) of each variable already in a call, by variable index.
+    let mut placed: std::collections::HashMap<usize, (usize, usize)> = Default::default();
+    let mut at = Vec::with_capacity(elements.len());
+    for e in &elements {
         let k = match calls.iter().position(|c| c.ty == e.ty) {
             Some(k) => k,
             None => {
@@ -83,13 +94,21 @@ fn plan(elements: &[Element]) -> Vec<Call> {
             }
         };
         let c = &mut calls[k];
-        if !c.offsets.iter().any(|(v, _)| *v == e.variable) {
+        let (call, offset) = *placed.entry(e.variable).or_insert_with(|| {
             c.offsets.push((e.variable, c.total));
             c.vrs.push(e.vr);
             c.total += e.len;
-        }
+            (k, c.total - e.len)
+        });
+        at.push((call, offset + e.index));
     }
-    calls
+    Request {
+        kind,
+        vrs: vrs.to_vec(),
+        elements,
+        calls,
+        at,
+    }
 }
 
 impl Fmi3Slave {
@@ -149,16 +168,26 @@ impl Fmi3Slave {
             instance,
             experiment: (None, 0.0, None),
             held,
+            requests: Vec::new(),
         })
     }
 
-    fn elements(
-        &self,
+    /// The plan of a get or set of view value references `vrs` of `kind` (planned once).
+    fn request(
+        &mut self,
         function: &'static str,
         kind: ValueKind,
         vrs: &[u32],
-    ) -> Result<Vec<Element>, Failure> {
-        vrs.iter()
+    ) -> Result<Arc<Request>, Failure> {
+        if let Some(r) = self
+            .requests
+            .iter()
+            .find(|r| r.kind == kind && r.vrs == vrs)
+        {
+            return Ok(r.clone());
+        }
+        let elements = vrs
+            .iter()
             .map(|&vr| {
                 self.view
                     .element(kind, vr)
@@ -168,7 +197,13 @@ impl Fmi3Slave {
                         why: format!("no variable has value reference {vr} in the scalar view"),
                     })
             })
-            .collect()
+            .collect::<Result<Vec<_>, _>>()?;
+        let r = Arc::new(plan(kind, vrs, elements));
+        if self.requests.len() == KEPT_REQUESTS {
+            self.requests.remove(0);
+        }
+        self.requests.push(r.clone());
+        Ok(r)
     }
 
     /// Reads the variables of `elements` and passes each element's value to `put`.
@@ -178,15 +213,12 @@ impl Fmi3Slave {
         vrs: &[u32],
         mut put: impl FnMut(usize, &Held, usize) -> Result<(), String>,
     ) -> Result<(), Failure> {
-        let elements = self.elements("fmi3Get*", kind, vrs)?;
-        let calls = plan(&elements);
-        let mut values = Vec::with_capacity(calls.len());
-        for c in &calls {
+        let r = self.request("fmi3Get*", kind, vrs)?;
+        let mut values = Vec::with_capacity(r.calls.len());
+        for c in &r.calls {
             values.push(self.get(c)?);
         }
-        for (k, e) in elements.iter().enumerate() {
-            let c = calls.iter().position(|c| c.ty == e.ty).expect("planned");
-            let at = calls[c].offset(e.variable) + e.index;
+        for (k, (e, &(c, at))) in r.elements.iter().zip(&r.at).enumerate() {
             put(k, &values[c], at).map_err(|why| Failure::Refused {
                 function: get_name(e.ty),
                 why: format!("variable `{}`: {why}", self.view.variables[e.variable].name),
@@ -202,8 +234,8 @@ impl Fmi3Slave {
         vrs: &[u32],
         mut take: impl FnMut(usize, &mut Held, usize) -> Result<(), String>,
     ) -> Result<(), Failure> {
-        let elements = self.elements("fmi3Set*", kind, vrs)?;
-        for (k, e) in elements.iter().enumerate() {
+        let r = self.request("fmi3Set*", kind, vrs)?;
+        for (k, e) in r.elements.iter().enumerate() {
             let name = &self.view.variables[e.variable].name;
             let fail = |why: String| Failure::Refused {
                 function: set_name(e.ty),
@@ -214,7 +246,7 @@ impl Fmi3Slave {
                 .ok_or_else(|| fail("only inputs and parameters are set by this master".into()))?;
             take(k, held, e.index).map_err(fail)?;
         }
-        for c in plan(&elements) {
+        for c in &r.calls {
             let mut values = Held::zeros(c.ty, 0);
             for &(v, _) in &c.offsets {
                 let held = self.held[v].as_ref().expect("checked above");
@@ -223,7 +255,7 @@ impl Fmi3Slave {
                     why,
                 })?;
             }
-            self.set(&c, &values)?;
+            self.set(c, &values)?;
         }
         Ok(())
     }
