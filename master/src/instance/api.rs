@@ -98,9 +98,10 @@ pub(crate) trait Slave: Send {
     fn set_state(&mut self, state: *mut c_void) -> Result<(), Failure>;
     /// `fmi*FreeFMUstate`.
     fn free_state(&mut self, state: *mut c_void) -> Result<(), Failure>;
-    /// `fmi*SerializedFMUstateSize` and `fmi*SerializeFMUstate`, refusing states larger than
-    /// `limit` bytes.
-    fn serialize_state(&mut self, state: *mut c_void, limit: usize) -> Result<Vec<u8>, Failure>;
+    /// `fmi*SerializedFMUstateSize` \[bytes\].
+    fn state_size(&mut self, state: *mut c_void) -> Result<usize, Failure>;
+    /// `fmi*SerializeFMUstate` into `bytes`, which holds exactly the announced size.
+    fn serialize_state(&mut self, state: *mut c_void, bytes: &mut [u8]) -> Result<(), Failure>;
     /// `fmi*DeSerializeFMUstate` into a new state.
     fn deserialize_state(&mut self, bytes: &[u8]) -> Result<*mut c_void, Failure>;
     /// The state functions' names: (get, set, free, serialize, deserialize).

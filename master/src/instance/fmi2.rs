@@ -308,30 +308,27 @@ impl Slave for Fmi2Slave {
         status("fmi2FreeFMUstate", raw)
     }
 
-    fn serialize_state(&mut self, state: *mut c_void, limit: usize) -> Result<Vec<u8>, Failure> {
+    fn state_size(&mut self, state: *mut c_void) -> Result<usize, Failure> {
         let mut size = 0usize;
         // SAFETY: `state` is a live state of this slave; `size` a local the FMU writes to.
         let raw =
             unsafe { (self.binding.serialized_fmu_state_size)(self.component, state, &mut size) };
         status("fmi2SerializedFMUstateSize", raw)?;
-        if size > limit {
-            return Err(Failure::Refused {
-                function: "fmi2SerializeFMUstate",
-                why: format!("the FMU announces a state of {size} bytes (limit {limit})"),
-            });
-        }
-        let mut bytes = vec![0u8; size];
-        // SAFETY: as above; `bytes` holds `size` writable bytes for the call.
+        Ok(size)
+    }
+
+    fn serialize_state(&mut self, state: *mut c_void, bytes: &mut [u8]) -> Result<(), Failure> {
+        // SAFETY: `state` is a live state of this slave; `bytes` holds `bytes.len()` writable
+        // bytes for the call.
         let raw = unsafe {
             (self.binding.serialize_fmu_state)(
                 self.component,
                 state,
                 bytes.as_mut_ptr().cast::<Fmi2Byte>(),
-                size,
+                bytes.len(),
             )
         };
-        status("fmi2SerializeFMUstate", raw)?;
-        Ok(bytes)
+        status("fmi2SerializeFMUstate", raw)
     }
 
     fn deserialize_state(&mut self, bytes: &[u8]) -> Result<*mut c_void, Failure> {

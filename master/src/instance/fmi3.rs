@@ -627,25 +627,27 @@ impl Slave for Fmi3Slave {
         status("fmi3FreeFMUState", raw)
     }
 
-    fn serialize_state(&mut self, state: *mut c_void, limit: usize) -> Result<Vec<u8>, Failure> {
+    fn state_size(&mut self, state: *mut c_void) -> Result<usize, Failure> {
         let mut size = 0usize;
         // SAFETY: `state` is a live state of this slave; `size` a local the FMU writes to.
         let raw =
             unsafe { (self.binding.serialized_fmu_state_size)(self.instance, state, &mut size) };
         status("fmi3SerializedFMUStateSize", raw)?;
-        if size > limit {
-            return Err(Failure::Refused {
-                function: "fmi3SerializeFMUState",
-                why: format!("the FMU announces a state of {size} bytes (limit {limit})"),
-            });
-        }
-        let mut bytes = vec![0u8; size];
-        // SAFETY: as above; `bytes` holds `size` writable bytes for the call.
+        Ok(size)
+    }
+
+    fn serialize_state(&mut self, state: *mut c_void, bytes: &mut [u8]) -> Result<(), Failure> {
+        // SAFETY: `state` is a live state of this slave; `bytes` holds `bytes.len()` writable
+        // bytes for the call.
         let raw = unsafe {
-            (self.binding.serialize_fmu_state)(self.instance, state, bytes.as_mut_ptr(), size)
+            (self.binding.serialize_fmu_state)(
+                self.instance,
+                state,
+                bytes.as_mut_ptr(),
+                bytes.len(),
+            )
         };
-        status("fmi3SerializeFMUState", raw)?;
-        Ok(bytes)
+        status("fmi3SerializeFMUState", raw)
     }
 
     fn deserialize_state(&mut self, bytes: &[u8]) -> Result<*mut c_void, Failure> {

@@ -121,13 +121,30 @@ impl Instance {
         let [.., serialize, _] = self.slave.state_names();
         self.require_capability(serialize, true)?;
         let s = self.save_state()?;
-        let bytes = self
-            .slave
-            .serialize_state(s.ptr, MAX_STATE_BYTES)
-            .map_err(|e| self.fail(e));
+        let bytes = self.serialize_saved(&s, serialize);
         let freed = self.free_state(s);
         let bytes = bytes?;
         freed?;
+        Ok(bytes)
+    }
+
+    /// The bytes of a saved state, refusing an announced size over [`MAX_STATE_BYTES`].
+    fn serialize_saved(
+        &mut self,
+        s: &SavedState,
+        function: &'static str,
+    ) -> Result<Vec<u8>, FmiError> {
+        let size = self.slave.state_size(s.ptr).map_err(|e| self.fail(e))?;
+        if size > MAX_STATE_BYTES {
+            return Err(self.refused(
+                function,
+                format!("the FMU announces a state of {size} bytes (limit {MAX_STATE_BYTES})"),
+            ));
+        }
+        let mut bytes = vec![0u8; size];
+        self.slave
+            .serialize_state(s.ptr, &mut bytes)
+            .map_err(|e| self.fail(e))?;
         Ok(bytes)
     }
 
