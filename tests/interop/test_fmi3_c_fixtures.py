@@ -423,4 +423,6 @@ def test_master_on_oscillator3_writes_fmpys_numbers_exactly(fmi3c_fmus, tmp_path
 def test_master_refuses_clocked3_naming_its_clock(fmi3c_fmus, tmp_path):
     ran = master_run(fmi3c_fmus["clocked3"], tmp_path, 1.0, {})
     assert not isinstance(ran, tuple), "the master ran an FMU with a Clock: it must refuse it"
-    assert ran.returncode != 0 and "clock" in ran.stderr.lower(), ran.stderr
+    # The word clock(s) itself: the file name clocked3.fmu alone does not count.
+    reason = ran.stderr.replace(str(fmi3c_fmus["clocked3"]), "FMU")
+    assert ran.returncode != 0 and re.search(r"\bclocks?\b", reason, re.IGNORECASE), ran.stderr
