@@ -185,19 +185,24 @@ fn import_edited(id: &str, edit: impl Fn(&str) -> String) -> ImportError {
     master::Fmu::load(&p).expect_err("a hostile archive must be refused")
 }
 
-#[test]
-fn a_wrong_instantiation_token_is_refused_by_the_binary_and_named() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = crafted(dir.path(), "gain.fmi3", "token.fmu", |entries| {
+/// A copy of the gain fixture's FMI 3.0 archive in `dir` whose description carries a token
+/// the binary does not know: the first hex digit flipped (same length, another token).
+fn wrong_token(dir: &Path) -> std::path::PathBuf {
+    crafted(dir, "gain.fmi3", "token.fmu", |entries| {
         let md = entries
             .iter_mut()
             .find(|(n, _)| n == "modelDescription.xml")
             .unwrap();
         let text = String::from_utf8(md.1.clone()).unwrap();
-        // The first hex digit of the token, flipped: the same length, another token.
         let at = text.find("instantiationToken=\"{").unwrap() + "instantiationToken=\"{".len();
         md.1[at] = if md.1[at] == b'0' { b'1' } else { b'0' };
-    });
+    })
+}
+
+#[test]
+fn a_wrong_instantiation_token_is_refused_by_the_binary_and_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = wrong_token(dir.path());
     let fmu = master::Fmu::load(&p).unwrap();
     let e = fmu
         .instantiate("g", &master::InstanceOptions::default())
@@ -357,5 +362,54 @@ fn a_checkpointed_fmi3_run_resumes_to_the_same_csv() {
         plain,
         std::fs::read(p("b.csv")).unwrap(),
         "resumed CSV differs"
+    );
+}
+
+/// `master ARGS`: (exit status success, standard output, standard error).
+fn cli(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn inspect_and_validate_speak_fmi3() {
+    let aero = fmu("gust_aero.fmi3");
+    let (ok, out, err) = cli(&["validate", aero.to_str().unwrap()]);
+    assert!(ok, "{out}{err}");
+    assert!(out.contains("follows the FMI 3.0 rules"), "{out}");
+    assert!(
+        out.contains("exports all 62 FMI 3.0 common and Co-Simulation functions"),
+        "{out}"
+    );
+    assert!(
+        out.contains("fmi3InstantiateCoSimulation accepts the instantiationToken"),
+        "{out}"
+    );
+    let (ok, out, _) = cli(&["inspect", aero.to_str().unwrap()]);
+    assert!(ok);
+    let fz = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("Fz "))
+        .unwrap();
+    assert!(
+        fz.contains("Float64") && fz.contains("6 x 24") && fz.contains("Output"),
+        "{fz}"
+    );
+    assert!(out.contains("the master sees"), "{out}");
+    // A copy whose token the binary does not know: validation fails, naming the token.
+    let dir = tempfile::tempdir().unwrap();
+    let p = wrong_token(dir.path());
+    let (ok, out, err) = cli(&["validate", p.to_str().unwrap()]);
+    assert!(!ok, "{out}");
+    assert!(
+        err.contains("fmi3InstantiateCoSimulation failed (instantiationToken"),
+        "{err}"
     );
 }
