@@ -257,6 +257,17 @@ pub fn kind_name(k: ValueKind) -> &'static str {
     }
 }
 
+/// The index of a base type among the four (Real, Integer, Boolean, String), for the
+/// per-type buffers of the exchange and of the FMI 3.0 scalar view.
+pub fn kind_index(k: ValueKind) -> usize {
+    match k {
+        ValueKind::Real => 0,
+        ValueKind::Integer => 1,
+        ValueKind::Boolean => 2,
+        ValueKind::String => 3,
+    }
+}
+
 /// Converts `value` to the type of `var`, or says why it cannot.
 pub fn typed_value(var: &ScalarVariable, value: &Value) -> Result<Value, String> {
     let k = var.value_kind();

@@ -6,7 +6,6 @@ use crate::error::FmiError;
 use crate::instance::Instance;
 use crate::ssp::Value;
 use crate::system::Setting;
-use model_description::ValueKind;
 
 /// Values read from (outputs, recorded variables) and written to (inputs) one component,
 /// per base type, with where each input comes from.
@@ -57,15 +56,6 @@ impl Io {
         self.out_bool.copy_from_slice(&o.boolean);
         self.out_str.clone_from_slice(&o.string);
         Ok(())
-    }
-}
-
-pub(crate) fn slot(k: ValueKind) -> usize {
-    match k {
-        ValueKind::Real => 0,
-        ValueKind::Integer => 1,
-        ValueKind::Boolean => 2,
-        ValueKind::String => 3,
     }
 }
 

@@ -29,8 +29,8 @@ use crate::checkpoint::CheckpointError;
 use crate::error::FmiError;
 use crate::instance::InstanceOptions;
 use crate::record::{Column, Series, Trajectories};
-use crate::system::{Setting, System, SystemError, VarRef};
-use exchange::{slot, Io};
+use crate::system::{kind_index, Setting, System, SystemError, VarRef};
+use exchange::Io;
 use model_description::{Causality, ValueKind};
 use std::collections::HashMap;
 use std::time::Duration;
@@ -200,14 +200,14 @@ impl<'s> Plan<'s> {
             *out_index[v.component]
                 .entry((v.kind, v.vr))
                 .or_insert_with(|| {
-                    let list = &mut io[v.component].out_vrs[slot(v.kind)];
+                    let list = &mut io[v.component].out_vrs[kind_index(v.kind)];
                     list.push(v.vr);
                     list.len() - 1
                 })
         };
         for l in &system.links {
             let i = read(&mut io, l.from);
-            let s = slot(l.to.kind);
+            let s = kind_index(l.to.kind);
             io[l.to.component].in_vrs[s].push(l.to.vr);
             io[l.to.component].in_src[s].push((l.from.component, i));
         }

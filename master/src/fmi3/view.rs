@@ -19,6 +19,7 @@
 //! View value references are dense per kind (0, 1, 2, ...); [`Element`] maps each back to
 //! the FMI 3.0 value reference, type and element index.
 
+use crate::system::kind_index;
 use model_description::fmi3::{Causality3, ModelDescription3, Start3, Type3, Variable3};
 use model_description::{
     Causality, CoSimulation, IntegerAttributes, ModelDescription, RealAttributes, ScalarVariable,
@@ -68,16 +69,6 @@ pub struct View {
     /// For each of the four value kinds (Real, Integer, Boolean, String), the element each
     /// view value reference stands for.
     pub elements: [Vec<Element>; 4],
-}
-
-/// The index of a value kind in [`View::elements`].
-pub fn kind_slot(k: ValueKind) -> usize {
-    match k {
-        ValueKind::Real => 0,
-        ValueKind::Integer => 1,
-        ValueKind::Boolean => 2,
-        ValueKind::String => 3,
-    }
 }
 
 /// The value kind an FMI 3.0 type is carried as (see the table of the module).
@@ -285,7 +276,7 @@ impl View {
             } else {
                 vec![v.name.clone()]
             };
-            let slot = kind_slot(kind_of(v.ty));
+            let slot = kind_index(kind_of(v.ty));
             for (k, name) in names.into_iter().enumerate() {
                 let mut kind = start_kind(v.ty, v.start.as_ref(), k);
                 if let VariableKind::Real(a) = &mut kind {
@@ -325,7 +316,7 @@ impl View {
     /// The FMI 3.0 variable a view variable of `kind` and view value reference `vr` is an
     /// element of.
     pub fn element(&self, kind: ValueKind, vr: u32) -> Option<&Element> {
-        self.elements[kind_slot(kind)].get(vr as usize)
+        self.elements[kind_index(kind)].get(vr as usize)
     }
 
     /// True when the view variable `name` is (an element of) a structural parameter.
