@@ -240,11 +240,6 @@ impl Fmu {
 }
 
 impl Loaded {
-    /// The resource location passed to the instantiation function.
-    pub fn resource_location(&self) -> &str {
-        &self.resource_uri
-    }
-
     /// The archive path (for error messages).
     pub fn fmu_path(&self) -> PathBuf {
         self.archive.clone()

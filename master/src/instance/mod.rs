@@ -70,6 +70,9 @@ const NAMES: [(&str, &str, &str); 17] = [
     ),
 ];
 
+/// Why every call is refused once an instance of the FMU returned Fatal.
+const FATAL: &str = "an instance of this FMU returned a Fatal status (fmi2Fatal or fmi3Fatal); no further call is allowed";
+
 /// The id of the next instance.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
@@ -142,9 +145,7 @@ impl Instance {
             why,
         };
         if fmu.fatal.load(Ordering::SeqCst) {
-            return Err(refused(
-                "an instance of this FMU returned fmi2Fatal; no further call is allowed".into(),
-            ));
+            return Err(refused(FATAL.into()));
         }
         let once = fmu
             .description
@@ -161,18 +162,15 @@ impl Instance {
             .map_err(|_| refused("the instance name contains a NUL byte".into()))?;
         let guid = CString::new(fmu.description.guid.as_str())
             .map_err(|_| refused("the GUID contains a NUL byte".into()))?;
-        let resources = CString::new(fmu.resource_location())
+        let resources = CString::new(fmu.resource_uri.as_str())
             .map_err(|_| refused("the resource location contains a NUL byte".into()))?;
         let log = LogBook::named(options.print_warnings, name);
-        let failed = |function: &'static str, why: Option<String>| match why {
-            Some(why) => FmiError::Refused {
-                instance: name.to_string(),
-                fmu: fmu.fmu_path(),
-                function,
-                why,
-            },
+        // Null from the instantiation function (why = None), or a start value the FMI 3.0
+        // slave cannot hold.
+        let failed = |why: Option<String>| match why {
+            Some(why) => refused(why),
             None => FmiError::Instantiate {
-                function,
+                function: fmu.api.instantiate_name(),
                 instance: name.to_string(),
                 fmu: fmu.fmu_path(),
                 guid: fmu.description.guid.clone(),
@@ -189,7 +187,7 @@ impl Instance {
                     options.logging_on,
                     &log,
                 )
-                .ok_or_else(|| failed("fmi2Instantiate", None))?,
+                .ok_or_else(|| failed(None))?,
             ),
             Api::V3(binding, view) => Box::new(
                 fmi3::Fmi3Slave::instantiate(
@@ -201,7 +199,7 @@ impl Instance {
                     options.logging_on,
                     &log,
                 )
-                .map_err(|why| failed("fmi3InstantiateCoSimulation", why))?,
+                .map_err(failed)?,
             ),
         };
         fmu.live.fetch_add(1, Ordering::SeqCst);
@@ -267,10 +265,7 @@ impl Instance {
 
     fn guard(&self, function: &'static str) -> Result<(), FmiError> {
         if self.fmu.fatal.load(Ordering::SeqCst) {
-            return Err(self.refused(
-                function,
-                "an instance of this FMU returned fmi2Fatal; no further call is allowed".into(),
-            ));
+            return Err(self.refused(function, FATAL.into()));
         }
         Ok(())
     }
