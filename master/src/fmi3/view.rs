@@ -57,6 +57,8 @@ pub struct Carried {
     pub start: Option<Start3>,
     /// True for a structural parameter: fixed at its start value by this master.
     pub structural: bool,
+    /// True for an input or a (non-structural) parameter: the values the master sets.
+    pub settable: bool,
 }
 
 /// The FMI 3.0 description of an FMU with its scalar view.
@@ -335,6 +337,7 @@ fn carried(v: &Variable3, len: usize) -> Carried {
         name: v.name.clone(),
         start: v.start.clone(),
         structural: v.causality == Causality3::StructuralParameter,
+        settable: matches!(v.causality, Causality3::Input | Causality3::Parameter),
     }
 }
 

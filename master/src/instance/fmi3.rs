@@ -9,7 +9,7 @@
 //! still asks for event handling or returns early is refused, naming the feature.
 
 use super::api::{status, Failure, Slave, Stepped};
-use super::fmi2::{c_strings, copy_strings};
+use super::fmi2::c_strings;
 use crate::fmi3::binding::Binding3;
 use crate::fmi3::values::Held;
 use crate::fmi3::view::{Element, View};
@@ -17,7 +17,7 @@ use crate::log::{log_message3, LogBook};
 use fmi_export::fmi3::abi::{
     Fmi3Binary, Fmi3FmuState, Fmi3Instance, Fmi3String, FMI3_FALSE, FMI3_TRUE,
 };
-use model_description::fmi3::{Causality3, Type3};
+use model_description::fmi3::Type3;
 use model_description::ValueKind;
 use std::ffi::{c_char, c_void, CStr};
 use std::sync::Arc;
@@ -127,11 +127,7 @@ impl Fmi3Slave {
     ) -> Result<Fmi3Slave, Option<String>> {
         let mut held = Vec::with_capacity(view.variables.len());
         for v in &view.variables {
-            let settable = matches!(
-                view.description.variable_by_ref(v.vr).map(|x| x.causality),
-                Some(Causality3::Input | Causality3::Parameter)
-            );
-            held.push(if settable {
+            held.push(if v.settable {
                 Some(
                     Held::from_start(v.ty, v.start.as_ref(), v.len)
                         .map_err(|why| Some(format!("variable `{}`: {why}", v.name)))?,
@@ -367,10 +363,21 @@ impl Fmi3Slave {
                     )
                 };
                 status("fmi3GetString", raw)?;
-                let mut texts = vec![String::new(); c.total];
-                copy_strings("fmi3GetString", &c.vrs, &ptrs, &mut texts)?;
-                let owned = texts.iter().map(String::as_str).collect::<Vec<_>>();
-                Held::Str(c_strings("fmi3GetString", &owned)?)
+                let mut texts = Vec::with_capacity(c.total);
+                for (k, &p) in ptrs.iter().enumerate() {
+                    if p.is_null() {
+                        return Err(Failure::Refused {
+                            function: "fmi3GetString",
+                            why: format!(
+                                "the FMU returned a null string for value {k} of the call"
+                            ),
+                        });
+                    }
+                    // SAFETY: a NUL-terminated string the FMU keeps valid until its next call;
+                    // it is copied here.
+                    texts.push(unsafe { CStr::from_ptr(p) }.to_owned());
+                }
+                Held::Str(texts)
             }
             Type3::Binary => {
                 let mut sizes = vec![0usize; c.total];
