@@ -37,26 +37,6 @@ pub enum Held {
     Bin(Vec<Vec<u8>>),
 }
 
-/// Applies `$body` to the vector of whichever numeric variant `$held` is.
-macro_rules! numeric {
-    ($held:expr, $v:ident => $body:expr, $other:pat => $else:expr) => {
-        match $held {
-            Held::F32($v) => $body,
-            Held::F64($v) => $body,
-            Held::I8($v) => $body,
-            Held::U8($v) => $body,
-            Held::I16($v) => $body,
-            Held::U16($v) => $body,
-            Held::I32($v) => $body,
-            Held::U32($v) => $body,
-            Held::I64($v) => $body,
-            Held::U64($v) => $body,
-            Held::Bool($v) => $body,
-            $other => $else,
-        }
-    };
-}
-
 fn range<T: TryFrom<i128>>(x: i128, ty: &str) -> Result<T, String> {
     T::try_from(x).map_err(|_| format!("{x} is out of the range of {ty}"))
 }
@@ -117,11 +97,20 @@ impl Held {
 
     /// Number of values.
     pub fn len(&self) -> usize {
-        numeric!(self, v => v.len(), h => match h {
+        match self {
+            Held::F32(v) => v.len(),
+            Held::F64(v) => v.len(),
+            Held::I8(v) => v.len(),
+            Held::U8(v) | Held::Bool(v) => v.len(),
+            Held::I16(v) => v.len(),
+            Held::U16(v) => v.len(),
+            Held::I32(v) => v.len(),
+            Held::U32(v) => v.len(),
+            Held::I64(v) => v.len(),
+            Held::U64(v) => v.len(),
             Held::Str(v) => v.len(),
             Held::Bin(v) => v.len(),
-            _ => unreachable!("numeric variants handled above"),
-        })
+        }
     }
 
     /// True when there are no values.
