@@ -7,7 +7,7 @@ mod common;
 
 use common::{crafted, fmu, workspace};
 use master::{ImportError, RunOptions, Series, System, SystemError, Trajectories};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Bit patterns of every sample, so that 0.0 and -0.0, or two NaNs, are told apart.
 fn bits(t: &Trajectories) -> Vec<(String, Vec<u64>)> {
@@ -172,30 +172,36 @@ fn an_array_connected_to_a_scalar_is_refused_with_both_shapes() {
 /// The import error of a copy of `id` whose `modelDescription.xml` is edited by `edit`.
 fn import_edited(id: &str, edit: impl Fn(&str) -> String) -> ImportError {
     let dir = tempfile::tempdir().unwrap();
-    let p = crafted(dir.path(), id, "hostile.fmu", |entries| {
+    let p = edited(dir.path(), id, "hostile.fmu", edit);
+    master::Fmu::load(&p).expect_err("a hostile archive must be refused")
+}
+
+/// A copy of fixture `id` at `dir/file` whose `modelDescription.xml` is rewritten by `edit`
+/// (which must change it).
+fn edited(dir: &Path, id: &str, file: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    crafted(dir, id, file, |entries| {
         let md = entries
             .iter_mut()
             .find(|(n, _)| n == "modelDescription.xml")
             .unwrap();
         let text = String::from_utf8(md.1.clone()).unwrap();
-        let edited = edit(&text);
-        assert_ne!(edited, text, "the edit must change the description");
-        md.1 = edited.into_bytes();
-    });
-    master::Fmu::load(&p).expect_err("a hostile archive must be refused")
+        let changed = edit(&text);
+        assert_ne!(changed, text, "the edit must change the description");
+        md.1 = changed.into_bytes();
+    })
 }
 
 /// A copy of the gain fixture's FMI 3.0 archive in `dir` whose description carries a token
 /// the binary does not know: the first hex digit flipped (same length, another token).
-fn wrong_token(dir: &Path) -> std::path::PathBuf {
-    crafted(dir, "gain.fmi3", "token.fmu", |entries| {
-        let md = entries
-            .iter_mut()
-            .find(|(n, _)| n == "modelDescription.xml")
-            .unwrap();
-        let text = String::from_utf8(md.1.clone()).unwrap();
+fn wrong_token(dir: &Path) -> PathBuf {
+    edited(dir, "gain.fmi3", "token.fmu", |text| {
         let at = text.find("instantiationToken=\"{").unwrap() + "instantiationToken=\"{".len();
-        md.1[at] = if md.1[at] == b'0' { b'1' } else { b'0' };
+        let flipped = if text.as_bytes()[at] == b'0' {
+            "1"
+        } else {
+            "0"
+        };
+        format!("{}{flipped}{}", &text[..at], &text[at + 1..])
     })
 }
 
