@@ -19,8 +19,9 @@
 //! View value references are dense per kind (0, 1, 2, ...); [`Element`] maps each back to
 //! the FMI 3.0 value reference, type and element index.
 
+use super::values::Held;
 use crate::system::kind_index;
-use model_description::fmi3::{Causality3, ModelDescription3, Start3, Type3, Variable3};
+use model_description::fmi3::{Causality3, ModelDescription3, Type3, Variable3};
 use model_description::{
     Causality, CoSimulation, IntegerAttributes, ModelDescription, RealAttributes, ScalarVariable,
     ValueKind, VariableKind,
@@ -54,7 +55,7 @@ pub struct Carried {
     /// `component`-less name, for messages.
     pub name: String,
     /// Start values, one per element (None: the variable has no start value).
-    pub start: Option<Start3>,
+    pub start: Option<Held>,
     /// True for a structural parameter: fixed at its start value by this master.
     pub structural: bool,
     /// True for an input or a (non-structural) parameter: the values the master sets.
@@ -114,43 +115,28 @@ pub fn unhex(text: &str) -> Result<Vec<u8>, String> {
         .collect()
 }
 
-/// The `k`-th start value of `start` (or its only value) as a view variable kind.
-fn start_kind(ty: Type3, start: Option<&Start3>, k: usize) -> VariableKind {
-    let pick = |n: usize| if n == 1 { 0 } else { k };
+/// The start value of element `k` of a variable of type `ty` as a view variable kind
+/// (None where there is no start, or an Enumeration start beyond 32 bits).
+fn start_kind(ty: Type3, start: Option<&Held>, k: usize) -> VariableKind {
     match kind_of(ty) {
         ValueKind::Real => VariableKind::Real(RealAttributes {
-            start: match start {
-                Some(Start3::Float(v)) if !v.is_empty() => v.get(pick(v.len())).copied(),
-                _ => None,
-            },
+            start: start.and_then(|h| h.real(k).ok()),
             ..Default::default()
         }),
         ValueKind::Integer => VariableKind::Integer(IntegerAttributes {
-            start: match start {
-                Some(Start3::Integer(v)) if !v.is_empty() => {
-                    v.get(pick(v.len())).and_then(|&x| i32::try_from(x).ok())
-                }
-                _ => None,
-            },
+            start: start.and_then(|h| h.integer(k).ok()),
             ..Default::default()
         }),
         ValueKind::Boolean => VariableKind::Boolean {
             declared_type: None,
-            start: match start {
-                Some(Start3::Boolean(v)) if !v.is_empty() => v.get(pick(v.len())).copied(),
-                _ => None,
-            },
+            start: start.and_then(|h| h.boolean(k).ok()),
         },
         ValueKind::String => VariableKind::String {
             declared_type: None,
-            start: match start {
-                Some(Start3::Integer(v)) if !v.is_empty() => {
-                    v.get(pick(v.len())).map(|x| x.to_string())
-                }
-                Some(Start3::String(v)) if !v.is_empty() => v.get(pick(v.len())).cloned(),
-                Some(Start3::Binary(v)) if !v.is_empty() => v.get(pick(v.len())).map(|b| hex(b)),
-                _ => None,
-            },
+            start: start.and_then(|h| {
+                let mut text = String::new();
+                h.text(k, &mut text).ok().map(|()| text)
+            }),
         },
     }
 }
@@ -220,6 +206,16 @@ fn view_causality(c: Causality3) -> Causality {
     }
 }
 
+impl Carried {
+    /// The values the master holds for this variable before it sets any: its start values,
+    /// else zeros (false, empty texts).
+    pub fn initial(&self) -> Held {
+        self.start
+            .clone()
+            .unwrap_or_else(|| Held::zeros(self.ty, self.len))
+    }
+}
+
 impl View {
     /// The scalar view of a checked FMI 3.0 description: the FMI 2.0-shaped description the
     /// master works with, and the map back to the FMI 3.0 variables.
@@ -278,9 +274,15 @@ impl View {
             } else {
                 vec![v.name.clone()]
             };
+            let start = v
+                .start
+                .as_ref()
+                .map(|s| Held::from_start(v.ty, Some(s), len as usize))
+                .transpose()
+                .map_err(|why| format!("variable `{}`: start values: {why}", v.name))?;
             let slot = kind_index(kind_of(v.ty));
             for (k, name) in names.into_iter().enumerate() {
-                let mut kind = start_kind(v.ty, v.start.as_ref(), k);
+                let mut kind = start_kind(v.ty, start.as_ref(), k);
                 if let VariableKind::Real(a) = &mut kind {
                     a.unit = md.effective_unit(v).map(str::to_string);
                 }
@@ -303,7 +305,7 @@ impl View {
                     kind,
                 });
             }
-            variables.push(carried(v, len as usize));
+            variables.push(carried(v, len as usize, start));
         }
         Ok((
             view,
@@ -329,13 +331,13 @@ impl View {
     }
 }
 
-fn carried(v: &Variable3, len: usize) -> Carried {
+fn carried(v: &Variable3, len: usize, start: Option<Held>) -> Carried {
     Carried {
         vr: v.value_reference,
         ty: v.ty,
         len,
         name: v.name.clone(),
-        start: v.start.clone(),
+        start,
         structural: v.causality == Causality3::StructuralParameter,
         settable: matches!(v.causality, Causality3::Input | Causality3::Parameter),
     }

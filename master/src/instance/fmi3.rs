@@ -114,8 +114,8 @@ fn plan(kind: ValueKind, vrs: &[u32], elements: Vec<Element>) -> Request {
 impl Fmi3Slave {
     /// `fmi3InstantiateCoSimulation(name, token, resourcePath, visible = false, loggingOn,
     /// eventModeUsed = false, earlyReturnAllowed = false, no intermediate variables, log
-    /// book, logMessage, no intermediateUpdate)`; `Err` with the reason when the FMU returns
-    /// null (its messages are in `log`) or a start value cannot be held.
+    /// book, logMessage, no intermediateUpdate)`; `None` when the FMU returns null (its
+    /// messages are in `log`). Inputs and parameters start held at their start values.
     pub(crate) fn instantiate(
         binding: Arc<Binding3>,
         view: Arc<View>,
@@ -124,18 +124,12 @@ impl Fmi3Slave {
         resource_path: &CStr,
         logging_on: bool,
         log: &LogBook,
-    ) -> Result<Fmi3Slave, Option<String>> {
-        let mut held = Vec::with_capacity(view.variables.len());
-        for v in &view.variables {
-            held.push(if v.settable {
-                Some(
-                    Held::from_start(v.ty, v.start.as_ref(), v.len)
-                        .map_err(|why| Some(format!("variable `{}`: {why}", v.name)))?,
-                )
-            } else {
-                None
-            });
-        }
+    ) -> Option<Fmi3Slave> {
+        let held = view
+            .variables
+            .iter()
+            .map(|v| v.settable.then(|| v.initial()))
+            .collect();
         // SAFETY: all strings are NUL-terminated and outlive the call; the log book the
         // environment points to lives until after fmi3FreeInstance (the instance owns it and
         // frees the slave first); no intermediate variables are requested (null, 0).
@@ -156,9 +150,9 @@ impl Fmi3Slave {
             )
         };
         if instance.is_null() {
-            return Err(None);
+            return None;
         }
-        Ok(Fmi3Slave {
+        Some(Fmi3Slave {
             binding,
             view,
             instance,
@@ -561,9 +555,7 @@ impl Slave for Fmi3Slave {
         let raw = unsafe { (self.binding.reset)(self.instance) };
         status("fmi3Reset", raw)?;
         for (h, v) in self.held.iter_mut().zip(&self.view.variables) {
-            if h.is_some() {
-                *h = Held::from_start(v.ty, v.start.as_ref(), v.len).ok();
-            }
+            *h = v.settable.then(|| v.initial());
         }
         Ok(())
     }

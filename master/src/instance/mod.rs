@@ -165,17 +165,13 @@ impl Instance {
         let resources = CString::new(fmu.resource_uri.as_str())
             .map_err(|_| refused("the resource location contains a NUL byte".into()))?;
         let log = LogBook::named(options.print_warnings, name);
-        // Null from the instantiation function (why = None), or a start value the FMI 3.0
-        // slave cannot hold.
-        let failed = |why: Option<String>| match why {
-            Some(why) => refused(why),
-            None => FmiError::Instantiate {
-                function: fmu.api.instantiate_name(),
-                instance: name.to_string(),
-                fmu: fmu.fmu_path(),
-                guid: fmu.description.guid.clone(),
-                messages: log.last_texts(QUOTED_MESSAGES),
-            },
+        // The instantiation function returned null.
+        let failed = || FmiError::Instantiate {
+            function: fmu.api.instantiate_name(),
+            instance: name.to_string(),
+            fmu: fmu.fmu_path(),
+            guid: fmu.description.guid.clone(),
+            messages: log.last_texts(QUOTED_MESSAGES),
         };
         let slave: Box<dyn Slave> = match &fmu.api {
             Api::V2(binding) => Box::new(
@@ -187,7 +183,7 @@ impl Instance {
                     options.logging_on,
                     &log,
                 )
-                .ok_or_else(|| failed(None))?,
+                .ok_or_else(failed)?,
             ),
             Api::V3(binding, view) => Box::new(
                 fmi3::Fmi3Slave::instantiate(
@@ -199,7 +195,7 @@ impl Instance {
                     options.logging_on,
                     &log,
                 )
-                .map_err(failed)?,
+                .ok_or_else(failed)?,
             ),
         };
         fmu.live.fetch_add(1, Ordering::SeqCst);
