@@ -468,26 +468,25 @@ impl System {
         line: usize,
         context: &str,
     ) -> Result<(Elements, Vec<u64>), SystemError> {
+        let missing = match self.variable(k, name, line, context) {
+            Ok((v, r)) => return Ok((vec![(v.clone(), r)], Vec::new())),
+            Err(e) => e,
+        };
         let md = self.md(k);
-        if md.variable(name).is_none() {
-            if let Some((idx, shape)) = arrays::array_elements(md, name) {
-                let els = idx
-                    .into_iter()
-                    .map(|i| {
-                        let v = &md.model_variables[i];
-                        let r = VarRef {
-                            component: k,
-                            kind: v.value_kind(),
-                            vr: v.value_reference,
-                        };
-                        (v.clone(), r)
-                    })
-                    .collect();
-                return Ok((els, shape));
-            }
-        }
-        let (v, r) = self.variable(k, name, line, context)?;
-        Ok((vec![(v.clone(), r)], Vec::new()))
+        let (idx, shape) = arrays::array_elements(md, name).ok_or(missing)?;
+        let els = idx
+            .into_iter()
+            .map(|i| {
+                let v = &md.model_variables[i];
+                let r = VarRef {
+                    component: k,
+                    kind: v.value_kind(),
+                    vr: v.value_reference,
+                };
+                (v.clone(), r)
+            })
+            .collect();
+        Ok((els, shape))
     }
 
     fn check_connectors(&self, s: &SystemStructure) -> Result<(), SystemError> {
