@@ -67,6 +67,9 @@ pub struct BeamConfig {
     /// Number of tangent channels, 0 (off) to 3 (`tangent_channels`; the FMI parameter
     /// `tangents` gives 0 or 3).
     pub tangent_channels: usize,
+    /// Weight ρ \[1/m\] of the output `ks_displacement`, 0 for off (`ks_rho`;
+    /// `struct_interface::aggregate`).
+    pub ks_rho: f64,
 }
 
 impl Default for BeamConfig {
@@ -90,6 +93,7 @@ impl BeamConfig {
             self.rayleigh_alpha,
             self.rayleigh_beta,
             self.tangent_channels,
+            self.ks_rho,
         )?;
         if !(1..=crate::beam::MAX_ELEMENTS).contains(&self.elements) {
             return Err(BeamError::Parameter {
@@ -307,6 +311,8 @@ impl BeamModel {
             };
         }
         out.tip_dz = tip(&phys.u);
+        out.ks_displacement =
+            struct_interface::ks_of_magnitudes(self.cfg.ks_rho, &phys.u).unwrap_or(0.0);
         out.strain_energy = 0.5 * dot(ku, &phys.u);
         out.kinetic_energy = 0.5 * sparse_quadratic(m, &phys.v, &phys.v);
         out.root_bending_moment = self.root.of_state(phys, roots[0], rayleigh);

@@ -26,6 +26,7 @@
 mod energy;
 mod gravity;
 mod prepared;
+mod reconstruct;
 mod state;
 
 pub use energy::{Energies, EnergyForms};
@@ -123,6 +124,9 @@ pub struct StructConfig {
     pub solver: SolverKind,
     /// Number of tangent channels, 0 (off) to 3 (`tangent_channels`).
     pub tangent_channels: usize,
+    /// Weight ρ \[1/m\] of the output `ks_displacement`, 0 for off (`ks_rho`;
+    /// `struct_interface::aggregate`).
+    pub ks_rho: f64,
     /// Folder for a VTK time series of the displacement, if any (`vtk_dir`).
     pub vtk_dir: Option<PathBuf>,
     /// Lumped instead of consistent mass (`lumped_mass`).
@@ -154,6 +158,7 @@ impl StructConfig {
             self.rayleigh_alpha,
             self.rayleigh_beta,
             self.tangent_channels,
+            self.ks_rho,
         )?;
         if let Err((name, value, why)) = self.gravity.validate(self.wing.planform.semi_span) {
             return bad(name, value, why);
@@ -262,6 +267,8 @@ pub struct StructModel {
     vtk: Option<VtkSeries>,
     /// Loads of the substeps (full model) or modal forces (modal model), scratch.
     substep_loads: Vec<f64>,
+    /// Modal model with `ks_rho` > 0: the full displacement at each step.
+    reconstruction: Option<reconstruct::Reconstruction>,
 }
 
 impl StructModel {
@@ -276,7 +283,18 @@ impl StructModel {
             Integrator::Full(_) => (0, 0),
         };
         let outputs = StructOutputs::zeros(n_lp, k);
+        let reconstruction = match &prep.integrator {
+            Integrator::Modal { basis, .. } if cfg.ks_rho > 0.0 => {
+                Some(reconstruct::Reconstruction::new(
+                    basis,
+                    &prep.statics,
+                    prep.gravity_load.as_deref(),
+                )?)
+            }
+            _ => None,
+        };
         Ok(StructModel {
+            reconstruction,
             prep,
             state: State::Empty,
             loads: LoadVectors::zeros(n_lp, n, k),
@@ -397,6 +415,8 @@ impl StructModel {
                     &mut self.energies,
                 );
                 out.tip_dz = wb.tip_dz(&phys.u);
+                out.ks_displacement =
+                    struct_interface::ks_of_magnitudes(self.cfg.ks_rho, &phys.u).unwrap_or(0.0);
                 out.strain_energy = self.energies.strain;
                 out.kinetic_energy = self.energies.kinetic;
                 out.root_bending_moment =
@@ -437,6 +457,11 @@ impl StructModel {
                     dot(rbm_q, &s.q) + dot(rbm_v, &s.v) + dot(rbm_a, &s.a) + dot(rbm_f, f)
                 };
                 basis.residual(&self.r, &mut self.w);
+                if let Some(rec) = &mut self.reconstruction {
+                    let u = rec.displacement(&phys.q, &self.r);
+                    out.ks_displacement =
+                        struct_interface::ks_of_magnitudes(self.cfg.ks_rho, u).unwrap_or(0.0);
+                }
                 out.tip_dz = basis.functional(0, &phys.q, &self.r);
                 out.strain_energy = basis.strain_energy(&phys.q, &self.r, &self.w);
                 out.kinetic_energy = 0.5 * dot(&phys.v, &phys.v);

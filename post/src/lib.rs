@@ -14,4 +14,4 @@ pub mod outputs;
 pub mod reduction;
 
 pub use outputs::{FigureDef, Outputs, OutputsError, QoiDef};
-pub use reduction::Reduction;
+pub use reduction::{Reduction, KS_RHO};

@@ -259,6 +259,7 @@ pub fn check_settings<E>(
     rayleigh_alpha: f64,
     rayleigh_beta: f64,
     tangent_channels: usize,
+    ks_rho: f64,
 ) -> Result<(), ModelError<E>> {
     let bad = |name, value: f64, why| Err(ModelError::Parameter { name, value, why });
     if !(1..=MAX_SUBSTEPS).contains(&substeps.count) {
@@ -290,6 +291,9 @@ pub fn check_settings<E>(
             "must be 0 to 3",
         );
     }
+    if !(ks_rho.is_finite() && ks_rho >= 0.0) {
+        return bad("ks_rho", ks_rho, "must be finite and >= 0 1/m (0: off)");
+    }
     Ok(())
 }
 
@@ -318,6 +322,9 @@ pub struct Settings {
     pub substeps: Substeps,
     /// Number of tangent channels, 0 (off) to 3 (FMI `tangents`: 0 or 3).
     pub tangent_channels: usize,
+    /// Weight ρ \[1/m\] of the output `ks_displacement` (the KS aggregate of every degree
+    /// of freedom, [`crate::aggregate`]; FMI `ks_rho`), 0 for off.
+    pub ks_rho: f64,
 }
 
 impl Default for Settings {
@@ -335,6 +342,7 @@ impl Default for Settings {
             dt: 0.01,
             substeps: Substeps::default(),
             tangent_channels: 0,
+            ks_rho: 0.0,
         }
     }
 }
@@ -357,6 +365,7 @@ impl Default for Settings {
 ///     dt: f64,
 ///     substeps: struct_interface::Substeps,
 ///     tangent_channels: usize,
+///     ks_rho: f64,
 ///     elements: usize,
 /// }
 ///
@@ -378,6 +387,7 @@ macro_rules! unit_config {
             dt: s.dt,
             substeps: s.substeps,
             tangent_channels: s.tangent_channels,
+            ks_rho: s.ks_rho,
             $($own)*
         }
     }};

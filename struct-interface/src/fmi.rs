@@ -14,7 +14,8 @@
 //! before `fmi2DoStep(t, h)` are the loads at t + h (with a Gauss-Seidel master, the upstream
 //! outputs at the end of the step), which Newmark's implicit step needs.
 //!
-//! Outputs: `tip_dz`, `strain_energy`, `kinetic_energy`, `root_bending_moment`, `mass`, the
+//! Outputs: `tip_dz`, `strain_energy`, `kinetic_energy`, `root_bending_moment`, `mass`,
+//! `ks_displacement`, the
 //! load-point displacements `ux[i,j]`, `uy[i,j]`, `uz[i,j]` and the tangents
 //! `tangent[k].tip_dz`, `tangent[k].strain_energy`, `tangent[k].kinetic_energy`,
 //! `tangent[k].root_bending_moment`.
@@ -65,6 +66,8 @@ pub struct Interface {
     pub root_bending_moment: RealRef,
     /// Output `mass` \[kg\].
     pub mass: RealRef,
+    /// Output `ks_displacement` (KS aggregate of every degree of freedom, 0 when off).
+    pub ks_displacement: RealRef,
     /// Outputs `ux[i,j]`, `uy[i,j]`, `uz[i,j]` \[m\].
     pub displacements: PanelVars,
     /// The three tangent channels.
@@ -179,7 +182,15 @@ impl Interface {
                 }
             })
             .collect();
+        let ks_displacement = t.real(
+            "ks_displacement",
+            o,
+            None,
+            "m",
+            "KS aggregate (weight ks_rho) of |u| over every degree of freedom, rotations included; 0 when ks_rho = 0",
+        );
         let io = Interface {
+            ks_displacement,
             loads,
             tip_dz,
             strain_energy,
@@ -208,6 +219,7 @@ impl Interface {
             self.strain_energy,
             self.kinetic_energy,
             self.root_bending_moment,
+            self.ks_displacement,
         ];
         structure.extend(all(&self.displacements));
         t.depends_at_init(&structure, &loads);
@@ -249,6 +261,7 @@ impl Interface {
         values.set(self.strain_energy, o.strain_energy);
         values.set(self.kinetic_energy, o.kinetic_energy);
         values.set(self.root_bending_moment, o.root_bending_moment);
+        values.set(self.ks_displacement, o.ks_displacement);
         self.displacements.write(values, &o.ux, &o.uy, &o.uz);
         for (tv, t) in self.tangent.iter().zip(&o.tangents) {
             values.set(tv.tip_dz, t.tip_dz);

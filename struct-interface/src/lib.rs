@@ -19,6 +19,7 @@
 
 #![warn(missing_docs)]
 
+pub mod aggregate;
 pub mod cholesky;
 pub mod config;
 pub mod dense;
@@ -31,6 +32,7 @@ pub mod newmark;
 pub mod outputs;
 pub mod sparse;
 
+pub use aggregate::{ks_of_magnitudes, SCRIPT_KS_RHO};
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
 pub use config::{
     check_settings, LoadInterpolation, Material, Settings, Start, Substeps, WingBoxConfig,

@@ -29,6 +29,10 @@ pub struct StructOutputs {
     pub kinetic_energy: f64,
     /// Root bending moment about the x axis [N·m] (from the root reaction).
     pub root_bending_moment: f64,
+    /// KS aggregate of |u_i| over every degree of freedom at this time (translations \[m\]
+    /// and rotations \[rad\] alike, as the companion script; [`crate::aggregate`]), with the
+    /// weight `Settings::ks_rho`; 0 when that is 0 (off).
+    pub ks_displacement: f64,
     /// Load-point displacement u_x \[m\], index `i * ns + j`.
     pub ux: Vec<f64>,
     /// Load-point displacement u_y \[m\].

@@ -15,12 +15,13 @@ pub struct CoSimCase {
     record: Vec<String>,
 }
 
-const SCALARS: [&str; 5] = [
+const SCALARS: [&str; 6] = [
     "aero.gust_velocity",
     "aero.lift",
     "struct.tip_dz",
     "struct.strain_energy",
     "struct.kinetic_energy",
+    "struct.ks_displacement",
 ];
 
 impl CoSimCase {
@@ -126,6 +127,7 @@ impl CoSimCase {
             tip_dz: col(SCALARS[2])?,
             strain_energy: col(SCALARS[3])?,
             kinetic_energy: col(SCALARS[4])?,
+            ks_displacement: col(SCALARS[5])?,
             ..Histories::default()
         };
         if self.opts.tangents {

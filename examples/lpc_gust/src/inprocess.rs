@@ -58,6 +58,9 @@ pub fn struct_config(opts: &CaseOptions) -> Result<StructConfig, CaseError> {
         Start::StaticEquilibrium
     };
     cfg.wing_box.rib_thickness = s.rib_thickness;
+    if s.ks_max_displacement {
+        cfg.ks_rho = post::KS_RHO;
+    }
     cfg.gravity = Gravity {
         g: s.gravity,
         points: LPC_BOOMS.to_vec(),
@@ -175,6 +178,7 @@ pub fn run_in_process(point: FlightPoint, opts: &CaseOptions) -> Result<CaseResu
         traj.gust_velocity.push(l.gust_velocity_root_le);
         traj.lift.push(l.lift);
         traj.tip_dz.push(o.tip_dz);
+        traj.ks_displacement.push(o.ks_displacement);
         traj.strain_energy.push(o.strain_energy);
         traj.kinetic_energy.push(o.kinetic_energy);
         let g = panel_loads(l, r);

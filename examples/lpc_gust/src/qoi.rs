@@ -16,6 +16,9 @@ pub struct Histories {
     pub lift: Vec<f64>,
     /// Mean vertical displacement of the tip rib \[m\].
     pub tip_dz: Vec<f64>,
+    /// KS aggregate of |u| over every degree of freedom (`struct.ks_displacement`, 0 when the
+    /// unit's `ks_rho` is 0) \[m\].
+    pub ks_displacement: Vec<f64>,
     /// Strain energy \[J\].
     pub strain_energy: Vec<f64>,
     /// Kinetic energy \[J\].
@@ -38,6 +41,10 @@ pub struct Qois {
     pub avg_strain_energy: f64,
     /// Communication point of the maximum \[s\].
     pub time_of_max: f64,
+    /// The companion script's maximum displacement: the KS aggregate (ρ = 300) of the
+    /// per-time aggregates over every degree of freedom ([`Reduction::Ks`]) \[m\]; `None`
+    /// when the run did not compute them.
+    pub ks_max_displacement: Option<f64>,
     /// Gradient of `max_tip_dz`: the tangent at the arg-max step.
     pub max_tip_dz_gradient: Option<[f64; 3]>,
     /// Gradient of `avg_strain_energy`: the same average of the tangents.
@@ -54,6 +61,10 @@ impl Histories {
         let avg_strain_energy = averaging
             .apply(&self.strain_energy)
             .map_or(f64::NAN, |(v, _)| v);
+        let ks_max_displacement = match self.ks_displacement.first() {
+            Some(v) if *v > 0.0 => Reduction::Ks.apply(&self.ks_displacement).map(|(v, _)| v),
+            _ => None,
+        };
         let has_tangents = !self.tip_dz_tangent.is_empty();
         let tangent = |hist: &[[f64; 3]], at: Option<usize>, r: Reduction| {
             [0, 1, 2].map(|k| {
@@ -64,6 +75,7 @@ impl Histories {
         Qois {
             max_tip_dz,
             avg_strain_energy,
+            ks_max_displacement,
             time_of_max: arg
                 .and_then(|k| self.time.get(k).copied())
                 .unwrap_or(f64::NAN),

@@ -33,6 +33,11 @@ pub struct Setup {
     /// N + 1 points (the baseline's) or their sum divided by the N steps (the companion
     /// script's [`Reduction::StepAverage`]).
     pub averaging: Reduction,
+    /// The maximum displacement as the companion script's KS aggregate (ρ = 300) of |u| over
+    /// every degree of freedom and communication point (`struct.ks_rho` = 300 and the
+    /// reduction [`Reduction::Ks`]; [`crate::Qois::ks_max_displacement`]) instead of the tip
+    /// rib's maximum.
+    pub ks_max_displacement: bool,
 }
 
 /// Mach 0.18 at 1 m altitude in the standard atmosphere (a = 340.29 m/s): the companion
@@ -57,6 +62,7 @@ impl Setup {
             rib_thickness: 0.001,
             gravity: 0.0,
             averaging: Reduction::Mean,
+            ks_max_displacement: false,
         }
     }
 
@@ -75,6 +81,7 @@ impl Setup {
             rib_thickness: 0.0001,
             gravity: 0.0,
             averaging: Reduction::StepAverage,
+            ks_max_displacement: false,
         }
     }
 
@@ -101,6 +108,10 @@ impl Setup {
         ]
         .into_iter()
         .chain((self.gravity != 0.0).then(|| format!("struct.gravity={:?}", self.gravity)))
+        .chain(
+            self.ks_max_displacement
+                .then(|| format!("struct.ks_rho={:?}", post::KS_RHO)),
+        )
         .collect()
     }
 }

@@ -72,3 +72,33 @@ fn kernel_and_substeps_through_the_master_equal_the_in_process_run_bit_for_bit()
         );
     }
 }
+
+/// The companion script's maximum displacement (the KS aggregate of every degree of freedom,
+/// `struct.ks_rho` = 300, reduced over the communication points by `ks`) through the master
+/// equals the in-process run's bit for bit, with the modal model rebuilding the full
+/// displacement at each step and gravity on (the constant load's static correction); it
+/// bounds the tip rib's maximum from above.
+#[test]
+fn the_ks_displacement_through_the_master_equals_the_in_process_run() {
+    let mut opts = options(false);
+    opts.setup.ks_max_displacement = true;
+    opts.setup.gravity = lpc_gust::setup::STANDARD_GRAVITY;
+    let point = FlightPoint::NOMINAL;
+    let sim = CoSimCase::load(&Case::paper().file("system.ssd"), &opts)
+        .expect("packaged units: run `cargo xtask package --fixtures` first");
+    let (a, b) = (
+        sim.run(point).unwrap(),
+        run_in_process(point, &opts).unwrap(),
+    );
+    assert_eq!(
+        a.trajectories.ks_displacement,
+        b.trajectories.ks_displacement
+    );
+    assert_eq!(a.qois, b.qois);
+    let ks = a.qois.ks_max_displacement.expect("ks on");
+    assert!(ks > a.qois.max_tip_dz, "{ks} vs {}", a.qois.max_tip_dz);
+    println!(
+        "KS max displacement {ks:.6} m against the tip rib's maximum {:.6} m",
+        a.qois.max_tip_dz
+    );
+}

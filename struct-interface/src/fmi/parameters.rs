@@ -162,6 +162,7 @@ pub struct SettingsVars {
     substeps: IntegerRef,
     load_interpolation: StringRef,
     tangents: BooleanRef,
+    ks_rho: RealRef,
 }
 
 impl SettingsVars {
@@ -217,6 +218,13 @@ impl SettingsVars {
                 Some(false),
                 "Propagate the three tangent channels of the loads",
             ),
+            ks_rho: t.real(
+                "ks_rho",
+                p,
+                Some(d.ks_rho),
+                "1/m",
+                "Weight of the output ks_displacement, the KS aggregate of |u| over every degree of freedom (the companion script's 300); 0: off",
+            ),
         }
     }
 
@@ -250,6 +258,7 @@ impl SettingsVars {
                 },
             },
             tangent_channels: if v.get_bool(self.tangents) { 3 } else { 0 },
+            ks_rho: v.get(self.ks_rho),
         })
     }
 }
