@@ -38,6 +38,25 @@ pub struct Setup {
     /// reduction [`Reduction::Ks`]; [`crate::Qois::ks_max_displacement`]) instead of the tip
     /// rib's maximum.
     pub ks_max_displacement: bool,
+    /// With gravity on: the boom weights too (`struct.booms.*_mass` at their defaults), or
+    /// the box's self-weight alone (both boom masses 0).
+    pub booms: bool,
+    /// Quasi-steady aerodynamics: the steady lattice at each step's onset flow, no wake
+    /// memory (`aero.aerodynamics = quasi-steady`), instead of the unsteady lattice.
+    pub quasi_steady: bool,
+    /// The gust applied uniformly to every collocation point at once
+    /// (`aero.gust_penetration = uniform`) instead of convected with the flow.
+    pub uniform_gust: bool,
+    /// A flat lattice whose strips' section loads come from the built-in lift table of the
+    /// section (`aero.section_loads = table`) instead of the lattice on the camber line.
+    pub section_table: bool,
+    /// Skins over the whole section contour and ribs across the whole section
+    /// (`struct.box.contour = full`) instead of the box between the spars.
+    pub full_contour: bool,
+    /// The companion script's load path: each panel's force as a pressure on the skin under
+    /// it, along the normals, spilling into the spar and rib cells that touch the skin
+    /// (`struct.load_path = skin_pressure`), instead of the RBE3 map.
+    pub skin_pressure: bool,
 }
 
 /// Mach 0.18 at 1 m altitude in the standard atmosphere (a = 340.29 m/s): the companion
@@ -45,6 +64,10 @@ pub struct Setup {
 pub const CRUISE_SPEED: f64 = 61.25;
 /// The companion script's cruise pitch angle \[deg\].
 pub const CRUISE_PITCH_DEG: f64 = 2.69268;
+/// The companion script's time step \[s\] (S70), the script case's communication step.
+pub const SCRIPT_STEP: f64 = 0.005;
+/// The paper's communication step \[s\].
+pub const PAPER_STEP: f64 = 0.01;
 /// Standard gravity [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
@@ -63,6 +86,12 @@ impl Setup {
             gravity: 0.0,
             averaging: Reduction::Mean,
             ks_max_displacement: false,
+            booms: true,
+            quasi_steady: false,
+            uniform_gust: false,
+            section_table: false,
+            full_contour: false,
+            skin_pressure: false,
         }
     }
 
@@ -82,6 +111,34 @@ impl Setup {
             gravity: 0.0,
             averaging: Reduction::StepAverage,
             ks_max_displacement: false,
+            booms: true,
+            quasi_steady: false,
+            uniform_gust: false,
+            section_table: false,
+            full_contour: false,
+            skin_pressure: false,
+        }
+    }
+
+    /// The script case (docs/paper-case.md, "The script case"): our model of what the
+    /// companion script does, read from its source: quasi-steady aerodynamics with a uniform
+    /// gust of the script's amplitude V_p (1 − cos), a flat lattice at 0° whose strips take
+    /// their lift from the LS(1)-0417 table, loads at the cruise dynamic pressure as a skin
+    /// pressure on a shell over the whole section contour, self-weight and booms, at rest
+    /// under the full load, the strain energy step-averaged and the maximum displacement as
+    /// the KS aggregate of every degree of freedom; stepped at [`SCRIPT_STEP`].
+    pub fn script() -> Self {
+        Setup {
+            alpha_deg: 0.0,
+            gust_convention: GustConvention::Script,
+            gravity: STANDARD_GRAVITY,
+            ks_max_displacement: true,
+            quasi_steady: true,
+            uniform_gust: true,
+            section_table: true,
+            full_contour: true,
+            skin_pressure: true,
+            ..Setup::paper()
         }
     }
 
@@ -109,10 +166,39 @@ impl Setup {
         .into_iter()
         .chain((self.gravity != 0.0).then(|| format!("struct.gravity={:?}", self.gravity)))
         .chain(
-            self.ks_max_displacement
-                .then(|| format!("struct.ks_rho={:?}", post::KS_RHO)),
+            self.script_model_parameters()
+                .into_iter()
+                .map(|(c, n, _, v)| format!("{c}.{n}={v}")),
         )
         .collect()
+    }
+
+    /// The parameters of the companion script's model options that are on, as (component,
+    /// name, SSP type, value); off, the units run their defaults (the paper case's).
+    pub fn script_model_parameters(
+        &self,
+    ) -> Vec<(&'static str, &'static str, &'static str, String)> {
+        let text = |s: &str| s.to_string();
+        let mut v = Vec::new();
+        if self.ks_max_displacement {
+            v.push(("struct", "ks_rho", "Real", format!("{:?}", post::KS_RHO)));
+        }
+        if self.gravity != 0.0 && !self.booms {
+            v.push(("struct", "booms.inner_mass", "Real", text("0.0")));
+            v.push(("struct", "booms.outer_mass", "Real", text("0.0")));
+        }
+        for (on, c, n, value) in [
+            (self.quasi_steady, "aero", "aerodynamics", "quasi-steady"),
+            (self.uniform_gust, "aero", "gust_penetration", "uniform"),
+            (self.section_table, "aero", "section_loads", "table"),
+            (self.full_contour, "struct", "box.contour", "full"),
+            (self.skin_pressure, "struct", "load_path", "skin_pressure"),
+        ] {
+            if on {
+                v.push((c, n, "String", text(value)));
+            }
+        }
+        v
     }
 }
 
@@ -125,6 +211,8 @@ pub struct Rung {
     pub change: &'static str,
     /// The setup with this and every earlier change.
     pub setup: Setup,
+    /// The communication step \[s\] with this and every earlier change.
+    pub step: f64,
 }
 
 /// From the baseline to the paper case one change at a time, then the two options the
@@ -135,6 +223,7 @@ pub fn ladder() -> Vec<Rung> {
         label: "baseline",
         change: "this project's first case",
         setup: s.clone(),
+        step: PAPER_STEP,
     }];
     let mut step = |label, change, f: &dyn Fn(&mut Setup)| {
         f(&mut s);
@@ -142,6 +231,7 @@ pub fn ladder() -> Vec<Rung> {
             label,
             change,
             setup: s.clone(),
+            step: PAPER_STEP,
         });
     };
     step(
@@ -178,6 +268,76 @@ pub fn ladder() -> Vec<Rung> {
     rungs
 }
 
+/// From the paper case to the script case one change at a time (docs/paper-case.md, "The
+/// script case"): the script's gust amplitude, its angle, gravity, then the aerodynamic
+/// model, the step, the structure, the load path and the maximum displacement's definition.
+pub fn script_ladder() -> Vec<Rung> {
+    let mut s = Setup::paper();
+    let mut dt = PAPER_STEP;
+    let mut rungs = vec![Rung {
+        label: "paper case",
+        change: "our model of the paper's text",
+        setup: s.clone(),
+        step: dt,
+    }];
+    let mut step = |label, change, f: &dyn Fn(&mut Setup, &mut f64)| {
+        f(&mut s, &mut dt);
+        rungs.push(Rung {
+            label,
+            change,
+            setup: s.clone(),
+            step: dt,
+        });
+    };
+    step(
+        "gust convention",
+        "the script's Vp (1 - cos) gust",
+        &|s, _| s.gust_convention = GustConvention::Script,
+    );
+    step(
+        "angle",
+        "0 deg: the script's velocities overwrite the cruise pitch",
+        &|s, _| s.alpha_deg = 0.0,
+    );
+    step("gravity", "self-weight and boom weights", &|s, _| {
+        s.gravity = STANDARD_GRAVITY
+    });
+    step(
+        "quasi-steady",
+        "steady lattice at each step's onset flow (gust convected)",
+        &|s, _| s.quasi_steady = true,
+    );
+    step(
+        "uniform gust",
+        "the gust on every lattice point at once",
+        &|s, _| s.uniform_gust = true,
+    );
+    step(
+        "section table",
+        "flat lattice, strip lift from the LS(1)-0417 table",
+        &|s, _| s.section_table = true,
+    );
+    step("step", "communication step 0.005 s", &|_, dt| {
+        *dt = SCRIPT_STEP
+    });
+    step(
+        "full contour",
+        "skins over the whole section, ribs across it",
+        &|s, _| s.full_contour = true,
+    );
+    step(
+        "skin pressure (the script case)",
+        "loads as skin pressure, spilling into spars and ribs",
+        &|s, _| s.skin_pressure = true,
+    );
+    step(
+        "KS",
+        "maximum displacement: KS (rho 300) over every dof and time",
+        &|s, _| s.ks_max_displacement = true,
+    );
+    rungs
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,6 +361,31 @@ mod tests {
                 "{}",
                 w[1].label
             );
+        }
+    }
+
+    #[test]
+    fn the_script_ladder_runs_from_the_paper_case_to_the_script_case() {
+        let l = script_ladder();
+        assert_eq!(l[0].setup, Setup::paper());
+        let last = l.last().unwrap();
+        assert_eq!((&last.setup, last.step), (&Setup::script(), SCRIPT_STEP));
+        // Each rung changes exactly one setting or the step (gravity adds one setting).
+        for w in l.windows(2) {
+            let map = |s: &Setup| -> std::collections::BTreeMap<String, String> {
+                s.settings()
+                    .iter()
+                    .map(|t| {
+                        let (k, v) = t.split_once('=').unwrap();
+                        (k.to_string(), v.to_string())
+                    })
+                    .collect()
+            };
+            let (a, b) = (map(&w[0].setup), map(&w[1].setup));
+            let keys: std::collections::BTreeSet<_> = a.keys().chain(b.keys()).collect();
+            let changed = keys.iter().filter(|k| a.get(**k) != b.get(**k)).count()
+                + (w[0].step != w[1].step) as usize;
+            assert_eq!(changed, 1, "{}", w[1].label);
         }
     }
 }

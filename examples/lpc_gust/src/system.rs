@@ -14,7 +14,7 @@
 //! structural unit, change the `source` of the component `struct` (one line).
 
 use crate::numerics::Numerics;
-use crate::setup::Setup;
+use crate::setup::{Setup, PAPER_STEP, SCRIPT_STEP};
 use fmu_aero::GustConvention;
 use wing::fmi::{tangent_prefix, LOAD_GRID};
 use wing::panel_var;
@@ -66,6 +66,9 @@ pub struct Case {
     /// The discretisation the paper case's `.ssv` files carry (the baseline's units run at
     /// their defaults, [`Numerics::baseline`]).
     pub numerics: Numerics,
+    /// The communication step \[s\] (the system's `stepSize` and the structure's
+    /// `time_step`).
+    pub step: f64,
 }
 
 impl Case {
@@ -76,6 +79,7 @@ impl Case {
             name: "lpc_gust",
             setup: Setup::baseline(),
             numerics: Numerics::baseline(),
+            step: PAPER_STEP,
         }
     }
 
@@ -86,6 +90,19 @@ impl Case {
             name: "lpc_gust_paper",
             setup: Setup::paper(),
             numerics: Numerics::paper(),
+            step: PAPER_STEP,
+        }
+    }
+
+    /// The script case in `examples/lpc_gust/script/` ([`Setup::script`], docs/paper-case.md,
+    /// "The script case"): the paper case's discretisation, stepped at the script's 0.005 s.
+    pub fn script() -> Self {
+        Case {
+            folder: "script",
+            name: "lpc_gust_script",
+            setup: Setup::script(),
+            numerics: Numerics::paper(),
+            step: SCRIPT_STEP,
         }
     }
 
@@ -189,9 +206,9 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
     xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
-  <ssd:System name="{name}" description="Lift-Plus-Cruise half wing in a 1-cos gust: vortex-lattice loads to the wing box, one-way, every 0.01 s">
+  <ssd:System name="{name}" description="Lift-Plus-Cruise half wing in a 1-cos gust: vortex-lattice loads to the wing box, one-way, every {step} s">
     <ssd:Elements>
-"#, name = case.name));
+"#, name = case.name, step = case.step));
     let component = |s: &mut String,
                      name: &str,
                      fmu: &str,
@@ -264,8 +281,8 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
   <ssd:DefaultExperiment startTime="0.0" stopTime="1.0">
     <ssd:Annotations>
       <ssc:Annotation type="org.gust-uq.master">
-        <Master stepSize="0.01">
-          <Qoi name="max_tip_displacement" reduction="max" variable="struct.tip_dz"/>
+        <Master stepSize="{step}">
+          {max_qoi}
           <Qoi name="avg_strain_energy" reduction="{avg}" variable="struct.strain_energy"/>
           <Figure name="gust_response" title="Lift-Plus-Cruise wing in a 1-cos gust: gust at the root leading edge, tip displacement, strain energy"
               variables="aero.gust_velocity struct.tip_dz struct.strain_energy"/>
@@ -274,7 +291,11 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
-"#, avg = case.setup.averaging.name()));
+"#, avg = case.setup.averaging.name(), step = case.step, max_qoi = if case.setup.ks_max_displacement {
+        r#"<Qoi name="max_displacement" reduction="ks" variable="struct.ks_displacement"/>"#
+    } else {
+        r#"<Qoi name="max_tip_displacement" reduction="max" variable="struct.tip_dz"/>"#
+    }));
     s
 }
 
@@ -305,6 +326,8 @@ fn params_unit(name: &str) -> Option<&'static str> {
         "gust_onset" | "time_step" => "s",
         "alpha_deg" => "deg",
         "gravity" => "m/s2",
+        "ks_rho" => "1/m",
+        "booms.inner_mass" | "booms.outer_mass" => "kg",
         _ => return None,
     })
 }
@@ -329,6 +352,16 @@ pub fn wing_ssv(case: &Case) -> String {
             ),
         ],
     )
+}
+
+/// The script-model parameters of `setup` that belong to `component`.
+fn own(setup: &Setup, component: &str) -> Vec<(&'static str, &'static str, String)> {
+    setup
+        .script_model_parameters()
+        .into_iter()
+        .filter(|(c, ..)| *c == component)
+        .map(|(_, n, t, v)| (n, t, v))
+        .collect()
 }
 
 /// `flight.ssv`: the nominal flight point and gust of `case` (docs/design.md section 4), and
@@ -357,6 +390,7 @@ pub fn flight_ssv(case: &Case) -> String {
             ("gust_convention", "String", convention.to_string()),
         ]);
         params.extend(case.numerics.aero_parameters());
+        params.extend(own(s, "aero"));
     }
     ssv("flight", &params)
 }
@@ -377,6 +411,10 @@ pub fn structure_ssv(case: &Case) -> String {
         params.push(("gravity", "Real", format!("{:?}", s.gravity)));
     }
     params.extend(case.numerics.struct_parameters());
+    if case.step != PAPER_STEP {
+        params.push(("time_step", "Real", format!("{:?}", case.step)));
+    }
+    params.extend(own(s, "struct"));
     ssv("structure", &params)
 }
 
@@ -417,10 +455,11 @@ pub fn case_files(case: &Case) -> Vec<(String, String)> {
     v
 }
 
-/// Every generated file of both cases.
+/// Every generated file of the three cases.
 pub fn files() -> Vec<(String, String)> {
     let mut v = case_files(&Case::baseline());
     v.extend(case_files(&Case::paper()));
+    v.extend(case_files(&Case::script()));
     v
 }
 
