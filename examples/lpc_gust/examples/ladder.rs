@@ -1,17 +1,24 @@
-//! The reproduction ladder: from the baseline case to the paper case one change at a time
-//! (`lpc_gust::setup::ladder`), then the two options the paper case leaves off. For every
-//! rung the nominal-point QoIs (full shell model, through the master), and for the first
-//! rung, the paper case and the last rung the ground truth of the study (mean, std and 95th
-//! percentile of both QoIs from direct Sobol runs, modal structural model: 20 modes after
-//! the baseline's static start, 400 after a start at rest).
+//! The reproduction ladders (docs/paper-case.md). `--ladder paper` (the default): from the
+//! baseline case to the paper case one change at a time (`lpc_gust::setup::ladder`), then the
+//! two options the paper case leaves off, on the baseline's discretisation; the ground truth
+//! of the first rung, the paper case and the last rung. `--ladder script`: from the paper
+//! case to the script case (`lpc_gust::setup::script_ladder`) on the study's discretisation
+//! (`Numerics::paper`), each rung at its communication step; the ground truth of the first
+//! and the last rung. For every rung the nominal-point QoIs (full shell model, through the
+//! master); the truths are the study's mean, std and 95th percentile of both QoIs from direct
+//! Sobol runs (modal structural model: 20 modes after the baseline's static start, 400 after
+//! a start at rest). Rungs that take the maximum displacement as the KS aggregate report it
+//! in the displacement column, marked "KS".
 //!
-//! `cargo run --release -p lpc-gust --example ladder [-- --truth-runs 32768 --out out/ladder]`
+//! `cargo run --release -p lpc-gust --example ladder [-- --ladder script --truth-runs 32768
+//! --out out/ladder]`
 //!
 //! Every ground-truth run is appended to OUT/<rung>/runs.jsonl, so a second invocation
-//! reuses them; the table is printed and written to OUT/ladder.md.
+//! reuses them; the table is printed and written to OUT/ladder.md (OUT/script_ladder.md).
 
-use lpc_gust::setup::{ladder, Rung};
-use lpc_gust::{system::Case, CaseOptions, CoSimCase, FlightPoint};
+use lpc_gust::setup::{ladder, script_ladder, Rung};
+use lpc_gust::{system::Case, CaseOptions, CoSimCase, FlightPoint, Numerics};
+use post::Reduction;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use uq::cosim::{CosimModel, CosimSpec};
@@ -28,14 +35,25 @@ fn arg(name: &str) -> Option<String> {
 
 /// Ground truth of the study's inputs and QoIs on `rung`, through the baseline system file
 /// with the rung's settings.
-fn truth(rung: &Rung, runs: usize, out: &std::path::Path) -> String {
-    let study = Study::paper();
+fn truth(rung: &Rung, numerics: Option<Numerics>, runs: usize, out: &std::path::Path) -> String {
+    let mut study = Study::paper();
     let modes = if rung.setup.start_at_rest { 400 } else { 20 };
     let mut spec = CosimSpec::lpc_gust();
     spec.gradient_system = None;
     spec.settings = rung.setup.settings();
     spec.settings.push(format!("struct.modes={modes}"));
+    spec.settings.push(format!("struct.time_step={:?}", rung.step));
+    spec.step = Some(rung.step);
+    if let Some(n) = numerics {
+        spec.settings.extend(n.settings());
+    }
     spec.qois[1].reduction = rung.setup.averaging;
+    if rung.setup.ks_max_displacement {
+        spec.qois[0].name = "max_displacement".into();
+        spec.qois[0].reduction = Reduction::Ks;
+        spec.qois[0].variable = "struct.ks_displacement".into();
+        study.qois[0] = "max_displacement".into();
+    }
     let model = CosimModel::new(spec, study.inputs.clone(), study.qois.clone())
         .unwrap_or_else(|e| panic!("{e}"));
     let dir = out.join(rung.label.replace(' ', "_"));
@@ -67,7 +85,16 @@ fn main() {
         .unwrap_or(32768);
     let out = PathBuf::from(arg("--out").unwrap_or_else(|| "out/ladder".into()));
     std::fs::create_dir_all(&out).unwrap_or_else(|e| panic!("{}: {e}", out.display()));
-    let rungs = ladder();
+    let script = match arg("--ladder").as_deref() {
+        None | Some("paper") => false,
+        Some("script") => true,
+        Some(other) => panic!("--ladder {other}: must be paper or script"),
+    };
+    let (rungs, numerics) = if script {
+        (script_ladder(), Some(Numerics::paper()))
+    } else {
+        (ladder(), None)
+    };
     let paper = rungs
         .iter()
         .position(|r| r.setup == lpc_gust::Setup::paper())
@@ -77,6 +104,8 @@ fn main() {
     for (k, r) in rungs.iter().enumerate() {
         let opts = CaseOptions {
             setup: r.setup.clone(),
+            step: r.step,
+            numerics: numerics.unwrap_or_else(Numerics::baseline),
             ..CaseOptions::default()
         };
         let sim = CoSimCase::load(&Case::baseline().file("system.ssd"), &opts)
@@ -85,28 +114,36 @@ fn main() {
             .run(FlightPoint::NOMINAL)
             .unwrap_or_else(|e| panic!("{}: {e}", r.label))
             .qois;
-        let mark = if k == paper { " (the paper case)" } else { "" };
+        let mark = if k == paper && !script { " (the paper case)" } else { "" };
+        let disp = match q.ks_max_displacement {
+            Some(ks) => format!("{ks:.6} (KS; tip rib {:.6})", q.max_tip_dz),
+            None => format!("{:.6}", q.max_tip_dz),
+        };
         let _ = writeln!(
             md,
-            "| {k} | {}{mark} | {} | {:.6} | {:.4} |",
-            r.label, r.change, q.max_tip_dz, q.avg_strain_energy
+            "| {k} | {}{mark} | {} | {disp} | {:.4} |",
+            r.label, r.change, q.avg_strain_energy
         );
-        eprintln!(
-            "rung {k} {}: {:.6} m, {:.4} J",
-            r.label, q.max_tip_dz, q.avg_strain_energy
-        );
+        eprintln!("rung {k} {}: {disp} m, {:.4} J", r.label, q.avg_strain_energy);
     }
     let _ = writeln!(
         md,
         "\nGround truth ({runs} Sobol runs in 16 scramblings), mean / std / 95th percentile:\n"
     );
-    for k in [0, paper, rungs.len() - 1] {
+    let truths: Vec<usize> = if script {
+        vec![0, rungs.len() - 1]
+    } else {
+        vec![0, paper, rungs.len() - 1]
+    };
+    let sub = if script { out.join("script") } else { out.clone() };
+    for k in truths {
         let r = &rungs[k];
         eprintln!("ground truth of rung {k} ({})...", r.label);
-        let _ = writeln!(md, "- rung {k}, {}: {}", r.label, truth(r, runs, &out));
+        let t = truth(r, numerics, runs, &sub);
+        let _ = writeln!(md, "- rung {k}, {}: {t}", r.label);
     }
     print!("{md}");
-    let path = out.join("ladder.md");
+    let path = out.join(if script { "script_ladder.md" } else { "ladder.md" });
     std::fs::write(&path, &md).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     eprintln!("written to {}", path.display());
 }
