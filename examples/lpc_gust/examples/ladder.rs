@@ -36,7 +36,7 @@ fn arg(name: &str) -> Option<String> {
 /// Ground truth of the study's inputs and QoIs on `rung`, through the baseline system file
 /// with the rung's settings.
 fn truth(rung: &Rung, numerics: Option<Numerics>, runs: usize, out: &std::path::Path) -> String {
-    let mut study = Study::paper();
+    let study = Study::paper();
     let modes = if rung.setup.start_at_rest { 400 } else { 20 };
     let mut spec = CosimSpec::lpc_gust();
     spec.gradient_system = None;
@@ -49,10 +49,10 @@ fn truth(rung: &Rung, numerics: Option<Numerics>, runs: usize, out: &std::path::
     }
     spec.qois[1].reduction = rung.setup.averaging;
     if rung.setup.ks_max_displacement {
-        spec.qois[0].name = "max_displacement".into();
+        // The paper's QoI as the script computes it (examples/lpc_gust/script/study.toml).
         spec.qois[0].reduction = Reduction::Ks;
         spec.qois[0].variable = "struct.ks_displacement".into();
-        study.qois[0] = "max_displacement".into();
+        spec.qois[0].tangents.clear();
     }
     let model = CosimModel::new(spec, study.inputs.clone(), study.qois.clone())
         .unwrap_or_else(|e| panic!("{e}"));
