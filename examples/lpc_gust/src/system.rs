@@ -292,7 +292,7 @@ pub fn ssd(case: &Case, variant: Variant, unit: &str) -> String {
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#, avg = case.setup.averaging.name(), step = case.step, max_qoi = if case.setup.ks_max_displacement {
-        r#"<Qoi name="max_displacement" reduction="ks" variable="struct.ks_displacement"/>"#
+        r#"<Qoi name="max_tip_displacement" reduction="ks" variable="struct.ks_displacement"/>"#
     } else {
         r#"<Qoi name="max_tip_displacement" reduction="max" variable="struct.tip_dz"/>"#
     }));
