@@ -44,8 +44,55 @@ impl GustConvention {
     }
 }
 
-/// The gust: profile, convention, length, peak and onset (FMI parameters `gust_convention`,
-/// `gust_length`, `gust_peak`, `gust_onset`).
+/// How the gust reaches the collocation points (FMI parameter `gust_penetration`,
+/// docs/design.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum GustPenetration {
+    /// Frozen in the air and convected with V_inf: a point at x sees
+    /// V_g(t − (x − x_LE,root)/V_inf) (the default, the only choice of the response kernel).
+    #[default]
+    Convected,
+    /// One vertical velocity at every point, the root leading edge's V_g(t) (the companion
+    /// script's gust, docs/design.md section 5).
+    Uniform,
+}
+
+impl GustPenetration {
+    /// Reads the FMI parameter value `convected` or `uniform`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim() {
+            "convected" => Some(GustPenetration::Convected),
+            "uniform" => Some(GustPenetration::Uniform),
+            _ => None,
+        }
+    }
+}
+
+/// Which aerodynamic model the unit solves (FMI parameter `aerodynamics`, docs/design.md
+/// section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Aerodynamics {
+    /// The unsteady vortex lattice with its shed wake (time marching or the response kernel).
+    #[default]
+    Unsteady,
+    /// The steady lattice solved for the instantaneous onset flow at every time, no wake
+    /// memory and no ∂Γ/∂t ([`crate::QuasiSteadySolver`]).
+    QuasiSteady,
+}
+
+impl Aerodynamics {
+    /// Reads the FMI parameter value `unsteady` or `quasi-steady`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim() {
+            "unsteady" => Some(Aerodynamics::Unsteady),
+            "quasi-steady" => Some(Aerodynamics::QuasiSteady),
+            _ => None,
+        }
+    }
+}
+
+/// The gust: profile, convention, length, peak, onset and penetration (FMI parameters
+/// `gust_convention`, `gust_length`, `gust_peak`, `gust_onset`, `gust_penetration`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GustConfig {
     /// Shape of the gust: 1-cos (the only one the FMU offers) or the sharp-edged step.
@@ -58,6 +105,8 @@ pub struct GustConfig {
     pub peak: f64,
     /// Time T0 \[s\] at which the gust front reaches the root leading edge.
     pub onset: f64,
+    /// Convected with the flow (the default) or uniform over the wing.
+    pub penetration: GustPenetration,
 }
 
 impl Default for GustConfig {
@@ -69,6 +118,7 @@ impl Default for GustConfig {
             length: 6.0,
             peak: 10.0,
             onset: 0.05,
+            penetration: GustPenetration::Convected,
         }
     }
 }

@@ -5,16 +5,21 @@
 //! `gust_length`, `gust_peak`, `gust_onset`, the `wing.*` geometry, `time_step` (internal
 //! step), `wake_rows`, `wake_row_length` (the convected frame), `scheme`, `solver`
 //! (`marching` or `kernel`, docs/design.md section 5), `lattice.refine`,
-//! `lattice.refine_chord`, `tangents`. Outputs: the panel
+//! `lattice.refine_chord`, `tangents`, `aerodynamics` (`unsteady` or `quasi-steady`),
+//! `gust_penetration` (`convected` or `uniform`), `section_loads` (`lattice` or `table`)
+//! and `section_table`. Outputs: the panel
 //! loads `Fx[i,j]`, `Fy[i,j]`, `Fz[i,j]` \[N\] on the 6 x 24 load grid, `lift`, `CL`,
 //! `root_bending_moment`, `gust_velocity` (at the root leading edge) and, with
 //! `tangents = true`, the tangent channels `tangent[k].Fx[i,j]`... (k = 1: V_inf,
 //! 2: gust_length, 3: gust_peak), each the derivative per unit change of that parameter.
 
 use crate::kernel::{self, KernelSolver, KernelSpec};
+use crate::section_table::{flat_wing, SectionLoadModel, SectionTable};
+use crate::steady::SteadySystem;
+use crate::wake::FrozenWake;
 use crate::{
-    AeroConfig, AeroError, AeroSolver, AeroState, GustConfig, GustConvention, GustProfile, Loads,
-    Scheme, Start,
+    AeroConfig, AeroError, AeroSolver, AeroState, Aerodynamics, GustConfig, GustConvention,
+    GustPenetration, GustProfile, Loads, QuasiSteadySolver, Scheme, Start,
 };
 use fmi_export::{
     BooleanRef, Context, Description, IntegerRef, Kind, RealRef, StringRef, TableBuilder, Unit,
@@ -100,6 +105,10 @@ pub struct AeroVars {
     refine: IntegerRef,
     refine_chord: IntegerRef,
     tangents: BooleanRef,
+    aerodynamics: StringRef,
+    gust_penetration: StringRef,
+    section_loads: StringRef,
+    section_table: StringRef,
     loads: LoadVars,
     gust_velocity: RealRef,
     tangent: Vec<LoadVars>,
@@ -110,6 +119,7 @@ pub struct AeroVars {
 enum Solver {
     Marching(Box<AeroSolver>),
     Kernel(Box<KernelSolver>),
+    QuasiSteady(Box<QuasiSteadySolver>),
 }
 
 impl Solver {
@@ -117,6 +127,7 @@ impl Solver {
         match self {
             Solver::Marching(s) => s.loads(),
             Solver::Kernel(s) => s.loads(),
+            Solver::QuasiSteady(s) => s.loads(),
         }
     }
 
@@ -124,6 +135,7 @@ impl Solver {
         match self {
             Solver::Marching(s) => s.tangent(k),
             Solver::Kernel(s) => s.tangent(k),
+            Solver::QuasiSteady(_) => None,
         }
     }
 }
@@ -134,6 +146,7 @@ impl Solver {
 enum UnitState {
     Marching(Box<AeroState>),
     Kernel { time: f64 },
+    QuasiSteady { time: f64 },
 }
 
 /// The aerodynamic FMU: a solver built from the parameters at initialisation, on the load
@@ -144,6 +157,9 @@ pub struct AeroUnit {
     refine: (usize, usize),
     /// The march's loads summed onto the load grid (when refined).
     coarse: Loads,
+    /// `section_loads = table`: the section-load model on the solver's (flat) lattice, and
+    /// its loads.
+    section: Option<(SectionLoadModel, Loads)>,
 }
 
 /// Largest `lattice.refine` accepted (a 48 x 192 lattice).
@@ -210,10 +226,17 @@ impl AeroUnit {
         let coarse = &mut self.coarse;
         // The kernel's loads are on the load grid already.
         let r = match self.solver {
-            Solver::Marching(_) => self.refine,
+            Solver::Marching(_) | Solver::QuasiSteady(_) => self.refine,
             Solver::Kernel(_) => (1, 1),
         };
         let l = self.solver.loads();
+        let l = match &mut self.section {
+            Some((model, out)) => {
+                model.apply(l, out);
+                &*out
+            }
+            None => l,
+        };
         write_loads(r, coarse, &v.loads, l, values);
         values.set(v.gust_velocity, l.gust_velocity_root_le);
         for (k, tv) in v.tangent.iter().enumerate() {
@@ -331,6 +354,30 @@ impl Unit for AeroUnit {
             Some(false),
             "Compute the tangent channels (derivatives w.r.t. V_inf, gust_length, gust_peak)",
         );
+        let aerodynamics = t.string(
+            "aerodynamics",
+            p,
+            Some("unsteady"),
+            "'unsteady': the vortex lattice with its shed wake; 'quasi-steady': the steady lattice solved for the instantaneous onset flow at every time (no wake memory, no dGamma/dt; no tangents, solver=marching only)",
+        );
+        let gust_penetration = t.string(
+            "gust_penetration",
+            p,
+            Some("convected"),
+            "'convected': each point sees Vg(t - (x - x_le,root)/V_inf); 'uniform': every point sees Vg(t) (the companion script's gust; not with solver=kernel)",
+        );
+        let section_loads = t.string(
+            "section_loads",
+            p,
+            Some("lattice"),
+            "'lattice': the loads of the cambered lattice; 'table': a flat lattice gives each strip's effective angle of attack, the section table its lift (with stall where the table has it), distributed chordwise by the flat lattice's loading plus the camber line's thin-airfoil loading (solver=marching, no tangents)",
+        );
+        let section_table = t.string(
+            "section_table",
+            p,
+            Some(""),
+            "Section lift curve of section_loads=table as 'alpha_deg:cl, alpha_deg:cl, ...' (linear between points, end values beyond); empty = the built-in thin-airfoil table of wing.section (for the LS(1)-0417: its camber line, no stall)",
+        );
         let loads = LoadVars::declare(&mut t, "", "");
         let gust_velocity = t.real(
             "gust_velocity",
@@ -366,6 +413,10 @@ impl Unit for AeroUnit {
             refine,
             refine_chord,
             tangents,
+            aerodynamics,
+            gust_penetration,
+            section_loads,
+            section_table,
             loads,
             gust_velocity,
             tangent,
@@ -434,8 +485,47 @@ impl Unit for AeroUnit {
             reason: "must be 'paper' (1/2 Vp (1 - cos)) or 'script' (Vp (1 - cos))".into(),
         })?;
         let vq = values.get(v.dynamic_pressure_speed);
+        let param = |r: StringRef, name: &str, reason: &str| UnitError::Parameter {
+            name: name.into(),
+            value: text(r),
+            reason: reason.into(),
+        };
+        let aerodynamics = Aerodynamics::parse(&text(v.aerodynamics)).ok_or_else(|| {
+            param(
+                v.aerodynamics,
+                "aerodynamics",
+                "must be 'unsteady' or 'quasi-steady'",
+            )
+        })?;
+        let penetration = GustPenetration::parse(&text(v.gust_penetration)).ok_or_else(|| {
+            param(
+                v.gust_penetration,
+                "gust_penetration",
+                "must be 'convected' or 'uniform'",
+            )
+        })?;
+        let table_mode = match text(v.section_loads).trim() {
+            "lattice" => false,
+            "table" => true,
+            _ => {
+                return Err(param(
+                    v.section_loads,
+                    "section_loads",
+                    "must be 'lattice' or 'table'",
+                ))
+            }
+        };
+        if kernel_solver && (aerodynamics == Aerodynamics::QuasiSteady || table_mode) {
+            return Err(param(
+                v.solver,
+                "solver",
+                "the kernel solver runs the unsteady lattice with its own loads: use solver='marching' with aerodynamics='quasi-steady' or section_loads='table'",
+            ));
+        }
+        let wing = v.wing.read(values)?;
+        let section = wing.airfoil.clone();
         let cfg = AeroConfig {
-            wing: v.wing.read(values)?,
+            wing: if table_mode { flat_wing(&wing) } else { wing },
             nc: rc * nc,
             ns: rs * ns,
             v_inf: values.get(v.v_inf),
@@ -448,6 +538,7 @@ impl Unit for AeroUnit {
                 length: values.get(v.gust_length),
                 peak: values.get(v.gust_peak),
                 onset: values.get(v.gust_onset),
+                penetration,
             },
             dt: values.get(v.time_step),
             row_length: (row_length > 0.0).then_some(row_length),
@@ -472,8 +563,15 @@ impl Unit for AeroUnit {
                 )),
             }
             Solver::Kernel(Box::new(KernelSolver::new(cfg, k).map_err(refuse)?))
+        } else if aerodynamics == Aerodynamics::QuasiSteady {
+            Solver::QuasiSteady(Box::new(QuasiSteadySolver::new(cfg).map_err(refuse)?))
         } else {
             Solver::Marching(Box::new(AeroSolver::new(cfg).map_err(refuse)?))
+        };
+        let section = if table_mode {
+            Some(section_model(&solver, &section, &text(v.section_table)).map_err(refuse)?)
+        } else {
+            None
         };
         let steady = solver.loads();
         ctx.logger.info(&format!(
@@ -484,6 +582,7 @@ impl Unit for AeroUnit {
             solver,
             refine: (rc, rs),
             coarse: Loads::zeros(nc * ns),
+            section,
         };
         unit.write_outputs(v, values);
         Ok(unit)
@@ -500,6 +599,7 @@ impl Unit for AeroUnit {
         match &mut self.solver {
             Solver::Marching(s) => s.advance(h),
             Solver::Kernel(s) => s.advance_to(t + h),
+            Solver::QuasiSteady(s) => s.advance_to(t + h),
         }
         .map_err(|e| UnitError::Step {
             time: t,
@@ -513,6 +613,7 @@ impl Unit for AeroUnit {
         fmi_export::state::encode(&match &self.solver {
             Solver::Marching(s) => UnitState::Marching(Box::new(s.state())),
             Solver::Kernel(s) => UnitState::Kernel { time: s.time() },
+            Solver::QuasiSteady(s) => UnitState::QuasiSteady { time: s.time() },
         })
     }
 
@@ -520,11 +621,50 @@ impl Unit for AeroUnit {
         match (&mut self.solver, fmi_export::state::decode(state)?) {
             (Solver::Marching(s), UnitState::Marching(st)) => s.set_state(*st).map_err(refuse),
             (Solver::Kernel(s), UnitState::Kernel { time }) => s.advance_to(time).map_err(refuse),
+            (Solver::QuasiSteady(s), UnitState::QuasiSteady { time }) => {
+                s.advance_to(time).map_err(refuse)
+            }
             _ => Err(UnitError::Other(
-                "the saved state is of the other solver (marching / kernel)".into(),
+                "the saved state is of another solver (marching / kernel / quasi-steady)".into(),
             )),
         }
     }
+}
+
+/// The section-load model of `section_loads = table` on the solver's flat lattice: its
+/// steady system (the same wake as the solver's), `section`'s camber loading and the table
+/// `text` (empty: [`SectionTable::thin_airfoil`] of `section`).
+fn section_model(
+    solver: &Solver,
+    section: &wing::Section,
+    text: &str,
+) -> Result<(SectionLoadModel, Loads), AeroError> {
+    let (cfg, lat) = match solver {
+        Solver::Marching(s) => (s.config(), s.lattice()),
+        Solver::QuasiSteady(s) => (s.config(), s.lattice()),
+        Solver::Kernel(_) => unreachable!("refused at initialisation"),
+    };
+    if cfg.tangents {
+        return Err(AeroError::Parameter {
+            name: "tangents",
+            value: 1.0,
+            why: "section_loads = 'table' has no tangent outputs",
+        });
+    }
+    let table = if text.trim().is_empty() {
+        SectionTable::thin_airfoil(section)
+    } else {
+        SectionTable::parse(text)?
+    };
+    let dir = cfg.stream_direction();
+    let wake = match cfg.row_length {
+        Some(delta) => FrozenWake::with_row_length(lat, dir, delta, cfg.wake_rows),
+        None => FrozenWake::new(lat, dir, cfg.v_inf, cfg.dt, cfg.wake_rows, false),
+    };
+    let sys = SteadySystem::new(lat.clone(), &wake)?;
+    let q_speed = cfg.dynamic_pressure_speed.unwrap_or(cfg.v_inf);
+    let model = SectionLoadModel::new(table, section, &sys, dir, cfg.rho, q_speed);
+    Ok((model, Loads::zeros(lat.panel_count())))
 }
 
 #[cfg(test)]

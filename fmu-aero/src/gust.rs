@@ -14,7 +14,7 @@
 //! V_inf, l_g and Vp follow by forward-mode differentiation. The 1-cos profile and its first
 //! derivative vanish at both ends of the window, so the window limits need no tangent.
 
-use crate::config::{GustConfig, GustConvention, GustProfile};
+use crate::config::{GustConfig, GustConvention, GustPenetration, GustProfile};
 use crate::dual::{Dual3, Real, LANE_GUST_LENGTH, LANE_GUST_PEAK, LANE_V_INF};
 
 /// Gust parameters on scalar type `S` (plain values, or seeded dual numbers).
@@ -34,6 +34,8 @@ pub struct Gust<S> {
     pub onset: f64,
     /// x of the root leading edge \[m\].
     pub x_le_root: f64,
+    /// Convected, or uniform: every point sees the root leading edge's velocity.
+    pub penetration: GustPenetration,
 }
 
 impl Gust<f64> {
@@ -47,6 +49,7 @@ impl Gust<f64> {
             peak: g.peak,
             onset: g.onset,
             x_le_root,
+            penetration: g.penetration,
         }
     }
 }
@@ -63,13 +66,19 @@ impl Gust<Dual3> {
             peak: Dual3::variable(g.peak, LANE_GUST_PEAK),
             onset: g.onset,
             x_le_root,
+            penetration: g.penetration,
         }
     }
 }
 
 impl<S: Real> Gust<S> {
     /// Vertical gust velocity w [m/s] at streamwise position `x` \[m\] and time `t` \[s\].
+    /// With [`GustPenetration::Uniform`] every `x` is read as the root leading edge's.
     pub fn velocity(&self, x: f64, t: f64) -> S {
+        let x = match self.penetration {
+            GustPenetration::Convected => x,
+            GustPenetration::Uniform => self.x_le_root,
+        };
         // Distance travelled by the gust front past the point [m].
         let xi = self.v_inf * (t - self.onset) - (x - self.x_le_root);
         match self.profile {

@@ -30,15 +30,21 @@ pub mod gust;
 pub mod influence;
 pub mod kernel;
 pub mod loads;
+pub mod quasi_steady;
+pub mod section_table;
 pub mod solver;
+pub mod steady;
 pub mod wake;
 
 pub use config::{
-    AeroConfig, GustConfig, GustConvention, GustProfile, Normals, Rate, Scheme, Shedding, Start,
+    AeroConfig, Aerodynamics, GustConfig, GustConvention, GustPenetration, GustProfile, Normals,
+    Rate, Scheme, Shedding, Start,
 };
 pub use dual::{Dual3, Real};
 pub use kernel::{GustKernel, KernelSolver, KernelSpec};
 pub use loads::Loads;
+pub use quasi_steady::QuasiSteadySolver;
+pub use section_table::{SectionLoadModel, SectionTable};
 pub use solver::{AeroSolver, AeroState};
 
 use thiserror::Error;
@@ -91,6 +97,14 @@ pub enum AeroError {
         needed: f64,
         /// Gust travel the kernel covers \[m\].
         covered: f64,
+    },
+    /// A section table (`section_table`) that cannot be read or used.
+    #[error("section table `{table}`: {why}")]
+    SectionTable {
+        /// The table's name or the text given.
+        table: String,
+        /// What is wrong with it.
+        why: String,
     },
     /// A non-finite value appeared in the results.
     #[error("non-finite {what} at t = {time} s")]

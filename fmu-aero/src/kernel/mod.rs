@@ -152,6 +152,13 @@ impl KernelSpec {
             value: 0.0,
             why: "the kernel solver needs the convected frame: give the wake row length in m",
         })?;
+        if cfg.gust.penetration != crate::GustPenetration::Convected {
+            return Err(AeroError::Parameter {
+                name: "gust_penetration",
+                value: 1.0,
+                why: "the kernel solver convolves one convected gust signal: use 'convected' (or solver=marching for 'uniform')",
+            });
+        }
         let spec = KernelSpec {
             wing: cfg.wing.clone(),
             nc: cfg.nc,

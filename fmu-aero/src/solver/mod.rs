@@ -42,7 +42,7 @@
 //! side), and ∂M/∂V_inf multiplies the value lane only, so a pass with tangents reads the
 //! blocks three times (value, tangents, derivative blocks) instead of five.
 
-use crate::config::{AeroConfig, Rate, Shedding, Start};
+use crate::config::{AeroConfig, GustPenetration, Rate, Shedding, Start};
 use crate::dual::{Dual3, TANGENT_LANES};
 use crate::geometry::VortexLattice;
 use crate::gust::{ConvectedSampling, Gust};
@@ -560,14 +560,16 @@ impl AeroSolver {
     fn gust_rhs(&mut self, t: f64) {
         let n = self.lat.panel_count();
         let dt = self.cfg.step();
-        if let Some(sampling) = &mut self.sampling {
+        // A uniform gust is the same at every point: no convected sampling.
+        let sampled = self.cfg.gust.penetration == GustPenetration::Convected;
+        if let (true, Some(sampling)) = (sampled, &mut self.sampling) {
             sampling.panel_gust(&self.gust, t, dt, &mut self.panel_gust);
         }
         for p in 0..n {
             let x = self.lat.collocation[p][0];
             let nz = self.lat.normals[p][2];
             if self.lanes == 1 {
-                if self.sampling.is_none() {
+                if self.sampling.is_none() || !sampled {
                     self.panel_gust[p] = self.gust.velocity(x, t);
                 }
                 self.db_cur[p] = -self.panel_gust[p] * nz;
