@@ -671,6 +671,102 @@ fn section_model(
 mod tests {
     use super::*;
 
+    fn context() -> Context {
+        Context {
+            instance_name: "aero".into(),
+            resources: None,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            logger: fmi_export::logging::Logger::new(None, "aero", false),
+        }
+    }
+
+    /// The unit with the script's options (quasi-steady, uniform gust, table loads) equals the
+    /// library's quasi-steady solver on the flat lattice with the section-load model; its state
+    /// round-trips; the combinations it cannot run are refused with the parameter's name.
+    #[test]
+    fn the_script_options_run_the_library_models_and_bad_combinations_are_refused() {
+        let d = AeroUnit::describe();
+        let v = &d.vars;
+        let mut values = d.table.start_values();
+        values.set_int(v.wake_rows, 40);
+        values.set_str(v.aerodynamics, "quasi-steady");
+        values.set_str(v.gust_penetration, "uniform");
+        values.set_str(v.section_loads, "table");
+        values.set_str(v.section_table, "-10:-0.7, 0:0.45, 14:1.9, 18:1.6");
+        let ctx = context();
+        let mut unit = AeroUnit::initialize(v, &mut values, &ctx).unwrap();
+        unit.do_step(v, &mut values, 0.0, 0.1, &ctx).unwrap();
+        let saved = unit.save_state().unwrap();
+        let lift = values.get(v.loads.lift);
+
+        let mut cfg = AeroConfig::reference();
+        let section = cfg.wing.airfoil.clone();
+        cfg.wing = flat_wing(&cfg.wing);
+        cfg.wake_rows = 40;
+        cfg.gust.penetration = GustPenetration::Uniform;
+        let mut q = QuasiSteadySolver::new(cfg.clone()).unwrap();
+        q.advance_to(0.1).unwrap();
+        let lat = q.lattice().clone();
+        let wake = FrozenWake::new(&lat, cfg.stream_direction(), 50.0, cfg.dt, 40, false);
+        let sys = SteadySystem::new(lat, &wake).unwrap();
+        let table = SectionTable::parse("-10:-0.7, 0:0.45, 14:1.9, 18:1.6").unwrap();
+        let m = SectionLoadModel::new(table, &section, &sys, cfg.stream_direction(), 1.225, 50.0);
+        let mut want = Loads::default();
+        m.apply(q.loads(), &mut want);
+        assert_eq!(lift, want.lift);
+        assert!(
+            lift > 1.2 * q.loads().lift,
+            "camber through the table: {lift} vs {}",
+            q.loads().lift
+        );
+
+        unit.do_step(v, &mut values, 0.1, 0.1, &ctx).unwrap();
+        unit.restore_state(v, &saved).unwrap();
+        unit.write_outputs(v, &mut values);
+        assert_eq!(values.get(v.loads.lift), lift);
+
+        let refused = |edit: &dyn Fn(&mut Values), name: &str| {
+            let mut values = d.table.start_values();
+            edit(&mut values);
+            match AeroUnit::initialize(v, &mut values, &ctx) {
+                Err(UnitError::Parameter { name: n, .. }) => assert_eq!(n, name),
+                Err(e) => panic!("{name}: {e}"),
+                Ok(_) => panic!("{name}: accepted"),
+            }
+        };
+        refused(&|x| x.set_str(v.aerodynamics, "steady"), "aerodynamics");
+        refused(
+            &|x| x.set_str(v.gust_penetration, "frozen"),
+            "gust_penetration",
+        );
+        refused(&|x| x.set_str(v.section_loads, "airfoil"), "section_loads");
+        refused(
+            &|x| {
+                x.set_str(v.aerodynamics, "quasi-steady");
+                x.set_str(v.solver, "kernel");
+                x.set(v.row_length, 0.25);
+            },
+            "solver",
+        );
+        refused(
+            &|x| {
+                x.set_str(v.aerodynamics, "quasi-steady");
+                x.set_bool(v.tangents, true);
+            },
+            "tangents",
+        );
+        refused(
+            &|x| {
+                x.set_str(v.gust_penetration, "uniform");
+                x.set_str(v.solver, "kernel");
+                x.set(v.row_length, 0.25);
+            },
+            "gust_penetration",
+        );
+    }
+
     #[test]
     fn a_refined_lattice_nests_in_the_load_grid_and_coarsening_conserves_the_forces() {
         let w = wing::Wing::default();

@@ -32,12 +32,14 @@ fn gauss(mut m: Vec<Vec<f64>>, mut r: Vec<f64>) -> Vec<f64> {
             .unwrap();
         m.swap(c, p);
         r.swap(c, p);
-        for i in c + 1..n {
-            let f = m[i][c] / m[c][c];
-            for k in c..n {
-                m[i][k] -= f * m[c][k];
+        let (top, rest) = m.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for (i, row) in rest.iter_mut().enumerate() {
+            let f = row[c] / pivot[c];
+            for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
-            r[i] -= f * r[c];
+            r[c + 1 + i] -= f * r[c];
         }
     }
     let mut x = vec![0.0; n];
