@@ -132,7 +132,7 @@ impl SectionTable {
     }
 
     /// The built-in table of the NASA LS(1)-0417 (GA(W)-1): the thin-airfoil lift curve of
-    /// its tabulated camber line (NASA TN D-7428, table I), α_L0 ≈ −4.1°. The measured lift
+    /// its tabulated camber line (NASA TN D-7428, table I), α_L0 = −4.72° (docs/design.md section 9). The measured lift
     /// curves of TN D-7428 (its figures of c_l against α) were not found in a citable
     /// tabulated form, so this table has no stall (docs/design.md section 5).
     pub fn ls1_0417() -> Self {

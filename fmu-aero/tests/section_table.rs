@@ -66,7 +66,7 @@ fn in_two_dimensions_it_returns_the_tables_lift_past_stall_too() {
             s.alpha_eff_deg,
             cl - want
         );
-        // α_e is α less the aspect-ratio-1000 wing's induced angle (measured at most 0.12 %
+        // α_e is α less the aspect-ratio-1000 wing's induced angle (measured at most 0.14 %
         // of α), and the output is the table's c_l at α_e exactly, so within the table's
         // slope (0.11 per degree) times that of the table at α: measured at most 2.2e-3 (at 20°).
         assert!(
@@ -98,8 +98,15 @@ fn the_chordwise_forces_sum_to_the_strip_force() {
         "LS(1)-0417 camber loading per chord panel {kappa:.4?}, sum {sum:.6}, pi A1 {cl_ideal:.6}"
     );
     assert!((sum - cl_ideal).abs() < 1e-12 && cl_ideal > 0.1);
-    // Aft loading: the rear panels carry more of the camber's load than the flat plate's.
-    assert!(kappa[nc_last(kappa)] > 0.0);
+    // Aft loading: the last chord panel carries a larger share of the camber's load than of
+    // the flat plate's (root strip).
+    let last = kappa.len() - 1;
+    let phi_last = m.fractions()[last * cfg.ns];
+    println!(
+        "last panel: camber share {:.3}, flat-plate share {phi_last:.3}",
+        kappa[last] / sum
+    );
+    assert!(kappa[last] / sum > 1.5 * phi_last);
     let mut s = QuasiSteadySolver::new(cfg.clone()).unwrap();
     let lat = s.lattice().clone();
     let q = 0.5 * cfg.rho * cfg.v_inf * cfg.v_inf;
@@ -119,10 +126,6 @@ fn the_chordwise_forces_sum_to_the_strip_force() {
         );
         assert!(worst < 1e-12, "{worst}");
     }
-}
-
-fn nc_last(k: &[f64]) -> usize {
-    k.len() - 1
 }
 
 #[test]
