@@ -135,7 +135,7 @@ impl Solver {
         match self {
             Solver::Marching(s) => s.tangent(k),
             Solver::Kernel(s) => s.tangent(k),
-            Solver::QuasiSteady(_) => None,
+            Solver::QuasiSteady(s) => s.tangent(k),
         }
     }
 }
@@ -358,7 +358,7 @@ impl Unit for AeroUnit {
             "aerodynamics",
             p,
             Some("unsteady"),
-            "'unsteady': the vortex lattice with its shed wake; 'quasi-steady': the steady lattice solved for the instantaneous onset flow at every time (no wake memory, no dGamma/dt; no tangents, solver=marching only)",
+            "'unsteady': the vortex lattice with its shed wake; 'quasi-steady': the steady lattice solved for the instantaneous onset flow at every time (no wake memory, no dGamma/dt; solver=marching only)",
         );
         let gust_penetration = t.string(
             "gust_penetration",
@@ -684,7 +684,8 @@ mod tests {
 
     /// The unit with the script's options (quasi-steady, uniform gust, table loads) equals the
     /// library's quasi-steady solver on the flat lattice with the section-load model; its state
-    /// round-trips; the combinations it cannot run are refused with the parameter's name.
+    /// round-trips; its quasi-steady tangents are the library's; the combinations it cannot run
+    /// are refused with the parameter's name.
     #[test]
     fn the_script_options_run_the_library_models_and_bad_combinations_are_refused() {
         let d = AeroUnit::describe();
@@ -727,6 +728,26 @@ mod tests {
         unit.write_outputs(v, &mut values);
         assert_eq!(values.get(v.loads.lift), lift);
 
+        // Quasi-steady tangents through the unit's tangent channels.
+        let mut values = d.table.start_values();
+        values.set_int(v.wake_rows, 40);
+        values.set_str(v.aerodynamics, "quasi-steady");
+        values.set_bool(v.tangents, true);
+        let mut unit = AeroUnit::initialize(v, &mut values, &ctx).unwrap();
+        unit.do_step(v, &mut values, 0.0, 0.1, &ctx).unwrap();
+        let mut cfg = AeroConfig::reference();
+        cfg.wake_rows = 40;
+        cfg.tangents = true;
+        let mut q = QuasiSteadySolver::new(cfg).unwrap();
+        q.advance_to(0.1).unwrap();
+        for k in 0..3 {
+            assert_eq!(
+                values.get(v.tangent[k].lift),
+                q.tangent(k).unwrap().lift,
+                "{k}"
+            );
+        }
+
         let refused = |edit: &dyn Fn(&mut Values), name: &str| {
             let mut values = d.table.start_values();
             edit(&mut values);
@@ -752,7 +773,7 @@ mod tests {
         );
         refused(
             &|x| {
-                x.set_str(v.aerodynamics, "quasi-steady");
+                x.set_str(v.section_loads, "table");
                 x.set_bool(v.tangents, true);
             },
             "tangents",

@@ -16,8 +16,16 @@
 //! Nothing carries over from one time to the next, so the loads at t depend on t alone and
 //! any communication step is exact; at the gust-free t = 0 they equal the time-marching
 //! solver's steady start bit for bit.
+//!
+//! Tangents (V_inf, gust_length, gust_peak; forward mode as in [`crate::dual`]): with
+//! M = A + S P and b = −V_inf d·n − w_g n_z, M Γ̇_l = ḃ_l − [l = V_inf] (∂S/∂V_inf) P Γ, the
+//! wake's V_inf derivative from [`FrozenWake`] (zero in the convected frame, where the rows
+//! have a fixed length); ḃ from the seeded gust. The loads are the same Bernoulli kernel on
+//! dual numbers.
 
 use crate::config::AeroConfig;
+use crate::config::MAX_WAKE_COEFFICIENTS;
+use crate::dual::{Dual3, Real, LANE_V_INF, TANGENT_LANES};
 use crate::geometry::VortexLattice;
 use crate::gust::Gust;
 use crate::loads::{panel_loads, FlowState, Loads};
@@ -37,27 +45,42 @@ pub struct QuasiSteadySolver {
     gamma: Vec<f64>,
     panel_gust: Vec<f64>,
     loads: Loads,
+    /// With tangents: ∂S/∂V_inf (N x ns, column-major; empty in the convected frame).
+    wake_dv: Vec<f64>,
+    gust_seeded: Gust<Dual3>,
+    /// Γ̇ of the three lanes side by side, 3N.
+    dgamma: Vec<f64>,
+    tangent_loads: Vec<Loads>,
 }
 
 impl QuasiSteadySolver {
-    /// Validates `cfg` (tangents are refused: the quasi-steady unit has no derivative
-    /// outputs), builds the lattice and its steady wake (`wake_rows` rows of V_inf `time_step`
-    /// or of `wake_row_length`), factorises the steady system and evaluates the loads at t = 0.
+    /// Validates `cfg`, builds the lattice and its steady wake (`wake_rows` rows of V_inf
+    /// `time_step` or of `wake_row_length`), factorises the steady system and evaluates the
+    /// loads (and, with `cfg.tangents`, their tangents) at t = 0. Any scheme is accepted (only
+    /// its normals matter: there is no shedding and no rate term).
     pub fn new(cfg: AeroConfig) -> Result<Self, AeroError> {
-        cfg.validate_for_marching()?;
-        if cfg.tangents {
+        cfg.validate()?;
+        let n = cfg.nc.saturating_mul(cfg.ns);
+        if n.saturating_mul(cfg.ns).saturating_mul(cfg.wake_rows) > MAX_WAKE_COEFFICIENTS {
             return Err(AeroError::Parameter {
-                name: "tangents",
-                value: 1.0,
-                why: "the quasi-steady aerodynamics has no tangent outputs (use aerodynamics = 'unsteady' for them)",
+                name: "wake_rows",
+                value: cfg.wake_rows as f64,
+                why: "too many wake influence coefficients (nc*ns*ns*wake_rows > 1.5e8)",
             });
         }
         let lat = VortexLattice::with_normals(&cfg.wing, cfg.nc, cfg.ns, cfg.scheme.normals)?;
         let dir = cfg.stream_direction();
         let wake = match cfg.row_length {
             Some(delta) => FrozenWake::with_row_length(&lat, dir, delta, cfg.wake_rows),
-            None => FrozenWake::new(&lat, dir, cfg.v_inf, cfg.dt, cfg.wake_rows, false),
+            None => FrozenWake::new(&lat, dir, cfg.v_inf, cfg.dt, cfg.wake_rows, cfg.tangents),
         };
+        let wake_dv = match (&wake.total_dv, cfg.tangents) {
+            (Some(m), true) => (0..cfg.ns)
+                .flat_map(|j| (0..n).map(move |p| m[(p, j)]))
+                .collect(),
+            _ => Vec::new(),
+        };
+        let lanes = if cfg.tangents { TANGENT_LANES } else { 0 };
         let n = lat.panel_count();
         let b0 = lat
             .normals
@@ -65,6 +88,7 @@ impl QuasiSteadySolver {
             .map(|nv| -cfg.v_inf * (dir[0] * nv[0] + dir[1] * nv[1] + dir[2] * nv[2]))
             .collect();
         let gust = Gust::new(&cfg.gust, cfg.v_inf, lat.x_le_root);
+        let gust_seeded = Gust::seeded(&cfg.gust, cfg.v_inf, lat.x_le_root);
         let sys = SteadySystem::new(lat, &wake)?;
         let mut s = QuasiSteadySolver {
             sys,
@@ -75,6 +99,10 @@ impl QuasiSteadySolver {
             gamma: vec![0.0; n],
             panel_gust: vec![0.0; n],
             loads: Loads::zeros(n),
+            wake_dv,
+            gust_seeded,
+            dgamma: vec![0.0; lanes * n],
+            tangent_loads: vec![Loads::zeros(n); lanes],
             cfg,
         };
         s.evaluate(0.0)?;
@@ -99,6 +127,12 @@ impl QuasiSteadySolver {
     /// Loads at the current time.
     pub fn loads(&self) -> &Loads {
         &self.loads
+    }
+
+    /// Tangent of the loads with respect to parameter `k` (0: V_inf, 1: gust_length,
+    /// 2: gust_peak), as [`crate::AeroSolver::tangent`]; `None` without tangents.
+    pub fn tangent(&self, k: usize) -> Option<&Loads> {
+        self.tangent_loads.get(k)
     }
 
     /// Ring circulations Γ(t) [m²/s] at the current time, index `i * ns + j`.
@@ -164,13 +198,88 @@ impl QuasiSteadySolver {
         loads.gust_velocity_root_le = self.gust.velocity(lat.x_le_root, t);
         loads.time = t;
         self.time = t;
-        let l = &self.loads;
-        if !(l.lift.is_finite() && l.fx.iter().chain(&l.fy).chain(&l.fz).all(|v| v.is_finite())) {
+        if !self.tangent_loads.is_empty() {
+            self.tangents(t);
+        }
+        let finite = |l: &Loads| {
+            l.lift.is_finite() && l.fx.iter().chain(&l.fy).chain(&l.fz).all(|v| v.is_finite())
+        };
+        if !finite(&self.loads) || !self.tangent_loads.iter().all(finite) {
             return Err(AeroError::NonFinite {
                 what: "loads",
                 time: t,
             });
         }
         Ok(())
+    }
+
+    /// The tangents at time t (Γ already solved): M Γ̇_l = ḃ_l − [l = V_inf] Ṡ P Γ, then the
+    /// loads on dual numbers.
+    fn tangents(&mut self, t: f64) {
+        let lat = self.sys.lattice();
+        let (n, ns) = (lat.panel_count(), lat.ns);
+        let te0 = (lat.nc - 1) * ns;
+        let dir = self.dir;
+        let mut gust = Vec::with_capacity(n);
+        for p in 0..n {
+            let w = self.gust_seeded.velocity(lat.collocation[p][0], t);
+            let nv = lat.normals[p];
+            let dn = dir[0] * nv[0] + dir[1] * nv[1] + dir[2] * nv[2];
+            for l in 0..TANGENT_LANES {
+                let db0 = if l == LANE_V_INF { -dn } else { 0.0 };
+                self.dgamma[l * n + p] = db0 - w.d[l] * nv[2];
+            }
+            gust.push(w);
+        }
+        if !self.wake_dv.is_empty() {
+            let v = LANE_V_INF * n;
+            for j in 0..ns {
+                let g = self.gamma[te0 + j];
+                for (p, d) in self.wake_dv[j * n..(j + 1) * n].iter().enumerate() {
+                    self.dgamma[v + p] -= d * g;
+                }
+            }
+        }
+        self.sys.solve_in_place(&mut self.dgamma);
+        let gamma: Vec<Dual3> = (0..n)
+            .map(|p| {
+                Dual3::new(
+                    self.gamma[p],
+                    [self.dgamma[p], self.dgamma[n + p], self.dgamma[2 * n + p]],
+                )
+            })
+            .collect();
+        let v = Dual3::variable(self.cfg.v_inf, LANE_V_INF);
+        let q_speed = self
+            .cfg
+            .dynamic_pressure_speed
+            .map(<Dual3 as Real>::cst)
+            .unwrap_or(v);
+        let st = FlowState {
+            rho: self.cfg.rho,
+            v_inf: v,
+            q_speed,
+            dir,
+            dt: self.cfg.step(),
+            gamma: &gamma,
+            gamma_prev: &gamma,
+            gust: &gust,
+        };
+        let tans = &mut self.tangent_loads;
+        let tot = panel_loads(lat, &st, |k, f| {
+            for (q, tl) in tans.iter_mut().enumerate() {
+                tl.fx[k] = f[0].d[q];
+                tl.fy[k] = f[1].d[q];
+                tl.fz[k] = f[2].d[q];
+            }
+        });
+        let g = self.gust_seeded.velocity(lat.x_le_root, t);
+        for (q, tl) in tans.iter_mut().enumerate() {
+            tl.lift = tot.lift.d[q];
+            tl.cl = tot.cl.d[q];
+            tl.root_bending_moment = tot.root_bending_moment.d[q];
+            tl.gust_velocity_root_le = g.d[q];
+            tl.time = t;
+        }
     }
 }

@@ -53,10 +53,12 @@ impl SteadySystem {
     }
 
     /// Solves (A + S P) Γ = b in place: `rhs` holds b = −Q_p·n_p [m/s] on entry and the ring
-    /// circulations Γ [m²/s] (index `i * ns + j`) on return.
+    /// circulations Γ [m²/s] (index `i * ns + j`) on return; several right sides may be given
+    /// side by side (column-major, N values each).
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
         let n = self.lat.panel_count();
+        let cols = rhs.len() / n;
         self.lu
-            .solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
+            .solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, cols));
     }
 }

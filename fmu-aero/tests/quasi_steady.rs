@@ -1,11 +1,11 @@
 //! Quasi-steady aerodynamics (docs/design.md section 5): at a constant gust it is the steady
 //! lattice at the onset flow V_inf d + w e_z, assembled and solved independently here; at
 //! t = 0 it is the time-marching solver's steady start bit for bit; and it is the limit of
-//! the unsteady lattice as the gust lengthens.
+//! the unsteady lattice as the gust lengthens. Its tangents match central differences.
 
 use fmu_aero::geometry::VortexLattice;
 use fmu_aero::influence::bound_influence;
-use fmu_aero::loads::{panel_loads, FlowState};
+use fmu_aero::loads::{panel_loads, FlowState, Loads};
 use fmu_aero::wake::FrozenWake;
 use fmu_aero::{
     AeroConfig, AeroError, AeroSolver, GustConfig, GustPenetration, GustProfile, QuasiSteadySolver,
@@ -205,17 +205,80 @@ fn it_is_the_long_gust_limit_of_the_unsteady_lattice() {
     assert!(errors[4] < 0.015, "{errors:?}");
 }
 
+/// Lift, root moment, CL, three panel forces and the root gust velocity of `cfg` at
+/// t = 0.02, 0.04, …, 0.2 s, with the tangents when `cfg.tangents`.
+fn qs_run(cfg: &AeroConfig) -> (Vec<Vec<f64>>, Vec<[Vec<f64>; 3]>) {
+    let out = |l: &Loads| {
+        vec![
+            l.lift,
+            l.root_bending_moment,
+            l.cl,
+            l.fz[0],
+            l.fz[13],
+            l.fx[5],
+            l.gust_velocity_root_le,
+        ]
+    };
+    let mut s = QuasiSteadySolver::new(cfg.clone()).unwrap();
+    let (mut v, mut d) = (Vec::new(), Vec::new());
+    for _ in 0..10 {
+        s.advance(0.02).unwrap();
+        v.push(out(s.loads()));
+        if cfg.tangents {
+            d.push([0, 1, 2].map(|k| out(s.tangent(k).unwrap())));
+        }
+    }
+    (v, d)
+}
+
+/// The quasi-steady tangents (V_inf, gust_length, gust_peak) against central differences of
+/// whole runs, on the fixed step (the wake's V_inf derivative) and in the convected frame,
+/// with both gust penetrations and the script's conventions.
 #[test]
-fn tangents_are_refused_with_a_typed_error() {
-    let mut cfg = small();
-    cfg.tangents = true;
-    assert!(matches!(
-        QuasiSteadySolver::new(cfg),
-        Err(AeroError::Parameter {
-            name: "tangents",
-            ..
-        })
-    ));
+fn tangents_match_central_differences() {
+    for (penetration, row_length, script) in [
+        (GustPenetration::Convected, None, false),
+        (GustPenetration::Uniform, None, true),
+        (GustPenetration::Convected, Some(0.5), false),
+    ] {
+        let mut cfg = small();
+        cfg.gust.penetration = penetration;
+        cfg.row_length = row_length;
+        if script {
+            cfg.dynamic_pressure_speed = Some(61.25);
+            cfg.gust.convention = fmu_aero::GustConvention::Script;
+        }
+        let plain = cfg.clone();
+        cfg.tangents = true;
+        let (v_ad, d_ad) = qs_run(&cfg);
+        let (v_plain, _) = qs_run(&plain);
+        assert_eq!(v_ad, v_plain, "tangents on or off: the same values");
+        for (k, h) in [1e-4, 1e-4, 1e-3].into_iter().enumerate() {
+            let (mut up, mut dn) = (plain.clone(), plain.clone());
+            match k {
+                0 => (up.v_inf, dn.v_inf) = (up.v_inf + h, dn.v_inf - h),
+                1 => (up.gust.length, dn.gust.length) = (up.gust.length + h, dn.gust.length - h),
+                _ => (up.gust.peak, dn.gust.peak) = (up.gust.peak + h, dn.gust.peak - h),
+            }
+            let (vu, vd) = (qs_run(&up).0, qs_run(&dn).0);
+            let mut worst: f64 = 0.0;
+            for q in 0..vu[0].len() {
+                let fd: Vec<f64> = (0..vu.len())
+                    .map(|t| (vu[t][q] - vd[t][q]) / (2.0 * h))
+                    .collect();
+                let scale = fd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                if scale < 1e-9 {
+                    continue;
+                }
+                for (t, f) in fd.iter().enumerate() {
+                    let e = (d_ad[t][k][q] - f).abs() / f.abs().max(1e-2 * scale);
+                    worst = worst.max(e);
+                }
+            }
+            println!("{penetration:?}, row length {row_length:?}, script {script}: d/d(parameter {k}): max relative difference AD vs central FD {worst:.2e}");
+            assert!(worst < 1e-5, "{k}: {worst}");
+        }
+    }
 }
 
 #[test]
