@@ -8,7 +8,11 @@
 //! convected with the flow ([`gust`]), the unsteady Kutta condition and time marching
 //! ([`solver`]), and panel loads from the unsteady Bernoulli equation ([`loads`]). Exact
 //! tangents with respect to V_inf, gust length and gust peak by forward-mode
-//! differentiation of the discrete solver ([`dual`]).
+//! differentiation of the discrete solver ([`dual`]). Options for the paper's companion
+//! script's model (docs/design.md section 5): quasi-steady aerodynamics, the steady lattice
+//! ([`steady`]) solved for the instantaneous onset flow ([`quasi_steady`]), a gust uniform
+//! over the wing ([`GustPenetration`]), and section loads from a lift table on a flat lattice
+//! ([`section_table`]).
 //!
 //! Frame and units (docs/design.md section 3): SI; x aft, y along the half span from the root,
 //! z up. Per-panel loads are indexed `i * ns + j` (i chordwise from the LE, j spanwise from
