@@ -8,7 +8,11 @@
 //! convected with the flow ([`gust`]), the unsteady Kutta condition and time marching
 //! ([`solver`]), and panel loads from the unsteady Bernoulli equation ([`loads`]). Exact
 //! tangents with respect to V_inf, gust length and gust peak by forward-mode
-//! differentiation of the discrete solver ([`dual`]).
+//! differentiation of the discrete solver ([`dual`]). Options for the paper's companion
+//! script's model (docs/design.md section 5): quasi-steady aerodynamics, the steady lattice
+//! ([`steady`]) solved for the instantaneous onset flow ([`quasi_steady`]), a gust uniform
+//! over the wing ([`GustPenetration`]), and section loads from a lift table on a flat lattice
+//! ([`section_table`]).
 //!
 //! Frame and units (docs/design.md section 3): SI; x aft, y along the half span from the root,
 //! z up. Per-panel loads are indexed `i * ns + j` (i chordwise from the LE, j spanwise from
@@ -30,15 +34,21 @@ pub mod gust;
 pub mod influence;
 pub mod kernel;
 pub mod loads;
+pub mod quasi_steady;
+pub mod section_table;
 pub mod solver;
+pub mod steady;
 pub mod wake;
 
 pub use config::{
-    AeroConfig, GustConfig, GustConvention, GustProfile, Normals, Rate, Scheme, Shedding, Start,
+    AeroConfig, Aerodynamics, GustConfig, GustConvention, GustPenetration, GustProfile, Normals,
+    Rate, Scheme, Shedding, Start,
 };
 pub use dual::{Dual3, Real};
 pub use kernel::{GustKernel, KernelSolver, KernelSpec};
 pub use loads::Loads;
+pub use quasi_steady::QuasiSteadySolver;
+pub use section_table::{SectionLoadModel, SectionTable};
 pub use solver::{AeroSolver, AeroState};
 
 use thiserror::Error;
@@ -91,6 +101,14 @@ pub enum AeroError {
         needed: f64,
         /// Gust travel the kernel covers \[m\].
         covered: f64,
+    },
+    /// A section table (`section_table`) that cannot be read or used.
+    #[error("section table `{table}`: {why}")]
+    SectionTable {
+        /// The table's name or the text given.
+        table: String,
+        /// What is wrong with it.
+        why: String,
     },
     /// A non-finite value appeared in the results.
     #[error("non-finite {what} at t = {time} s")]
