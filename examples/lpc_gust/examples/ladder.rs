@@ -35,16 +35,17 @@ fn arg(name: &str) -> Option<String> {
 
 /// Ground truth of the study's inputs and QoIs on `rung`, through the baseline system file
 /// with the rung's settings.
-fn truth(rung: &Rung, numerics: Option<Numerics>, runs: usize, out: &std::path::Path) -> String {
+fn truth(rung: &Rung, runs: usize, out: &std::path::Path) -> String {
     let study = Study::paper();
     let modes = if rung.setup.start_at_rest { 400 } else { 20 };
     let mut spec = CosimSpec::lpc_gust();
     spec.gradient_system = None;
     spec.settings = rung.setup.settings();
     spec.settings.push(format!("struct.modes={modes}"));
-    spec.settings.push(format!("struct.time_step={:?}", rung.step));
+    spec.settings
+        .push(format!("struct.time_step={:?}", rung.step));
     spec.step = Some(rung.step);
-    if let Some(n) = numerics {
+    if let Some(n) = rung.numerics {
         spec.settings.extend(n.settings());
     }
     spec.qois[1].reduction = rung.setup.averaging;
@@ -90,11 +91,7 @@ fn main() {
         Some("script") => true,
         Some(other) => panic!("--ladder {other}: must be paper or script"),
     };
-    let (rungs, numerics) = if script {
-        (script_ladder(), Some(Numerics::paper()))
-    } else {
-        (ladder(), None)
-    };
+    let rungs = if script { script_ladder() } else { ladder() };
     let paper = rungs
         .iter()
         .position(|r| r.setup == lpc_gust::Setup::paper())
@@ -105,7 +102,7 @@ fn main() {
         let opts = CaseOptions {
             setup: r.setup.clone(),
             step: r.step,
-            numerics: numerics.unwrap_or_else(Numerics::baseline),
+            numerics: r.numerics.unwrap_or_else(Numerics::baseline),
             ..CaseOptions::default()
         };
         let sim = CoSimCase::load(&Case::baseline().file("system.ssd"), &opts)
@@ -114,7 +111,11 @@ fn main() {
             .run(FlightPoint::NOMINAL)
             .unwrap_or_else(|e| panic!("{}: {e}", r.label))
             .qois;
-        let mark = if k == paper && !script { " (the paper case)" } else { "" };
+        let mark = if k == paper && !script {
+            " (the paper case)"
+        } else {
+            ""
+        };
         let disp = match q.ks_max_displacement {
             Some(ks) => format!("{ks:.6} (KS; tip rib {:.6})", q.max_tip_dz),
             None => format!("{:.6}", q.max_tip_dz),
@@ -124,7 +125,10 @@ fn main() {
             "| {k} | {}{mark} | {} | {disp} | {:.4} |",
             r.label, r.change, q.avg_strain_energy
         );
-        eprintln!("rung {k} {}: {disp} m, {:.4} J", r.label, q.avg_strain_energy);
+        eprintln!(
+            "rung {k} {}: {disp} m, {:.4} J",
+            r.label, q.avg_strain_energy
+        );
     }
     let _ = writeln!(
         md,
@@ -135,15 +139,23 @@ fn main() {
     } else {
         vec![0, paper, rungs.len() - 1]
     };
-    let sub = if script { out.join("script") } else { out.clone() };
+    let sub = if script {
+        out.join("script")
+    } else {
+        out.clone()
+    };
     for k in truths {
         let r = &rungs[k];
         eprintln!("ground truth of rung {k} ({})...", r.label);
-        let t = truth(r, numerics, runs, &sub);
+        let t = truth(r, runs, &sub);
         let _ = writeln!(md, "- rung {k}, {}: {t}", r.label);
     }
     print!("{md}");
-    let path = out.join(if script { "script_ladder.md" } else { "ladder.md" });
+    let path = out.join(if script {
+        "script_ladder.md"
+    } else {
+        "ladder.md"
+    });
     std::fs::write(&path, &md).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     eprintln!("written to {}", path.display());
 }

@@ -16,6 +16,13 @@ fn section(opts: &CaseOptions) -> Result<wing::Section, CaseError> {
 pub fn aero_config(point: FlightPoint, opts: &CaseOptions) -> Result<AeroConfig, CaseError> {
     let mut cfg = AeroConfig::reference();
     let s = &opts.setup;
+    if s.quasi_steady || s.uniform_gust || s.section_table {
+        // The aerodynamic unit composes these from its FMI parameters (fmu_aero::fmi); this
+        // path runs the unsteady lattice only.
+        return Err(CaseError::Options(
+            "the in-process path runs the unsteady lattice with the convected gust and its own loads: run quasi-steady aerodynamics, the uniform gust or the section table through the master (CoSimCase)".into(),
+        ));
+    }
     cfg.wing.airfoil = section(opts)?;
     cfg.alpha_deg = s.alpha_deg;
     cfg.gust.onset = s.gust_onset;

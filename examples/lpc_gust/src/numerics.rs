@@ -90,6 +90,18 @@ impl Numerics {
         }
     }
 
+    /// The discretisation of the script case (docs/paper-case.md, "The script case"): the
+    /// 6 x 24 load grid as the lattice (the companion script's is 40 x 1, coarser still),
+    /// marched at a fixed 0.005 s with 200 wake rows, which the quasi-steady solver needs
+    /// (the response kernel runs only the unsteady lattice; a quasi-steady step is exact at
+    /// any step), and the paper case's 4 structural substeps per communication step.
+    pub fn script() -> Self {
+        Numerics {
+            substeps: Numerics::paper().substeps,
+            ..Numerics::baseline()
+        }
+    }
+
     /// The aerodynamic unit's parameters of this discretisation: (name, SSP type, value).
     pub fn aero_parameters(&self) -> Vec<(&'static str, &'static str, String)> {
         let (rc, rs) = self.refine;

@@ -6,6 +6,7 @@
 //! solver configurations in-process ([`crate::inprocess`]). [`ladder`] walks from the
 //! baseline to the paper case one difference at a time.
 
+use crate::Numerics;
 use fmu_aero::GustConvention;
 use post::Reduction;
 
@@ -64,6 +65,11 @@ pub struct Setup {
 pub const CRUISE_SPEED: f64 = 61.25;
 /// The companion script's cruise pitch angle \[deg\].
 pub const CRUISE_PITCH_DEG: f64 = 2.69268;
+/// The section lift coefficient at which the script case's lift table stops rising: NASA TN
+/// D-7428's abstract reports "maximum section lift coefficients greater than 2.0" for the
+/// LS(1)-0417 (GA(W)-1) at Mach 0.10 to 0.28, Reynolds 2 to 20 million; its measured curves
+/// are not at hand as numbers, so the stall is a plateau at that value.
+pub const STALL_CL: f64 = 2.0;
 /// The companion script's time step \[s\] (S70), the script case's communication step.
 pub const SCRIPT_STEP: f64 = 0.005;
 /// The paper's communication step \[s\].
@@ -142,6 +148,22 @@ impl Setup {
         }
     }
 
+    /// The section lift curve of `section_table` (`aero.section_table`, α \[deg\] : c_l): the
+    /// thin-airfoil line of the section's camber, c_l = 2π (α − α_L0), up to
+    /// [`STALL_CL`], then held there (a stall plateau; docs/paper-case.md, "The script case").
+    pub fn lift_table(&self) -> String {
+        let a0 = wing::Section::parse(&self.section)
+            .map(|s| s.zero_lift_angle_deg())
+            .unwrap_or(0.0);
+        let slope = 2.0 * std::f64::consts::PI * std::f64::consts::PI / 180.0;
+        let cl = |a: f64| slope * (a - a0);
+        let stall = a0 + STALL_CL / slope;
+        format!(
+            "-30:{:.6}, {stall:.6}:{STALL_CL:.1}, 90:{STALL_CL:.1}",
+            cl(-30.0)
+        )
+    }
+
     /// Every parameter of the setup as `component.variable=value` settings, all of them
     /// (also those at their unit default), so that the settings fix the setup whatever the
     /// system file says.
@@ -187,6 +209,9 @@ impl Setup {
             v.push(("struct", "booms.inner_mass", "Real", text("0.0")));
             v.push(("struct", "booms.outer_mass", "Real", text("0.0")));
         }
+        if self.section_table {
+            v.push(("aero", "section_table", "String", self.lift_table()));
+        }
         for (on, c, n, value) in [
             (self.quasi_steady, "aero", "aerodynamics", "quasi-steady"),
             (self.uniform_gust, "aero", "gust_penetration", "uniform"),
@@ -213,6 +238,8 @@ pub struct Rung {
     pub setup: Setup,
     /// The communication step \[s\] with this and every earlier change.
     pub step: f64,
+    /// The discretisation of the rung; `None`: the baseline's, [`Numerics::baseline`].
+    pub numerics: Option<Numerics>,
 }
 
 /// From the baseline to the paper case one change at a time, then the two options the
@@ -224,6 +251,7 @@ pub fn ladder() -> Vec<Rung> {
         change: "this project's first case",
         setup: s.clone(),
         step: PAPER_STEP,
+        numerics: None,
     }];
     let mut step = |label, change, f: &dyn Fn(&mut Setup)| {
         f(&mut s);
@@ -232,6 +260,7 @@ pub fn ladder() -> Vec<Rung> {
             change,
             setup: s.clone(),
             step: PAPER_STEP,
+            numerics: None,
         });
     };
     step(
@@ -274,66 +303,74 @@ pub fn ladder() -> Vec<Rung> {
 pub fn script_ladder() -> Vec<Rung> {
     let mut s = Setup::paper();
     let mut dt = PAPER_STEP;
+    let mut n = Numerics::paper();
     let mut rungs = vec![Rung {
         label: "paper case",
         change: "our model of the paper's text",
         setup: s.clone(),
         step: dt,
+        numerics: Some(n),
     }];
-    let mut step = |label, change, f: &dyn Fn(&mut Setup, &mut f64)| {
-        f(&mut s, &mut dt);
+    let mut step = |label, change, f: &dyn Fn(&mut Setup, &mut f64, &mut Numerics)| {
+        f(&mut s, &mut dt, &mut n);
         rungs.push(Rung {
             label,
             change,
             setup: s.clone(),
             step: dt,
+            numerics: Some(n),
         });
     };
     step(
         "gust convention",
         "the script's Vp (1 - cos) gust",
-        &|s, _| s.gust_convention = GustConvention::Script,
+        &|s, _, _| s.gust_convention = GustConvention::Script,
     );
     step(
         "angle",
         "0 deg: the script's velocities overwrite the cruise pitch",
-        &|s, _| s.alpha_deg = 0.0,
+        &|s, _, _| s.alpha_deg = 0.0,
     );
-    step("gravity", "self-weight and boom weights", &|s, _| {
+    step("gravity", "self-weight and boom weights", &|s, _, _| {
         s.gravity = STANDARD_GRAVITY
     });
     step(
+        "lattice",
+        "6 x 24 lattice marched at 0.005 s (the quasi-steady solver marches)",
+        &|_, _, n| *n = Numerics::script(),
+    );
+    step(
         "quasi-steady",
         "steady lattice at each step's onset flow (gust convected)",
-        &|s, _| s.quasi_steady = true,
+        &|s, _, _| s.quasi_steady = true,
     );
     step(
         "uniform gust",
         "the gust on every lattice point at once",
-        &|s, _| s.uniform_gust = true,
+        &|s, _, _| s.uniform_gust = true,
     );
     step(
         "section table",
         "flat lattice, strip lift from the LS(1)-0417 table",
-        &|s, _| s.section_table = true,
+        &|s, _, _| s.section_table = true,
     );
-    step("step", "communication step 0.005 s", &|_, dt| {
+    step("step", "communication step 0.005 s", &|_, dt, _| {
         *dt = SCRIPT_STEP
     });
     step(
         "full contour",
         "skins over the whole section, ribs across it",
-        &|s, _| s.full_contour = true,
+        &|s, _, _| s.full_contour = true,
     );
     step(
         "skin pressure (the script case)",
         "loads as skin pressure, spilling into spars and ribs",
-        &|s, _| s.skin_pressure = true,
+        &|s, _, _| s.skin_pressure = true,
     );
     step(
         "KS",
         "maximum displacement: KS (rho 300) over every dof and time",
-        &|s, _| s.ks_max_displacement = true,
+        &|s, _, _| s.ks_max_displacement = true,
     );
     rungs
 }
@@ -369,7 +406,10 @@ mod tests {
         let l = script_ladder();
         assert_eq!(l[0].setup, Setup::paper());
         let last = l.last().unwrap();
-        assert_eq!((&last.setup, last.step), (&Setup::script(), SCRIPT_STEP));
+        assert_eq!(
+            (&last.setup, last.step, last.numerics),
+            (&Setup::script(), SCRIPT_STEP, Some(Numerics::script()))
+        );
         // Each rung changes exactly one setting or the step (gravity adds one setting).
         for w in l.windows(2) {
             let map = |s: &Setup| -> std::collections::BTreeMap<String, String> {
@@ -383,8 +423,13 @@ mod tests {
             };
             let (a, b) = (map(&w[0].setup), map(&w[1].setup));
             let keys: std::collections::BTreeSet<_> = a.keys().chain(b.keys()).collect();
-            let changed = keys.iter().filter(|k| a.get(**k) != b.get(**k)).count()
-                + (w[0].step != w[1].step) as usize;
+            // The lift table comes with the table mode: one change.
+            let changed = keys
+                .iter()
+                .filter(|k| k.as_str() != "aero.section_table" && a.get(**k) != b.get(**k))
+                .count()
+                + (w[0].step != w[1].step) as usize
+                + (w[0].numerics != w[1].numerics) as usize;
             assert_eq!(changed, 1, "{}", w[1].label);
         }
     }

@@ -95,13 +95,13 @@ impl Case {
     }
 
     /// The script case in `examples/lpc_gust/script/` ([`Setup::script`], docs/paper-case.md,
-    /// "The script case"): the paper case's discretisation, stepped at the script's 0.005 s.
+    /// "The script case"): [`Numerics::script`], stepped at the script's 0.005 s.
     pub fn script() -> Self {
         Case {
             folder: "script",
             name: "lpc_gust_script",
             setup: Setup::script(),
-            numerics: Numerics::paper(),
+            numerics: Numerics::script(),
             step: SCRIPT_STEP,
         }
     }
