@@ -5,11 +5,13 @@
 //! The interface (load inputs, outputs, tangent channels), the parameters every structural
 //! unit has (`wing.*`, `box.*`, `material.*`, `mesh.*`, the time integration, `tangents`) and
 //! the FMU body are those of `struct_interface::fmi`, shared with the beam unit; this adapter
-//! adds the shell's own parameters `modes`, `lumped_mass`, `vtk_dir`, `gravity` and `booms.*`.
+//! adds the shell's own parameters `modes`, `lumped_mass`, `vtk_dir`, `gravity`, `booms.*`,
+//! `box.contour`, `load_path` and `skin_pressure_spill`.
 
 use crate::model::{
-    Gravity, PointWeight, SolverKind, StructConfig, StructModel, DEFAULT_MODES, LPC_BOOMS,
+    Gravity, LoadPath, PointWeight, SolverKind, StructConfig, StructModel, DEFAULT_MODES, LPC_BOOMS,
 };
+use crate::wingbox::Contour;
 use fmi_export::{
     BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitError, UnitInfo, Values,
 };
@@ -24,6 +26,9 @@ pub struct Parameters {
     lumped_mass: BooleanRef,
     vtk_dir: StringRef,
     gravity: GravityVars,
+    contour: StringRef,
+    load_path: StringRef,
+    spill: BooleanRef,
 }
 
 /// Handles of the `gravity` and `booms.*` parameters.
@@ -116,6 +121,9 @@ impl StructuralUnit for StructModel {
             lumped_mass: t.boolean("lumped_mass", p, Some(false), "Lumped instead of consistent mass"),
             vtk_dir: t.string("vtk_dir", p, Some(""), "Folder for a VTK time series of the deformed box (empty: none)"),
             gravity: GravityVars::declare(t),
+            contour: t.string("box.contour", p, Some("box"), "Shell coverage: 'box' (skins between the spars) or 'full' (skins over the whole section contour, ribs across the whole section)"),
+            load_path: t.string("load_path", p, Some("rbe3"), "Load path: 'rbe3' (RBE3 map to the box stations) or 'skin_pressure' (F_z as a pressure on the skin under each panel, along the normals; needs box.contour = full)"),
+            spill: t.boolean("skin_pressure_spill", p, Some(true), "With load_path = skin_pressure: integrate the nodal traction field also over the spar and rib cells touching the skin (the companion script's spill)"),
         };
         let info = unit_info("GustStruct", "gust_struct", "MITC4 Reissner-Mindlin shell wing box (skins, two spars, ribs; clamped root) with Newmark average-acceleration dynamics; RBE3-style load mapping from the 6 x 24 load grid");
         (info, parameters)
@@ -125,6 +133,17 @@ impl StructuralUnit for StructModel {
         let modes = count(values, v.modes, "modes", 0)?;
         let vtk = values.get_str(v.vtk_dir).trim().to_string();
         let gravity = v.gravity.read(values, settings.wing.planform.semi_span)?;
+        let bad = |name: &str, value: &str, reason: &str| UnitError::Parameter {
+            name: name.into(),
+            value: value.into(),
+            reason: reason.into(),
+        };
+        let c = values.get_str(v.contour);
+        let contour =
+            Contour::parse(c).ok_or_else(|| bad("box.contour", c, "must be 'box' or 'full'"))?;
+        let l = values.get_str(v.load_path);
+        let load_path = LoadPath::parse(l, values.get_bool(v.spill))
+            .ok_or_else(|| bad("load_path", l, "must be 'rbe3' or 'skin_pressure'"))?;
         let cfg = unit_config!(
             StructConfig,
             settings,
@@ -132,6 +151,8 @@ impl StructuralUnit for StructModel {
             vtk_dir: (!vtk.is_empty()).then(|| vtk.into()),
             lumped_mass: values.get_bool(v.lumped_mass),
             gravity,
+            contour,
+            load_path,
         );
         StructModel::new(cfg).map_err(refuse)
     }

@@ -15,9 +15,11 @@ pub mod element;
 pub mod mesh;
 
 // The wing box: mesher, load mapping, the model the FMU wraps, VTK output.
+pub mod contour;
 pub mod loadmap;
 pub mod modal;
 pub mod model;
+pub mod pressure;
 pub mod vtk;
 pub mod wingbox;
 

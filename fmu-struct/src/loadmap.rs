@@ -42,6 +42,13 @@ pub enum LoadMapError {
         /// The box span b/2 \[m\].
         span: f64,
     },
+    /// The load point's lattice panel covers no skin (the skin-pressure path on a box
+    /// whose skins do not reach the panel: it needs `box.contour = full`).
+    #[error("load point {index}: its lattice panel covers no skin (load_path = skin_pressure needs box.contour = full)")]
+    NoSkin {
+        /// Load point index.
+        index: usize,
+    },
     /// The connected nodes are (nearly) collinear, so the moment cannot be distributed.
     #[error(
         "load point {index}: the connected box nodes cannot carry a moment (singular polar tensor)"
@@ -52,9 +59,13 @@ pub enum LoadMapError {
     },
 }
 
-/// The resultants of the load points' groups (module docs): C and G_R.
+/// The resultants of the load points' groups (module docs): C and G_R. A *direct* space
+/// ([`Resultants::direct`]) is the load-point forces themselves, C = I and G_R = G, for a map
+/// that does not factor through the groups (the skin-pressure path, [`crate::pressure`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Resultants {
+    /// Whether the space is the load-point forces themselves (C = I, dimension 3 n_lp).
+    pub direct: bool,
     /// Number of groups n_g (the space has 6 n_g resultants: F then M about c per group).
     pub groups: usize,
     /// Group of each load point.
@@ -72,14 +83,37 @@ pub struct Resultants {
 }
 
 impl Resultants {
-    /// Dimension 6 n_g of the resultant space.
+    /// The direct space of a map G given as compressed columns (3 n_lp columns): C = I,
+    /// G_R = G.
+    pub fn direct(n_dof: usize, col_ptr: &[usize], row: &[usize], val: &[f64]) -> Self {
+        Resultants {
+            direct: true,
+            groups: (col_ptr.len() - 1) / 3,
+            group: Vec::new(),
+            arm: Vec::new(),
+            n_dof,
+            col_ptr: col_ptr.to_vec(),
+            row: row.to_vec(),
+            val: val.to_vec(),
+        }
+    }
+
+    /// Dimension of the resultant space: 6 n_g, or 3 n_lp for a direct space (whose
+    /// `groups` is n_lp).
     pub fn dim(&self) -> usize {
-        6 * self.groups
+        if self.direct {
+            3 * self.groups
+        } else {
+            6 * self.groups
+        }
     }
 
     /// R = C F: the resultants \[N, N·m\] of the load-point forces `f_lp` ((F_x, F_y, F_z) per
     /// point) into `r` (6 per group: force, then moment about the group's centroid).
     pub fn reduce(&self, f_lp: &[f64], r: &mut [f64]) {
+        if self.direct {
+            return r.copy_from_slice(&f_lp[..self.dim()]);
+        }
         r.iter_mut().for_each(|x| *x = 0.0);
         for (p, (&g, a)) in self.group.iter().zip(&self.arm).enumerate() {
             let f = [f_lp[3 * p], f_lp[3 * p + 1], f_lp[3 * p + 2]];
@@ -95,6 +129,9 @@ impl Resultants {
     /// u_lp = Cᵀ y: the load-point displacements of the generalised displacements `y` of the
     /// resultants (a translation and a rotation per group): u_p = y_F + y_M × (p − c).
     pub fn expand(&self, y: &[f64], u_lp: &mut [f64]) {
+        if self.direct {
+            return u_lp.copy_from_slice(&y[..self.dim()]);
+        }
         for (p, (&g, a)) in self.group.iter().zip(&self.arm).enumerate() {
             let (t, w) = (&y[6 * g..6 * g + 3], &y[6 * g + 3..6 * g + 6]);
             let rot = cross([w[0], w[1], w[2]], *a);
@@ -207,6 +244,7 @@ impl LoadMap {
         let mut col_ptr = vec![0];
         let (mut row, mut val) = (Vec::new(), Vec::new());
         let mut res = Resultants {
+            direct: false,
             groups: 0,
             group: Vec::with_capacity(load_points.len()),
             arm: Vec::with_capacity(load_points.len()),

@@ -44,7 +44,7 @@ pub use struct_interface::{
 use crate::loadmap::LoadMapError;
 use crate::modal::ModalState;
 use crate::vtk::{VtkError, VtkSeries};
-use crate::wingbox::WingBoxConfig;
+use crate::wingbox::{Contour, WingBoxConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use struct_interface::{check_settings, unit_config, LoadVectors, NewmarkState, Settings};
@@ -92,6 +92,42 @@ pub enum SolverKind {
     },
 }
 
+/// How the aerodynamic load-point forces reach the shell (`load_path`, docs/design.md
+/// section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum LoadPath {
+    /// The RBE3 map of [`crate::loadmap`] (the reference).
+    #[default]
+    Rbe3,
+    /// The companion script's path ([`crate::pressure`]): F_z as a pressure on the skin patch
+    /// of the load point's panel, applied along the skin normals; F_x, F_y by RBE3.
+    SkinPressure {
+        /// Whether the nodal traction field is also integrated over the spar and rib cells
+        /// that touch the loaded skin nodes (`skin_pressure_spill`, the script's behaviour).
+        spill: bool,
+    },
+}
+
+impl LoadPath {
+    /// Reads the FMI parameters `load_path` (`rbe3` or `skin_pressure`) and
+    /// `skin_pressure_spill`.
+    pub fn parse(s: &str, spill: bool) -> Option<Self> {
+        match s.trim() {
+            "rbe3" => Some(LoadPath::Rbe3),
+            "skin_pressure" => Some(LoadPath::SkinPressure { spill }),
+            _ => None,
+        }
+    }
+
+    /// A number for cache keys: 0 RBE3, 1 skin pressure without spill, 2 with spill.
+    pub fn code(self) -> u64 {
+        match self {
+            LoadPath::Rbe3 => 0,
+            LoadPath::SkinPressure { spill } => 1 + spill as u64,
+        }
+    }
+}
+
 /// Default number of modes of [`SolverKind::Modal`].
 pub const DEFAULT_MODES: usize = 20;
 
@@ -129,6 +165,10 @@ pub struct StructConfig {
     pub lumped_mass: bool,
     /// Gravity loads (`gravity`, `booms.*`); off by default.
     pub gravity: Gravity,
+    /// Which part of the section the shell covers (`box.contour`); the box by default.
+    pub contour: Contour,
+    /// How the loads reach the shell (`load_path`, `skin_pressure_spill`); RBE3 by default.
+    pub load_path: LoadPath,
 }
 
 impl Default for StructConfig {
@@ -136,7 +176,7 @@ impl Default for StructConfig {
     /// load grid, reference box, undamped, static-equilibrium start, Δt = 0.01 s, no
     /// tangents), full model, no gravity.
     fn default() -> Self {
-        unit_config!(StructConfig, Settings::default(), solver: SolverKind::Full, vtk_dir: None, lumped_mass: false, gravity: Gravity::default())
+        unit_config!(StructConfig, Settings::default(), solver: SolverKind::Full, vtk_dir: None, lumped_mass: false, gravity: Gravity::default(), contour: Contour::Box, load_path: LoadPath::Rbe3)
     }
 }
 
@@ -178,7 +218,7 @@ impl StructConfig {
 
     /// The key of the modal basis: every parameter the modes and their load-point
     /// projections depend on (geometry, section, box, material, mesh, load grid, mass
-    /// matrix, number of modes), not the time step, damping or gravity.
+    /// matrix, number of modes, contour, load path), not the time step, damping or gravity.
     pub fn basis_key(&self) -> Vec<u64> {
         let b = &self.wing_box;
         let modes = match self.solver {
@@ -212,6 +252,15 @@ impl StructConfig {
             .map(|n| n as u64),
         );
         k.extend([self.lumped_mass as u64, modes]);
+        // The options of docs/design.md section 6 that change the mesh or the load map, only
+        // when not at their default (so the reference keys stay as they were).
+        if self.contour != Contour::Box || self.load_path != LoadPath::Rbe3 {
+            k.extend([
+                u64::from_be_bytes(*b"contour\0"),
+                self.contour as u64,
+                self.load_path.code(),
+            ]);
+        }
         k
     }
 }

@@ -30,11 +30,42 @@ pub use struct_interface::error::WingBoxError;
 pub struct Station {
     /// Span station \[m\].
     pub y: f64,
-    /// Ring nodes in order around the section: lower skin front to rear, rear spar upward,
-    /// upper skin rear to front, front spar downward.
+    /// Ring nodes around the section. Box: lower skin front to rear, rear spar upward,
+    /// upper skin rear to front, front spar downward. Full contour: lower skin from the
+    /// leading to the trailing edge, upper skin back, then the spar webs' interior nodes.
     pub ring: Vec<usize>,
     /// Whether a rib lies at this station.
     pub rib: bool,
+}
+
+/// Which part of the section the shell covers (`box.contour`, docs/design.md section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Contour {
+    /// The wing box: skins between the front and the rear spar (the reference).
+    #[default]
+    Box,
+    /// Skins over the whole section contour, leading to trailing edge, ribs across the whole
+    /// section, spars where the box has them ([`crate::contour`]).
+    Full,
+}
+
+impl Contour {
+    /// Reads the FMI parameter `box.contour`: `box` or `full`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim() {
+            "box" => Some(Contour::Box),
+            "full" => Some(Contour::Full),
+            _ => None,
+        }
+    }
+
+    /// The FMI parameter value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Contour::Box => "box",
+            Contour::Full => "full",
+        }
+    }
 }
 
 /// Index of the upper-skin section in [`Mesh::sections`].
@@ -65,6 +96,15 @@ pub struct WingBox {
 }
 
 impl WingBox {
+    /// Meshes the shell of `wing` that `contour` names, with the layout and density of `cfg`:
+    /// [`WingBox::new`] or [`crate::contour::full_contour`].
+    pub fn build(wing: &Wing, cfg: &WingBoxConfig, contour: Contour) -> Result<Self, WingBoxError> {
+        match contour {
+            Contour::Box => Self::new(wing, cfg),
+            Contour::Full => crate::contour::full_contour(wing, cfg),
+        }
+    }
+
     /// Meshes the box of `wing` with the layout and density of `cfg`.
     pub fn new(wing: &Wing, cfg: &WingBoxConfig) -> Result<Self, WingBoxError> {
         wing.validate()?;

@@ -3,10 +3,11 @@
 
 use super::energy::EnergyForms;
 use super::gravity::ModalConstant;
-use super::{ModelError, SolverKind, StructConfig};
+use super::{LoadPath, ModelError, SolverKind, StructConfig};
 use crate::assembly::{assemble, AssemblyOptions};
 use crate::loadmap::LoadMap;
 use crate::modal::{ModalBasis, ModalNewmark};
+use crate::pressure::skin_pressure;
 use crate::wingbox::WingBox;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -60,7 +61,7 @@ pub struct RootMoment {
 pub struct Prepared {
     /// The shell mesh of the wing box with its root, tip-rib and station node sets.
     pub wing_box: WingBox,
-    /// The RBE3 map G.
+    /// The load map G (RBE3 or the skin pressure, `load_path`).
     pub load_map: LoadMap,
     /// Load points \[m\] of the load grid, index `i * ns + j`.
     pub load_points: Vec<[f64; 3]>,
@@ -170,9 +171,15 @@ fn row_dot(row: &[(usize, f64)], x: &[f64]) -> f64 {
 
 impl Prepared {
     fn build(cfg: &StructConfig, disk: &unit_cache::Cache) -> Result<Self, ModelError> {
-        let wing_box = WingBox::new(&cfg.wing, &cfg.wing_box)?;
-        let load_points = cfg.wing.lattice(cfg.nc, cfg.ns)?.load_points;
-        let load_map = LoadMap::rbe3(&wing_box, &load_points)?;
+        let wing_box = WingBox::build(&cfg.wing, &cfg.wing_box, cfg.contour)?;
+        let lattice = cfg.wing.lattice(cfg.nc, cfg.ns)?;
+        let load_map = match cfg.load_path {
+            LoadPath::Rbe3 => LoadMap::rbe3(&wing_box, &lattice.load_points)?,
+            LoadPath::SkinPressure { spill } => {
+                skin_pressure(&wing_box, &cfg.wing, &lattice, spill)?
+            }
+        };
+        let load_points = lattice.load_points;
         let mesh = &wing_box.mesh;
         let assembled = assemble(
             mesh,
