@@ -34,6 +34,9 @@
 //! conforming; this needs at least 4 cells through the box height (`mesh.height_cells` x
 //! `mesh.refine` ≥ 4).
 
+// Index loops mirror the (i, k) grid notation of the module docs.
+#![allow(clippy::needless_range_loop)]
+
 use crate::mesh::{Mesh, Section};
 use crate::wingbox::{
     Station, WingBox, WingBoxConfig, WingBoxError, FIRST_RIB, FRONT_SPAR, LOWER_SKIN, MAX_CELLS,
@@ -111,10 +114,8 @@ impl Layout {
             g[i][0] = bottom[i];
             g[i][nv] = top[i];
         }
-        for j in 0..=nv {
-            g[0][j] = left[j];
-            g[nu][j] = right[j];
-        }
+        g[0].copy_from_slice(left);
+        g[nu].copy_from_slice(right);
         let p = |k: usize, pts: &[P2]| pts[k];
         let (c00, c10, c01, c11) = (
             p(bottom[0], &self.pts),

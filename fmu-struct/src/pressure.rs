@@ -143,12 +143,12 @@ pub fn skin_pressure(
         let (lo_y, hi_y) = (y_m.min(y_p), y_m.max(y_p));
         for i in 0..nc {
             let (a, b) = (lattice.xc[i].max(lo_xi), lattice.xc[i + 1].min(hi_xi));
-            if !(b > a) {
+            if b <= a {
                 continue;
             }
             for j in 0..ns {
                 let (ya, yb) = (lattice.y[j].max(lo_y), lattice.y[j + 1].min(hi_y));
-                if !(yb > ya) {
+                if yb <= ya {
                     continue;
                 }
                 let k = lattice.panel_index(i, j);
@@ -237,9 +237,9 @@ pub fn skin_pressure(
             }
         }
         for (n, v) in f {
-            for d in 0..3 {
+            for (d, vd) in v.into_iter().enumerate() {
                 row.push(6 * n + d);
-                val.push(v[d]);
+                val.push(vd);
             }
         }
         col_ptr.push(row.len());

@@ -263,3 +263,78 @@ fn modal_model_matches_the_full_model_on_the_skin_pressure_path() {
         "{e_dz} {e_se} {e_uz}"
     );
 }
+
+#[test]
+fn static_response_of_the_script_shell_on_both_load_paths() {
+    // The script's section and starting thicknesses (skins 10 mm, spars 1 mm, ribs 0.1 mm)
+    // under one lifting load, statically: the box and the full contour on RBE3, and the full
+    // contour on the skin pressure without and with the spill.
+    let wing = Wing {
+        airfoil: Section::parse("LS(1)-0417").unwrap(),
+        ..Wing::default()
+    };
+    let base = StructConfig {
+        wing: wing.clone(),
+        wing_box: WingBoxConfig {
+            rib_thickness: 0.0001,
+            ..Default::default()
+        },
+        ..StructConfig::default()
+    };
+    let l = wing.lattice(base.nc, base.ns).unwrap();
+    let loads = lifting_loads(&l, 15_000.0);
+    let lp = &l.load_points;
+    let m_aero: f64 = (0..lp.len())
+        .map(|k| lp[k][1] * loads.fz[k] - lp[k][2] * loads.fy[k])
+        .sum();
+    let cases = [
+        ("box, rbe3", Contour::Box, LoadPath::Rbe3),
+        ("full, rbe3", Contour::Full, LoadPath::Rbe3),
+        (
+            "full, skin pressure, no spill",
+            Contour::Full,
+            LoadPath::SkinPressure { spill: false },
+        ),
+        (
+            "full, skin pressure, spill",
+            Contour::Full,
+            LoadPath::SkinPressure { spill: true },
+        ),
+    ];
+    let mut out = Vec::new();
+    for (name, contour, load_path) in cases {
+        let mut m = StructModel::new(StructConfig {
+            contour,
+            load_path,
+            ..base.clone()
+        })
+        .unwrap();
+        m.initialize(&loads, &[]).unwrap();
+        let o = m.outputs();
+        println!(
+            "{name}: mass {:.1} kg, tip_dz {:.5} m, strain energy {:.3} J, root bending moment {:.1} N·m ({:+.2e} of the aerodynamic)",
+            m.mass(),
+            o.tip_dz,
+            o.strain_energy,
+            o.root_bending_moment,
+            o.root_bending_moment / m_aero - 1.0
+        );
+        out.push((o.tip_dz, o.strain_energy, o.root_bending_moment));
+    }
+    // Static equilibrium: the root reaction's moment is that of the applied loads, which is
+    // the aerodynamic moment on RBE3 and on the pressure without spill (measured 1.6e-11:
+    // the reaction from K u); bound 1e-9.
+    for (k, o) in out.iter().take(3).enumerate() {
+        assert!((o.2 / m_aero - 1.0).abs() < 1e-9, "case {k}: {}", o.2);
+    }
+    // The spill adds load: larger moment, deflection and energy than without it.
+    assert!(out[3].2 > out[2].2 && out[3].0 > out[2].0 && out[3].1 > out[2].1);
+    println!(
+        "spill / no spill: root moment {:.4}, tip_dz {:.4}, strain energy {:.4}; full / box on RBE3: tip_dz {:.4}, strain energy {:.4}",
+        out[3].2 / out[2].2,
+        out[3].0 / out[2].0,
+        out[3].1 / out[2].1,
+        out[1].0 / out[0].0,
+        out[1].1 / out[0].1
+    );
+}
