@@ -401,13 +401,13 @@ fn full_contour_cantilever_against_thin_walled_beam_theory() {
         "full contour torsion: torque {torque:.1} N·m, root J {:.4e} m^4",
         props[0].1
     );
-    // Measured ratios 0.905 (first rib: the clamped root restrains warping, which
-    // Bredt-Batho ignores), then 0.974, 0.993, 1.000, 1.004, 1.006, 1.006 and 1.164 at the
-    // tip (the couple enters there through the RBE3 ring and the 1 mm tip rib, which
-    // distorts). Away from both ends (ribs 3 to 8) within 2 % (measured 0.7 %).
+    // Measured ratios 0.905 and 0.974 at ribs 2 and 3 (rib 1 is the root: the clamped root
+    // restrains warping, which Bredt-Batho ignores), then 0.993, 1.000, 1.004, 1.006, 1.006
+    // at ribs 4 to 8 and 1.164 at the tip (the couple enters there through the RBE3 ring and
+    // the 1 mm tip rib, which distorts). Ribs 4 to 8 within 2 % (measured 0.7 %).
     let n_r = ratios.len();
     for (r, q) in ratios[2..n_r - 1].iter().enumerate() {
-        assert!((q - 1.0).abs() < 0.02, "rib {}: ratio {q}", r + 3);
+        assert!((q - 1.0).abs() < 0.02, "rib {}: ratio {q}", r + 4);
     }
 }
 
