@@ -157,3 +157,47 @@ impl StructuralUnit for StructModel {
         StructModel::new(cfg).map_err(refuse)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::StructuralModel;
+
+    #[test]
+    fn contour_and_load_path_parameters_reach_the_model() {
+        let mut t = TableBuilder::new();
+        let (_, p) = <StructModel as StructuralUnit>::declare(&mut t);
+        let table = t.finish();
+        let mut values = table.start_values();
+        // Defaults: the box on RBE3.
+        let m = StructModel::build(&p, &values, Settings::default()).unwrap();
+        assert_eq!(
+            (m.config().contour, m.config().load_path),
+            (Contour::Box, LoadPath::Rbe3)
+        );
+        values.set_str(p.contour, "full");
+        values.set_str(p.load_path, "skin_pressure");
+        let m = StructModel::build(&p, &values, Settings::default()).unwrap();
+        assert_eq!(
+            (m.config().contour, m.config().load_path),
+            (Contour::Full, LoadPath::SkinPressure { spill: true })
+        );
+        assert!(m.mass() > 500.0);
+        values.set_bool(p.spill, false);
+        let m = StructModel::build(&p, &values, Settings::default()).unwrap();
+        assert_eq!(
+            m.config().load_path,
+            LoadPath::SkinPressure { spill: false }
+        );
+        // Refused values name the parameter; the skin pressure on the box has no skin under
+        // the front and rear panels.
+        values.set_str(p.contour, "wide");
+        let e = StructModel::build(&p, &values, Settings::default()).unwrap_err();
+        assert!(matches!(e, UnitError::Parameter { ref name, .. } if name == "box.contour"));
+        values.set_str(p.contour, "box");
+        assert!(StructModel::build(&p, &values, Settings::default()).is_err());
+        values.set_str(p.load_path, "pressure");
+        let e = StructModel::build(&p, &values, Settings::default()).unwrap_err();
+        assert!(matches!(e, UnitError::Parameter { ref name, .. } if name == "load_path"));
+    }
+}
