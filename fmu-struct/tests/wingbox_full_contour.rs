@@ -9,7 +9,7 @@
 //!   Gauss-Legendre rules, times thickness and density.
 //! - Bending (Megson, *Aircraft Structures for Engineering Students*, 4th ed., section 15.1;
 //!   moment-area method): I(y) = Σ ∫ t (z − z̄)² ds over the whole contour and both spar webs,
-//!   tip deflection ∫ (b/2 − y) M(y)/(E I(y)) dy under a uniform pressure.
+//!   tip deflection ∫ (b/2 − y) M(y)/(E I(y)) dy under a uniform pressure and a tip load.
 //! - Torsion (Megson section 18.1, multi-cell Bredt-Batho): three cells (nose, box, tail)
 //!   with shear flows q_i of a common twist rate, 2 A_i G θ' = ∮_i (q_i − q_neighbour) ds/t,
 //!   T = 2 Σ A_i q_i, GJ = T/θ'; tip twist ∫ T/(G J(y)) dy under a tip torque.
@@ -357,8 +357,33 @@ fn full_contour_cantilever_against_thin_walled_beam_theory() {
     // soften the shell; the box's is 1.035); bound 5 %.
     assert!((fe / hand - 1.0).abs() < 0.05, "shell {fe} vs hand {hand}");
 
-    // Torsion under a tip couple: ±F on the first and last chordwise panel of the tip strip.
+    // Bending under a tip load: P on the tip strip's panels, at its load points' station y_p;
+    // M(y) = P (y_p − y) inboard of y_p.
     let l = wing.lattice(nc, ns).unwrap();
+    let load = 1000.0;
+    let mut tip = PanelLoads::zeros(nc * ns);
+    for i in 0..nc {
+        tip.fz[l.panel_index(i, ns - 1)] = load / nc as f64;
+    }
+    let yp = l.load_points[l.panel_index(0, ns - 1)][1];
+    model.reset();
+    model.initialize(&tip, &[]).unwrap();
+    let fe_tip = model.outputs().tip_dz;
+    let kappa_tip = |k: usize| load * (yp - ys[k]).max(0.0) / (b.material.e * props[k].0);
+    let hand_tip: f64 = (0..n)
+        .map(|k| 0.5 * hy * ((half - ys[k]) * kappa_tip(k) + (half - ys[k + 1]) * kappa_tip(k + 1)))
+        .sum();
+    println!(
+        "full contour tip load {load} N: hand tip {hand_tip:.5e} m, shell {fe_tip:.5e} m, ratio {:.4}",
+        fe_tip / hand_tip
+    );
+    // Measured ratio 1.016 (shear deflection, left out of the hand calculation); bound 5 %.
+    assert!(
+        (fe_tip / hand_tip - 1.0).abs() < 0.05,
+        "shell {fe_tip} vs hand {hand_tip}"
+    );
+
+    // Torsion under a tip couple: ±F on the first and last chordwise panel of the tip strip.
     let (front, rear) = (l.panel_index(0, ns - 1), l.panel_index(nc - 1, ns - 1));
     let f = 1000.0;
     let mut loads = PanelLoads::zeros(nc * ns);
