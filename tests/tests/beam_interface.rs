@@ -9,7 +9,7 @@ use fmu_beam::fmi::BeamUnit;
 use fmu_struct::fmi::StructUnit;
 
 /// Shell-only options the beam does not declare.
-const SHELL_ONLY: [&str; 9] = [
+const SHELL_ONLY: [&str; 12] = [
     "modes",
     "lumped_mass",
     "vtk_dir",
@@ -19,6 +19,9 @@ const SHELL_ONLY: [&str; 9] = [
     "booms.inner_y",
     "booms.outer_y",
     "booms.chord_fraction",
+    "box.contour",
+    "load_path",
+    "skin_pressure_spill",
 ];
 
 fn find<'a>(vars: &'a [ScalarVariable], name: &str) -> Option<&'a ScalarVariable> {

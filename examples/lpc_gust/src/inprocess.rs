@@ -5,8 +5,10 @@
 use crate::{AeroStep, CaseError, CaseOptions, CaseResult, FlightPoint, Histories};
 use fmu_aero::{AeroConfig, AeroSolver, KernelSolver, KernelSpec, Loads};
 use fmu_struct::model::{
-    Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS,
+    Gravity, LoadPath, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel,
+    LPC_BOOMS,
 };
+use fmu_struct::wingbox::Contour;
 
 fn section(opts: &CaseOptions) -> Result<wing::Section, CaseError> {
     wing::Section::parse(&opts.setup.section).map_err(|e| CaseError::Options(e.to_string()))
@@ -65,6 +67,12 @@ pub fn struct_config(opts: &CaseOptions) -> Result<StructConfig, CaseError> {
         Start::StaticEquilibrium
     };
     cfg.wing_box.rib_thickness = s.rib_thickness;
+    if s.full_contour {
+        cfg.contour = Contour::Full;
+    }
+    if s.skin_pressure {
+        cfg.load_path = LoadPath::SkinPressure { spill: true };
+    }
     if s.ks_max_displacement {
         cfg.ks_rho = post::KS_RHO;
     }
