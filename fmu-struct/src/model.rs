@@ -332,15 +332,13 @@ impl StructModel {
             Integrator::Full(_) => (0, 0),
         };
         let outputs = StructOutputs::zeros(n_lp, k);
-        let reconstruction = match &prep.integrator {
-            Integrator::Modal { basis, .. } if cfg.ks_rho > 0.0 => {
-                Some(reconstruct::Reconstruction::new(
-                    basis,
-                    &prep.statics,
-                    prep.gravity_load.as_deref(),
-                )?)
-            }
-            _ => None,
+        // Only with the KS output on: the maps cost n_r static solves (once per process).
+        let reconstruction = match cfg.ks_rho > 0.0 {
+            true => prep
+                .reconstruction()
+                .transpose()?
+                .map(reconstruct::Reconstruction::new),
+            false => None,
         };
         Ok(StructModel {
             reconstruction,

@@ -84,6 +84,8 @@ pub struct Prepared {
     pub gravity_load: Option<Vec<f64>>,
     /// M_ff factorisation for the consistent rest start, made on first use.
     mass_factor: OnceLock<Result<SparseCholesky, StructError>>,
+    /// The modal model's full-displacement maps (`ks_displacement`), made on first use.
+    reconstruction: OnceLock<Result<Arc<super::reconstruct::Maps>, StructError>>,
     /// Rayleigh (α, β).
     rayleigh: (f64, f64),
     /// Where the modal basis came from (the disk cache, built, rebuilt), for the log; `None`
@@ -294,6 +296,7 @@ impl Prepared {
             mass,
             gravity_load,
             mass_factor: OnceLock::new(),
+            reconstruction: OnceLock::new(),
             rayleigh: (alpha, beta),
             basis_source,
         })
@@ -311,6 +314,28 @@ impl Prepared {
             m -= beta * row_dot(&r.k_row, v);
         }
         m
+    }
+
+    /// The modal model's maps from (q, r) to the full displacement (built on first use, then
+    /// shared by every model of this structure); `None` for the full model.
+    pub(super) fn reconstruction(
+        &self,
+    ) -> Option<Result<Arc<super::reconstruct::Maps>, StructError>> {
+        let Integrator::Modal { basis, .. } = &self.integrator else {
+            return None;
+        };
+        Some(
+            self.reconstruction
+                .get_or_init(|| {
+                    super::reconstruct::Maps::new(
+                        basis,
+                        &self.statics,
+                        self.gravity_load.as_deref(),
+                    )
+                    .map(Arc::new)
+                })
+                .clone(),
+        )
     }
 
     /// a₀ = M⁻¹ f on the free dofs (factorises M_ff on first use).

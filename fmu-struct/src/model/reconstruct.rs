@@ -4,7 +4,8 @@
 //! With the modes Φ, the resultants r = C F and the residual flexibility R = K⁻¹ − ΦΩ⁻²Φᵀ
 //! (`crate::modal`, module docs), u = Φ q + R G_R r + R f_c, f_c the constant (gravity) load.
 //! The n × n_r matrix S = R G_R = K⁻¹G_R − Φ Ω⁻² Φ_Rᵀ is formed once from n_r static solves
-//! (batched), so a step costs one dense product n × (m + n_r) and no sparse solve.
+//! (batched) once per process ([`super::Prepared::reconstruction`]), so a step costs one dense
+//! product n × (m + n_r) and no sparse solve.
 
 use crate::modal::ModalBasis;
 use faer::linalg::matmul::matmul;
@@ -14,13 +15,20 @@ use struct_interface::{StaticSolver, StructError};
 /// Columns of S solved together.
 const BATCH: usize = 48;
 
-/// The dense maps of u = [Φ S] [q; r] + u_c (module docs).
+/// The dense maps of u = [Φ S] [q; r] + u_c (module docs), shared by every model of a
+/// prepared structure.
 #[derive(Debug, Clone)]
-pub struct Reconstruction {
+pub struct Maps {
     /// [Φ S], n × (m + n_r), column-major.
     map: Mat<f64>,
     /// R f_c \[m, rad\], full length (zeros without a constant load).
     constant: Vec<f64>,
+}
+
+/// A model's reconstruction: the shared maps and its scratch.
+#[derive(Debug, Clone)]
+pub struct Reconstruction {
+    maps: std::sync::Arc<Maps>,
     /// [q; r] (scratch).
     coords: Vec<f64>,
     /// u (scratch).
@@ -28,6 +36,36 @@ pub struct Reconstruction {
 }
 
 impl Reconstruction {
+    /// Scratch for `maps`.
+    pub fn new(maps: std::sync::Arc<Maps>) -> Self {
+        let (n, k) = (maps.map.nrows(), maps.map.ncols());
+        Reconstruction {
+            maps,
+            coords: vec![0.0; k],
+            u: vec![0.0; n],
+        }
+    }
+
+    /// u = Φ q + S r + R f_c \[m, rad\] for the modal coordinates `q` and the resultants `r`.
+    pub fn displacement(&mut self, q: &[f64], r: &[f64]) -> &[f64] {
+        let m = q.len();
+        self.coords[..m].copy_from_slice(q);
+        self.coords[m..].copy_from_slice(r);
+        self.u.copy_from_slice(&self.maps.constant);
+        let n = self.u.len();
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut self.u, n, 1),
+            Accum::Add,
+            self.maps.map.as_ref(),
+            MatRef::from_column_major_slice(&self.coords, self.coords.len(), 1),
+            1.0,
+            Par::Seq,
+        );
+        &self.u
+    }
+}
+
+impl Maps {
     /// Forms Φ and S of `basis` with the factorised K of `solver`, and R f_c for the
     /// constant load `f_c` (full length) if any.
     pub fn new(
@@ -73,29 +111,6 @@ impl Reconstruction {
             Some(f) => basis.displacement(solver, &vec![0.0; m], f)?,
             None => vec![0.0; n],
         };
-        Ok(Reconstruction {
-            map,
-            constant,
-            coords: vec![0.0; m + n_r],
-            u: vec![0.0; n],
-        })
-    }
-
-    /// u = Φ q + S r + R f_c \[m, rad\] for the modal coordinates `q` and the resultants `r`.
-    pub fn displacement(&mut self, q: &[f64], r: &[f64]) -> &[f64] {
-        let m = q.len();
-        self.coords[..m].copy_from_slice(q);
-        self.coords[m..].copy_from_slice(r);
-        self.u.copy_from_slice(&self.constant);
-        let n = self.u.len();
-        matmul(
-            MatMut::from_column_major_slice_mut(&mut self.u, n, 1),
-            Accum::Add,
-            self.map.as_ref(),
-            MatRef::from_column_major_slice(&self.coords, self.coords.len(), 1),
-            1.0,
-            Par::Seq,
-        );
-        &self.u
+        Ok(Maps { map, constant })
     }
 }
