@@ -363,12 +363,12 @@ pub fn script_ladder() -> Vec<Rung> {
         &|s, _, _| s.full_contour = true,
     );
     step(
-        "skin pressure (the script case)",
+        "skin pressure",
         "loads as skin pressure, spilling into spars and ribs",
         &|s, _, _| s.skin_pressure = true,
     );
     step(
-        "KS",
+        "KS (the script case)",
         "maximum displacement: KS (rho 300) over every dof and time",
         &|s, _, _| s.ks_max_displacement = true,
     );
