@@ -183,3 +183,15 @@ fn quote(messages: &[String]) -> String {
         )
     }
 }
+
+/// Why a binary could not be bound (FMI 2.0 or 3.0, [`crate::fmi2::binding`] and
+/// [`crate::fmi3::binding`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BindError {
+    /// `dlopen` failed (wrong architecture, missing dependency, not a shared object...).
+    #[error("cannot be loaded: {0}")]
+    Load(String),
+    /// These required functions are not exported.
+    #[error("does not export {}", .0.join(", "))]
+    Missing(Vec<String>),
+}

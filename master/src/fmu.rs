@@ -11,15 +11,17 @@
 //! released when the last handle and the last [`Instance`] are gone.
 
 use crate::archive::{self, ExtractLimits};
-use crate::binding::{BindError, Binding};
+use crate::error::BindError;
 use crate::error::{FmiError, ImportError};
+use crate::fmi2::binding::Binding2;
 use crate::fmi3::binding::Binding3;
 use crate::fmi3::view::View;
 use crate::instance::{Instance, InstanceOptions};
+use crate::library::{Api, Loaded};
 use model_description::fmi3::ModelDescription3;
 use model_description::ModelDescription;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize};
 use std::sync::Arc;
 
 /// The platform folder of the FMI 2.0 binaries this master loads (FMI 2.0.2 section 2.3).
@@ -28,56 +30,10 @@ pub const PLATFORM: &str = "linux64";
 /// The platform tuple of the FMI 3.0 binaries this master loads (FMI 3.0 section 2.5.1.1).
 pub const PLATFORM3: &str = "x86_64-linux";
 
-/// The bound C API of an FMU, by FMI version.
-pub(crate) enum Api {
-    /// FMI 2.0: the 34 functions.
-    V2(Arc<Binding>),
-    /// FMI 3.0: the functions this master calls, and the scalar view of the description.
-    V3(Arc<Binding3>, Arc<View>),
-}
-
-impl Api {
-    /// "2.0" or "3.0".
-    pub fn version(&self) -> &'static str {
-        match self {
-            Api::V2(_) => "2.0",
-            Api::V3(..) => "3.0",
-        }
-    }
-
-    /// The instantiation function's name.
-    pub fn instantiate_name(&self) -> &'static str {
-        match self {
-            Api::V2(_) => "fmi2Instantiate",
-            Api::V3(..) => "fmi3InstantiateCoSimulation",
-        }
-    }
-}
-
 /// A loaded FMU: its description and its bound binary.
 #[derive(Clone)]
 pub struct Fmu {
     inner: Arc<Loaded>,
-}
-
-pub(crate) struct Loaded {
-    /// The bound library; declared before `dir` so it is unloaded before the folder goes.
-    pub api: Api,
-    /// The description (FMI 3.0: its scalar view).
-    pub description: ModelDescription,
-    pub model_identifier: String,
-    pub archive: PathBuf,
-    /// FMI 2.0: the `file:///` URI of `resources/`; FMI 3.0: its absolute path with a
-    /// trailing separator (FMI 3.0 section 2.3.1, `resourcePath`).
-    pub resource_uri: String,
-    /// Set once any instance returned `fmi2Fatal`: the standard then forbids every further
-    /// call into any instance of this FMU (FMI 2.0.2 section 2.1.3).
-    pub fatal: AtomicBool,
-    /// Live instances (for `canBeInstantiatedOnlyOncePerProcess`).
-    pub live: AtomicUsize,
-    /// What the import accepted but is worth saying (duplicate archive entries).
-    pub warnings: Vec<String>,
-    dir: tempfile::TempDir,
 }
 
 impl std::fmt::Debug for Fmu {
@@ -149,8 +105,8 @@ impl Fmu {
         let api = match view {
             None => {
                 // SAFETY: loading native code is what importing an FMU means; see
-                // Binding::load.
-                let binding = unsafe { Binding::load(&binary) }.map_err(bind_error)?;
+                // Binding2::load.
+                let binding = unsafe { Binding2::load(&binary) }.map_err(bind_error)?;
                 Api::V2(Arc::new(binding))
             }
             Some(view) => {
@@ -256,18 +212,6 @@ impl Fmu {
     }
 }
 
-impl Loaded {
-    /// The archive path (for error messages).
-    pub fn fmu_path(&self) -> PathBuf {
-        self.archive.clone()
-    }
-
-    /// Marks every instance of this FMU unusable after an `fmi2Fatal`.
-    pub fn set_fatal(&self) {
-        self.fatal.store(true, Ordering::SeqCst);
-    }
-}
-
 fn list_dir(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -337,7 +281,7 @@ pub fn read_description(fmu: &Path, dir: &Path) -> Result<(ModelDescription, Str
 }
 
 /// The text of `modelDescription.xml` of an unpacked FMU (size-limited, UTF-8).
-pub(crate) fn read_text(fmu: &Path, dir: &Path) -> Result<String, ImportError> {
+pub fn read_text(fmu: &Path, dir: &Path) -> Result<String, ImportError> {
     let path = dir.join("modelDescription.xml");
     if !path.is_file() {
         return Err(ImportError::MissingEntry {

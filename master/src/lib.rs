@@ -1,5 +1,5 @@
-//! The gust-uq co-simulation master (docs/design.md section 7): imports any FMI 2.0
-//! Co-Simulation FMU, reads SSP 1.0 systems, orders the components from the connection
+//! The gust-uq co-simulation master (docs/design.md section 7): imports any FMI 2.0 or FMI
+//! 3.0 Co-Simulation FMU, reads SSP 1.0 systems, orders the components from the connection
 //! graph and steps them with a fixed communication step (Gauss-Seidel), recording
 //! trajectories in memory and as CSV.
 //!
@@ -18,32 +18,42 @@
 //! [`Fmu`] is `Send + Sync` and [`Instance`] is `Send`; a [`Plan`] can be shared by threads
 //! (`std::thread::scope`), each running its own instances.
 //!
-//! Modules: [`archive`] (safe unzip), [`binding`] (the 34 symbols), [`log`] (the logger
-//! and its C shim), [`fmu`] and [`instance`] (import and lifecycle), [`ssp`] (system files),
-//! [`units`] and [`system`] (connection checks), [`graph`] (ordering), [`cosim`] (stepping),
-//! [`record`] (trajectories, CSV), [`inspect`] (what `master inspect` prints). The QoIs and
-//! figures a system file names are read and drawn by the `cosim-post` crate; the
-//! workspace's units are packaged by `gust-uq-pack` (`cargo xtask package`).
+//! Modules, in layers (each uses only those above it or beside it in its line; checked by
+//! `.ci/module_cycles.py`, docs/design.md section "Architecture"):
+//! - leaves: [`archive`] (safe unzip), [`hex`], [`units`], [`arrays`], [`log`] (the logger
+//!   and its C shim), [`error`], [`ssp`] (system files), [`kinds`] (the four value kinds);
+//! - the bound C APIs, [`fmi2`] and [`fmi3`] (FMI 3.0's scalar view beside its binding);
+//! - [`library`] (the loaded library: its bound API and what its instances share), beneath
+//!   both [`fmu`] (import) and [`instance`] (lifecycle);
+//! - [`system`] (connection checks), [`graph`] (ordering), [`cosim`] (stepping),
+//!   [`record`] (trajectories, CSV), [`checkpoint`], [`validate`] (`master validate`).
+//!
+//! The formatting of `master inspect` lives in the binary. The QoIs and figures a system
+//! file names are read and drawn by the `cosim-post` crate; the workspace's units are
+//! packaged by `gust-uq-pack` (`cargo xtask package`).
 
 // Errors carry the file, line, variable and the FMU's messages; they are the cold path.
 #![allow(clippy::result_large_err)]
 
 pub mod archive;
 pub mod arrays;
-pub mod binding;
 pub mod checkpoint;
 pub mod cosim;
 pub mod error;
+pub mod fmi2;
 pub mod fmi3;
 pub mod fmu;
 pub mod graph;
-pub mod inspect;
+pub mod hex;
 pub mod instance;
+pub mod kinds;
+pub mod library;
 pub mod log;
 pub mod record;
 pub mod ssp;
 pub mod system;
 pub mod units;
+pub mod validate;
 
 pub use archive::ExtractLimits;
 pub use checkpoint::{Checkpoint, CheckpointError};

@@ -172,7 +172,7 @@ fn a_guid_mismatch_is_reported_with_the_fmus_own_reason() {
         other => panic!("expected Instantiate, got {other:?}"),
     }
     // `validate` reports the same problem.
-    let v = master::inspect::validate(&bad);
+    let v = master::validate::validate(&bad);
     assert!(
         v.problems.iter().any(|p| p.contains("GUID")),
         "{:?}",

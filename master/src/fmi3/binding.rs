@@ -14,7 +14,7 @@ use fmi_export::fmi3::abi::{
 use std::ffi::{c_char, c_int, c_void};
 use std::path::Path;
 
-use crate::binding::BindError;
+use crate::error::BindError;
 
 /// The functions of `fmi3Functions.h` a Co-Simulation FMU does not need to export: those of
 /// Model Exchange and Scheduled Execution only (FMI 3.0 sections 3.2 and 5.2).

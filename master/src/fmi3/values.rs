@@ -2,7 +2,7 @@
 //! ([`Held`]), converted to and from the master's four value kinds as the table of
 //! [`super::view`] says, with every narrowing checked.
 
-use super::view::{hex, unhex};
+use crate::hex::{hex, unhex};
 use model_description::fmi3::{Start3, Type3};
 use std::ffi::CString;
 

@@ -20,7 +20,7 @@
 //! the FMI 3.0 value reference, type and element index.
 
 use super::values::Held;
-use crate::system::kind_index;
+use crate::kinds::kind_index;
 use model_description::fmi3::{Causality3, ModelDescription3, Type3, Variable3};
 use model_description::{
     Causality, CoSimulation, IntegerAttributes, ModelDescription, RealAttributes, ScalarVariable,
@@ -89,30 +89,6 @@ pub fn kind_of(ty: Type3) -> ValueKind {
             ValueKind::String
         }
     }
-}
-
-/// Lowercase hexadecimal text of `bytes`.
-pub fn hex(bytes: &[u8]) -> String {
-    let mut s = String::with_capacity(2 * bytes.len());
-    for b in bytes {
-        s.push_str(&format!("{b:02x}"));
-    }
-    s
-}
-
-/// The bytes of hexadecimal text (either case, even length, optional `0x` prefix).
-pub fn unhex(text: &str) -> Result<Vec<u8>, String> {
-    let t = text.trim();
-    let t = t.strip_prefix("0x").unwrap_or(t);
-    if !t.len().is_multiple_of(2) || !t.bytes().all(|b| b.is_ascii_hexdigit()) {
-        return Err(format!(
-            "{text:?} is not hexadecimal text with two digits per byte"
-        ));
-    }
-    (0..t.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(&t[i..i + 2], 16).map_err(|e| e.to_string()))
-        .collect()
 }
 
 /// The start value of element `k` of a variable of type `ty` as a view variable kind
@@ -360,14 +336,5 @@ mod tests {
         );
         assert_eq!(element_names("u", &[2]), ["u[1]", "u[2]"]);
         assert!(element_names("e", &[0, 4]).is_empty());
-    }
-
-    #[test]
-    fn hex_round_trips_and_refuses_odd_text() {
-        assert_eq!(hex(&[0, 15, 255]), "000fff");
-        assert_eq!(unhex("000FfF").unwrap(), vec![0, 15, 255]);
-        assert_eq!(unhex("0x01").unwrap(), vec![1]);
-        assert!(unhex("abc").is_err());
-        assert!(unhex("zz").is_err());
     }
 }

@@ -2,7 +2,7 @@
 //! calls, each with its `SAFETY` argument; statuses come back as [`Failure`]s.
 
 use super::api::{status, Failure, Slave, Stepped};
-use crate::binding::Binding;
+use crate::fmi2::binding::Binding2;
 use crate::log::{gust_master_logger, LogBook};
 use fmi_export::abi::{
     Fmi2Boolean, Fmi2Byte, Fmi2CallbackFunctions, Fmi2Component, Fmi2FmuState, Fmi2Status,
@@ -42,7 +42,7 @@ fn flag(x: bool) -> Fmi2Boolean {
 
 /// A live FMI 2.0 Co-Simulation slave.
 pub(crate) struct Fmi2Slave {
-    binding: Arc<Binding>,
+    binding: Arc<Binding2>,
     component: Fmi2Component,
     booleans: Vec<Fmi2Boolean>,
     strings: Vec<Fmi2String>,
@@ -58,7 +58,7 @@ impl Fmi2Slave {
     /// `fmi2Instantiate(name, fmi2CoSimulation, guid, resourceURI, callbacks, visible =
     /// false, loggingOn)`; `None` when the FMU returns null (its messages are in `log`).
     pub(crate) fn instantiate(
-        binding: Arc<Binding>,
+        binding: Arc<Binding2>,
         name: &CStr,
         guid: &CStr,
         resource_uri: &CStr,

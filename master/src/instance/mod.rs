@@ -14,7 +14,7 @@
 //! (strings excepted: their values are copied into the caller's `String`s).
 
 use crate::error::FmiError;
-use crate::fmu::{Api, Loaded};
+use crate::library::{Api, Loaded};
 use crate::log::{LogBook, LogMessage};
 use api::{Failure, Slave, Stepped};
 use fmi_export::abi::Fmi2Status;

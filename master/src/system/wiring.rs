@@ -3,8 +3,9 @@
 //! into links and settings once its FMUs are imported, and what `master pack` checks before
 //! it writes an archive, with the descriptions alone (no binary is loaded).
 
-use super::{kind_name, typed_value, Link, Setting, SystemError, VarRef};
+use super::{Link, Setting, SystemError, VarRef};
 use crate::fmi3::view::View;
+use crate::kinds::{kind_name, typed_value};
 use crate::ssp::{self, Connection, ConnectorKind, ConnectorType, SystemStructure, Value};
 use crate::{arrays, units};
 use model_description::xml_writer::causality_str;

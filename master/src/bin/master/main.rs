@@ -1,5 +1,7 @@
 //! `master`: the co-simulation master's command line.
 
+mod inspect;
+
 use clap::{Parser, Subcommand};
 use master::{InstanceOptions, Plan, RunOptions, System};
 use std::io::IsTerminal;
@@ -91,7 +93,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         // A description that breaks the rules is still shown, then its problems (exit 1).
-        Command::Inspect { fmu } => match master::inspect::inspect(&fmu) {
+        Command::Inspect { fmu } => match inspect::inspect(&fmu) {
             Ok(found) => {
                 print!("{}", found.summary);
                 for w in &found.warnings {
@@ -106,7 +108,7 @@ fn main() -> ExitCode {
             Err(e) => Err(e.to_string()),
         },
         Command::Validate { fmu } => {
-            let v = master::inspect::validate(&fmu);
+            let v = master::validate::validate(&fmu);
             for p in &v.passed {
                 println!("ok: {p}");
             }

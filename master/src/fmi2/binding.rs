@@ -3,6 +3,7 @@
 //! call, so a binary that lacks one is refused up front with the complete list of what is
 //! missing, instead of failing halfway through a run.
 
+use crate::error::BindError;
 use fmi_export::abi::{
     Fmi2Boolean, Fmi2Byte, Fmi2CallbackFunctions, Fmi2Component, Fmi2FmuState, Fmi2Integer,
     Fmi2Real, Fmi2String, Fmi2ValueReference, CO_SIMULATION_FUNCTIONS,
@@ -62,7 +63,7 @@ pub type DeserializeFn =
     unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> c_int;
 
 /// The resolved functions. The `Library` is kept alive alongside, so the pointers stay valid.
-pub struct Binding {
+pub struct Binding2 {
     /// `fmi2GetTypesPlatform`.
     pub get_types_platform: GetTextFn,
     /// `fmi2GetVersion`.
@@ -121,24 +122,13 @@ pub struct Binding {
     _library: libloading::Library,
 }
 
-/// Why a binary could not be bound.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum BindError {
-    /// `dlopen` failed (wrong architecture, missing dependency, not a shared object...).
-    #[error("cannot be loaded: {0}")]
-    Load(String),
-    /// These required functions are not exported.
-    #[error("does not export {}", .0.join(", "))]
-    Missing(Vec<String>),
-}
-
-impl Binding {
+impl Binding2 {
     /// Loads `library` and resolves all 34 Co-Simulation functions.
     ///
     /// # Safety
     /// Loading a shared library runs its initialisers: the binary must be trusted not to do
     /// harm at load time (an FMU is native code; there is no sandbox).
-    pub unsafe fn load(library: &Path) -> Result<Binding, BindError> {
+    pub unsafe fn load(library: &Path) -> Result<Binding2, BindError> {
         // SAFETY: the caller trusts the binary's load-time initialisers (this function's
         // contract); libloading keeps the library mapped while `lib` lives.
         let lib = unsafe { libloading::Library::new(library) }
@@ -166,7 +156,7 @@ impl Binding {
         // headers give it (fmi2FunctionTypes.h), which the type alias of its field spells out;
         // the library is moved into the binding, so the pointers stay valid as long as it.
         let binding = unsafe {
-            Binding {
+            Binding2 {
                 get_types_platform: sym(&lib, "fmi2GetTypesPlatform"),
                 get_version: sym(&lib, "fmi2GetVersion"),
                 instantiate: sym(&lib, "fmi2Instantiate"),

@@ -1,14 +1,14 @@
-//! What `master inspect` and `master validate` report about an FMU.
+//! What `master inspect` shows of an FMU: the summary of its description (model
+//! information, Co-Simulation capabilities, default experiment, the variable table), the
+//! import's warnings and the rules a refused description breaks. The formatting lives here,
+//! in the binary; the library gives the facts ([`master::Fmu`], [`master::fmu::read_text`]).
 
-mod validate;
-
-pub use validate::{validate, Validation};
-
-use crate::archive::{self, ExtractLimits};
-use crate::arrays;
-use crate::error::ImportError;
-use crate::fmi3::view::{hex, View};
-use crate::fmu::Fmu;
+use master::archive::{self, ExtractLimits};
+use master::arrays;
+use master::error::ImportError;
+use master::fmi3::view::View;
+use master::fmu::Fmu;
+use master::hex::hex;
 use model_description::fmi3::{ModelDescription3, Start3};
 use model_description::xml_writer::{causality_str, variability_str};
 use model_description::{DefaultExperiment, ModelDescription, VariableKind};
@@ -84,7 +84,7 @@ fn describe_unchecked(path: &Path) -> Result<(String, Vec<String>), ImportError>
         })?;
     let warnings =
         archive::extract_reporting(path, dir.path(), &ExtractLimits::default())?.warnings;
-    let xml = crate::fmu::read_text(path, dir.path())?;
+    let xml = master::fmu::read_text(path, dir.path())?;
     let unreadable = |why: String| ImportError::Description {
         fmu: path.into(),
         why,
@@ -345,9 +345,4 @@ fn start_text(s: &Start3) -> String {
     } else {
         items.join(" ")
     }
-}
-
-/// Loads an FMU for inspection.
-pub fn load(path: &Path) -> Result<Fmu, ImportError> {
-    Fmu::load(path)
 }
