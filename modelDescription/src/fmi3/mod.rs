@@ -6,13 +6,15 @@
 
 pub mod model;
 mod read;
+pub mod rules;
 pub mod validate;
 
 pub use model::{
-    Causality3, CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3,
-    Type3, TypeDefinition3, Unknown3, Variable3,
+    CoSimulation3, Dimension, Interface3, ModelDescription3, ModelStructure3, Start3, Type3,
+    TypeDefinition3, Unknown3, Variable3,
 };
-pub use validate::{forbidden_reason3, initial_rule3, Rule3, Violation3};
+pub use rules::{forbidden_reason3, initial_rule3, Causality3};
+pub use validate::{Rule3, Violation3};
 
 use crate::error::{utf8, ParseError};
 

@@ -8,6 +8,8 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Category, DefaultExperiment, NamingConvention, UnitDefinition};
 use crate::variable::{Initial, Variability};
 
+use super::rules::{initial_rule3, Causality3};
+
 /// A complete FMI 3.0 model description (`modelDescription.xml` with `fmiVersion="3.0"`).
 ///
 /// Read one with [`ModelDescription3::from_xml`] and check it against the standard's rules
@@ -202,43 +204,6 @@ impl Type3 {
     }
 }
 
-/// `causality` of an FMI 3.0 variable (section 2.4.7.4); absent means `local`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Causality3 {
-    /// Independent parameter.
-    Parameter,
-    /// Computed from other parameters.
-    CalculatedParameter,
-    /// A parameter that changes the structure (array sizes) of the model; set only in
-    /// configuration mode.
-    StructuralParameter,
-    /// Set by the environment.
-    Input,
-    /// Computed by the FMU, visible to the environment.
-    Output,
-    /// Internal (the default).
-    #[default]
-    Local,
-    /// The independent variable (time): exactly one, Float32 or Float64.
-    Independent,
-}
-
-impl Causality3 {
-    /// The FMI spelling, e.g. "structuralParameter".
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Causality3::Parameter => "parameter",
-            Causality3::CalculatedParameter => "calculatedParameter",
-            Causality3::StructuralParameter => "structuralParameter",
-            Causality3::Input => "input",
-            Causality3::Output => "output",
-            Causality3::Local => "local",
-            Causality3::Independent => "independent",
-        }
-    }
-}
-
 /// One `<Dimension>` of an array variable (section 2.4.7.3): a fixed size, or the value
 /// reference of a structural parameter or constant (of type UInt64) holding it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -389,9 +354,8 @@ impl Variable3 {
         if self.ty == Type3::Clock {
             return None;
         }
-        self.initial.or_else(|| {
-            super::validate::initial_rule3(self.causality, self.effective_variability())?.default
-        })
+        self.initial
+            .or_else(|| initial_rule3(self.causality, self.effective_variability())?.default)
     }
 
     /// True when the variable has `<Dimension>` children.

@@ -1,9 +1,48 @@
 //! The causality x variability table of FMI 3.0 section 2.4.7.4 and the `initial` table of
 //! section 2.4.7.5: FMI 2.0's tables (and its cases (A) to (F)) with a row for
-//! `structuralParameter` (as `parameter`) and inputs that may state `initial="exact"`.
+//! `structuralParameter` (as `parameter`) and inputs that may state `initial="exact"`; and
+//! the causality they are indexed by. Beneath both the model types ([`super::model`], whose
+//! `effective_initial` reads the `initial` table) and the checks ([`super::validate`]).
 
-use crate::fmi3::model::Causality3;
 use crate::variable::{Initial, InitialRule, Variability, CASE_A, CASE_B, CASE_C, CASE_E, CASE_F};
+use serde::{Deserialize, Serialize};
+
+/// `causality` of an FMI 3.0 variable (section 2.4.7.4); absent means `local`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality3 {
+    /// Independent parameter.
+    Parameter,
+    /// Computed from other parameters.
+    CalculatedParameter,
+    /// A parameter that changes the structure (array sizes) of the model; set only in
+    /// configuration mode.
+    StructuralParameter,
+    /// Set by the environment.
+    Input,
+    /// Computed by the FMU, visible to the environment.
+    Output,
+    /// Internal (the default).
+    #[default]
+    Local,
+    /// The independent variable (time): exactly one, Float32 or Float64.
+    Independent,
+}
+
+impl Causality3 {
+    /// The FMI spelling, e.g. "structuralParameter".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality3::Parameter => "parameter",
+            Causality3::CalculatedParameter => "calculatedParameter",
+            Causality3::StructuralParameter => "structuralParameter",
+            Causality3::Input => "input",
+            Causality3::Output => "output",
+            Causality3::Local => "local",
+            Causality3::Independent => "independent",
+        }
+    }
+}
 
 /// (D) inputs: exact, the default (FMI 2.0 allowed no `initial` on inputs).
 const CASE_D: InitialRule = InitialRule {

@@ -2,7 +2,8 @@
 //! `<Dimension valueReference>` may reference, and how many start values an array has.
 
 use super::{Report, Rule3};
-use crate::fmi3::model::{Causality3, Dimension, ModelDescription3, Start3, Type3};
+use crate::fmi3::model::{Dimension, ModelDescription3, Start3, Type3};
+use crate::fmi3::rules::Causality3;
 use crate::variable::Variability;
 
 pub(super) fn check(md: &ModelDescription3, r: &mut Report<'_>) {

@@ -7,7 +7,6 @@
 mod arrays;
 mod header;
 mod structure;
-mod table;
 mod variables;
 
 use std::collections::HashMap;
@@ -16,8 +15,6 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use super::model::{ModelDescription3, Variable3};
-
-pub use table::{forbidden_reason3, initial_rule3};
 
 /// A rule of the FMI 3.0 standard (section numbers of FMI 3.0.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]

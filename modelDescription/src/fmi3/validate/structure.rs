@@ -5,7 +5,8 @@
 use std::collections::HashSet;
 
 use super::{Report, Rule3};
-use crate::fmi3::model::{Causality3, ModelDescription3, Type3, Unknown3, Variable3};
+use crate::fmi3::model::{ModelDescription3, Type3, Unknown3, Variable3};
+use crate::fmi3::rules::Causality3;
 
 pub(super) fn check(md: &ModelDescription3, r: &mut Report<'_>) {
     let ms = &md.model_structure;

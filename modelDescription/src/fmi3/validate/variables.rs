@@ -5,9 +5,9 @@
 
 use std::collections::HashMap;
 
-use super::table::{forbidden_reason3, initial_rule3};
 use super::{Report, Rule3};
-use crate::fmi3::model::{Causality3, ModelDescription3, Start3, Type3, Variable3};
+use crate::fmi3::model::{ModelDescription3, Start3, Type3, Variable3};
+use crate::fmi3::rules::{forbidden_reason3, initial_rule3, Causality3};
 use crate::model::NamingConvention;
 use crate::validate::names::check_structured_name;
 use crate::variable::{Initial, Variability};
