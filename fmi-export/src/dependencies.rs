@@ -15,55 +15,9 @@
 //!   inputs, where the parameters (and `time`) are all the knowns there are, so the list is
 //!   written out for every initial unknown.
 
-use crate::table::{BooleanRef, IntegerRef, RealRef, StringRef};
+use crate::table::Handle;
 use crate::TableBuilder;
 use model_description::{Causality, Initial, ScalarVariable};
-
-/// A handle of any base type, for declaring dependencies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Handle {
-    /// A Real variable.
-    Real(RealRef),
-    /// An Integer variable.
-    Integer(IntegerRef),
-    /// A Boolean variable.
-    Boolean(BooleanRef),
-    /// A String variable.
-    String(StringRef),
-}
-
-impl Handle {
-    /// (base-type slot, value reference) of the handle in the value store.
-    pub(crate) fn slot_vr(self) -> (usize, u32) {
-        match self {
-            Handle::Real(r) => (0, r.0),
-            Handle::Integer(r) => (1, r.0),
-            Handle::Boolean(r) => (2, r.0),
-            Handle::String(r) => (3, r.0),
-        }
-    }
-}
-
-impl From<RealRef> for Handle {
-    fn from(r: RealRef) -> Self {
-        Handle::Real(r)
-    }
-}
-impl From<IntegerRef> for Handle {
-    fn from(r: IntegerRef) -> Self {
-        Handle::Integer(r)
-    }
-}
-impl From<BooleanRef> for Handle {
-    fn from(r: BooleanRef) -> Self {
-        Handle::Boolean(r)
-    }
-}
-impl From<StringRef> for Handle {
-    fn from(r: StringRef) -> Self {
-        Handle::String(r)
-    }
-}
 
 /// Whether `v` is an unknown of Initialization Mode that `ModelStructure/InitialUnknowns`
 /// lists: an output computed at initialisation (initial approx or calculated) or a
@@ -113,19 +67,4 @@ impl TableBuilder {
             self.init_inputs(p).extend(inputs.iter().copied());
         }
     }
-}
-
-/// The knowns an initial unknown depends on, as positions in the table (ascending): its
-/// declared inputs `inputs` and every variable with `initial="exact"`.
-pub(crate) fn initial_knowns(vars: &[ScalarVariable], inputs: &[usize]) -> Vec<usize> {
-    let mut out: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.effective_initial() == Some(Initial::Exact))
-        .map(|(p, _)| p)
-        .chain(inputs.iter().copied())
-        .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
 }

@@ -27,13 +27,12 @@ pub mod resource;
 pub mod state;
 mod table;
 
-pub use dependencies::Handle;
 pub use instance::Context;
 pub use logging::Logger;
 pub use model_description;
 pub use table::{
-    guid_of, ArrayGroup, BooleanRef, IntegerRef, Kind, RealRef, StringRef, TableBuilder, UnitInfo,
-    Values, VariableTable,
+    guid_of, ArrayGroup, BooleanRef, Handle, IntegerRef, Kind, RealRef, StringRef, TableBuilder,
+    UnitInfo, Values, VariableTable,
 };
 
 use std::ffi::CString;

@@ -1,7 +1,6 @@
 //! The variable table: the one source of truth from which a unit's value store, its
 //! `modelDescription.xml` and its GUID are all derived (docs/design.md section 2).
 
-use crate::dependencies::Handle;
 use model_description as md;
 use model_description::{Causality, Initial, ScalarVariable, Variability, VariableKind};
 use std::collections::BTreeMap;
@@ -18,6 +17,52 @@ pub struct BooleanRef(pub u32);
 /// Handle of a String variable (index in [`Values::string`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct StringRef(pub u32);
+
+/// A handle of any base type, for declaring dependencies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Handle {
+    /// A Real variable.
+    Real(RealRef),
+    /// An Integer variable.
+    Integer(IntegerRef),
+    /// A Boolean variable.
+    Boolean(BooleanRef),
+    /// A String variable.
+    String(StringRef),
+}
+
+impl Handle {
+    /// (base-type slot, value reference) of the handle in the value store.
+    pub(crate) fn slot_vr(self) -> (usize, u32) {
+        match self {
+            Handle::Real(r) => (0, r.0),
+            Handle::Integer(r) => (1, r.0),
+            Handle::Boolean(r) => (2, r.0),
+            Handle::String(r) => (3, r.0),
+        }
+    }
+}
+
+impl From<RealRef> for Handle {
+    fn from(r: RealRef) -> Self {
+        Handle::Real(r)
+    }
+}
+impl From<IntegerRef> for Handle {
+    fn from(r: IntegerRef) -> Self {
+        Handle::Integer(r)
+    }
+}
+impl From<BooleanRef> for Handle {
+    fn from(r: BooleanRef) -> Self {
+        Handle::Boolean(r)
+    }
+}
+impl From<StringRef> for Handle {
+    fn from(r: StringRef) -> Self {
+        Handle::String(r)
+    }
+}
 
 /// Everything about a unit that its model description states besides the variables.
 #[derive(Debug, Clone, PartialEq)]
@@ -404,8 +449,8 @@ impl VariableTable {
     pub fn initial_dependencies(&self, p: usize) -> Option<Vec<usize>> {
         let no_inputs = || !self.vars.iter().any(|v| v.causality == Causality::Input);
         match self.init_inputs.get(&p) {
-            Some(inputs) => Some(crate::dependencies::initial_knowns(&self.vars, inputs)),
-            None if no_inputs() => Some(crate::dependencies::initial_knowns(&self.vars, &[])),
+            Some(inputs) => Some(initial_knowns(&self.vars, inputs)),
+            None if no_inputs() => Some(initial_knowns(&self.vars, &[])),
             None => None,
         }
     }
@@ -578,4 +623,19 @@ pub fn guid_of(text: &str) -> String {
         &s[16..20],
         &s[20..32]
     )
+}
+
+/// The knowns an initial unknown depends on (the rule of [`crate::dependencies`]), as positions in the table (ascending): its
+/// declared inputs `inputs` and every variable with `initial="exact"`.
+pub(crate) fn initial_knowns(vars: &[ScalarVariable], inputs: &[usize]) -> Vec<usize> {
+    let mut out: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.effective_initial() == Some(Initial::Exact))
+        .map(|(p, _)| p)
+        .chain(inputs.iter().copied())
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
 }
