@@ -3,7 +3,7 @@
 //! intervals, the ratio to the first study, and the paper's values.
 
 use crate::error::UqError;
-use crate::study::StudyResults;
+use crate::results::StudyResults;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -11,21 +11,24 @@ use std::path::Path;
 pub fn load_results(dir: &Path) -> Result<StudyResults, UqError> {
     let path = dir.join("results.json");
     let text = std::fs::read_to_string(&path)
-        .map_err(|e| UqError::Study(format!("{}: {e} (run the study first)", path.display())))?;
-    serde_json::from_str(&text)
-        .map_err(|e| UqError::Study(format!("{}: not a study's results: {e}", path.display())))
+        .map_err(|e| UqError::io("read (run the study first)", &path, e))?;
+    serde_json::from_str(&text).map_err(|e| UqError::Json {
+        what: format!("{} (not a study's results)", path.display()),
+        reason: e.to_string(),
+    })
 }
 
 /// The comparison as Markdown. `studies` are (label, results); all must share the QoIs.
 pub fn compare_markdown(studies: &[(String, StudyResults)]) -> Result<String, UqError> {
     let Some((_, first)) = studies.first() else {
-        return Err(UqError::Study("nothing to compare".into()));
+        return Err(UqError::setting("studies", 0, "nothing to compare"));
     };
     if let Some((label, r)) = studies.iter().find(|(_, r)| r.qois != first.qois) {
-        return Err(UqError::Study(format!(
-            "study `{label}` has QoIs {:?}, the first has {:?}",
-            r.qois, first.qois
-        )));
+        return Err(UqError::setting(
+            "studies",
+            label,
+            &format!("has QoIs {:?}, the first has {:?}", r.qois, first.qois),
+        ));
     }
     let mut md = String::new();
     let _ = writeln!(md, "# Comparison of {} studies\n", studies.len());

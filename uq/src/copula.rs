@@ -13,8 +13,7 @@
 //! works on u.
 
 use crate::dist::{standard_normal_cdf, standard_normal_inv_cdf, Input};
-use crate::error::{ModelError, UqError};
-use crate::model::{Evaluation, Model};
+use crate::error::UqError;
 use crate::quadrature::gauss_rule;
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
@@ -171,40 +170,5 @@ impl Nataf {
             .map(|&v| standard_normal_inv_cdf(v.clamp(eps, 1.0 - eps)))
             .collect();
         self.from_standard_normal(&u)
-    }
-}
-
-/// A model whose inputs are coupled by a Nataf transformation: evaluates the inner model
-/// unchanged and reports the copula, so that designs sample the joint distribution.
-pub struct CorrelatedModel<'m> {
-    inner: &'m dyn Model,
-    nataf: Nataf,
-}
-
-impl<'m> CorrelatedModel<'m> {
-    /// `inner` with its inputs correlated by `physical` (see [`Nataf::new`]).
-    pub fn new(inner: &'m dyn Model, physical: &[Vec<f64>]) -> Result<Self, UqError> {
-        Ok(CorrelatedModel {
-            nataf: Nataf::new(inner.inputs(), physical)?,
-            inner,
-        })
-    }
-}
-
-impl Model for CorrelatedModel<'_> {
-    fn inputs(&self) -> &[Input] {
-        self.inner.inputs()
-    }
-    fn qoi_names(&self) -> &[String] {
-        self.inner.qoi_names()
-    }
-    fn provides_gradients(&self) -> bool {
-        self.inner.provides_gradients()
-    }
-    fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
-        self.inner.evaluate(x, want_gradient)
-    }
-    fn copula(&self) -> Option<&Nataf> {
-        Some(&self.nataf)
     }
 }

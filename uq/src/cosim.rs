@@ -63,51 +63,33 @@ impl CosimSpec {
     /// modes: after the start at rest under the full load its QoIs agree with the full
     /// shell model within 6.1e-5 at the nominal point and the eight corners of the input box
     /// (`cargo run --release -p lpc-gust --example modal_vs_full`), at a sixth of its cost.
-    /// The average strain energy is the companion script's step average.
+    /// The average strain energy is the companion script's step average. The `[cosim]`
+    /// table of [`crate::cases::PAPER_STUDY`].
     pub fn paper() -> Self {
-        let mut c = Self::lpc_gust();
-        c.system = "examples/lpc_gust/paper/system.ssd".into();
-        c.gradient_system = Some("examples/lpc_gust/paper/system_gradients.ssd".into());
-        c.qois[1].reduction = Reduction::StepAverage;
-        c.settings = vec!["struct.modes=400".into()];
-        c
+        Self::of_case(
+            crate::cases::PAPER_STUDY,
+            "examples/lpc_gust/paper/study.toml",
+        )
     }
 
     /// The baseline case (`examples/lpc_gust`), with the modal structural model (20 modes,
     /// QoIs within 1e-6 of the full model after its static start) so that the ground
-    /// truth's thousands of runs take minutes.
+    /// truth's thousands of runs take minutes. The `[cosim]` table of
+    /// [`crate::cases::BASELINE_STUDY`].
     pub fn lpc_gust() -> Self {
-        let tangents = |v: &str| {
-            (1..=3)
-                .map(|k| format!("struct.tangent[{k}].{v}"))
-                .collect()
-        };
-        CosimSpec {
-            system: "examples/lpc_gust/system.ssd".into(),
-            gradient_system: Some("examples/lpc_gust/system_gradients.ssd".into()),
-            parameters: vec![
-                "aero.V_inf".into(),
-                "aero.gust_length".into(),
-                "aero.gust_peak".into(),
-            ],
-            qois: vec![
-                CosimQoi {
-                    name: "max_tip_displacement".into(),
-                    reduction: Reduction::Max,
-                    variable: "struct.tip_dz".into(),
-                    tangents: tangents("tip_dz"),
-                },
-                CosimQoi {
-                    name: "avg_strain_energy".into(),
-                    reduction: Reduction::Mean,
-                    variable: "struct.strain_energy".into(),
-                    tangents: tangents("strain_energy"),
-                },
-            ],
-            settings: vec!["struct.modes=20".into()],
-            stop_time: None,
-            step: None,
+        Self::of_case(crate::cases::BASELINE_STUDY, "examples/lpc_gust/study.toml")
+    }
+
+    /// The `[cosim]` table of a case's study file.
+    fn of_case(study_toml: &str, file: &str) -> Self {
+        /// A study file seen only for its `[cosim]` table.
+        #[derive(Deserialize)]
+        struct CosimOf {
+            cosim: CosimSpec,
         }
+        toml::from_str::<CosimOf>(study_toml)
+            .unwrap_or_else(|e| panic!("{file} has a valid [cosim] table (tested): {e}"))
+            .cosim
     }
 }
 
@@ -138,8 +120,10 @@ mod run {
     }
 
     fn load(path: &Path, spec: &CosimSpec, with_tangents: bool) -> Result<Loaded, UqError> {
-        let err =
-            |e: String| UqError::Study(format!("co-simulation system {}: {e}", path.display()));
+        let err = |reason: String| UqError::Cosim {
+            system: path.to_path_buf(),
+            reason,
+        };
         let system = System::load(path).map_err(|e| err(e.to_string()))?;
         let settings = spec
             .settings
@@ -172,29 +156,36 @@ mod run {
             qois: Vec<String>,
         ) -> Result<Self, UqError> {
             if spec.parameters.len() != inputs.len() {
-                return Err(UqError::Study(format!(
-                    "[cosim] parameters lists {} variables for {} study inputs",
-                    spec.parameters.len(),
-                    inputs.len()
-                )));
+                return Err(UqError::Cosim {
+                    system: spec.system.clone(),
+                    reason: format!(
+                        "[cosim] parameters lists {} variables for {} study inputs",
+                        spec.parameters.len(),
+                        inputs.len()
+                    ),
+                });
             }
             let names: Vec<&String> = spec.qois.iter().map(|q| &q.name).collect();
             if names.len() != qois.len() || names.iter().zip(&qois).any(|(a, b)| *a != b) {
-                return Err(UqError::Study(format!(
-                    "[cosim] qois {names:?} differ from the study's qois {qois:?}"
-                )));
+                return Err(UqError::Cosim {
+                    system: spec.system.clone(),
+                    reason: format!("[cosim] qois {names:?} differ from the study's qois {qois:?}"),
+                });
             }
             if let Some(q) = spec
                 .qois
                 .iter()
                 .find(|q| spec.gradient_system.is_some() && q.tangents.len() != inputs.len())
             {
-                return Err(UqError::Study(format!(
-                    "[cosim] QoI `{}` names {} tangents for {} inputs",
-                    q.name,
-                    q.tangents.len(),
-                    inputs.len()
-                )));
+                return Err(UqError::Cosim {
+                    system: spec.system.clone(),
+                    reason: format!(
+                        "[cosim] QoI `{}` names {} tangents for {} inputs",
+                        q.name,
+                        q.tangents.len(),
+                        inputs.len()
+                    ),
+                });
             }
             let values = load(&spec.system, &spec, false)?;
             let gradients = spec

@@ -187,8 +187,8 @@ mod tests {
     #[test]
     fn points_map_to_the_inputs_and_the_joint_distribution() {
         use crate::analytic::AnalyticModel;
-        use crate::copula::CorrelatedModel;
         use crate::dist::Distribution;
+        use crate::model::CorrelatedModel;
         use crate::model::Model;
         let inputs = vec![
             Input::new(

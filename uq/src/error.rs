@@ -47,6 +47,17 @@ pub enum ModelError {
         /// The input vector of the run, in the inputs' units.
         x: Vec<f64>,
     },
+    /// A model answered with the wrong number of QoI values, or gradients of the wrong
+    /// shape (any model: an external command, an FMU, a worker).
+    #[error("model `{model}` returned {got}, expected {expected}")]
+    WrongShape {
+        /// The model's name.
+        model: String,
+        /// What it returned, e.g. `1 QoI value`.
+        got: String,
+        /// What its declaration asks for, e.g. `2 QoI values`.
+        expected: String,
+    },
     /// The external command could not be run or answered badly.
     #[error("external command `{command}` failed: {reason}")]
     Command {
@@ -129,9 +140,28 @@ pub enum UqError {
         /// What is wrong with the line.
         reason: String,
     },
-    /// A study file could not be parsed or is inconsistent.
-    #[error("study: {0}")]
-    Study(String),
+    /// A study file is not a study (TOML syntax, an unknown key, a wrong type).
+    #[error("study: cannot parse study file: {reason}")]
+    StudyFile {
+        /// The TOML parser's message (line, column, key).
+        reason: String,
+    },
+    /// A co-simulation system cannot be loaded or does not fit the study's `[cosim]` table.
+    #[error("co-simulation system {}: {reason}", system.display())]
+    Cosim {
+        /// The system file.
+        system: PathBuf,
+        /// The master's error, or what does not match.
+        reason: String,
+    },
+    /// The workspace's units could not be packaged before a co-simulation study.
+    #[error("packaging the units into {}: {reason}", out.display())]
+    Package {
+        /// The folder the `.fmu` archives go to.
+        out: PathBuf,
+        /// The packager's error.
+        reason: String,
+    },
     /// A JSON document could not be parsed.
     #[error("JSON `{what}`: {reason}")]
     Json {
@@ -148,9 +178,11 @@ pub enum UqError {
         /// The drawing backend's message.
         reason: String,
     },
-    /// A cluster scheduler refused, lost or could not be asked for work.
-    #[error(transparent)]
-    Cluster(#[from] crate::executor::ClusterError),
+    /// An executor (a cluster scheduler) refused, lost or could not be asked for work: the
+    /// executor's own error (for Slurm, `executor::ClusterError`), which this type does not
+    /// name, so the error type every module uses does not depend on the executors.
+    #[error("{0}")]
+    Executor(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// A method that assumes independent inputs was asked to run on correlated ones.
     #[error("{method} needs independent inputs (its univariate decomposition about the mean has no cross terms for a correlation to enter); remove `correlation` from the study or the method")]
     Correlated {

@@ -17,6 +17,7 @@
 //! Adding a new simulator is one file: implement [`Model`] for it.
 
 pub mod analytic;
+pub mod cases;
 pub mod command;
 pub mod compare;
 pub mod copula;
@@ -46,6 +47,7 @@ pub mod quadrature;
 pub mod report;
 pub mod report_tables;
 pub mod reproduction;
+pub mod results;
 pub mod sensitivity;
 pub mod sobol;
 pub mod stats;

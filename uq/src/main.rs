@@ -235,36 +235,6 @@ enum Cmd {
     },
 }
 
-const EXAMPLE_HEADER: &str = "\
-# gust-uq study file. `gust-uq example-study` prints the paper's study on the paper case
-# (examples/lpc_gust/paper/study.toml); `gust-uq example-study --baseline` the same study on
-# the baseline case (examples/lpc_gust/study.toml).
-#   seed                 every design derives its seed from it (reproducible runs)
-#   inputs, qois         used by command: models (analytic models bring their own);
-#                        distribution kind = uniform | normal | lognormal (mu, sigma of ln x) |
-#                        truncated_normal | beta (alpha, beta, lower, upper) | triangular
-#   correlation          optional Pearson matrix of the inputs (Nataf copula; not with UDR/GUDR)
-#   gradients            whether the command model answers want_gradient (GUDR needs it)
-#   percentile_samples   points sampled on surrogates for the 95th percentile
-#   [ground_truth]       sobol_runs direct runs in `replicates` independent scramblings
-#                        (1: one design; >= 8: randomised-QMC intervals), intervals at
-#                        `confidence`; kriging_runs (0 = skip); reference = sobol | kriging | exact
-#   [monte_carlo] runs   [nipc] orders (runs = oversampling * C(d+p, p))
-#   [kriging] runs       [udr] / [gudr] nodes (Gauss points per input; cost d(n-1)+1)
-#   [sensitivity]        Monte Carlo Sobol' indices: saltelli_runs N (N (d + 2) extra runs),
-#                        bootstrap resamples (NIPC's indices come free without it)
-#   [[thresholds]]       qoi, value: P(qoi > value) from every method; importance_runs M
-#                        (0 = none): importance sampling around a surrogate's design point
-#   [[paper_reference]]  published risk measures shown beside ours
-#   [discretisation]     the model's discretisation and its estimated relative error per QoI
-#                        (nominal, worst), shown beside the truth's intervals
-#   [reproduction]       tolerance of the runs-to-tolerance measure, the published tails
-#                        (left | right) and findings (kind = worst | fewer_runs | same_mean |
-#                        smaller_error | hardest) to check against the convergence data
-#   [cosim]              the co-simulation: system files, parameters, QoIs, settings
-# Remove a method's section to skip it.
-";
-
 fn read_input(path: &str) -> Result<String, UqError> {
     if path == "-" {
         let mut s = String::new();
@@ -488,8 +458,7 @@ fn compare(dirs: &[PathBuf], out: Option<&std::path::Path>) -> Result<(), UqErro
     let md = uq::compare::compare_markdown(&studies)?;
     print!("{md}");
     if let Some(path) = out {
-        std::fs::write(path, &md)
-            .map_err(|e| UqError::Study(format!("{}: {e}", path.display())))?;
+        std::fs::write(path, &md).map_err(|e| UqError::io("write comparison", path, e))?;
     }
     Ok(())
 }
@@ -508,8 +477,10 @@ fn package_units(model: &str) -> Result<(), UqError> {
         return Ok(());
     };
     let out = root.join("target").join("fmu");
-    let written = pack::ensure_units(&root, &out)
-        .map_err(|e| UqError::Study(format!("packaging the units into {}: {e}", out.display())))?;
+    let written = pack::ensure_units(&root, &out).map_err(|e| UqError::Package {
+        out: out.clone(),
+        reason: e.to_string(),
+    })?;
     for p in written {
         eprintln!("packaged {}", p.display());
     }
@@ -537,7 +508,7 @@ fn run_study(
         uq::executor::ExecutorKind::Slurm => Some(uq::executor::SlurmExecutor::new(
             &settings,
             model,
-            &s,
+            &s.to_toml(),
             out,
             iso.run_timeout,
         )?),
@@ -574,13 +545,24 @@ fn run_study(
     } else {
         model_from_spec(model, &s)?
     };
+    let mut s = s;
+    if study.is_none() {
+        for t in s.drop_thresholds_without(m.qoi_names()) {
+            eprintln!(
+                "note: the default study's threshold P({} > {}) is dropped: the model's QoIs are {:?}",
+                t.qoi,
+                t.value,
+                m.qoi_names()
+            );
+        }
+    }
     let names: Vec<&str> = m.inputs().iter().map(|i| i.name.as_str()).collect();
     let study_names: Vec<&str> = s.inputs.iter().map(|i| i.name.as_str()).collect();
     if names != study_names {
         eprintln!("note: the model's inputs {names:?} are used (study file lists {study_names:?})");
     }
     let results = match &slurm {
-        Some(executor) => uq::executor::run_study(&s, m.as_ref(), out, exact, executor)?,
+        Some(executor) => uq::study::run_study(&s, m.as_ref(), out, exact, executor)?,
         None => s.run(m.as_ref(), out, threads, exact)?,
     };
     if results.counts.failed > 0 {
@@ -687,17 +669,16 @@ fn main() -> ExitCode {
             workers,
             run_timeout,
         } => run_shard(model, study, dir, task, workers, run_timeout),
-        Cmd::Worker { model, study } => load_study(&study).and_then(|s| worker_main(&model, &s)),
+        Cmd::Worker { model, study } => load_study(&study)
+            .and_then(|s| worker_main(|| model_from_spec(&model, &s).map(|(m, _)| m))),
         Cmd::ExampleStudy { baseline } => {
             print!(
-                "{}{}",
-                EXAMPLE_HEADER,
+                "{}",
                 if baseline {
-                    Study::baseline()
+                    uq::cases::BASELINE_STUDY
                 } else {
-                    Study::paper()
+                    uq::cases::PAPER_STUDY
                 }
-                .to_toml()
             );
             Ok(())
         }

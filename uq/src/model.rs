@@ -4,8 +4,9 @@
 //! A new simulator (for example the FMI co-simulation) is one more implementation of
 //! [`Model`] in its own file; nothing else in the layer changes.
 
+use crate::copula::Nataf;
 use crate::dist::Input;
-use crate::error::ModelError;
+use crate::error::{ModelError, UqError};
 use serde::{Deserialize, Serialize};
 
 /// The result of one model run.
@@ -32,8 +33,43 @@ pub trait Model: Send + Sync {
     fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError>;
     /// The Gaussian copula coupling the inputs, when they are correlated (default: the
     /// inputs are independent). See [`crate::copula`].
-    fn copula(&self) -> Option<&crate::copula::Nataf> {
+    fn copula(&self) -> Option<&Nataf> {
         None
+    }
+}
+
+/// A model whose inputs are coupled by a Nataf transformation: evaluates the inner model
+/// unchanged and reports the copula, so that designs sample the joint distribution.
+pub struct CorrelatedModel<'m> {
+    inner: &'m dyn Model,
+    nataf: Nataf,
+}
+
+impl<'m> CorrelatedModel<'m> {
+    /// `inner` with its inputs correlated by `physical` (see [`Nataf::new`]).
+    pub fn new(inner: &'m dyn Model, physical: &[Vec<f64>]) -> Result<Self, UqError> {
+        Ok(CorrelatedModel {
+            nataf: Nataf::new(inner.inputs(), physical)?,
+            inner,
+        })
+    }
+}
+
+impl Model for CorrelatedModel<'_> {
+    fn inputs(&self) -> &[Input] {
+        self.inner.inputs()
+    }
+    fn qoi_names(&self) -> &[String] {
+        self.inner.qoi_names()
+    }
+    fn provides_gradients(&self) -> bool {
+        self.inner.provides_gradients()
+    }
+    fn evaluate(&self, x: &[f64], want_gradient: bool) -> Result<Evaluation, ModelError> {
+        self.inner.evaluate(x, want_gradient)
+    }
+    fn copula(&self) -> Option<&Nataf> {
+        Some(&self.nataf)
     }
 }
 
@@ -54,9 +90,10 @@ pub fn check_evaluation(
         x: x.to_vec(),
     };
     if e.values.len() != n_qoi {
-        return Err(ModelError::Command {
-            command: model_name.into(),
-            reason: format!("returned {} QoI values, expected {n_qoi}", e.values.len()),
+        return Err(ModelError::WrongShape {
+            model: model_name.into(),
+            got: format!("{} QoI values", e.values.len()),
+            expected: format!("{n_qoi} QoI values"),
         });
     }
     for (q, v) in e.values.iter().enumerate() {
@@ -72,9 +109,14 @@ pub fn check_evaluation(
                 model: model_name.into(),
             })?;
         if g.len() != n_qoi || g.iter().any(|r| r.len() != n_inputs) {
-            return Err(ModelError::Command {
-                command: model_name.into(),
-                reason: format!("gradient shape must be [{n_qoi}][{n_inputs}]"),
+            return Err(ModelError::WrongShape {
+                model: model_name.into(),
+                got: format!(
+                    "gradients of shape [{}][{}]",
+                    g.len(),
+                    g.iter().map(Vec::len).max().unwrap_or(0)
+                ),
+                expected: format!("gradients of shape [{n_qoi}][{n_inputs}]"),
             });
         }
         for (q, row) in g.iter().enumerate() {
@@ -86,4 +128,29 @@ pub fn check_evaluation(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wrong-length answer is its own error, naming what came and what was expected.
+    #[test]
+    fn a_wrong_length_answer_is_a_shape_error() {
+        let e = Evaluation {
+            values: vec![1.0],
+            gradients: None,
+        };
+        let err = check_evaluation("m", 2, 2, &[0.0, 0.0], false, &e).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "model `m` returned 1 QoI values, expected 2 QoI values"
+        );
+        let e = Evaluation {
+            values: vec![1.0, 2.0],
+            gradients: Some(vec![vec![0.0, 0.0], vec![0.0]]),
+        };
+        let err = check_evaluation("m", 2, 2, &[0.0, 0.0], true, &e).unwrap_err();
+        assert!(matches!(err, ModelError::WrongShape { .. }), "{err}");
+    }
 }

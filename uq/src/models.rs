@@ -32,9 +32,10 @@ pub fn model_from_spec(spec: &str, study: &Study) -> Result<BuiltModel, UqError>
     }
     if let Some(cmd) = spec.strip_prefix("command:") {
         if study.inputs.is_empty() || study.qois.is_empty() {
-            return Err(UqError::Study(
-                "a command: model takes its inputs and QoIs from the study file; it has none"
-                    .into(),
+            return Err(UqError::setting(
+                "--model",
+                spec,
+                "a command: model takes its inputs and QoIs from the study file; it has none",
             ));
         }
         return Ok((
@@ -54,7 +55,7 @@ pub fn model_from_spec(spec: &str, study: &Study) -> Result<BuiltModel, UqError>
 fn fmi_model(spec: &str, study: &Study) -> Result<BuiltModel, UqError> {
     if spec == "cosim" || spec.starts_with("cosim:") {
         let mut c = study.cosim.clone().ok_or_else(|| {
-            UqError::Study("--model cosim needs a [cosim] table in the study file".into())
+            UqError::setting("--model", spec, "needs a [cosim] table in the study file")
         })?;
         if let Some(path) = spec.strip_prefix("cosim:") {
             c.system = path.into();

@@ -7,8 +7,8 @@
 //! from the NIPC expansion and the Saltelli scheme).
 
 use crate::error::UqError;
+use crate::results::StudyResults;
 use crate::stats::{percentile, std_dev};
-use crate::study::StudyResults;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

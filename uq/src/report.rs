@@ -7,9 +7,10 @@
 //! with that truth and is written "< truth".
 
 use crate::error::UqError;
-use crate::reproduction::{Measure, Reproduction};
+use crate::reproduction::Measure;
+use crate::results::Reproduction;
+use crate::results::StudyResults;
 use crate::stats::RiskMeasures;
-use crate::study::StudyResults;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

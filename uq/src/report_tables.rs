@@ -1,8 +1,8 @@
 //! The report's Sobol'-index and exceedance tables (Markdown), shared by `report.md` and
 //! the command line's summary.
 
+use crate::results::{MethodRun, StudyResults};
 use crate::sensitivity::SobolIndices;
-use crate::study::{MethodRun, StudyResults};
 use std::fmt::Write as _;
 
 fn f4(v: f64) -> String {

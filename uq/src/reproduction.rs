@@ -17,7 +17,7 @@
 //! Errors smaller than the truth's own relative half-width are below what the truth can
 //! resolve: they are shown as "< truth" and compare as equal.
 
-use crate::study::{MethodRun, StudyResults};
+use crate::results::{Checked, MethodRun, Reproduction, RunsTo, StudyResults, Verdict};
 use serde::{Deserialize, Serialize};
 
 /// Which way a distribution leans.
@@ -128,65 +128,6 @@ pub struct ReproductionSpec {
 
 fn default_tolerance() -> f64 {
     0.01
-}
-
-/// Verdict of a check.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Verdict {
-    /// Our data support it.
-    Holds,
-    /// Our data contradict it.
-    DoesNotHold,
-    /// Our data cannot decide it (missing methods, ties, or the truth too coarse).
-    Undecided,
-}
-
-impl Verdict {
-    /// Text for the report.
-    pub fn text(self) -> &'static str {
-        match self {
-            Verdict::Holds => "holds",
-            Verdict::DoesNotHold => "does not hold",
-            Verdict::Undecided => "undecided",
-        }
-    }
-}
-
-/// A finding with its verdict and the numbers behind it.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct Checked {
-    /// The claim as the publication makes it (from the [`Finding`]).
-    pub claim: String,
-    /// Whether our convergence data support, contradict or cannot decide the claim.
-    pub verdict: Verdict,
-    /// What was compared.
-    pub evidence: String,
-}
-
-/// Runs to τ of every method on every (QoI, measure): `None` = never within τ to the end.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct RunsTo {
-    /// The method, named as in [`MethodRun::method`]: `monte_carlo`, `nipc`, `kriging`, `udr`
-    /// or `gudr`.
-    pub method: String,
-    /// `[qoi][measure]`.
-    pub runs: Vec<[Option<usize>; 3]>,
-    /// Largest budget of the method (runs).
-    pub largest: usize,
-}
-
-/// Everything the reproduction section shows.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct Reproduction {
-    /// τ.
-    pub tolerance: f64,
-    /// Runs to τ per method.
-    pub runs_to: Vec<RunsTo>,
-    /// Tail statements with verdicts.
-    pub tails: Vec<Checked>,
-    /// Findings with verdicts.
-    pub findings: Vec<Checked>,
 }
 
 fn runs_of<'a>(r: &'a StudyResults, method: &str) -> Vec<&'a MethodRun> {

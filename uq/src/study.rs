@@ -5,72 +5,25 @@
 //! same study on the baseline case.
 
 use crate::design::{derive_seed, DesignKind};
-use crate::dist::{Distribution, Input};
-use crate::engine::{Engine, EngineCounts};
+use crate::dist::Input;
+use crate::engine::Engine;
 use crate::error::UqError;
-use crate::exceedance::{Exceedance, ImportanceResult, Threshold};
+use crate::exceedance::{Exceedance, Threshold};
 use crate::gudr::gudr;
 use crate::kriging::{kriging, KrigingSettings};
 use crate::mc::{monte_carlo, McSettings};
 use crate::model::Model;
 use crate::nipc::{default_runs, nipc, NipcSettings};
 use crate::poly::PolynomialChaos;
-use crate::reproduction::{Finding, Measure, Reproduction, ReproductionSpec, Tail, Test};
-use crate::sensitivity::{pce_indices, SaltelliResult, SobolIndices};
+use crate::reproduction::ReproductionSpec;
+use crate::results::{Discretisation, MethodRun, PaperReference, StudyResults};
+use crate::sensitivity::{pce_indices, SobolIndices};
 use crate::stats::RiskMeasures;
 pub use crate::truth::{GroundTruth, TruthChoice, TruthResults};
 use crate::udr::{udr, UdrSettings};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
-
-/// Reference risk measures of one QoI from the literature, shown beside ours.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct PaperReference {
-    /// The QoI the values are for, named as in the study's `qois`.
-    pub qoi: String,
-    /// Unit of the published values, for the report (e.g. `m`).
-    #[serde(default)]
-    pub unit: Option<String>,
-    /// Published mean, in `unit`.
-    pub mean: f64,
-    /// Published standard deviation, in `unit`.
-    pub std: f64,
-    /// Published 95th percentile, in `unit`.
-    pub p95: f64,
-}
-
-/// What the model's discretisation leaves (`[discretisation]`): the model's own statement,
-/// shown beside the truth's intervals so that a reader sees accuracy next to precision. The
-/// UQ layer does not compute it (the model is a black box); it comes from the model's
-/// convergence study.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Discretisation {
-    /// The discretisation the runs use, in words.
-    pub description: String,
-    /// Where the estimates come from (a command, a document).
-    #[serde(default)]
-    pub source: Option<String>,
-    /// The estimated relative error per QoI.
-    pub errors: Vec<DiscretisationError>,
-}
-
-/// The estimated relative discretisation error of one QoI.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct DiscretisationError {
-    /// The QoI, named as in the study's `qois`.
-    pub qoi: String,
-    /// Relative error at the nominal point (signed: value / converged − 1).
-    pub nominal: f64,
-    /// Largest relative error (magnitude) over the points checked.
-    pub worst: f64,
-    /// Where the largest error is, in words.
-    #[serde(default)]
-    pub worst_at: Option<String>,
-}
 
 /// The Monte Carlo part of a study (`[monte_carlo]`): run counts and design.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -249,170 +202,24 @@ impl Default for Study {
     }
 }
 
-fn finding(claim: &str, test: Test) -> Finding {
-    Finding {
-        claim: claim.into(),
-        test,
-    }
-}
-
 impl Study {
     /// The paper's study (its sections 2.3 and 3) on the paper case
     /// (`examples/lpc_gust/paper/`): three uniform inputs, two QoIs, the five methods, a
     /// ground truth of 32768 direct runs in 16 scramblings and kriging on 500 runs, the
-    /// paper's six numbers, tails and findings to check.
+    /// paper's six numbers, tails and findings to check. Read from the case's study file
+    /// ([`crate::cases::PAPER_STUDY`]), which a test parses.
     pub fn paper() -> Self {
-        let findings = vec![
-            finding(
-                "Monte Carlo underperforms the other methods",
-                Test::Worst {
-                    method: "monte_carlo".into(),
-                },
-            ),
-            finding(
-                "kriging outperforms NIPC on the maximum tip displacement",
-                Test::FewerRuns {
-                    better: "kriging".into(),
-                    worse: "nipc".into(),
-                    qoi: "max_tip_displacement".into(),
-                },
-            ),
-            finding(
-                "NIPC outperforms kriging on the average strain energy",
-                Test::FewerRuns {
-                    better: "nipc".into(),
-                    worse: "kriging".into(),
-                    qoi: "avg_strain_energy".into(),
-                },
-            ),
-            finding(
-                "UDR and GUDR give the same mean",
-                Test::SameMean {
-                    methods: ["udr".into(), "gudr".into()],
-                },
-            ),
-            finding(
-                "GUDR improves on UDR for the standard deviation and the 95th percentile",
-                Test::SmallerError {
-                    better: "gudr".into(),
-                    worse: "udr".into(),
-                    measures: vec![Measure::Std, Measure::P95],
-                },
-            ),
-            finding(
-                "the 95th percentile of the average strain energy is the hardest to estimate",
-                Test::Hardest {
-                    qoi: "avg_strain_energy".into(),
-                    measure: Measure::P95,
-                },
-            ),
-        ];
-        let tails = [
-            ("max_tip_displacement".to_string(), Tail::Left),
-            ("avg_strain_energy".to_string(), Tail::Right),
-        ]
-        .into_iter()
-        .collect();
-        let threshold = |qoi: &str, value: f64| Threshold {
-            qoi: qoi.into(),
-            value,
-            importance_runs: 256,
-        };
-        Study {
-            title: "Gust response of the Lift-Plus-Cruise wing, paper case: five non-intrusive UQ methods".into(),
-            ground_truth: GroundTruth { sobol_runs: 32768, replicates: 16, ..GroundTruth::default() },
-            cosim: Some(crate::cosim::CosimSpec::paper()),
-            reproduction: Some(ReproductionSpec { tolerance: 0.01, tails, findings }),
-            sensitivity: Some(SensitivityStudy { saltelli_runs: 512, ..SensitivityStudy::default() }),
-            // Allowables near the 95th percentiles of the paper case.
-            thresholds: vec![threshold("max_tip_displacement", 0.10), threshold("avg_strain_energy", 150.0)],
-            discretisation: Some(paper_discretisation()),
-            ..Study::baseline()
-        }
+        Study::from_toml(crate::cases::PAPER_STUDY)
+            .expect("examples/lpc_gust/paper/study.toml is a valid study (tested)")
     }
 
     /// The same study on this project's baseline case (`examples/lpc_gust/`): 4096 direct
-    /// runs in one Sobol design, no reproduction checks.
+    /// runs in one Sobol design, no reproduction checks. Read from the case's study file
+    /// ([`crate::cases::BASELINE_STUDY`]).
     pub fn baseline() -> Self {
-        let u = |name: &str, lower: f64, upper: f64, unit: &str| Input {
-            name: name.into(),
-            distribution: Distribution::Uniform { lower, upper },
-            unit: Some(unit.into()),
-        };
-        Study {
-            title: "Gust response of the Lift-Plus-Cruise wing, baseline case: five non-intrusive UQ methods".into(),
-            seed: 2024,
-            inputs: vec![u("V_inf", 40.0, 60.0, "m/s"), u("l_g", 4.0, 8.0, "m"), u("Vp", 5.0, 15.0, "m/s")],
-            qois: vec!["max_tip_displacement".into(), "avg_strain_energy".into()],
-            gradients: true,
-            correlation: None,
-            percentile_samples: 100_000,
-            ground_truth: GroundTruth::default(),
-            monte_carlo: Some(McStudy::default()),
-            nipc: Some(NipcStudy::default()),
-            // Five starts, as the published study files (examples/lpc_gust/*.toml) say.
-            kriging: Some(KrigingStudy { n_start: 5, ..KrigingStudy::default() }),
-            udr: Some(UdrStudy::default()),
-            gudr: Some(UdrStudy::default()),
-            paper_reference: vec![
-                PaperReference { qoi: "max_tip_displacement".into(), unit: Some("m".into()), mean: 0.0843, std: 0.0179, p95: 0.111 },
-                PaperReference { qoi: "avg_strain_energy".into(), unit: Some("J".into()), mean: 208.0, std: 60.9, p95: 313.0 },
-            ],
-            discretisation: None,
-            cosim: Some(crate::cosim::CosimSpec::lpc_gust()),
-            reproduction: None,
-            executor: None,
-            sensitivity: None,
-            thresholds: vec![],
-        }
+        Study::from_toml(crate::cases::BASELINE_STUDY)
+            .expect("examples/lpc_gust/study.toml is a valid study (tested)")
     }
-}
-
-/// The paper case's discretisation and the error its convergence study estimates
-/// (docs/paper-case.md, "Convergence": the sum of the per-factor estimates at the nominal
-/// point, and the largest over the nine points).
-fn paper_discretisation() -> Discretisation {
-    let err = |qoi: &str, nominal: f64, worst: f64| DiscretisationError {
-        qoi: qoi.into(),
-        nominal,
-        worst,
-        worst_at: Some(
-            "(V_inf, l_g, Vp) = (40, 4, 15), where the chordwise refinement does not converge"
-                .into(),
-        ),
-    };
-    Discretisation {
-        description: "24 x 48 vortex lattice (second-order scheme, convected frame, 1/32 m wake rows, response kernel), 400 modes of the wing box with 4 Newmark substeps, loads exchanged every 0.01 s".into(),
-        source: Some("cargo run --release -p lpc-gust --example paper_convergence (docs/paper-case.md, Convergence)".into()),
-        errors: vec![err("max_tip_displacement", 0.0164, 0.4755), err("avg_strain_energy", 0.0078, 0.7576)],
-    }
-}
-
-/// One method at one budget.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct MethodRun {
-    /// `monte_carlo`, `nipc`, `kriging`, `udr`, `gudr`.
-    pub method: String,
-    /// The budget parameter as set (runs, order p or nodes n).
-    pub budget: String,
-    /// Model runs the method used.
-    pub runs: usize,
-    /// Failed runs among them.
-    pub failed: usize,
-    /// Wall time of the method (s), runs included.
-    pub seconds: f64,
-    /// Risk measures per QoI (empty when the method failed).
-    pub risk: Vec<RiskMeasures>,
-    /// Relative errors per QoI against the chosen truth.
-    pub relative_error: Vec<RiskMeasures>,
-    /// Why the method failed at this budget, if it did.
-    pub error: Option<String>,
-    /// Sobol' indices per QoI from the expansion's coefficients (NIPC).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sobol: Option<Vec<SobolIndices>>,
-    /// P(QoI > value) per threshold of the study, in its order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub exceedance: Vec<Exceedance>,
 }
 
 /// What a method returned at one budget, for the study's record.
@@ -427,54 +234,23 @@ struct Outcome {
     sobol: Option<Vec<SobolIndices>>,
 }
 
-/// Everything a study produced.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct StudyResults {
-    /// The study's title, heading the report.
-    pub title: String,
-    /// Inputs of the model.
-    pub inputs: Vec<Input>,
-    /// QoI names, in the order of every per-QoI vector of the results.
-    pub qois: Vec<String>,
-    /// The ground truth: direct Sobol' runs with intervals and shapes, and the kriging and
-    /// exact values when there are any.
-    pub truth: TruthResults,
-    /// Every method at every budget.
-    pub methods: Vec<MethodRun>,
-    /// Published values shown beside the truth (`[[paper_reference]]`).
-    pub paper_reference: Vec<PaperReference>,
-    /// The model's discretisation and its estimated error (`[discretisation]`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub discretisation: Option<Discretisation>,
-    /// Engine counters (resumed, executed, failed, reused runs).
-    pub counts: EngineCounts,
-    /// Wall time of the study (s).
-    pub wall_seconds: f64,
-    /// The reproduction checks, when the study file asks for them.
-    #[serde(default)]
-    pub reproduction: Option<Reproduction>,
-    /// The study's thresholds.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub thresholds: Vec<Threshold>,
-    /// P(QoI > value) per threshold from the ground truth's direct runs.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub truth_exceedance: Vec<Exceedance>,
-    /// Importance-sampling estimates of the thresholds that ask for them.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub importance: Vec<ImportanceResult>,
-    /// Monte Carlo Sobol' indices (Saltelli scheme), when `[sensitivity]` asks for them.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub saltelli: Option<SaltelliResult>,
-    /// The inputs' correlation matrix, when correlated.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub correlation: Option<Vec<Vec<f64>>>,
-}
-
 impl Study {
+    /// Drops the thresholds on QoIs that `qois` (a model's) does not have, and returns them:
+    /// the built-in default study names the paper case's QoIs, and `gust-uq study --model
+    /// analytic:ishigami` runs it on a model whose only QoI is `ishigami`.
+    pub fn drop_thresholds_without(&mut self, qois: &[String]) -> Vec<Threshold> {
+        let (kept, dropped) = std::mem::take(&mut self.thresholds)
+            .into_iter()
+            .partition(|t| qois.contains(&t.qoi));
+        self.thresholds = kept;
+        dropped
+    }
+
     /// Parses a study from TOML text.
     pub fn from_toml(text: &str) -> Result<Study, UqError> {
-        let s: Study = toml::from_str(text)
-            .map_err(|e| UqError::Study(format!("cannot parse study file: {e}")))?;
+        let s: Study = toml::from_str(text).map_err(|e| UqError::StudyFile {
+            reason: e.to_string(),
+        })?;
         s.validate()?;
         Ok(s)
     }
@@ -612,10 +388,10 @@ impl Study {
     pub fn correlated<'m>(
         &self,
         model: &'m dyn Model,
-    ) -> Result<Option<crate::copula::CorrelatedModel<'m>>, UqError> {
+    ) -> Result<Option<crate::model::CorrelatedModel<'m>>, UqError> {
         self.correlation
             .as_ref()
-            .map(|c| crate::copula::CorrelatedModel::new(model, c))
+            .map(|c| crate::model::CorrelatedModel::new(model, c))
             .transpose()
     }
 
@@ -708,13 +484,17 @@ impl Study {
         };
         let used = match gt.reference {
             TruthChoice::Exact if exact.is_none() => {
-                return Err(UqError::Study(
-                    "ground_truth.reference = \"exact\" but the model has no exact values".into(),
+                return Err(UqError::setting(
+                    "ground_truth.reference",
+                    "exact",
+                    "the model has no exact values",
                 ))
             }
             TruthChoice::Kriging if kriging_truth.is_none() && !dry => {
-                return Err(UqError::Study(
-                    "ground_truth.reference = \"kriging\" needs kriging_runs > 0".into(),
+                return Err(UqError::setting(
+                    "ground_truth.reference",
+                    "kriging",
+                    "needs kriging_runs > 0",
                 ))
             }
             c => c,
@@ -1025,9 +805,53 @@ impl Study {
     }
 }
 
+/// Runs `study` over `model` with its runs executed by `executor`, recording to
+/// `out/runs.jsonl` (resuming from it): the whole study's pending runs are listed first and
+/// handed to the executor at once ([`Engine::run_plan`]), then the study is computed from
+/// the recorded runs; runs it asks for beyond the list go to the executor as they come.
+pub fn run_study(
+    study: &Study,
+    model: &dyn Model,
+    out: &Path,
+    exact: Option<Vec<RiskMeasures>>,
+    executor: &dyn crate::engine::Executor,
+) -> Result<StudyResults, UqError> {
+    study.validate()?;
+    std::fs::create_dir_all(out).map_err(|e| UqError::io("create output folder", out, e))?;
+    let correlated = study.correlated(model)?;
+    let model: &dyn Model = correlated.as_ref().map_or(model, |c| c as &dyn Model);
+    let mut engine = Engine::with_results_file(model, &out.join("runs.jsonl"), 1)?;
+    engine.set_executor(executor);
+    let (_, plan) = engine.dry_run(|e| study.run_on(e, exact.clone()));
+    engine.run_plan("study", &plan)?;
+    study.run_on(&engine, exact)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One source for each case's study: the built-in studies are the case folders' study
+    /// files as they are on disk now (not only as they were when the crate was built), and
+    /// the co-simulation specs of the cases are those files' `[cosim]` tables.
+    #[test]
+    fn the_built_in_studies_are_the_case_files() {
+        let read = |rel: &str| {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel);
+            let text = std::fs::read_to_string(&path).unwrap();
+            Study::from_toml(&text).unwrap()
+        };
+        let paper = read("examples/lpc_gust/paper/study.toml");
+        let baseline = read("examples/lpc_gust/study.toml");
+        assert_eq!(Study::default(), paper);
+        assert_eq!(Study::paper(), paper);
+        assert_eq!(Study::baseline(), baseline);
+        assert_eq!(Some(crate::cosim::CosimSpec::paper()), paper.cosim);
+        assert_eq!(Some(crate::cosim::CosimSpec::lpc_gust()), baseline.cosim);
+        // The two cases differ where docs/paper-case.md says they do.
+        assert_ne!(paper.cosim, baseline.cosim);
+        assert_eq!(paper.ground_truth.sobol_runs, 32768);
+    }
 
     #[test]
     fn default_study_round_trips_through_toml() {

@@ -9,11 +9,12 @@
 //! * Nataf: sampled Pearson correlations of non-normal marginals against the target.
 
 use uq::analytic::AnalyticModel;
-use uq::copula::{CorrelatedModel, Nataf};
+use uq::copula::Nataf;
 use uq::design::{sample_model, DesignKind};
 use uq::dist::{Distribution, Input};
 use uq::engine::Engine;
 use uq::exceedance::{importance_sampling, physical_point};
+use uq::model::CorrelatedModel;
 use uq::nipc::{nipc, NipcSettings};
 use uq::study::Study;
 

@@ -6,7 +6,7 @@
 //! claim about it must fail and a right-tail claim hold.
 
 use uq::analytic::AnalyticModel;
-use uq::reproduction::Verdict;
+use uq::results::Verdict;
 use uq::study::Study;
 
 const STUDY: &str = r#"

@@ -7,7 +7,6 @@ use super::slurm::{Slurm, TaskState};
 use super::{auto_shard_runs, ClusterError, ExecutorSettings};
 use crate::engine::{decode_key, Executor, RunRecord};
 use crate::error::UqError;
-use crate::study::Study;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -61,13 +60,13 @@ fn workdir_error(path: &Path, reason: impl std::fmt::Display) -> UqError {
 impl SlurmExecutor {
     /// Checks everything that can be checked before a submission — the Slurm commands on
     /// `PATH`, the partition, a writable work folder — and prepares the work folder: the
-    /// study as `study.toml` and, when `settings.workdir` is set, a copy of this executable
+    /// study's text `study_toml` as `study.toml` and, when `settings.workdir` is set, a copy of this executable
     /// the tasks run. `model` is the `--model` spec the tasks evaluate, `out` the study's
     /// output folder, `run_timeout` the longest one run may take in a task (s).
     pub fn new(
         settings: &ExecutorSettings,
         model: &str,
-        study: &Study,
+        study_toml: &str,
         out: &Path,
         run_timeout: Option<f64>,
     ) -> Result<SlurmExecutor, UqError> {
@@ -89,7 +88,7 @@ impl SlurmExecutor {
             .and_then(|_| std::fs::remove_file(&probe))
             .map_err(|e| workdir_error(&workdir, e))?;
         let study_file = workdir.join("study.toml");
-        std::fs::write(&study_file, study.to_toml())
+        std::fs::write(&study_file, study_toml)
             .map_err(|e| UqError::io("write study file for the tasks", &study_file, e))?;
         let exe = std::env::current_exe()
             .map_err(|e| UqError::io("find own executable", "gust-uq", e))?;

@@ -1,10 +1,10 @@
 //! Where a study's model runs execute: on this machine (the engine's threads, or the
 //! isolated workers of [`crate::isolate`]) or on a cluster through Slurm ([`slurm`]).
 //!
-//! A Slurm study ([`run_study`]) first lists every run it will ask for
-//! ([`Engine::dry_run`]), writes the pending ones as shards ([`shard`]) and submits one
+//! A Slurm study ([`crate::study::run_study`]) first lists every run it will ask for
+//! (`Engine::dry_run`), writes the pending ones as shards ([`shard`]) and submits one
 //! `sbatch --array` job whose tasks each evaluate one shard with `gust-uq shard` — the
-//! isolated worker of `--isolate` behind a task-local [`Engine`], so each task writes its
+//! isolated worker of `--isolate` behind a task-local `Engine`, so each task writes its
 //! own results file. The coordinating process alone merges those files into `runs.jsonl`
 //! as runs finish ([`coordinator`]), so the resume logic of the engine holds and the merged
 //! study equals the local one run by run. The study is then computed from the recorded
@@ -22,13 +22,9 @@ pub mod slurm;
 
 pub use coordinator::SlurmExecutor;
 
-use crate::engine::Engine;
 use crate::error::UqError;
-use crate::model::Model;
-use crate::stats::RiskMeasures;
-use crate::study::{Study, StudyResults};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use thiserror::Error;
 
 /// Which executor runs the model evaluations.
@@ -185,24 +181,8 @@ pub enum ClusterError {
     },
 }
 
-/// Runs `study` over `model` with its runs executed by `executor`, recording to
-/// `out/runs.jsonl` (resuming from it): the whole study's pending runs are listed first and
-/// handed to the executor at once ([`Engine::run_plan`]), then the study is computed from
-/// the recorded runs; runs it asks for beyond the list go to the executor as they come.
-pub fn run_study(
-    study: &Study,
-    model: &dyn Model,
-    out: &Path,
-    exact: Option<Vec<RiskMeasures>>,
-    executor: &dyn crate::engine::Executor,
-) -> Result<StudyResults, UqError> {
-    study.validate()?;
-    std::fs::create_dir_all(out).map_err(|e| UqError::io("create output folder", out, e))?;
-    let correlated = study.correlated(model)?;
-    let model: &dyn Model = correlated.as_ref().map_or(model, |c| c as &dyn Model);
-    let mut engine = Engine::with_results_file(model, &out.join("runs.jsonl"), 1)?;
-    engine.set_executor(executor);
-    let (_, plan) = engine.dry_run(|e| study.run_on(e, exact.clone()));
-    engine.run_plan("study", &plan)?;
-    study.run_on(&engine, exact)
+impl From<ClusterError> for UqError {
+    fn from(e: ClusterError) -> UqError {
+        UqError::Executor(Box::new(e))
+    }
 }

@@ -4,7 +4,6 @@
 use crate::dist::Input;
 use crate::error::UqError;
 use crate::model::{check_evaluation, Model};
-use crate::study::Study;
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, Write};
 
@@ -138,10 +137,11 @@ pub fn serve(
 
 /// The `gust-uq worker` entry point: keeps the real standard output for the protocol,
 /// points file descriptor 1 at standard error (so prints of the model cannot corrupt the
-/// protocol), builds the model and [`serve`]s stdin until it closes.
-pub fn worker_main(spec: &str, study: &Study) -> Result<(), UqError> {
+/// protocol), builds the model with `build` and [`serve`]s stdin until it closes. The
+/// worker knows nothing of studies: the caller says how its model is built.
+pub fn worker_main(build: impl FnOnce() -> Result<Box<dyn Model>, UqError>) -> Result<(), UqError> {
     let protocol = protocol_stdout()?;
-    let (model, _) = crate::models::model_from_spec(spec, study)?;
+    let model = build()?;
     let stdin = std::io::stdin();
     serve(
         model.as_ref(),
