@@ -30,6 +30,10 @@
 //! Reading uses quick-xml's pull parser (linear, with line/column in every error), the
 //! FMI enumerations are (de)serialized through serde, and every type derives
 //! `Serialize`/`Deserialize` for other formats (JSON reports, caches).
+//!
+//! Names: the folder keeps the standard's file name (`modelDescription.xml`); Cargo
+//! package names are lowercase with dashes, hence the package `model-description` and the
+//! library `model_description`.
 
 #![warn(missing_docs)]
 

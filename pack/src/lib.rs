@@ -3,6 +3,11 @@
 //! the study (`fmu-*/fmu`); the test fixtures (`tests/units/*`) are packaged only when asked
 //! for (the test suite does). `cargo xtask package` runs this crate's binary; `gust-uq study`
 //! calls [`ensure_units`] so that the main job needs one command.
+//!
+//! Names: the folder and the library are `pack`; the package is `gust-uq-pack`, so that its
+//! binary, which is invoked by package name (`cargo run -p gust-uq-pack`, behind the alias
+//! `cargo xtask package`), names the project whose units it packages. "Pack" means FMUs
+//! only (docs/design.md section 1.2).
 
 #![warn(missing_docs)]
 

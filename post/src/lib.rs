@@ -5,6 +5,10 @@
 //!
 //! The crate knows nothing of FMI or of how the histories were computed: the master's CLI,
 //! the UQ layer's co-simulation model and the coupled case's in-process path all call it.
+//!
+//! Names: the folder and the library are `post`; the package is `cosim-post`, a name that
+//! says what is post-processed, as a package name on its own must (`post` alone says
+//! nothing outside this workspace).
 
 #![warn(missing_docs)]
 

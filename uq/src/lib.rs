@@ -15,6 +15,10 @@
 //! * a TOML [`study`] driver that writes a report with figures ([`report`], [`plots`]).
 //!
 //! Adding a new simulator is one file: implement [`Model`] for it.
+//!
+//! Names: the folder and the library are `uq`; the package is `gust-uq`, the name of its
+//! command-line binary, so that `cargo run -p gust-uq` and `cargo install` give the
+//! `gust-uq` command.
 
 pub mod analytic;
 pub mod cases;
