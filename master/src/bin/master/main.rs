@@ -1,5 +1,8 @@
 //! `master`: the co-simulation master's command line.
 
+// Errors carry the file, line, variable and the FMU's messages; they are the cold path.
+#![allow(clippy::result_large_err)]
+
 mod inspect;
 
 use clap::{Parser, Subcommand};
@@ -89,6 +92,84 @@ enum Command {
     },
 }
 
+/// Why a `master` command failed: the library's typed errors, and the few the command line
+/// adds. Printed as `error: ...` with exit status 1.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    /// The FMU (of `inspect`) could not be imported.
+    #[error(transparent)]
+    Import(#[from] master::ImportError),
+    /// The system could not be loaded, or a `--set` is wrong.
+    #[error(transparent)]
+    System(#[from] master::SystemError),
+    /// The run could not be planned or failed.
+    #[error(transparent)]
+    Run(#[from] master::RunError),
+    /// The checkpoint to resume from is unreadable or does not fit.
+    #[error(transparent)]
+    Checkpoint(#[from] master::CheckpointError),
+    /// The system file's QoI or figure annotation, or a `--qoi`, is wrong.
+    #[error(transparent)]
+    Outputs(#[from] post::OutputsError),
+    /// `master pack` failed; `hint` says what to run when a unit is missing.
+    #[error("{source}{hint}")]
+    Pack {
+        /// The packer's error.
+        source: master::ssp::PackError,
+        /// Empty, or a line that starts with a line break.
+        hint: &'static str,
+    },
+    /// An output file could not be written.
+    #[error("{}: {source}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The folder of an output file could not be created.
+    #[error("{option} {}: cannot create the folder {}: {source}", file.display(), dir.display())]
+    Folder {
+        /// The option naming the file, e.g. `--out`.
+        option: &'static str,
+        /// The file.
+        file: PathBuf,
+        /// Its folder.
+        dir: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// An option's value is out of range.
+    #[error("{option} {value}: {reason}")]
+    Option {
+        /// The option, e.g. `--checkpoint-every`.
+        option: &'static str,
+        /// Its value as given.
+        value: String,
+        /// The admissible range, in words.
+        reason: &'static str,
+    },
+    /// A QoI names a variable the run did not record as a Real.
+    #[error("QoI {qoi}: `{variable}` is not a recorded Real variable")]
+    NotRecorded {
+        /// The QoI.
+        qoi: String,
+        /// The variable it reduces.
+        variable: String,
+    },
+    /// A QoI's reduction failed on its history.
+    #[error("{reason}")]
+    Qoi {
+        /// The QoI.
+        qoi: String,
+        /// The reduction's message.
+        reason: String,
+    },
+    /// `inspect` or `validate` found problems, one per broken rule or failed check.
+    #[error("{}", .0.join("\nerror: "))]
+    Problems(Vec<String>),
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -102,10 +183,10 @@ fn main() -> ExitCode {
                 if found.problems.is_empty() {
                     Ok(())
                 } else {
-                    Err(found.problems.join("\nerror: "))
+                    Err(CliError::Problems(found.problems))
                 }
             }
-            Err(e) => Err(e.to_string()),
+            Err(e) => Err(e.into()),
         },
         Command::Validate { fmu } => {
             let v = master::validate::validate(&fmu);
@@ -119,7 +200,7 @@ fn main() -> ExitCode {
                 println!("{}: no problems found", fmu.display());
                 Ok(())
             } else {
-                Err(v.problems.join("\nerror: "))
+                Err(CliError::Problems(v.problems))
             }
         }
         Command::Run(args) => run(*args),
@@ -134,7 +215,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn pack(system: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+fn pack(system: &std::path::Path, out: &std::path::Path) -> Result<(), CliError> {
     let p = master::ssp::pack(system, out).map_err(|e| {
         let hint = match &e {
             master::ssp::PackError::Source { path, .. }
@@ -144,7 +225,7 @@ fn pack(system: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
             }
             _ => "",
         };
-        format!("{e}{hint}")
+        CliError::Pack { source: e, hint }
     })?;
     let size = |b: u64| match b {
         0..1024 => format!("{b} B"),
@@ -243,37 +324,37 @@ const BAR_MIN_STEPS: usize = 500;
 
 /// Creates the missing folders above `file` (an output the run writes), so that
 /// `--out out/paper/trajectories.csv` works on a fresh clone; names the folder on failure.
-fn create_parent(file: &std::path::Path, option: &str) -> Result<(), String> {
+fn create_parent(file: &std::path::Path, option: &'static str) -> Result<(), CliError> {
     match file.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir).map_err(|e| {
-            format!(
-                "{option} {}: cannot create the folder {}: {e}",
-                file.display(),
-                dir.display()
-            )
-        }),
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).map_err(|source| CliError::Folder {
+                option,
+                file: file.to_path_buf(),
+                dir: dir.to_path_buf(),
+                source,
+            })
+        }
         _ => Ok(()),
     }
 }
 
-fn run(a: RunArgs) -> Result<(), String> {
-    let system = System::load(&a.system).map_err(|e| e.to_string())?;
+fn run(a: RunArgs) -> Result<(), CliError> {
+    let system = System::load(&a.system)?;
     for w in system.warnings() {
         eprintln!("warning: {w}");
     }
     let mut settings = Vec::new();
     for s in &a.set {
-        settings.push(system.parse_setting(s).map_err(|e| e.to_string())?);
+        settings.push(system.parse_setting(s)?);
     }
     let outputs = post::Outputs::read(
         system
             .experiment
             .annotation_elements(post::outputs::ANNOTATION_TYPE),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let mut qois = outputs.qois;
     for q in &a.qoi {
-        qois.push(post::QoiDef::parse_cli(q).map_err(|e| e.to_string())?);
+        qois.push(post::QoiDef::parse_cli(q)?);
     }
     let figures = if a.no_figures {
         Vec::new()
@@ -306,7 +387,7 @@ fn run(a: RunArgs) -> Result<(), String> {
             print_warnings: true,
         },
     };
-    let plan = Plan::new(&system, &options).map_err(|e| e.to_string())?;
+    let plan = Plan::new(&system, &options)?;
     let total = plan.times.len() - 1;
     let show = !a.quiet && total >= BAR_MIN_STEPS && std::io::stderr().is_terminal();
     let bar = if show {
@@ -328,14 +409,16 @@ fn run(a: RunArgs) -> Result<(), String> {
             Some(master::CheckpointEvery { path, interval })
         }
         (Some(_), Some(interval)) => {
-            return Err(format!(
-                "--checkpoint-every {interval}: the interval must be finite and > 0 s"
-            ))
+            return Err(CliError::Option {
+                option: "--checkpoint-every",
+                value: interval.to_string(),
+                reason: "the interval must be finite and > 0 s",
+            })
         }
         _ => None,
     };
     let resume = match &a.resume {
-        Some(p) => Some(master::Checkpoint::read(p).map_err(|e| e.to_string())?),
+        Some(p) => Some(master::Checkpoint::read(p)?),
         None => None,
     };
     if let Some(out) = &a.out {
@@ -345,23 +428,25 @@ fn run(a: RunArgs) -> Result<(), String> {
         create_parent(&c.path, "--checkpoint")?;
     }
     let control = master::RunControl { checkpoint, resume };
-    let (traj, stats) = plan
-        .run_controlled(
-            &[],
-            &mut |done, _| {
-                if done % stride == 0 || done == total {
-                    bar.set_message(format!("{:.4}", times[done]));
-                    bar.set_position(done as u64);
-                }
-            },
-            &control,
-        )
-        .map_err(|e| e.to_string())?;
+    let (traj, stats) = plan.run_controlled(
+        &[],
+        &mut |done, _| {
+            if done % stride == 0 || done == total {
+                bar.set_message(format!("{:.4}", times[done]));
+                bar.set_position(done as u64);
+            }
+        },
+        &control,
+    )?;
     bar.finish_and_clear();
     if let Some(out) = &a.out {
-        let f = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
+        let file_error = |source| CliError::File {
+            path: out.clone(),
+            source,
+        };
+        let f = std::fs::File::create(out).map_err(file_error)?;
         traj.write_csv(std::io::BufWriter::new(f))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+            .map_err(file_error)?;
     }
     // Summary.
     let order: Vec<String> = system
@@ -460,13 +545,16 @@ fn run(a: RunArgs) -> Result<(), String> {
         println!("trajectories written to {}", out.display());
     }
     for q in &qois {
-        let h = traj.real(&q.variable).ok_or_else(|| {
-            format!(
-                "QoI {}: `{}` is not a recorded Real variable",
-                q.name, q.variable
-            )
+        let h = traj
+            .real(&q.variable)
+            .ok_or_else(|| CliError::NotRecorded {
+                qoi: q.name.clone(),
+                variable: q.variable.clone(),
+            })?;
+        let (v, at) = q.evaluate(h).map_err(|reason| CliError::Qoi {
+            qoi: q.name.clone(),
+            reason,
         })?;
-        let (v, at) = q.evaluate(h)?;
         let unit = traj
             .column(&q.variable)
             .and_then(|c| c.unit.clone())
