@@ -39,10 +39,22 @@
 
 use crate::mesh::{Mesh, Section};
 use crate::wingbox::{
-    Station, WingBox, WingBoxConfig, WingBoxError, FIRST_RIB, FRONT_SPAR, LOWER_SKIN, MAX_CELLS,
-    REAR_SPAR, UPPER_SKIN,
+    Contour, Station, WingBox, WingBoxConfig, WingBoxError, FIRST_RIB, FRONT_SPAR, LOWER_SKIN,
+    MAX_CELLS, REAR_SPAR, UPPER_SKIN,
 };
 use wing::Wing;
+
+impl WingBox {
+    /// Meshes the shell of `wing` that `contour` names, with the layout and density of `cfg`:
+    /// [`WingBox::new`] or [`full_contour`] (here, so that the box's module does not import
+    /// this one).
+    pub fn build(wing: &Wing, cfg: &WingBoxConfig, contour: Contour) -> Result<Self, WingBoxError> {
+        match contour {
+            Contour::Box => Self::new(wing, cfg),
+            Contour::Full => full_contour(wing, cfg),
+        }
+    }
+}
 
 /// A point in section coordinates (ξ, ζ) \[chords\].
 type P2 = (f64, f64);

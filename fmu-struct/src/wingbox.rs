@@ -96,15 +96,6 @@ pub struct WingBox {
 }
 
 impl WingBox {
-    /// Meshes the shell of `wing` that `contour` names, with the layout and density of `cfg`:
-    /// [`WingBox::new`] or [`crate::contour::full_contour`].
-    pub fn build(wing: &Wing, cfg: &WingBoxConfig, contour: Contour) -> Result<Self, WingBoxError> {
-        match contour {
-            Contour::Box => Self::new(wing, cfg),
-            Contour::Full => crate::contour::full_contour(wing, cfg),
-        }
-    }
-
     /// Meshes the box of `wing` with the layout and density of `cfg`.
     pub fn new(wing: &Wing, cfg: &WingBoxConfig) -> Result<Self, WingBoxError> {
         wing.validate()?;
