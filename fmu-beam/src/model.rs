@@ -93,8 +93,8 @@ impl BeamConfig {
             self.rayleigh_alpha,
             self.rayleigh_beta,
             self.tangent_channels,
-            self.ks_rho,
         )?;
+        struct_interface::check_ks_rho(self.ks_rho)?;
         if !(1..=crate::beam::MAX_ELEMENTS).contains(&self.elements) {
             return Err(BeamError::Parameter {
                 name: "beam.elements",

@@ -198,8 +198,8 @@ impl StructConfig {
             self.rayleigh_alpha,
             self.rayleigh_beta,
             self.tangent_channels,
-            self.ks_rho,
         )?;
+        struct_interface::check_ks_rho(self.ks_rho)?;
         if let Err((name, value, why)) = self.gravity.validate(self.wing.planform.semi_span) {
             return bad(name, value, why);
         }

@@ -259,7 +259,6 @@ pub fn check_settings<E>(
     rayleigh_alpha: f64,
     rayleigh_beta: f64,
     tangent_channels: usize,
-    ks_rho: f64,
 ) -> Result<(), ModelError<E>> {
     let bad = |name, value: f64, why| Err(ModelError::Parameter { name, value, why });
     if !(1..=MAX_SUBSTEPS).contains(&substeps.count) {
@@ -291,8 +290,17 @@ pub fn check_settings<E>(
             "must be 0 to 3",
         );
     }
+    Ok(())
+}
+
+/// Refuses a KS weight `ks_rho` \[1/m\] (`Settings::ks_rho`) that is negative or not finite.
+pub fn check_ks_rho<E>(ks_rho: f64) -> Result<(), ModelError<E>> {
     if !(ks_rho.is_finite() && ks_rho >= 0.0) {
-        return bad("ks_rho", ks_rho, "must be finite and >= 0 1/m (0: off)");
+        return Err(ModelError::Parameter {
+            name: "ks_rho",
+            value: ks_rho,
+            why: "must be finite and >= 0 1/m (0: off)",
+        });
     }
     Ok(())
 }

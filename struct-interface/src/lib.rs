@@ -35,8 +35,8 @@ pub mod sparse;
 pub use aggregate::{ks_of_magnitudes, SCRIPT_KS_RHO};
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
 pub use config::{
-    check_settings, LoadInterpolation, Material, Settings, Start, Substeps, WingBoxConfig,
-    MAX_CELLS, MAX_SUBSTEPS, MAX_TANGENT_CHANNELS,
+    check_ks_rho, check_settings, LoadInterpolation, Material, Settings, Start, Substeps,
+    WingBoxConfig, MAX_CELLS, MAX_SUBSTEPS, MAX_TANGENT_CHANNELS,
 };
 pub use dense::add_congruence;
 pub use error::{ElementError, ModelError, StructError, WingBoxError};
