@@ -236,7 +236,7 @@ fn coupled() {
     }
     assert_eq!(tips[0], tips[1], "the FMI 2.0 and 3.0 systems agree");
     println!(
-        "\ncoupled baseline case, 30 steps, 2190 recorded columns: stepping FMI 2.0 system {:.1} ms, FMI 3.0 system {:.1} ms, ratio 3.0/2.0 = {:.3}",
+        "\ncoupled baseline case, 30 steps, 2191 recorded columns: stepping FMI 2.0 system {:.1} ms, FMI 3.0 system {:.1} ms, ratio 3.0/2.0 = {:.3}",
         best[0] * 1e3,
         best[1] * 1e3,
         best[1] / best[0]

@@ -63,7 +63,7 @@ fn the_fmi3_coupled_system_equals_the_fmi2_system_bit_for_bit() {
         tip.iter().any(|&x| x.abs() > 1e-3),
         "the wing moves: {tip:?}"
     );
-    assert_eq!(t2.columns.len(), 2190);
+    assert_eq!(t2.columns.len(), 2191);
     assert_same(&t2, &t3, "FMI 3.0 system vs FMI 2.0 system");
 }
 
@@ -383,7 +383,7 @@ fn a_checkpointed_fmi3_run_resumes_to_the_same_csv() {
     ]);
     master(&["--resume", &p("run.ckpt"), "--out", &p("b.csv")]);
     let plain = std::fs::read(p("plain.csv")).unwrap();
-    assert!(plain.len() > 100_000, "the whole 2190-column record");
+    assert!(plain.len() > 100_000, "the whole 2191-column record");
     assert_eq!(
         plain,
         std::fs::read(p("b.csv")).unwrap(),
