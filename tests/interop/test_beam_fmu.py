@@ -48,8 +48,13 @@ def coupling_variables(md):
     outputs = {"tip_dz", "strain_energy", "kinetic_energy", "root_bending_moment", "mass"}
     params = ("wing.", "box.", "material.", "mesh.")
     named = {"rayleigh_alpha", "rayleigh_beta", "start_at_rest", "time_step", "tangents"}
+    # The shell's own model options, which the beam has no counterpart of (as in
+    # tests/tests/beam_interface.rs).
+    shell_only = {"box.contour"}
     keep = {}
     for v in md.modelVariables:
+        if v.name in shell_only:
+            continue
         if (v.causality == "input" or v.name in outputs or v.name in named or v.name.startswith(params)
                 or v.name.startswith(("ux[", "uy[", "uz[")) or (v.name.startswith("tangent[") and v.causality == "output")):
             keep[v.name] = v

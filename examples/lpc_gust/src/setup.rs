@@ -195,6 +195,11 @@ impl Setup {
         .collect()
     }
 
+    /// Whether any of the companion script's model options is on (their parameters below).
+    pub fn script_model(&self) -> bool {
+        !self.script_model_parameters().is_empty()
+    }
+
     /// The parameters of the companion script's model options that are on, as (component,
     /// name, SSP type, value); off, the units run their defaults (the paper case's).
     pub fn script_model_parameters(

@@ -428,27 +428,33 @@ pub fn case_files(case: &Case) -> Vec<(String, String)> {
         }
     };
     let [shell, beam] = STRUCTURAL_UNITS;
-    let mut v = vec![
-        (
-            path(Variant::Loads.file_name()),
-            ssd(case, Variant::Loads, shell),
-        ),
-        (
-            path(Variant::Gradients.file_name()),
-            ssd(case, Variant::Gradients, shell),
-        ),
-        (path("system_beam.ssd"), ssd(case, Variant::Loads, beam)),
-        (
-            path("system_beam_gradients.ssd"),
-            ssd(case, Variant::Gradients, beam),
-        ),
+    let mut v = vec![(
+        path(Variant::Loads.file_name()),
+        ssd(case, Variant::Loads, shell),
+    )];
+    // The script case's model has no tangents (its section table refuses them) and no beam
+    // counterpart (the full-contour shell, its skin pressure and gravity are the shell's).
+    if !case.setup.script_model() {
+        v.extend([
+            (
+                path(Variant::Gradients.file_name()),
+                ssd(case, Variant::Gradients, shell),
+            ),
+            (path("system_beam.ssd"), ssd(case, Variant::Loads, beam)),
+            (
+                path("system_beam_gradients.ssd"),
+                ssd(case, Variant::Gradients, beam),
+            ),
+        ]);
+    }
+    v.extend([
         (
             path(Variant::Fmi3.file_name()),
             ssd(case, Variant::Fmi3, shell),
         ),
         (path("wing.ssv"), wing_ssv(case)),
         (path("flight.ssv"), flight_ssv(case)),
-    ];
+    ]);
     if case.has_structure_ssv() {
         v.push((path("structure.ssv"), structure_ssv(case)));
     }
