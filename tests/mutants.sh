@@ -12,7 +12,12 @@
 # dependencies; cargo-mutants puts the source back after each mutant, and `git status` should
 # be clean afterwards; in place there is one job, as `-j 1`), and tested by the fastest
 # test selection that exercises it: the crate's unit tests plus the integration tests named
-# in the table. The master tests need the fixtures packaged (`cargo xtask package
+# in the table. The integration tests of each crate are one binary (`--test integration`,
+# issue 25), which a cargo argument cannot narrow to some of its modules without also
+# filtering the unit tests of `--lib`; the table's last column names the modules of it that
+# exercise the file (what `--test <module>` ran before), and the whole binary runs (slower
+# per mutant, the same mutants caught or more).
+# The master tests need the fixtures packaged (`cargo xtask package
 # --fixtures`). The build uses the dev profile at opt-level 1 without debug info, a
 # compromise between the rebuild per mutant and the speed of the physics tests (chosen,
 # not timed against the alternatives). Results go to
@@ -31,22 +36,23 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # module | file(s) (comma-separated globs) | package of the file | test package(s) | test targets
+# | the integration-test modules that exercise it (documentation; `--list` shows them)
 MODULES=(
-    "stats|uq/src/stats.rs|gust-uq|gust-uq|--lib --test analytic_references"
-    "design|uq/src/design.rs|gust-uq|gust-uq|--lib --test analytic_references"
-    "nipc|uq/src/nipc.rs|gust-uq|gust-uq|--lib --test analytic_references --test sobol_indices"
-    "kriging|uq/src/kriging.rs|gust-uq|gust-uq|--lib --test analytic_references"
-    "truth|uq/src/truth.rs|gust-uq|gust-uq|--lib --test exceedance_copula"
-    "sensitivity|uq/src/sensitivity.rs|gust-uq|gust-uq|--lib --test sobol_indices"
-    "exchange|master/src/cosim/exchange.rs|master|master|--lib --test gauss_seidel --test library --test end_of_run --test exchange_all_types --test checkpoint_resume"
-    "archive|master/src/archive.rs|master|master|--lib --test fuzz_zip --test bad_inputs --test limits --test archive_boundaries"
-    "gust|fmu-aero/src/gust.rs|fmu-aero|fmu-aero|--lib --test consistency --test conventions"
-    "loads|fmu-aero/src/loads.rs|fmu-aero|fmu-aero|--lib --test consistency --test steady_lift_slope --test conventions"
-    "influence|fmu-aero/src/influence.rs|fmu-aero|fmu-aero|--lib --test consistency --test steady_lift_slope"
-    "wake|fmu-aero/src/wake.rs|fmu-aero|fmu-aero|--lib --test consistency --test steady_lift_slope"
-    "assembly|fmu-struct/src/assembly.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates"
-    "element|fmu-struct/src/element.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates"
-    "newmark|struct-interface/src/newmark.rs|struct-interface|fmu-struct|--lib --test benchmarks_newmark"
+    "stats|uq/src/stats.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
+    "design|uq/src/design.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
+    "nipc|uq/src/nipc.rs|gust-uq|gust-uq|--lib --test analytic_references --test sobol_indices|analytic_references,sobol_indices"
+    "kriging|uq/src/kriging.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
+    "truth|uq/src/truth.rs|gust-uq|gust-uq|--lib --test exceedance_copula|exceedance_copula"
+    "sensitivity|uq/src/sensitivity.rs|gust-uq|gust-uq|--lib --test sobol_indices|sobol_indices"
+    "exchange|master/src/cosim/exchange.rs|master|master|--lib --test gauss_seidel --test library --test end_of_run --test exchange_all_types --test checkpoint_resume|gauss_seidel,library,end_of_run,exchange_all_types,checkpoint_resume"
+    "archive|master/src/archive.rs|master|master|--lib --test fuzz_zip --test bad_inputs --test limits --test archive_boundaries|fuzz_zip,bad_inputs,limits,archive_boundaries"
+    "gust|fmu-aero/src/gust.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,conventions"
+    "loads|fmu-aero/src/loads.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope,conventions"
+    "influence|fmu-aero/src/influence.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope"
+    "wake|fmu-aero/src/wake.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope"
+    "assembly|fmu-struct/src/assembly.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates|benchmarks_patch,benchmarks_plates"
+    "element|fmu-struct/src/element.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates|benchmarks_patch,benchmarks_plates"
+    "newmark|struct-interface/src/newmark.rs|struct-interface|fmu-struct|--lib --test benchmarks_newmark|benchmarks_newmark"
 )
 
 if [ "${1:-}" = "--list" ]; then
@@ -61,7 +67,7 @@ NICE="${NICE:-19}"
 
 wanted=("$@")
 for row in "${MODULES[@]}"; do
-    IFS='|' read -r name files package test_packages targets <<<"$row"
+    IFS='|' read -r name files package test_packages targets _modules <<<"$row"
     if [ ${#wanted[@]} -gt 0 ] && [[ ! " ${wanted[*]} " =~ " ${name} " ]]; then
         continue
     fi

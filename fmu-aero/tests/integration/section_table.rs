@@ -3,7 +3,7 @@
 //! strip's section force; with a flat section and the flat plate's table it returns the
 //! flat lattice's own loads.
 
-mod common;
+use crate::common;
 use common::*;
 use fmu_aero::section_table::{flat_wing, SectionLoadModel, SectionTable};
 use fmu_aero::steady::SteadySystem;

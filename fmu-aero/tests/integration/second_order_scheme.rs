@@ -11,7 +11,7 @@
 //! sign. The indicial responses of the second-order scheme converge slowly in the chordwise
 //! panels (Küssner at s = 5: +5.6, +4.1, +2.9 % at nc 8, 16, 32; order about 0.5).
 
-mod common;
+use crate::common;
 use common::*;
 use fmu_aero::{AeroSolver, GustConfig, GustProfile, Scheme};
 

@@ -1,7 +1,7 @@
 //! Steady lift slope of flat rectangular wings against the converged lifting-surface values
 //! of docs/design.md section 9 (Tuck 1993 fit): AR 4: 3.624, AR 8: 4.586 per radian.
 
-mod common;
+use crate::common;
 use common::*;
 
 fn check(ar: f64, reference: f64) {

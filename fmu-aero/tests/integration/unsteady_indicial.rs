@@ -13,7 +13,7 @@
 //! * the peak lift in a 1-cos gust: Duhamel's integral of that ψ over the gust's upwash
 //!   gradient, CL(s)/(CL_α w0/U) = ∫₀^min(s, L) (w'(σ)/w0) ψ(s − σ) dσ, in closed form below.
 
-mod common;
+use crate::common;
 use common::*;
 use fmu_aero::{GustConfig, GustProfile, Scheme};
 

@@ -5,7 +5,7 @@
 //! is 2.5 % beyond the two-dimensional one: lifting-line theory's "an untwisted wing has the
 //! section's α_L0" holds only as AR → ∞.)
 
-mod common;
+use crate::common;
 use common::*;
 use fmu_aero::Scheme;
 
