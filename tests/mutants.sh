@@ -50,9 +50,9 @@ MODULES=(
     "loads|fmu-aero/src/loads.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope,conventions"
     "influence|fmu-aero/src/influence.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope"
     "wake|fmu-aero/src/wake.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,steady_lift_slope"
-    "assembly|fmu-struct/src/assembly.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates|benchmarks_patch,benchmarks_plates"
-    "element|fmu-struct/src/element.rs|fmu-struct|fmu-struct|--lib --test benchmarks_patch --test benchmarks_plates|benchmarks_patch,benchmarks_plates"
-    "newmark|struct-interface/src/newmark.rs|struct-interface|fmu-struct|--lib --test benchmarks_newmark|benchmarks_newmark"
+    "assembly|fmu-struct/src/assembly.rs|fmu-struct|fmu-struct|--lib --test integration|benchmarks_patch,benchmarks_plates"
+    "element|fmu-struct/src/element.rs|fmu-struct|fmu-struct|--lib --test integration|benchmarks_patch,benchmarks_plates"
+    "newmark|struct-interface/src/newmark.rs|struct-interface|fmu-struct|--lib --test integration|benchmarks_newmark"
 )
 
 if [ "${1:-}" = "--list" ]; then

@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::section;
 use fmu_struct::assembly::{assemble, sparse_matvec, AssemblyOptions, DofMap};

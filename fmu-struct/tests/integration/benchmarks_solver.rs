@@ -3,7 +3,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::{gid, grid, relative_residual, section};
 use fmu_struct::assembly::{assemble, node_dofs, AssemblyOptions, DofMap};

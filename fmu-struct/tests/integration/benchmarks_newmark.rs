@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::{gid, grid, section};
 use fmu_struct::assembly::{assemble, sparse_quadratic, Assembled, AssemblyOptions, DofMap};
