@@ -3,6 +3,7 @@
 //! Counted with a global allocator wrapper, which sees the master's allocations only (each
 //! FMU's shared object has its own).
 
+#[path = "integration/common/mod.rs"]
 mod common;
 
 use common::*;

@@ -4,7 +4,7 @@
 //! outputs put back (a count that differs from the run's is refused, see
 //! `master/src/cosim/exchange.rs`).
 
-mod common;
+use crate::common;
 
 use master::{Checkpoint, CheckpointEvery, Plan, RunControl, RunOptions, System};
 

@@ -3,7 +3,7 @@
 //! duplicate entry name is seen also in an archive larger than the 64 KiB tail the
 //! end-of-central-directory record is searched in.
 
-mod common;
+use crate::common;
 
 use master::archive::{extract, ArchiveError, ExtractLimits};
 use std::io::Write;

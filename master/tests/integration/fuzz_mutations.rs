@@ -1,10 +1,12 @@
-//! The mutation engine of the fuzz targets (`fuzz_ssp.rs`, `fuzz_zip.rs` here and
-//! `modelDescription/tests/fuzz_model_description.rs`, which include this file with
-//! `#[path]`): proptest strategies for byte-level damage (bit flips, byte overwrites,
+//! The mutation engine of the fuzz targets (`fuzz_ssp.rs` and `fuzz_zip.rs` here, as the
+//! module `crate::fuzz_mutations`, and
+//! `modelDescription/tests/fuzz_model_description.rs`, which includes this file
+//! with `#[path]`): proptest strategies for byte-level damage (bit flips, byte overwrites,
 //! truncation, deleted and duplicated ranges, invalid UTF-8) and markup-level damage
 //! (deleted and duplicated elements, huge numbers, deep nesting, hostile tokens) applied
 //! to a valid seed file. All runs use a fixed seed and a fixed number of cases, so a CI run
-//! is bounded and a failure reproduces. Run alone, this file checks the engine itself.
+//! is bounded and a failure reproduces. Its own test (filter `fuzz_mutations::`) checks the
+//! engine itself.
 
 #![allow(dead_code)]
 

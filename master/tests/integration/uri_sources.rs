@@ -4,7 +4,7 @@
 //! refuses, before writing anything, a system whose connections name variables its FMUs do
 //! not have, as `master run` does.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::ssp::pack::{pack, PackError};

@@ -4,7 +4,7 @@
 //! does not end the simulation is an error that names the component, the time and the FMU's
 //! message. The Dahlquist fixture does both (`terminate_at`, `fail.discard_at`).
 
-mod common;
+use crate::common;
 
 use master::{Plan, RunControl, RunError, RunOptions, RunStats, System, Trajectories};
 use std::process::Command;

@@ -10,7 +10,7 @@
 //!
 //! Every value is checked exactly (the Real ones are the same floating-point operations).
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::{RunOptions, System};

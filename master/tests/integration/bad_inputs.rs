@@ -2,7 +2,7 @@
 //! variable, component), and nothing panics. The bad FMUs are crafted here, in temporary
 //! folders, from the good packaged fixtures; the bad systems are in `tests/data/`.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::archive::{ArchiveError, ExtractLimits};

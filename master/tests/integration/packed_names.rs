@@ -3,7 +3,7 @@
 //! meaningless to the reader): a parameter file that does not parse, a parameter it sets that
 //! the FMU does not have, an FMU that cannot be imported, and the FMU's own messages.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::System;

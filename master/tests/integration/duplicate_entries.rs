@@ -4,7 +4,7 @@
 //! contents differ are refused, since one would silently replace the other. The same holds
 //! for an `.ssp` archive.
 
-mod common;
+use crate::common;
 
 use master::archive::{extract_reporting, ArchiveError, ExtractLimits};
 use master::{Fmu, ImportError, System};

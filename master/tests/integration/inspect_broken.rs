@@ -2,7 +2,7 @@
 //! and the variable table of the description as written, then the broken rules (exit 1),
 //! for FMI 2.0 and 3.0. A sound FMU still inspects with exit 0 and no error.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! commands (`--out out/paper/trajectories.csv` on a fresh clone) run as written; a folder
 //! that cannot be created is an error naming it, before any step is taken.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

@@ -2,7 +2,7 @@
 //! threads at once), several instances of one FMU in one system, a plan reused with other
 //! parameters, all four base types through get/set, and a resource file read by the FMU.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::{Fmu, Instance, InstanceOptions, Plan, RunOptions, System};

@@ -2,7 +2,7 @@
 //! its `.ssd`; shared sources are packed once, different files of one name do not collide,
 //! the inputs are never written; hostile inputs are refused before anything is written.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::ssp::pack::{pack, FileKind, PackError};

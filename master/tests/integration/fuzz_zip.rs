@@ -11,8 +11,7 @@
 //! committed corpus `tests/fuzz/corpus/zip/` is replayed: `good_*` extract, `bad_*` are
 //! refused.
 
-#[path = "fuzz_mutations.rs"]
-mod mutations;
+use crate::fuzz_mutations as mutations;
 
 use master::archive::{extract, ExtractLimits};
 use mutations::{byte_mutation, corpus, mutate, runner, Mutation};
@@ -40,7 +39,7 @@ fn fmu_like() -> Vec<u8> {
         zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
     w.start_file("modelDescription.xml", deflate).unwrap();
     w.write_all(include_bytes!(
-        "../../modelDescription/tests/data/dahlquist.xml"
+        "../../../modelDescription/tests/data/dahlquist.xml"
     ))
     .unwrap();
     w.add_directory("binaries/linux64/", stored).unwrap();

@@ -5,8 +5,7 @@
 //! corpus `tests/fuzz/corpus/ssp/` is replayed: `good_*` files are read, `bad_*` files are
 //! refused (by the reader, or when the system is built from them).
 
-#[path = "fuzz_mutations.rs"]
-mod mutations;
+use crate::fuzz_mutations as mutations;
 
 use master::ssp::read::{parse_ssd, parse_ssv};
 use mutations::{corpus, mutate, runner, xml_mutation};

@@ -2,7 +2,7 @@
 //! Gauss-Seidel sweep must give, computed by hand here; a cycle stepped Jacobi-style obeys
 //! the Jacobi relation exactly.
 
-mod common;
+use crate::common;
 
 use common::*;
 use master::{Plan, RunOptions, System};

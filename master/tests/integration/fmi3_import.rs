@@ -3,7 +3,7 @@
 //! FMI 2.0 structural unit through array-to-scalar connections; every fixture runs the same
 //! as FMI 3.0 and 2.0; hostile FMI 3.0 archives are refused with the reason.
 
-mod common;
+use crate::common;
 
 use common::{crafted, fmu, workspace};
 use master::{ImportError, RunOptions, Series, System, SystemError, Trajectories};

@@ -6,7 +6,7 @@
 //! (`lastSuccessfulTime` of `fmi3DoStep`) archive alike. Another component of the system keeps
 //! its values of the last communication point in that row.
 
-mod common;
+use crate::common;
 
 use master::{Plan, RunControl, RunOptions, RunStats, Series, System, Trajectories};
 use std::path::Path;
