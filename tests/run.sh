@@ -17,5 +17,5 @@ fi
 
 cargo xtask package --fixtures --out target/fmu
 cargo test --release --workspace
-cargo test --release -p model-description --test fmpy_interop -- --ignored
+cargo test --release -p model-description --test integration fmpy_interop:: -- --ignored
 .venv/bin/python -m pytest -q tests/interop

@@ -5,7 +5,7 @@
 //! `cargo run --release -p model-description --example write_samples -- /tmp/md-samples`
 //! then `python -c "import fmpy; fmpy.read_model_description('/tmp/md-samples/rich.xml', validate=True)"`.
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/integration/common/mod.rs"]
 mod common;
 
 use model_description::ModelDescription;

@@ -1,6 +1,6 @@
 //! The mutation engine of the fuzz targets (`fuzz_ssp.rs` and `fuzz_zip.rs` here, as the
 //! module `crate::fuzz_mutations`, and
-//! `modelDescription/tests/fuzz_model_description.rs`, which includes this file
+//! `modelDescription/tests/integration/fuzz_model_description.rs`, which includes this file
 //! with `#[path]`): proptest strategies for byte-level damage (bit flips, byte overwrites,
 //! truncation, deleted and duplicated ranges, invalid UTF-8) and markup-level damage
 //! (deleted and duplicated elements, huge numbers, deep nesting, hostile tokens) applied

@@ -2,7 +2,7 @@
 //! attribute) and never panics: truncation at every byte, wrong roots, bad numbers,
 //! unknown enumeration values, missing or unexpected parts, random corruption.
 
-mod common;
+use crate::common;
 
 use common::{data, Rng};
 use model_description::*;

@@ -1,9 +1,9 @@
 //! FMI 3.0 against FMPy (schema validation against the official FMI 3.0 XSD plus FMPy's
 //! rule checks): FMPy accepts the descriptions we accept, and refuses each broken copy of
 //! [`BASE`] whose rule it checks. The cases whose rule FMPy does not check are marked in
-//! `tests/common/fmi3.rs` (`Fmpy::Accepts` or `Fmpy::RefusesOtherwise`, each with a comment
-//! naming the gap), and FMPy's verdict on them is asserted too, so that a change of FMPy
-//! shows.
+//! `tests/integration/common/fmi3.rs` (`Fmpy::Accepts` or `Fmpy::RefusesOtherwise`, each
+//! with a comment naming the gap), and FMPy's verdict on them is asserted too, so that a
+//! change of FMPy shows.
 
 use super::{assert_fmpy_accepts, common, fmpy_verdicts, scratch};
 use common::fmi3::{cases, Fmpy, BASE, CAUSALITIES, VARIABILITIES};

@@ -3,7 +3,7 @@
 //! field into the expected value; malformed values are refused with an error that says
 //! where and why.
 
-mod common;
+use crate::common;
 
 use common::data;
 use model_description::*;

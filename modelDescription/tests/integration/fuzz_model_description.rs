@@ -5,7 +5,7 @@
 //! re-read. The committed corpus `tests/fuzz/corpus/model_description/` is replayed:
 //! `good_*` files are read and valid, `bad_*` files are refused.
 
-#[path = "../../master/tests/integration/fuzz_mutations.rs"]
+#[path = "../../../master/tests/integration/fuzz_mutations.rs"]
 mod mutations;
 
 use model_description::ModelDescription;

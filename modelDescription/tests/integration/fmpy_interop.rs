@@ -6,10 +6,10 @@
 //! The FMI 3.0 checks are in the submodule [`fmi3`].
 //!
 //! Needs Python with `fmpy` and `lxml`, so it is ignored by default. Run with
-//! `cargo test --release -p model-description --test fmpy_interop -- --ignored`; the
-//! interpreter is `$FMPY_PYTHON`, else the workspace's `.venv/bin/python`, else `python3`.
+//! `cargo test --release -p model-description --test integration fmpy_interop:: -- --ignored`;
+//! the interpreter is `$FMPY_PYTHON`, else the workspace's `.venv/bin/python`, else `python3`.
 
-mod common;
+use crate::common;
 #[path = "fmpy_interop/fmi3.rs"]
 mod fmi3;
 

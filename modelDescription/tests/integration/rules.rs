@@ -2,7 +2,7 @@
 //! broken on purpose in an otherwise valid description: the violation carries the rule
 //! and names the offending variable, and no unrelated rule fires.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

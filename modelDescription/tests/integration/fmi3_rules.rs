@@ -3,7 +3,7 @@
 //! rule, or by the reader when the schema already forbids it. The three cases an importer
 //! must refuse clearly are checked for their message too.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

@@ -2,7 +2,7 @@
 //! sets, for a unit the size of the project's aerodynamic FMU, and for random legal
 //! variable lists drawn from the causality table.
 
-mod common;
+use crate::common;
 
 use common::{around, real, Rng};
 use model_description::*;

@@ -4,7 +4,7 @@
 //! of the right rule, naming the variable. The start-value rules are swept over the same
 //! legal cells.
 
-mod common;
+use crate::common;
 
 use model_description::*;
 

@@ -3,7 +3,7 @@
 //! code, and files in the style of the Modelica Reference-FMUs (BouncingBall, Dahlquist,
 //! Feedthrough, written from knowledge of their layout).
 
-mod common;
+use crate::common;
 
 use common::data;
 use model_description::*;

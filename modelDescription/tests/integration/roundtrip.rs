@@ -1,7 +1,7 @@
 //! Write → read round trips: rich hand-built descriptions and randomized ones compare equal,
 //! reals come back bit for bit, strings with markup characters come back unchanged.
 
-mod common;
+use crate::common;
 
 use common::{rich_description, Rng};
 use model_description::*;
