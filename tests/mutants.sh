@@ -38,12 +38,12 @@ cd "$(dirname "$0")/.."
 # module | file(s) (comma-separated globs) | package of the file | test package(s) | test targets
 # | the integration-test modules that exercise it (documentation; `--list` shows them)
 MODULES=(
-    "stats|uq/src/stats.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
-    "design|uq/src/design.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
-    "nipc|uq/src/nipc.rs|gust-uq|gust-uq|--lib --test analytic_references --test sobol_indices|analytic_references,sobol_indices"
-    "kriging|uq/src/kriging.rs|gust-uq|gust-uq|--lib --test analytic_references|analytic_references"
-    "truth|uq/src/truth.rs|gust-uq|gust-uq|--lib --test exceedance_copula|exceedance_copula"
-    "sensitivity|uq/src/sensitivity.rs|gust-uq|gust-uq|--lib --test sobol_indices|sobol_indices"
+    "stats|uq/src/stats.rs|gust-uq|gust-uq|--lib --test integration|analytic_references"
+    "design|uq/src/design.rs|gust-uq|gust-uq|--lib --test integration|analytic_references"
+    "nipc|uq/src/nipc.rs|gust-uq|gust-uq|--lib --test integration|analytic_references,sobol_indices"
+    "kriging|uq/src/kriging.rs|gust-uq|gust-uq|--lib --test integration|analytic_references"
+    "truth|uq/src/truth.rs|gust-uq|gust-uq|--lib --test integration|exceedance_copula"
+    "sensitivity|uq/src/sensitivity.rs|gust-uq|gust-uq|--lib --test integration|sobol_indices"
     "exchange|master/src/cosim/exchange.rs|master|master|--lib --test integration|gauss_seidel,library,end_of_run,exchange_all_types,checkpoint_resume"
     "archive|master/src/archive.rs|master|master|--lib --test integration|fuzz_zip,bad_inputs,limits,archive_boundaries"
     "gust|fmu-aero/src/gust.rs|fmu-aero|fmu-aero|--lib --test integration|consistency,conventions"

@@ -20,7 +20,7 @@
 //! ```
 //! Needs root and Slurm's packages, like the Slurm tests.
 
-#[path = "../tests/slurm_support/mod.rs"]
+#[path = "../tests/integration/slurm_support/mod.rs"]
 mod slurm_support;
 
 use std::collections::BTreeMap;

@@ -1,6 +1,6 @@
 //! Test fixture (not product): a unit that misbehaves on purpose, for the process-isolation
-//! tests of the UQ layer (`uq/tests/isolation.rs`). It has one parameter `x` and one output
-//! `y`. On the first `fmi2DoStep`:
+//! tests of the UQ layer (`uq/tests/integration/isolation.rs`). It has one parameter `x` and
+//! one output `y`. On the first `fmi2DoStep`:
 //!
 //! | `x` in              | behaviour                                                    |
 //! |---------------------|--------------------------------------------------------------|

@@ -4,7 +4,7 @@
 //! invocation runs exactly those; a killed coordinator reattaches to its array. The tests
 //! share the machine's cores, so they run one at a time.
 
-mod slurm_support;
+use crate::slurm_support;
 
 use serde_json::Value;
 use slurm_support::Cluster;
