@@ -5,29 +5,11 @@
 //! round-off. Under a pulse from rest they agree within the modal model's error, and the
 //! aggregate bounds the tip displacement from above at every step.
 
+use crate::common::uniform_lift;
 use fmu_struct::model::{
     Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS,
 };
 use struct_interface::SCRIPT_KS_RHO;
-
-/// Uniform lift of `p` [Pa] on every load panel (panel area from the lattice corners).
-fn lift(cfg: &StructConfig, p: f64) -> PanelLoads {
-    let l = cfg.wing.lattice(cfg.nc, cfg.ns).unwrap();
-    let mut loads = PanelLoads::zeros(cfg.nc * cfg.ns);
-    for i in 0..cfg.nc {
-        for j in 0..cfg.ns {
-            let (a, b, c, d) = (
-                l.corner(i, j),
-                l.corner(i + 1, j),
-                l.corner(i + 1, j + 1),
-                l.corner(i, j + 1),
-            );
-            let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
-            loads.fz[l.panel_index(i, j)] = p * area;
-        }
-    }
-    loads
-}
 
 fn config(solver: SolverKind, start: Start, gravity: bool) -> StructConfig {
     StructConfig {
@@ -76,7 +58,7 @@ fn history(cfg: StructConfig, base: &PanelLoads) -> Vec<(f64, f64)> {
 fn the_modal_reconstruction_is_exact_in_static_equilibrium_with_and_without_gravity() {
     for gravity in [false, true] {
         let full = config(SolverKind::Full, Start::StaticEquilibrium, gravity);
-        let base = lift(&full, 1000.0);
+        let base = uniform_lift(&full.wing, full.nc, full.ns, 1000.0);
         let modal = config(
             SolverKind::Modal { modes: 30 },
             Start::StaticEquilibrium,
@@ -108,7 +90,7 @@ fn the_modal_reconstruction_is_exact_in_static_equilibrium_with_and_without_grav
 #[test]
 fn ks_is_off_by_default_and_refuses_a_negative_weight() {
     let cfg = StructConfig::default();
-    let base = lift(&cfg, 1000.0);
+    let base = uniform_lift(&cfg.wing, cfg.nc, cfg.ns, 1000.0);
     assert!(history(cfg, &base).iter().all(|(ks, _)| *ks == 0.0));
     let bad = StructConfig {
         ks_rho: -1.0,
@@ -125,7 +107,7 @@ fn ks_is_off_by_default_and_refuses_a_negative_weight() {
 #[test]
 fn ks_at_the_script_weight_bounds_the_plain_maximum() {
     let cfg = config(SolverKind::Full, Start::StaticEquilibrium, false);
-    let base = lift(&cfg, 1000.0);
+    let base = uniform_lift(&cfg.wing, cfg.nc, cfg.ns, 1000.0);
     let sharp = StructConfig {
         ks_rho: 1e6,
         ..cfg.clone()

@@ -14,6 +14,7 @@
 //!   with shear flows q_i of a common twist rate, 2 A_i G θ' = ∮_i (q_i − q_neighbour) ds/t,
 //!   T = 2 Σ A_i q_i, GJ = T/θ'; tip twist ∫ T/(G J(y)) dy under a tip torque.
 
+use crate::common::uniform_lift;
 use fmu_struct::model::{
     LoadPath, PanelLoads, SolverKind, StructConfig, StructModel, StructuralModel,
 };
@@ -226,25 +227,6 @@ fn full_contour_mass_matches_the_quadrature_and_converges() {
     // contour's chords fall short as for the NACA section: measured −7.5e-4; bound 1.5e-3.
     assert!((m_full / q_ls - 1.0).abs() < 1.5e-3, "{m_full} vs {q_ls}");
     assert!((m_box - 273.4).abs() < 0.1, "{m_box}");
-}
-
-/// Uniform pressure `p` [Pa] on every lattice panel as vertical forces (planform areas).
-fn uniform_lift(wing: &Wing, nc: usize, ns: usize, p: f64) -> PanelLoads {
-    let l = wing.lattice(nc, ns).unwrap();
-    let mut loads = PanelLoads::zeros(nc * ns);
-    for i in 0..nc {
-        for j in 0..ns {
-            let (a, b, c, d) = (
-                l.corner(i, j),
-                l.corner(i + 1, j),
-                l.corner(i + 1, j + 1),
-                l.corner(i, j + 1),
-            );
-            let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
-            loads.fz[l.panel_index(i, j)] = p * area;
-        }
-    }
-    loads
 }
 
 /// Walls of the full-contour section at chord `c` as polylines (z, t ds) pieces and the

@@ -20,28 +20,9 @@
 //!    integrated with the trapezoidal rule on 2000 intervals. Shear deflection and shear lag
 //!    are neglected (a few per cent for this slender box).
 
-use fmu_struct::model::{PanelLoads, StructConfig, StructModel, StructuralModel};
+use crate::common::uniform_lift;
+use fmu_struct::model::{StructConfig, StructModel, StructuralModel};
 use wing::Wing;
-
-/// Uniform pressure `p` [Pa] on every lattice panel as vertical panel forces [N] (planform
-/// area of each panel).
-fn uniform_lift(wing: &Wing, nc: usize, ns: usize, p: f64) -> PanelLoads {
-    let l = wing.lattice(nc, ns).unwrap();
-    let mut loads = PanelLoads::zeros(nc * ns);
-    for i in 0..nc {
-        for j in 0..ns {
-            let (a, b, c, d) = (
-                l.corner(i, j),
-                l.corner(i + 1, j),
-                l.corner(i + 1, j + 1),
-                l.corner(i, j + 1),
-            );
-            let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
-            loads.fz[l.panel_index(i, j)] = p * area;
-        }
-    }
-    loads
-}
 
 /// Second moment of area I [m⁴] of the box section at chord c (step 2 of the module docs).
 fn box_inertia(wing: &Wing, c: f64, xf: f64, xr: f64, ts: f64, tw: f64) -> f64 {

@@ -102,3 +102,28 @@ pub fn relative_residual(
     let den = free.iter().map(|&d| f[d].abs()).fold(0.0, f64::max);
     num / den
 }
+
+/// Uniform pressure `p` [Pa] on every lattice panel as vertical panel forces [N] (planform
+/// area of each panel).
+pub fn uniform_lift(
+    wing: &wing::Wing,
+    nc: usize,
+    ns: usize,
+    p: f64,
+) -> fmu_struct::model::PanelLoads {
+    let l = wing.lattice(nc, ns).unwrap();
+    let mut loads = fmu_struct::model::PanelLoads::zeros(nc * ns);
+    for i in 0..nc {
+        for j in 0..ns {
+            let (a, b, c, d) = (
+                l.corner(i, j),
+                l.corner(i + 1, j),
+                l.corner(i + 1, j + 1),
+                l.corner(i, j + 1),
+            );
+            let area = 0.5 * ((c[0] - a[0]) * (d[1] - b[1]) - (c[1] - a[1]) * (d[0] - b[0])).abs();
+            loads.fz[l.panel_index(i, j)] = p * area;
+        }
+    }
+    loads
+}
