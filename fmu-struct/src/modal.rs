@@ -41,6 +41,33 @@ use struct_interface::{Assembled, DofMap};
 /// Number of resultant columns solved together when forming K⁻¹G_R.
 const BATCH: usize = 48;
 
+/// The static responses K⁻¹ G_R e_c \[m, rad per N or N·m\] of the unit resultants
+/// c = 0..n_r of `space`, solved [`BATCH`] right-hand sides at a time with the factorised K
+/// of `solver`; `each(c, u)` receives column c (full length `n`).
+pub(crate) fn unit_resultant_responses(
+    space: &Resultants,
+    solver: &StaticSolver,
+    n: usize,
+    mut each: impl FnMut(usize, &[f64]),
+) -> Result<(), StructError> {
+    let n_r = space.dim();
+    let mut buf = vec![0.0; n * BATCH];
+    let mut unit = vec![0.0; n_r];
+    for start in (0..n_r).step_by(BATCH) {
+        let nb = BATCH.min(n_r - start);
+        for b in 0..nb {
+            unit.iter_mut().for_each(|v| *v = 0.0);
+            unit[start + b] = 1.0;
+            space.spread(&unit, &mut buf[b * n..(b + 1) * n]);
+        }
+        solver.solve_in_place(&mut buf[..nb * n], nb)?;
+        for b in 0..nb {
+            each(start + b, &buf[b * n..(b + 1) * n]);
+        }
+    }
+    Ok(())
+}
+
 /// The reduced model: modes and the load-point projections of the static correction.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModalBasis {
@@ -105,25 +132,14 @@ impl ModalBasis {
                 phi_r[c * m + i] = col[c];
             }
         }
-        // G_Rᵀ K⁻¹ G_R, BATCH columns at a time.
+        // G_Rᵀ K⁻¹ G_R.
         let mut r_r = vec![0.0; n_r * n_r];
-        let mut buf = vec![0.0; n * BATCH];
-        let mut unit = vec![0.0; n_r];
-        for start in (0..n_r).step_by(BATCH) {
-            let nb = BATCH.min(n_r - start);
-            for b in 0..nb {
-                unit.iter_mut().for_each(|v| *v = 0.0);
-                unit[start + b] = 1.0;
-                space.spread(&unit, &mut buf[b * n..(b + 1) * n]);
+        unit_resultant_responses(&space, solver, n, |b, u| {
+            space.gather(u, &mut col);
+            for c in 0..n_r {
+                r_r[c * n_r + b] = col[c];
             }
-            solver.solve_in_place(&mut buf[..nb * n], nb)?;
-            for b in 0..nb {
-                space.gather(&buf[b * n..(b + 1) * n], &mut col);
-                for c in 0..n_r {
-                    r_r[c * n_r + start + b] = col[c];
-                }
-            }
-        }
+        })?;
         // − Φ_R Ω⁻² Φ_Rᵀ, then symmetrise (removes the solver's round-off asymmetry).
         let w2inv: Vec<f64> = omega.iter().map(|w| 1.0 / (w * w)).collect();
         for a in 0..n_r {

@@ -333,12 +333,12 @@ impl StructModel {
         };
         let outputs = StructOutputs::zeros(n_lp, k);
         // Only with the KS output on: the maps cost n_r static solves (once per process).
-        let reconstruction = match cfg.ks_rho > 0.0 {
-            true => prep
-                .reconstruction()
+        let reconstruction = if cfg.ks_rho > 0.0 {
+            prep.reconstruction()
                 .transpose()?
-                .map(reconstruct::Reconstruction::new),
-            false => None,
+                .map(reconstruct::Reconstruction::new)
+        } else {
+            None
         };
         Ok(StructModel {
             reconstruction,

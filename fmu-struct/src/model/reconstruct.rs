@@ -7,13 +7,11 @@
 //! (batched) once per process ([`super::Prepared::reconstruction`]), so a step costs one dense
 //! product n × (m + n_r) and no sparse solve.
 
-use crate::modal::ModalBasis;
+use crate::modal::{unit_resultant_responses, ModalBasis};
 use faer::linalg::matmul::matmul;
+use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use struct_interface::{StaticSolver, StructError};
-
-/// Columns of S solved together.
-const BATCH: usize = 48;
 
 /// The dense maps of u = [Φ S] [q; r] + u_c (module docs), shared by every model of a
 /// prepared structure.
@@ -83,30 +81,18 @@ impl Maps {
                 .for_each(|(a, p)| *a = *p);
         }
         let w2inv: Vec<f64> = basis.omega.iter().map(|w| 1.0 / (w * w)).collect();
-        let mut buf = vec![0.0; n * BATCH];
-        let mut unit = vec![0.0; n_r];
-        for start in (0..n_r).step_by(BATCH) {
-            let nb = BATCH.min(n_r - start);
-            for b in 0..nb {
-                unit.iter_mut().for_each(|v| *v = 0.0);
-                unit[start + b] = 1.0;
-                basis.space.spread(&unit, &mut buf[b * n..(b + 1) * n]);
-            }
-            solver.solve_in_place(&mut buf[..nb * n], nb)?;
-            for b in 0..nb {
-                let c = start + b;
-                // S e_c = K⁻¹ G_R e_c − Σ_i φ_i ω_i⁻² (Φ_R)_ci.
-                let mut col = buf[b * n..(b + 1) * n].to_vec();
-                for (i, phi) in basis.shapes.iter().enumerate() {
-                    let s = w2inv[i] * basis.phi_r[c * m + i];
-                    col.iter_mut().zip(phi).for_each(|(a, p)| *a -= s * p);
-                }
-                map.col_mut(m + c)
+        unit_resultant_responses(&basis.space, solver, n, |c, u| {
+            // S e_c = K⁻¹ G_R e_c − Σ_i φ_i ω_i⁻² (Φ_R)_ci.
+            let mut col = map.col_mut(m + c);
+            col.rb_mut().iter_mut().zip(u).for_each(|(a, v)| *a = *v);
+            for (i, phi) in basis.shapes.iter().enumerate() {
+                let s = w2inv[i] * basis.phi_r[c * m + i];
+                col.rb_mut()
                     .iter_mut()
-                    .zip(&col)
-                    .for_each(|(a, v)| *a = *v);
+                    .zip(phi)
+                    .for_each(|(a, p)| *a -= s * p);
             }
-        }
+        })?;
         let constant = match f_c {
             Some(f) => basis.displacement(solver, &vec![0.0; m], f)?,
             None => vec![0.0; n],
