@@ -10,10 +10,8 @@
 //! g_max ≤ KS_ρ(g) ≤ g_max + ln(n)/ρ for n values, and it nests: the KS of per-time KS values
 //! at the same ρ is the KS over all values and times, which is how a unit's per-step output
 //! `ks_displacement` and the reduction `ks` over the communication points give the script's
-//! aggregate over every degree of freedom and time level.
-
-/// The KS weight of the companion script's maximum displacement, ρ = 300 \[1/m\].
-pub const SCRIPT_KS_RHO: f64 = 300.0;
+//! aggregate over every degree of freedom and time level (its weight, the script's 300, is
+//! `post::KS_RHO`, beside that reduction).
 
 /// KS_ρ of the magnitudes |x_i| (module docs) \[units of x\]; `None` for no values or a
 /// weight that is not positive and finite.

@@ -32,7 +32,7 @@ pub mod newmark;
 pub mod outputs;
 pub mod sparse;
 
-pub use aggregate::{ks_of_magnitudes, SCRIPT_KS_RHO};
+pub use aggregate::ks_of_magnitudes;
 pub use cholesky::{SparseCholesky, StaticSolver, PIVOT_TOLERANCE};
 pub use config::{
     check_ks_rho, check_settings, LoadInterpolation, Material, Settings, Start, Substeps,

@@ -9,13 +9,13 @@ use crate::common::uniform_lift;
 use fmu_struct::model::{
     Gravity, PanelLoads, SolverKind, Start, StructConfig, StructModel, StructuralModel, LPC_BOOMS,
 };
-use struct_interface::SCRIPT_KS_RHO;
+use post::KS_RHO;
 
 fn config(solver: SolverKind, start: Start, gravity: bool) -> StructConfig {
     StructConfig {
         solver,
         start,
-        ks_rho: SCRIPT_KS_RHO,
+        ks_rho: KS_RHO,
         gravity: if gravity {
             Gravity {
                 g: 9.80665,
@@ -116,10 +116,7 @@ fn ks_at_the_script_weight_bounds_the_plain_maximum() {
     let (ks, max) = (history(cfg, &base), history(sharp, &base));
     for ((k, tip), (m, _)) in ks.iter().zip(&max) {
         let max = m - n.ln() / 1e6;
-        assert!(
-            *k >= max && *k <= m + n.ln() / SCRIPT_KS_RHO,
-            "{k} vs {max}"
-        );
+        assert!(*k >= max && *k <= m + n.ln() / KS_RHO, "{k} vs {max}");
         assert!(*m >= tip.abs());
     }
     println!(
@@ -127,6 +124,6 @@ fn ks_at_the_script_weight_bounds_the_plain_maximum() {
         max[0].0,
         ks[0].0,
         100.0 * (ks[0].0 / max[0].0 - 1.0),
-        max[0].0 + n.ln() / SCRIPT_KS_RHO
+        max[0].0 + n.ln() / KS_RHO
     );
 }
