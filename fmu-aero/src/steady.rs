@@ -17,6 +17,25 @@ use crate::AeroError;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, MatMut};
 
+/// A + S P \[1\]: the bound influence matrix `a` of `lat` with the steady wake's summed
+/// influence `wake.total` added to the trailing-edge columns (every wake row carries the
+/// trailing-edge circulation; module docs). The time-marching solver's steady start and
+/// [`SteadySystem`] both solve it.
+pub(crate) fn with_steady_wake(
+    mut a: Mat<f64>,
+    wake: &FrozenWake,
+    lat: &VortexLattice,
+) -> Mat<f64> {
+    let (n, ns) = (lat.panel_count(), lat.ns);
+    let te0 = (lat.nc - 1) * ns;
+    for p in 0..n {
+        for j in 0..ns {
+            a[(p, te0 + j)] += wake.total[(p, j)];
+        }
+    }
+    a
+}
+
 /// The factorised steady system of one lattice and its steady wake.
 pub struct SteadySystem {
     lat: VortexLattice,
@@ -27,16 +46,9 @@ impl SteadySystem {
     /// Assembles A + S P from the lattice and the wake's summed influence `wake.total`
     /// (N x ns) and factorises it (dense LU with partial pivoting).
     pub fn new(lat: VortexLattice, wake: &FrozenWake) -> Result<Self, AeroError> {
-        let (n, ns) = (lat.panel_count(), lat.ns);
-        let te0 = (lat.nc - 1) * ns;
+        let n = lat.panel_count();
         // The same assembly as the time-marching solver's steady start (bit for bit).
-        let mut m = bound_influence(&lat);
-        for p in 0..n {
-            for j in 0..ns {
-                m[(p, te0 + j)] += wake.total[(p, j)];
-            }
-        }
-        let lu = m.partial_piv_lu();
+        let lu = with_steady_wake(bound_influence(&lat), wake, &lat).partial_piv_lu();
         let mut probe = Mat::<f64>::from_fn(n, 1, |p, _| 1.0 + p as f64);
         lu.solve_in_place(probe.as_mut());
         if !(0..n).all(|p| probe[(p, 0)].is_finite()) {

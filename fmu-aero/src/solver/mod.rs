@@ -48,6 +48,7 @@ use crate::geometry::VortexLattice;
 use crate::gust::{ConvectedSampling, Gust};
 use crate::influence::bound_influence;
 use crate::loads::{panel_loads, FlowState, Loads};
+use crate::steady::with_steady_wake;
 use crate::wake::FrozenWake;
 use crate::AeroError;
 use faer::linalg::matmul::matmul;
@@ -135,12 +136,7 @@ impl AeroSolver {
             None => FrozenWake::new(&lat, dir, cfg.v_inf, cfg.dt, w, cfg.tangents),
         };
         // The steady system uses A and the whole wake, whatever the shedding.
-        let mut steady = a.clone();
-        for p in 0..n {
-            for j in 0..ns {
-                steady[(p, te0 + j)] += wake.total[(p, j)];
-            }
-        }
+        let steady = with_steady_wake(a.clone(), &wake, &lat);
         let a = match cfg.scheme.shedding {
             Shedding::Lagged => a,
             Shedding::Midpoint => midpoint_shedding(a, &mut wake, te0),
